@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(vtrbench VERSION 0.1.0 LANGUAGES CXX)
+
+option(VTRB_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(VTRB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(VTRB_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
+find_package(mujoco REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Options every vtrbench target builds with: C++20, warnings on, optional sanitizers.
+add_library(vtrb_options INTERFACE)
+add_library(vtrbench::options ALIAS vtrb_options)
+target_compile_features(vtrb_options INTERFACE cxx_std_20)
+target_compile_options(vtrb_options INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+target_include_directories(vtrb_options INTERFACE ${PROJECT_SOURCE_DIR})
+if(VTRB_SANITIZE)
+  target_compile_options(vtrb_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(vtrb_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Modules, in dependency order: each links only the ones listed before it.
+add_subdirectory(robot)
+add_subdirectory(scenes)
+add_subdirectory(sim)
+
+
+add_subdirectory(scenarios)
+
+if(VTRB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,24 @@
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "sim/world.h"
+
+namespace vtrb::scenarios {
+
+/// What `vtrbench bench` measures.
+struct BenchRequest {
+  std::string scene = "proving_ground";
+  std::string features = "sift";  ///< for the feature stages (later issues)
+  int width = 512;
+  int height = 384;
+  int frames = 30;  ///< stereo pairs rendered while driving along the route
+  std::filesystem::path work_dir;  ///< where the world is generated
+};
+
+/// Median wall-clock milliseconds per stage on this machine (render_ms: one stereo pair with sun
+/// shadows, at noon, while driving), and physics_steps_per_s (Grizzly driving on the ground).
+std::map<std::string, double> RunBench(const BenchRequest& request);
+
+}  // namespace vtrb::scenarios

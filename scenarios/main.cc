@@ -1,0 +1,131 @@
+// vtrbench: the command-line interface. Parses arguments, calls the library, maps errors to exit
+// codes: 0 ran, 2 bad input (one line "error: ..."), 1 internal error.
+
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "robot/input_error.h"
+#include "scenarios/bench.h"
+#include "scenarios/render_job.h"
+#include "sim/sun.h"
+
+namespace {
+
+/// Splits "a,b,c" into its parts.
+std::vector<std::string> SplitCommas(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  for (std::string part; std::getline(in, part, ',');) parts.push_back(part);
+  return parts;
+}
+
+/// Parses "WxH".
+std::pair<int, int> ParseSize(const std::string& text) {
+  int width = 0;
+  int height = 0;
+  char x = 0;
+  std::stringstream in(text);
+  if (!(in >> width >> x >> height) || x != 'x' || !in.eof() || width < 16 || height < 16 ||
+      width > 4096 || height > 4096) {
+    throw vtrb::InputError("--size: '" + text + "' is not WxH with sides in [16, 4096]");
+  }
+  return {width, height};
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"vtrbench: closed-loop simulation bench for visual teach and repeat"};
+  app.require_subcommand(1);
+
+  // render
+  vtrb::scenarios::RenderRequest render;
+  std::string times;
+  std::string out;
+  CLI::App* render_cmd = app.add_subcommand("render", "Render the stereo camera at times of day");
+  render_cmd->add_option("--scene", render.scene, "World name or world YAML file")->required();
+  render_cmd->add_option("--date", render.date, "Local date YYYY-MM-DD")->capture_default_str();
+  render_cmd->add_option("--time", times, "Local times HH:MM[,HH:MM...]")->required();
+  render_cmd->add_option("--at", render.at_m, "Distance along the route, metres")
+      ->capture_default_str();
+  render_cmd->add_option("--out", out, "Output directory")->required();
+
+  // sun
+  vtrb::sim::GeoLocation where{};
+  std::string datetime;
+  CLI::App* sun_cmd = app.add_subcommand("sun", "Sun elevation and azimuth at a place and time");
+  sun_cmd->add_option("--lat", where.latitude_deg, "Latitude, degrees north")->required();
+  sun_cmd->add_option("--lon", where.longitude_deg, "Longitude, degrees east")->required();
+  sun_cmd->add_option("--utc-offset", where.utc_offset_h, "Local clock minus UTC, hours")
+      ->required();
+  sun_cmd->add_option("--datetime", datetime, "Local \"YYYY-MM-DD HH:MM\"")->required();
+
+  // bench
+  vtrb::scenarios::BenchRequest bench;
+  std::string size = "512x384";
+  CLI::App* bench_cmd = app.add_subcommand("bench", "Median milliseconds per stage on this machine");
+  bench_cmd->add_option("--scene", bench.scene, "World name or file")->capture_default_str();
+  bench_cmd->add_option("--features", bench.features, "sift, orb or learned")
+      ->capture_default_str();
+  bench_cmd->add_option("--size", size, "Image size WxH")->capture_default_str();
+  bench_cmd->add_option("--frames", bench.frames, "Stereo pairs to time")->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+
+  if (render_cmd->parsed()) {
+    render.times = SplitCommas(times);
+    render.out = out;
+    const auto result = vtrb::scenarios::RunRender(render);
+    for (const auto& dir : result.image_dirs) std::cout << "wrote " << dir.string() << "/{left,right}.png\n";
+    std::cout << "wrote " << result.contact_sheet.string() << "\n"
+              << "renderer: " << result.gl_renderer << ", " << result.mean_render_ms
+              << " ms per stereo pair\n";
+  } else if (sun_cmd->parsed()) {
+    vtrb::sim::LocalDateTime when{};
+    try {
+      when = vtrb::sim::ParseLocalDateTime(datetime);
+      const vtrb::sim::SunPosition sun = vtrb::sim::ComputeSunPosition(where, when);
+      std::cout << nlohmann::json{{"elevation_deg", sun.elevation_deg},
+                                  {"azimuth_deg", sun.azimuth_deg}}
+                       .dump()
+                << "\n";
+    } catch (const std::invalid_argument& e) {
+      throw vtrb::InputError(e.what());
+    }
+  } else if (bench_cmd->parsed()) {
+    std::tie(bench.width, bench.height) = ParseSize(size);
+    bench.work_dir = std::filesystem::temp_directory_path() / ("vtrbench_bench_" + std::to_string(::getpid()));
+    const auto figures = vtrb::scenarios::RunBench(bench);
+    std::filesystem::remove_all(bench.work_dir);
+    std::cout << nlohmann::json(figures).dump() << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const vtrb::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,89 @@
+#include "scenarios/render_job.h"
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+
+#include "robot/input_error.h"
+#include "scenarios/image_io.h"
+#include "sim/daylight.h"
+#include "sim/stereo_renderer.h"
+
+namespace vtrb::scenarios {
+
+std::pair<int, int> ParseClockTime(const std::string& text, const std::string& what) {
+  int hour = -1;
+  int minute = -1;
+  char tail = 0;
+  const bool shaped = text.size() == 5 && text[2] == ':' &&
+                      std::sscanf(text.c_str(), "%2d:%2d%c", &hour, &minute, &tail) == 2;
+  if (!shaped || hour < 0 || hour > 23 || minute < 0 || minute > 59) {
+    throw InputError(what + ": '" + text + "' is not a time HH:MM (00:00 to 23:59)");
+  }
+  return {hour, minute};
+}
+
+scenes::GeneratedWorld LoadAndGenerateWorld(const std::string& scene,
+                                            const std::filesystem::path& directory) {
+  const std::filesystem::path file = scenes::ResolveWorldFile(scene);
+  return scenes::GenerateWorld(scenes::LoadWorldDescription(file), directory);
+}
+
+RenderResult RunRender(const RenderRequest& request) {
+  // Check every input before anything is written.
+  if (request.times.empty()) throw InputError("--time: at least one HH:MM is required");
+  std::vector<sim::LocalDateTime> instants;
+  for (const std::string& time : request.times) {
+    ParseClockTime(time, "--time");
+    try {
+      instants.push_back(sim::ParseLocalDateTime(request.date + " " + time));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("--date: ") + e.what());
+    }
+  }
+  const std::filesystem::path world_file = scenes::ResolveWorldFile(request.scene);
+  const scenes::WorldDescription description = scenes::LoadWorldDescription(world_file);
+  if (request.at_m < 0.0) throw InputError("--at: must be >= 0 metres");
+
+  // Build the world and put the vehicle on its route.
+  std::filesystem::create_directories(request.out);
+  const scenes::GeneratedWorld generated = scenes::GenerateWorld(description, request.out / "world");
+  if (request.at_m > generated.route.Length()) {
+    throw InputError("--at: " + std::to_string(request.at_m) + " m is beyond the route's end (" +
+                     std::to_string(generated.route.Length()) + " m)");
+  }
+  sim::World world(generated, request.world);
+  world.PlaceOnRoute(request.at_m);
+  sim::StereoRenderer renderer(world, {});
+
+  // Render each time of day; write both eyes.
+  RenderResult result;
+  result.gl_renderer = renderer.egl().renderer();
+  std::vector<robot::StereoFrame> frames;
+  double total_ms = 0.0;
+  for (std::size_t i = 0; i < instants.size(); ++i) {
+    const sim::SunPosition sun = sim::ComputeSunPosition(request.where, instants[i]);
+    const sim::Lighting lighting = sim::DaylightLighting(sun, {});
+    const auto start = std::chrono::steady_clock::now();
+    frames.push_back(renderer.Render(world, lighting));
+    total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+    std::string folder = request.times[i];
+    folder.erase(2, 1);
+    const std::filesystem::path dir = request.out / folder;
+    std::filesystem::create_directories(dir);
+    WritePng(dir / "left.png", frames.back().left);
+    WritePng(dir / "right.png", frames.back().right);
+    result.image_dirs.push_back(dir);
+  }
+  result.mean_render_ms = total_ms / static_cast<double>(instants.size());
+
+  // Contact sheet of the left eye, labelled hh:mm.
+  std::vector<ContactTile> tiles;
+  for (std::size_t i = 0; i < frames.size(); ++i) tiles.push_back({&frames[i].left, request.times[i]});
+  result.contact_sheet = request.out / "contact_sheet.png";
+  WritePng(result.contact_sheet, MakeContactSheet(tiles, 8, 256));
+  return result;
+}
+
+}  // namespace vtrb::scenarios

@@ -1,0 +1,12 @@
+# sim: MuJoCo world, headless EGL rendering, lighting. The only module that links MuJoCo and EGL.
+add_library(vtrb_sim
+  daylight.cc
+  egl_context.cc
+  stereo_renderer.cc
+  sun.cc
+  world.cc
+)
+add_library(vtrbench::sim ALIAS vtrb_sim)
+target_link_libraries(vtrb_sim
+  PUBLIC vtrbench::robot vtrbench::scenes
+  PRIVATE vtrbench::options mujoco::mujoco OpenGL::EGL OpenGL::OpenGL)

@@ -1,0 +1,168 @@
+#include "sim/stereo_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include "robot/check.h"
+#include "sim/mujoco_handles.h"
+
+namespace vtrb::sim {
+namespace {
+
+/// Copies a bottom-up GL read-back into a top-down image.
+void FlipRowsInto(const std::vector<std::uint8_t>& bottom_up, robot::RgbImage& image) {
+  const std::size_t row_bytes = static_cast<std::size_t>(image.width) * 3;
+  for (int row = 0; row < image.height; ++row) {
+    std::memcpy(image.Row(row), bottom_up.data() + (image.height - 1 - row) * row_bytes, row_bytes);
+  }
+}
+
+}  // namespace
+
+struct StereoRenderer::Impl {
+  mjvScene scene;
+  mjvOption option;
+  mjrContext context;
+  mjvCamera left_camera;
+  mjvCamera right_camera;
+  std::vector<std::uint8_t> rgb;
+  std::vector<float> depth;
+  /// Index in scene.lights of each model light (-1: not in the scene).
+  std::vector<int> scene_light_index;
+
+  ~Impl() {
+    mjr_freeContext(&context);
+    mjv_freeScene(&scene);
+  }
+};
+
+StereoRenderer::StereoRenderer(const World& world, const Config& config)
+    : config_(config), impl_(std::make_unique<Impl>()) {
+  const mjModel* m = world.model();
+  Impl& r = *impl_;
+
+  // MuJoCo's scene and rendering context, rendering into its off-screen framebuffer.
+  mjv_defaultScene(&r.scene);
+  mjv_defaultOption(&r.option);
+  mjr_defaultContext(&r.context);
+  mjv_makeScene(m, &r.scene, m->ngeom + 1000);
+  mjr_makeContext(m, &r.context, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &r.context);
+  if (r.context.currentBuffer != mjFB_OFFSCREEN) {
+    throw std::runtime_error("MuJoCo could not create its off-screen framebuffer");
+  }
+  const robot::StereoRig& rig = world.rig();
+  if (r.context.offWidth < rig.width() || r.context.offHeight < rig.height()) {
+    throw std::runtime_error("off-screen buffer smaller than the camera image");
+  }
+
+  // Fixed cameras for both eyes.
+  mjv_defaultCamera(&r.left_camera);
+  r.left_camera.type = mjCAMERA_FIXED;
+  r.left_camera.fixedcamid = world.left_camera_id();
+  r.right_camera = r.left_camera;
+  r.right_camera.fixedcamid = world.right_camera_id();
+
+  // Which scene light slot each active model light lands in (mjv_updateScene keeps model order).
+  int slot = 0;
+  r.scene_light_index.assign(m->nlight, -1);
+  for (int i = 0; i < m->nlight; ++i) {
+    if (m->light_active[i]) r.scene_light_index[i] = slot++;
+  }
+  VTRB_CHECK(r.scene_light_index[world.sun_light_id()] >= 0);
+
+  const std::size_t pixels = static_cast<std::size_t>(rig.width()) * rig.height();
+  r.rgb.resize(pixels * 3);
+  r.depth.resize(pixels);
+}
+
+StereoRenderer::~StereoRenderer() {
+  // MuJoCo's GL objects must be freed with the context current.
+  egl_.MakeCurrent();
+  impl_.reset();
+}
+
+robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& lighting) {
+  egl_.MakeCurrent();
+  const mjModel* m = world.model();
+  mjData* d = world.data();
+  Impl& r = *impl_;
+  const robot::StereoRig& rig = world.rig();
+  const mjrRect viewport = {0, 0, rig.width(), rig.height()};
+
+  // Build the scene from the left eye.
+  mjv_updateScene(m, d, &r.option, nullptr, &r.left_camera, mjCAT_ALL, &r.scene);
+  r.scene.flags[mjRND_SHADOW] = lighting.sun_casts_shadows ? 1 : 0;
+  r.scene.flags[mjRND_SKYBOX] = 1;
+  r.scene.flags[mjRND_REFLECTION] = 0;
+
+  // Sun: aim its shadow box at the ground ahead of the vehicle, from far along the sun direction.
+  mjvLight& sun = r.scene.lights[r.scene_light_index[world.sun_light_id()]];
+  const Pose3 T_world_vehicle = world.T_world_vehicle();
+  const Eigen::Vector3d focus = T_world_vehicle * Eigen::Vector3d(0.4 * world.config().shadow_half_width_m, 0, 0);
+  const Eigen::Vector3d to_sun = lighting.to_sun_world.normalized();
+  const Eigen::Vector3d sun_pos = focus + 200.0 * to_sun;
+  for (int k = 0; k < 3; ++k) {
+    sun.pos[k] = static_cast<float>(sun_pos[k]);
+    sun.dir[k] = static_cast<float>(-to_sun[k]);
+    sun.diffuse[k] = lighting.sun_diffuse[k];
+    sun.specular[k] = lighting.sun_specular[k];
+    sun.ambient[k] = lighting.ambient[k];
+  }
+  sun.castshadow = lighting.sun_casts_shadows ? 1 : 0;
+
+  // Headlights: drop them from the scene's light list when off.
+  if (!lighting.headlights_on) {
+    std::vector<mjvLight> kept;
+    for (int i = 0; i < m->nlight; ++i) {
+      const int index = r.scene_light_index[i];
+      if (index < 0) continue;
+      const auto& ids = world.headlight_ids();
+      if (std::find(ids.begin(), ids.end(), i) != ids.end()) continue;
+      kept.push_back(r.scene.lights[index]);
+    }
+    for (std::size_t i = 0; i < kept.size(); ++i) r.scene.lights[i] = kept[i];
+    r.scene.nlight = static_cast<int>(kept.size());
+  }
+
+  robot::StereoFrame frame;
+  frame.t_ns = world.t_ns();
+  frame.left = robot::RgbImage(rig.width(), rig.height());
+  frame.right = robot::RgbImage(rig.width(), rig.height());
+
+  // Left eye: colour, and depth when asked for.
+  mjr_render(viewport, &r.scene, &r.context);
+  mjr_readPixels(r.rgb.data(), config_.depth ? r.depth.data() : nullptr, viewport, &r.context);
+  FlipRowsInto(r.rgb, frame.left);
+  if (config_.depth) {
+    // Window depth -> metres along the optical axis.
+    const double n = m->vis.map.znear * m->stat.extent;
+    const double f = m->vis.map.zfar * m->stat.extent;
+    robot::DepthImage depth;
+    depth.width = rig.width();
+    depth.height = rig.height();
+    depth.metres.resize(r.depth.size());
+    for (int row = 0; row < rig.height(); ++row) {
+      const float* src = r.depth.data() + static_cast<std::size_t>(rig.height() - 1 - row) * rig.width();
+      float* dst = depth.metres.data() + static_cast<std::size_t>(row) * rig.width();
+      for (int col = 0; col < rig.width(); ++col) {
+        const double z = src[col];
+        dst[col] = z >= 1.0 ? std::numeric_limits<float>::infinity()
+                            : static_cast<float>(n / (1.0 - z * (1.0 - n / f)));
+      }
+    }
+    frame.left_depth = std::move(depth);
+  }
+
+  // Right eye: same scene and lights, only the camera moves.
+  mjv_updateCamera(m, d, &r.right_camera, &r.scene);
+  mjr_render(viewport, &r.scene, &r.context);
+  mjr_readPixels(r.rgb.data(), nullptr, viewport, &r.context);
+  FlipRowsInto(r.rgb, frame.right);
+  return frame;
+}
+
+}  // namespace vtrb::sim

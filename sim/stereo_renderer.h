@@ -1,0 +1,51 @@
+#pragma once
+
+#include <array>
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "robot/stereo_frame.h"
+#include "sim/egl_context.h"
+#include "sim/world.h"
+
+namespace vtrb::sim {
+
+/// The light in the scene at one instant: the sun and sky ambient, and whether the headlights are on.
+/// Colours are linear RGB in [0, 1] as fixed-function OpenGL takes them.
+struct Lighting {
+  Eigen::Vector3d to_sun_world{0.3, -0.5, 0.8};  ///< direction from the scene towards the sun
+  std::array<float, 3> sun_diffuse{0.75f, 0.73f, 0.68f};
+  std::array<float, 3> sun_specular{0.2f, 0.2f, 0.2f};
+  std::array<float, 3> ambient{0.32f, 0.33f, 0.36f};  ///< sky light, carried by the sun light
+  bool sun_casts_shadows = true;
+  bool headlights_on = false;
+};
+
+/// Renders the Grizzly's stereo camera off-screen (EGL, no display) through MuJoCo's renderer.
+class StereoRenderer {
+ public:
+  struct Config {
+    bool depth = false;  ///< also read back the left eye's depth (metres)
+  };
+
+  /// Creates the GL context and MuJoCo's rendering context for `world`. Throws std::runtime_error
+  /// when no headless OpenGL context can be made.
+  StereoRenderer(const World& world, const Config& config);
+  ~StereoRenderer();
+  StereoRenderer(const StereoRenderer&) = delete;
+  StereoRenderer& operator=(const StereoRenderer&) = delete;
+
+  /// Both eyes at the world's current state and time, lit by `lighting`.
+  robot::StereoFrame Render(const World& world, const Lighting& lighting);
+
+  const EglContext& egl() const { return egl_; }
+
+ private:
+  struct Impl;
+  EglContext egl_;
+  Config config_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vtrb::sim

@@ -1,0 +1,102 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "robot/grizzly.h"
+#include "robot/pose.h"
+#include "robot/stereo_rig.h"
+#include "robot/twist.h"
+#include "scenes/world.h"
+
+struct mjModel_;
+struct mjData_;
+
+namespace vtrb::sim {
+
+/// The simulated world: a generated scene with the Grizzly in it, stepped at a fixed time step.
+/// Time is kept in integer nanoseconds; the MuJoCo state is owned here and read by the renderer.
+class World {
+ public:
+  struct Config {
+    std::int64_t timestep_ns = 2'000'000;  ///< physics step, 2 ms
+    robot::GrizzlyParams grizzly;
+    robot::StereoRig::Config rig;
+    int shadow_map_px = 2048;   ///< sun shadow map resolution
+    double shadow_half_width_m = 25.0;  ///< half-width of the square the sun's shadows cover
+    int multisamples = 0;       ///< MSAA samples of the off-screen buffer
+  };
+
+  /// Composes the scene with the robot, writes the composed MJCF next to the scene's textures and
+  /// compiles it. Throws vtrb::InputError if MuJoCo rejects the model or warns about it.
+  World(const scenes::GeneratedWorld& scene, const Config& config);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  const Config& config() const { return config_; }
+  const robot::StereoRig& rig() const { return rig_; }
+  const scenes::Route& route() const { return route_; }
+  const std::string& name() const { return name_; }
+  /// Path of the composed MJCF (useful to open in MuJoCo's viewer).
+  const std::filesystem::path& mjcf_path() const { return mjcf_path_; }
+
+  /// Puts the vehicle at rest at (x, y) with heading `yaw` (world frame, metres, radians), standing on
+  /// the ground, lets it settle for `settle_s` seconds of physics, and resets time to zero.
+  void PlaceVehicle(double x, double y, double yaw, double settle_s = 1.0);
+  /// Places the vehicle `distance_m` along the route, facing along it.
+  void PlaceOnRoute(double distance_m, double settle_s = 1.0);
+
+  /// Sets the velocity command (vehicle frame) that the wheel motors follow from now on.
+  void SetTwist(const robot::TwistCommand& twist);
+  /// Advances physics by one time step.
+  void Step();
+  /// Advances physics by whole time steps until `duration_ns` has passed.
+  void StepFor(std::int64_t duration_ns);
+  /// Simulated time since the last placement, nanoseconds.
+  std::int64_t t_ns() const { return t_ns_; }
+
+  /// Ground-truth pose of the vehicle frame in the world frame.
+  Pose3 T_world_vehicle() const;
+  /// Ground-truth velocity of the vehicle in its own frame: forward speed (m/s) and yaw rate (rad/s).
+  robot::TwistCommand VehicleTwist() const;
+  /// Height of the ground below (x, y), metres, by a ray cast against the static world.
+  double GroundHeight(double x, double y) const;
+
+  /// Number of MuJoCo warnings raised since construction (any is a modelling defect).
+  int WarningCount() const;
+
+  // For the renderer (in sim only): the MuJoCo model and data.
+  const mjModel_* model() const;
+  mjData_* data() const;
+  int left_camera_id() const { return left_camera_id_; }
+  int right_camera_id() const { return right_camera_id_; }
+  int sun_light_id() const { return sun_light_id_; }
+  std::vector<int> headlight_ids() const { return headlight_ids_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  Config config_;
+  robot::StereoRig rig_;
+  scenes::Route route_;
+  std::string name_;
+  std::filesystem::path mjcf_path_;
+  std::int64_t t_ns_ = 0;
+  int root_joint_qpos_ = 0;
+  int root_joint_dof_ = 0;
+  int chassis_body_ = 0;
+  int left_camera_id_ = -1;
+  int right_camera_id_ = -1;
+  int sun_light_id_ = -1;
+  std::vector<int> headlight_ids_;
+  std::vector<int> wheel_actuators_;
+};
+
+/// The composed MJCF document of a scene with the Grizzly in it (what World compiles).
+std::string ComposeWorldMjcf(const scenes::GeneratedWorld& scene, const World::Config& config);
+
+}  // namespace vtrb::sim

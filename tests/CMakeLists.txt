@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Adds one GoogleTest executable: vtrb_add_test(NAME SOURCE LIBS... [LABELS label...]).
+function(vtrb_add_test name source)
+  cmake_parse_arguments(ARG "" "" "LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} vtrbench::options GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    VTRB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    VTRB_CLI_PATH="$<TARGET_FILE:vtrbench>")
+  set(properties "")
+  if(ARG_LABELS)
+    set(properties PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${properties})
+endfunction()
+
+vtrb_add_test(robot_stereo_rig_test robot/stereo_rig_test.cc LIBS vtrbench::robot)
+vtrb_add_test(robot_grizzly_test robot/grizzly_test.cc LIBS vtrbench::robot)
+vtrb_add_test(scenes_textures_test scenes/textures_test.cc LIBS vtrbench::scenes)
+vtrb_add_test(scenes_world_test scenes/world_test.cc LIBS vtrbench::scenes)
+vtrb_add_test(sim_sun_test sim/sun_test.cc LIBS vtrbench::sim)
+vtrb_add_test(sim_egl_context_test sim/egl_context_test.cc LIBS vtrbench::sim)
+vtrb_add_test(sim_world_test sim/world_test.cc LIBS vtrbench::sim)
+vtrb_add_test(sim_stereo_renderer_test sim/stereo_renderer_test.cc LIBS vtrbench::sim)
+vtrb_add_test(scenarios_cli_test scenarios/cli_test.cc LIBS nlohmann_json::nlohmann_json)
+add_dependencies(scenarios_cli_test vtrbench)
