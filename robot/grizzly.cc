@@ -152,7 +152,7 @@ GrizzlyMjcf MakeGrizzlyMjcf(const GrizzlyParams& params, const StereoRig& rig) {
       << "\" type=\"hinge\" axis=\"0 1 0\" damping=\"0.5\"/>\n"
       << indent << "  <geom name=\"grizzly_tyre_" << tag << "\" type=\"sphere\" size=\""
       << Num(p.wheel_radius_m) << "\" mass=\"" << Num(p.wheel_mass_kg) << "\" friction=\""
-      << Num(p.wheel_friction) << " 0.01 0.001\" condim=\"3\" contype=\"2\" conaffinity=\"1\" "
+      << Num(p.wheel_friction) << " 0.005 0.0001\" condim=\"3\" contype=\"2\" conaffinity=\"1\" "
       << "group=\"3\" rgba=\"0 0 0 0\"/>\n"
       << indent << "  <geom type=\"cylinder\" size=\"" << Num(p.wheel_radius_m) << " "
       << Num(0.5 * p.wheel_width_m) << "\" euler=\"90 0 0\" mass=\"0\" contype=\"0\" "

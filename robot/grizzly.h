@@ -35,13 +35,13 @@ struct GrizzlyParams {
   double track_m = 1.074;
   double wheel_radius_m = 0.3175;
   double wheel_width_m = 0.267;
-  double wheel_friction = 1.0;         ///< sliding friction of tyre on ground
-  double wheel_motor_gain = 250.0;     ///< velocity actuator gain, N m s / rad
-  double wheel_torque_limit_nm = 400.0;
+  double wheel_friction = 0.5;         ///< sliding friction of tyre on ground (MuJoCo takes the larger of tyre and ground)
+  double wheel_motor_gain = 3000.0;    ///< velocity actuator gain, N m s / rad
+  double wheel_torque_limit_nm = 1500.0;
   double max_wheel_speed_radps = 15.75;  ///< 5 m/s top speed at the tyre
   /// Effective track multiplier of the skid-steer model: omega = (v_right - v_left) / (k * track).
   /// Calibrated against the simulation (tests/robot: SkidSteerCalibration, and the README).
-  double effective_track_factor = 1.0;
+  double effective_track_factor = 3.35;
   HeadlightConfig headlight;
 
   /// Throws vtrb::InputError naming the field when a value is out of range.

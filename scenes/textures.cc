@@ -144,17 +144,18 @@ Rgb Shade(TextureKind kind, double x, double y, std::uint64_t seed) {
     case TextureKind::kConcrete: {
       const double base = Fbm(x, y, 8, 5, seed);
       const double pores = Hash01(static_cast<std::int64_t>(x * 512), static_cast<std::int64_t>(y * 512), seed + 1);
-      const double joint = (std::fmod(x * 4.0, 1.0) < 0.01 || std::fmod(y * 4.0, 1.0) < 0.01) ? 0.6 : 1.0;
+      // Expansion joints in the middle of the tile's quarters, away from its wrap-around edges.
+      const double joint = (std::fmod(x * 4.0 + 0.5, 1.0) < 0.02 || std::fmod(y * 4.0 + 0.5, 1.0) < 0.02) ? 0.6 : 1.0;
       const double g = (0.50 + 0.25 * base - (pores > 0.97 ? 0.15 : 0.0)) * joint;
       return {g, g * 0.98, g * 0.94};
     }
     case TextureKind::kBrick: {
       // Running bond: 8 courses, 4 bricks per course, offset by half a brick every other course.
-      const int course = static_cast<int>(std::floor(y * 8.0));
-      const double shifted = x * 4.0 + (course % 2 == 0 ? 0.0 : 0.5);
+      const int course = static_cast<int>(std::floor(y * 8.0 + 0.5)) % 8;
+      const double shifted = x * 4.0 + (course % 2 == 0 ? 0.25 : 0.75);
       const int brick = static_cast<int>(std::floor(shifted));
       const double bx = shifted - brick;
-      const double by = y * 8.0 - course;
+      const double by = std::fmod(y * 8.0 + 0.5, 1.0);
       const bool mortar = bx < 0.05 || by < 0.1;
       if (mortar) return Scale({0.72, 0.70, 0.64}, 0.8 + 0.3 * Fbm(x, y, 64, 2, seed));
       const double tone = Hash01(brick % 4, course, seed + 1);
@@ -181,7 +182,7 @@ Rgb Shade(TextureKind kind, double x, double y, std::uint64_t seed) {
     case TextureKind::kMetal: {
       const double brushed = ValueNoise(x, y, 256, 4, seed);
       const double wear = Fbm(x, y, 8, 4, seed + 1);
-      const double g = 0.45 + 0.12 * brushed + 0.15 * wear;
+      const double g = 0.40 + 0.18 * brushed + 0.25 * wear;
       return {g, g, g * 1.02};
     }
   }

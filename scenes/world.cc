@@ -352,7 +352,7 @@ GeneratedWorld GenerateWorld(const WorldDescription& description,
   body << "    <geom name=\"ground\" type=\"plane\" size=\""
        << Vec(0.5 * description.ground_size_m[0], 0.5 * description.ground_size_m[1], 1.0)
        << "\" material=\"" << MaterialName(description.ground_texture)
-       << "\" condim=\"3\" friction=\"1 0.01 0.001\"/>\n";
+       << "\" condim=\"3\" friction=\"0.5 0.005 0.0001\"/>\n";
 
   // The route as a gravel track: thin visual-only strips with discs at the joints.
   const Route route(description.route);

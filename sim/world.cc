@@ -84,6 +84,7 @@ World::World(const scenes::GeneratedWorld& scene, const Config& config)
   }
 
   // Write the composed model next to the scene's textures, then compile it.
+  std::filesystem::create_directories(scene.directory);
   mjcf_path_ = scene.directory / (scene.name + "_grizzly.xml");
   WriteFileAtomically(mjcf_path_, ComposeWorldMjcf(scene, config));
   std::array<char, 1024> error{};

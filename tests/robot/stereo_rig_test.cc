@@ -54,8 +54,9 @@ TEST(StereoRig, ProjectionAndTriangulationAreInverse) {
 
 TEST(StereoRig, PointAheadOnTheGroundIsBelowTheImageCentre) {
   const StereoRig rig({});
-  // 6 m ahead on the ground (vehicle origin is at axle height, 0.3175 m above ground).
-  const auto pixel = rig.ProjectVehicle({6.0, 0.12, -0.3175});
+  // 4 m ahead on the ground (vehicle origin is at axle height, 0.3175 m above ground): 25.7 deg
+  // below the horizon, more than the 19.3 deg pitch, so below the image centre.
+  const auto pixel = rig.ProjectVehicle({4.0, 0.12, -0.3175});
   ASSERT_TRUE(pixel.has_value());
   EXPECT_NEAR(pixel->u, rig.cu(), 1e-9);
   EXPECT_GT(pixel->v, rig.cv());
