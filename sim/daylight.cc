@@ -37,6 +37,24 @@ Lighting DaylightLighting(const SunPosition& sun, const DaylightConfig& config) 
   lighting.ambient = {static_cast<float>(sky * 0.95), static_cast<float>(sky),
                       static_cast<float>(sky * 1.12)};
 
+  // Sky colour: blue by day, warm at the horizon near sunrise and sunset, deep blue in twilight,
+  // near black at night.
+  using Rgb = std::array<float, 3>;
+  auto mix = [](const Rgb& a, const Rgb& b, double t) {
+    return Rgb{static_cast<float>(a[0] + (b[0] - a[0]) * t), static_cast<float>(a[1] + (b[1] - a[1]) * t),
+               static_cast<float>(a[2] + (b[2] - a[2]) * t)};
+  };
+  const Rgb night_zenith{0.01f, 0.012f, 0.025f};
+  const Rgb night_horizon{0.02f, 0.025f, 0.04f};
+  const Rgb twilight_zenith{0.10f, 0.16f, 0.32f};
+  const Rgb twilight_horizon{0.62f, 0.48f, 0.42f};
+  const Rgb day_zenith{0.33f, 0.52f, 0.84f};
+  const Rgb day_horizon{0.74f, 0.81f, 0.90f};
+  const double dusk = SmoothStep(-14.0, -3.0, elevation);  // night -> twilight
+  const double dawn = SmoothStep(-2.0, 12.0, elevation);   // twilight -> day
+  lighting.sky_zenith = mix(mix(night_zenith, twilight_zenith, dusk), day_zenith, dawn);
+  lighting.sky_horizon = mix(mix(night_horizon, twilight_horizon, dusk), day_horizon, dawn);
+
   lighting.headlights_on = elevation < config.headlights_below_elevation_deg;
   return lighting;
 }

@@ -20,6 +20,33 @@ void FlipRowsInto(const std::vector<std::uint8_t>& bottom_up, robot::RgbImage& i
   }
 }
 
+/// Paints the pixels that saw no geometry (window depth 1, bottom-up rows) with the sky gradient,
+/// by the elevation of each pixel's ray. `R_world_camera` maps the vision camera frame to the world.
+void PaintSky(const std::vector<float>& depth, const robot::StereoRig& rig,
+              const Eigen::Matrix3d& R_world_camera, const Lighting& lighting,
+              robot::RgbImage& image) {
+  const double fu = rig.fu();
+  const double cu = rig.cu();
+  const double cv = rig.cv();
+  for (int row = 0; row < image.height; ++row) {
+    const float* z = depth.data() + static_cast<std::size_t>(image.height - 1 - row) * image.width;
+    std::uint8_t* out = image.Row(row);
+    const double y = (row - cv) / fu;
+    for (int col = 0; col < image.width; ++col) {
+      if (z[col] < 1.0f) continue;
+      // Sine of the ray's elevation, then a gradient that brightens towards the horizon.
+      const double x = (col - cu) / fu;
+      const double up = R_world_camera(2, 0) * x + R_world_camera(2, 1) * y + R_world_camera(2, 2);
+      const double sin_elevation = std::clamp(up / std::sqrt(x * x + y * y + 1.0), 0.0, 1.0);
+      const double t = std::sqrt(sin_elevation);
+      for (int k = 0; k < 3; ++k) {
+        const double c = lighting.sky_horizon[k] + (lighting.sky_zenith[k] - lighting.sky_horizon[k]) * t;
+        out[3 * col + k] = static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 struct StereoRenderer::Impl {
@@ -96,7 +123,7 @@ robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& li
   // Build the scene from the left eye.
   mjv_updateScene(m, d, &r.option, nullptr, &r.left_camera, mjCAT_ALL, &r.scene);
   r.scene.flags[mjRND_SHADOW] = lighting.sun_casts_shadows ? 1 : 0;
-  r.scene.flags[mjRND_SKYBOX] = 1;
+  r.scene.flags[mjRND_SKYBOX] = 0;  // the sky is painted from the lighting after read-back
   r.scene.flags[mjRND_REFLECTION] = 0;
 
   // Sun: aim its shadow box at the ground ahead of the vehicle, from far along the sun direction.
@@ -135,8 +162,10 @@ robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& li
 
   // Left eye: colour, and depth when asked for.
   mjr_render(viewport, &r.scene, &r.context);
-  mjr_readPixels(r.rgb.data(), config_.depth ? r.depth.data() : nullptr, viewport, &r.context);
+  mjr_readPixels(r.rgb.data(), r.depth.data(), viewport, &r.context);
   FlipRowsInto(r.rgb, frame.left);
+  const Eigen::Matrix3d R_world_left = (T_world_vehicle * rig.T_vehicle_left()).linear();
+  PaintSky(r.depth, rig, R_world_left, lighting, frame.left);
   if (config_.depth) {
     // Window depth -> metres along the optical axis.
     const double n = m->vis.map.znear * m->stat.extent;
@@ -160,8 +189,9 @@ robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& li
   // Right eye: same scene and lights, only the camera moves.
   mjv_updateCamera(m, d, &r.right_camera, &r.scene);
   mjr_render(viewport, &r.scene, &r.context);
-  mjr_readPixels(r.rgb.data(), nullptr, viewport, &r.context);
+  mjr_readPixels(r.rgb.data(), r.depth.data(), viewport, &r.context);
   FlipRowsInto(r.rgb, frame.right);
+  PaintSky(r.depth, rig, R_world_left, lighting, frame.right);
   return frame;
 }
 

@@ -18,11 +18,14 @@ struct Lighting {
   std::array<float, 3> sun_diffuse{0.75f, 0.73f, 0.68f};
   std::array<float, 3> sun_specular{0.2f, 0.2f, 0.2f};
   std::array<float, 3> ambient{0.32f, 0.33f, 0.36f};  ///< sky light, carried by the sun light
+  std::array<float, 3> sky_zenith{0.33f, 0.52f, 0.84f};   ///< sky colour straight up, 0..1 sRGB
+  std::array<float, 3> sky_horizon{0.74f, 0.81f, 0.90f};  ///< sky colour at the horizon
   bool sun_casts_shadows = true;
   bool headlights_on = false;
 };
 
 /// Renders the Grizzly's stereo camera off-screen (EGL, no display) through MuJoCo's renderer.
+/// Pixels that see no geometry are painted with the sky's gradient by the elevation of their ray.
 class StereoRenderer {
  public:
   struct Config {
