@@ -6,21 +6,12 @@
 #include <sstream>
 
 #include "robot/input_error.h"
+#include "robot/mjcf_text.h"
 
 namespace vtrb::robot {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-
-/// Formats numbers for MJCF attributes: shortest round-trip-safe text.
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
-std::string Vec(double x, double y, double z) { return Num(x) + " " + Num(y) + " " + Num(z); }
 
 void Require(bool ok, const char* field, const char* allowed) {
   if (!ok) throw InputError(std::string("grizzly: field '") + field + "' must be " + allowed);
@@ -50,7 +41,8 @@ void GrizzlyParams::Validate() const {
           "in [1, 5]");
   Require(headlight.cutoff_deg > 0 && headlight.cutoff_deg <= 90, "headlight.cutoff_deg",
           "in (0, 90] deg");
-  Require(headlight.exponent >= 0 && headlight.exponent <= 128, "headlight.exponent", "in [0, 128]");
+  Require(headlight.exponent >= 0 && headlight.exponent <= 128, "headlight.exponent",
+          "in [0, 128]");
 }
 
 WheelSpeeds SkidSteerWheelSpeeds(const TwistCommand& twist, const GrizzlyParams& params) {
@@ -96,32 +88,35 @@ GrizzlyMjcf MakeGrizzlyMjcf(const GrizzlyParams& params, const StereoRig& rig) {
   const Eigen::Vector3d eye = rig.config().left_position_vehicle;
   const double eye_mid_y = eye.y() - 0.5 * rig.baseline();
   std::ostringstream body;
-  body << "    <body name=\"" << GrizzlyNames::kRootBody << "\" pos=\"0 0 "
-       << Num(p.wheel_radius_m + 0.02) << "\">\n"
-       << "      <freejoint name=\"" << GrizzlyNames::kRootJoint << "\"/>\n"
-       << "      <geom name=\"grizzly_chassis\" type=\"box\" size=\"" << Vec(half_l, half_w, half_h)
-       << "\" pos=\"0 0 " << Num(p.chassis_centre_height_m) << "\" mass=\""
-       << Num(p.chassis_mass_kg) << "\" material=\"grizzly_paint\" contype=\"2\" conaffinity=\"1\"/>\n"
-       << "      <geom name=\"grizzly_mast\" type=\"cylinder\" size=\"0.03\" fromto=\""
-       << Vec(eye.x() - 0.08, eye_mid_y, chassis_top) << " "
-       << Vec(eye.x() - 0.08, eye_mid_y, eye.z() - 0.04)
-       << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\" material=\"grizzly_metal\"/>\n"
-       << "      <geom name=\"grizzly_camera_housing\" type=\"box\" size=\""
-       << Vec(0.03, 0.5 * rig.baseline() + 0.06, 0.03) << "\" pos=\""
-       << Vec(eye.x() - 0.06, eye_mid_y, eye.z())
-       << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\" material=\"grizzly_black\"/>\n";
+  body
+      << "    <body name=\"" << GrizzlyNames::kRootBody << "\" pos=\"0 0 "
+      << MjcfNumber(p.wheel_radius_m + 0.02) << "\">\n"
+      << "      <freejoint name=\"" << GrizzlyNames::kRootJoint << "\"/>\n"
+      << "      <geom name=\"grizzly_chassis\" type=\"box\" size=\""
+      << MjcfVector(half_l, half_w, half_h) << "\" pos=\"0 0 "
+      << MjcfNumber(p.chassis_centre_height_m) << "\" mass=\"" << MjcfNumber(p.chassis_mass_kg)
+      << "\" material=\"grizzly_paint\" contype=\"2\" conaffinity=\"1\"/>\n"
+      << "      <geom name=\"grizzly_mast\" type=\"cylinder\" size=\"0.03\" fromto=\""
+      << MjcfVector(eye.x() - 0.08, eye_mid_y, chassis_top) << " "
+      << MjcfVector(eye.x() - 0.08, eye_mid_y, eye.z() - 0.04)
+      << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\" material=\"grizzly_metal\"/>\n"
+      << "      <geom name=\"grizzly_camera_housing\" type=\"box\" size=\""
+      << MjcfVector(0.03, 0.5 * rig.baseline() + 0.06, 0.03) << "\" pos=\""
+      << MjcfVector(eye.x() - 0.06, eye_mid_y, eye.z())
+      << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\" material=\"grizzly_black\"/>\n";
 
   // Stereo eyes: MuJoCo cameras look along their -z with +y up; xyaxes gives their x and y axes.
   const Eigen::Matrix3d R = rig.T_vehicle_left().linear();
   const Eigen::Vector3d cam_x = R.col(0);
   const Eigen::Vector3d cam_up = -R.col(1);
-  const std::string xyaxes = Vec(cam_x.x(), cam_x.y(), cam_x.z()) + " " +
-                             Vec(cam_up.x(), cam_up.y(), cam_up.z());
+  const std::string xyaxes = MjcfVector(cam_x.x(), cam_x.y(), cam_x.z()) + " " +
+                             MjcfVector(cam_up.x(), cam_up.y(), cam_up.z());
   const Eigen::Vector3d right_eye = rig.T_vehicle_right().translation();
   for (const auto& [name, pos] : {std::pair{GrizzlyNames::kLeftCamera, eye},
                                   std::pair{GrizzlyNames::kRightCamera, right_eye}}) {
-    body << "      <camera name=\"" << name << "\" pos=\"" << Vec(pos.x(), pos.y(), pos.z())
-         << "\" xyaxes=\"" << xyaxes << "\" fovy=\"" << Num(rig.VerticalFovDeg()) << "\"/>\n";
+    body << "      <camera name=\"" << name << "\" pos=\"" << MjcfVector(pos.x(), pos.y(), pos.z())
+         << "\" xyaxes=\"" << xyaxes << "\" fovy=\"" << MjcfNumber(rig.VerticalFovDeg())
+         << "\"/>\n";
   }
 
   // Headlights: two spotlights on the front of the chassis; the renderer decides when they shine.
@@ -131,14 +126,16 @@ GrizzlyMjcf MakeGrizzlyMjcf(const GrizzlyParams& params, const StereoRig& rig) {
                                    std::pair{GrizzlyNames::kHeadlightRight, -1.0}}) {
     body << "      <light name=\"" << name << "\" mode=\"fixed\" directional=\"false\" "
          << "castshadow=\"false\" active=\"true\" pos=\""
-         << Vec(h.forward_m, side * 0.5 * h.spacing_m, h.height_m) << "\" dir=\""
-         << Vec(std::cos(tilt), 0.0, -std::sin(tilt)) << "\" cutoff=\"" << Num(h.cutoff_deg)
-         << "\" exponent=\"" << Num(h.exponent) << "\" attenuation=\""
-         << Vec(h.attenuation[0], h.attenuation[1], h.attenuation[2]) << "\" diffuse=\""
-         << Vec(h.diffuse[0], h.diffuse[1], h.diffuse[2]) << "\" ambient=\"0 0 0\" specular=\"0.1 0.1 0.1\"/>\n";
+         << MjcfVector(h.forward_m, side * 0.5 * h.spacing_m, h.height_m) << "\" dir=\""
+         << MjcfVector(std::cos(tilt), 0.0, -std::sin(tilt)) << "\" cutoff=\""
+         << MjcfNumber(h.cutoff_deg) << "\" exponent=\"" << MjcfNumber(h.exponent)
+         << "\" attenuation=\"" << MjcfVector(h.attenuation[0], h.attenuation[1], h.attenuation[2])
+         << "\" diffuse=\"" << MjcfVector(h.diffuse[0], h.diffuse[1], h.diffuse[2])
+         << "\" ambient=\"0 0 0\" specular=\"0.1 0.1 0.1\"/>\n";
     body << "      <geom name=\"" << name << "_lamp\" type=\"box\" size=\"0.02 0.08 0.05\" pos=\""
-         << Vec(h.forward_m - 0.03, side * 0.5 * h.spacing_m, h.height_m)
-         << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\" material=\"grizzly_metal\"/>\n";
+         << MjcfVector(h.forward_m - 0.03, side * 0.5 * h.spacing_m, h.height_m)
+         << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\" "
+            "material=\"grizzly_metal\"/>\n";
   }
 
   // Wheels: a sphere for contact (one contact point, no edge chatter), a cylinder for looks.
@@ -147,35 +144,39 @@ GrizzlyMjcf MakeGrizzlyMjcf(const GrizzlyParams& params, const StereoRig& rig) {
   const double half_track = 0.5 * p.track_m;
   auto wheel = [&](const char* tag, double x, double y, const char* indent) {
     std::ostringstream w;
-    w << indent << "<body name=\"grizzly_wheel_" << tag << "\" pos=\"" << Vec(x, y, 0) << "\">\n"
+    w << indent << "<body name=\"grizzly_wheel_" << tag << "\" pos=\"" << MjcfVector(x, y, 0)
+      << "\">\n"
       << indent << "  <joint name=\"grizzly_wheel_" << tag
       << "\" type=\"hinge\" axis=\"0 1 0\" damping=\"0.5\"/>\n"
       << indent << "  <geom name=\"grizzly_tyre_" << tag << "\" type=\"sphere\" size=\""
-      << Num(p.wheel_radius_m) << "\" mass=\"" << Num(p.wheel_mass_kg) << "\" friction=\""
-      << Num(p.wheel_friction) << " 0.005 0.0001\" condim=\"3\" contype=\"2\" conaffinity=\"1\" "
+      << MjcfNumber(p.wheel_radius_m) << "\" mass=\"" << MjcfNumber(p.wheel_mass_kg)
+      << "\" friction=\"" << MjcfNumber(p.wheel_friction)
+      << " 0.005 0.0001\" condim=\"3\" contype=\"2\" conaffinity=\"1\" "
       << "group=\"3\" rgba=\"0 0 0 0\"/>\n"
-      << indent << "  <geom type=\"cylinder\" size=\"" << Num(p.wheel_radius_m) << " "
-      << Num(0.5 * p.wheel_width_m) << "\" euler=\"90 0 0\" mass=\"0\" contype=\"0\" "
+      << indent << "  <geom type=\"cylinder\" size=\"" << MjcfNumber(p.wheel_radius_m) << " "
+      << MjcfNumber(0.5 * p.wheel_width_m) << "\" euler=\"90 0 0\" mass=\"0\" contype=\"0\" "
       << "conaffinity=\"0\" group=\"1\" material=\"grizzly_black\"/>\n"
-      << indent << "  <geom type=\"box\" size=\"" << Vec(0.5 * p.wheel_radius_m, 0.5 * p.wheel_width_m + 0.005, 0.04)
+      << indent << "  <geom type=\"box\" size=\""
+      << MjcfVector(0.5 * p.wheel_radius_m, 0.5 * p.wheel_width_m + 0.005, 0.04)
       << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\" material=\"grizzly_metal\"/>\n"
       << indent << "</body>\n";
     return w.str();
   };
 
   // Front axle on a passive roll joint, carrying the front wheels; rear wheels on the chassis.
-  body << "      <body name=\"grizzly_front_axle\" pos=\"" << Vec(half_base, 0, 0) << "\">\n"
-       << "        <joint name=\"grizzly_axle_roll\" type=\"hinge\" axis=\"1 0 0\" limited=\"true\" "
-       << "range=\"" << Num(-p.front_axle_roll_limit_rad) << " " << Num(p.front_axle_roll_limit_rad)
-       << "\" damping=\"200\" armature=\"1\"/>\n"
-       << "        <geom name=\"grizzly_axle_beam\" type=\"box\" size=\""
-       << Vec(0.08, half_track - 0.5 * p.wheel_width_m - 0.01, 0.06) << "\" mass=\""
-       << Num(p.front_axle_mass_kg)
-       << "\" contype=\"0\" conaffinity=\"0\" group=\"1\" material=\"grizzly_black\"/>\n"
-       << wheel("fl", 0, half_track, "        ") << wheel("fr", 0, -half_track, "        ")
-       << "      </body>\n"
-       << wheel("rl", -half_base, half_track, "      ")
-       << wheel("rr", -half_base, -half_track, "      ") << "    </body>\n";
+  body
+      << "      <body name=\"grizzly_front_axle\" pos=\"" << MjcfVector(half_base, 0, 0) << "\">\n"
+      << "        <joint name=\"grizzly_axle_roll\" type=\"hinge\" axis=\"1 0 0\" limited=\"true\" "
+      << "range=\"" << MjcfNumber(-p.front_axle_roll_limit_rad) << " "
+      << MjcfNumber(p.front_axle_roll_limit_rad) << "\" damping=\"200\" armature=\"1\"/>\n"
+      << "        <geom name=\"grizzly_axle_beam\" type=\"box\" size=\""
+      << MjcfVector(0.08, half_track - 0.5 * p.wheel_width_m - 0.01, 0.06) << "\" mass=\""
+      << MjcfNumber(p.front_axle_mass_kg)
+      << "\" contype=\"0\" conaffinity=\"0\" group=\"1\" material=\"grizzly_black\"/>\n"
+      << wheel("fl", 0, half_track, "        ") << wheel("fr", 0, -half_track, "        ")
+      << "      </body>\n"
+      << wheel("rl", -half_base, half_track, "      ")
+      << wheel("rr", -half_base, -half_track, "      ") << "    </body>\n";
   mjcf.body = body.str();
 
   // Velocity-controlled wheel motors with speed and torque limits.
@@ -183,10 +184,11 @@ GrizzlyMjcf MakeGrizzlyMjcf(const GrizzlyParams& params, const StereoRig& rig) {
   const char* tags[] = {"fl", "fr", "rl", "rr"};
   for (int i = 0; i < 4; ++i) {
     actuators << "    <velocity name=\"" << GrizzlyNames::kWheelActuators[i]
-              << "\" joint=\"grizzly_wheel_" << tags[i] << "\" kv=\"" << Num(p.wheel_motor_gain)
-              << "\" ctrllimited=\"true\" ctrlrange=\"" << Num(-p.max_wheel_speed_radps) << " "
-              << Num(p.max_wheel_speed_radps) << "\" forcelimited=\"true\" forcerange=\""
-              << Num(-p.wheel_torque_limit_nm) << " " << Num(p.wheel_torque_limit_nm) << "\"/>\n";
+              << "\" joint=\"grizzly_wheel_" << tags[i] << "\" kv=\""
+              << MjcfNumber(p.wheel_motor_gain) << "\" ctrllimited=\"true\" ctrlrange=\""
+              << MjcfNumber(-p.max_wheel_speed_radps) << " " << MjcfNumber(p.max_wheel_speed_radps)
+              << "\" forcelimited=\"true\" forcerange=\"" << MjcfNumber(-p.wheel_torque_limit_nm)
+              << " " << MjcfNumber(p.wheel_torque_limit_nm) << "\"/>\n";
   }
   mjcf.actuators = actuators.str();
   return mjcf;

@@ -10,18 +10,19 @@ namespace vtrb::robot {
 
 /// One headlight spotlight, mounted on the chassis. Positions in the vehicle frame, metres.
 struct HeadlightConfig {
-  double cutoff_deg = 40.0;   ///< half-angle of the cone
-  double exponent = 6.0;      ///< fall-off towards the cone's edge (OpenGL spot exponent, 0..128)
+  double cutoff_deg = 40.0;  ///< half-angle of the cone
+  double exponent = 6.0;     ///< fall-off towards the cone's edge (OpenGL spot exponent, 0..128)
   std::array<double, 3> attenuation{1.0, 0.0, 0.012};  ///< constant, linear, quadratic
   std::array<double, 3> diffuse{1.0, 1.0, 0.95};       ///< colour, 0..1
-  double height_m = 0.30;     ///< above the vehicle origin
-  double forward_m = 0.90;    ///< ahead of the vehicle origin
-  double spacing_m = 0.60;    ///< between the two lights
-  double tilt_down_deg = 12.0;  ///< beam below the horizon
+  double height_m = 0.30;                              ///< above the vehicle origin
+  double forward_m = 0.90;                             ///< ahead of the vehicle origin
+  double spacing_m = 0.60;                             ///< between the two lights
+  double tilt_down_deg = 12.0;                         ///< beam below the horizon
 };
 
-/// Physical parameters of the Clearpath Grizzly (from its public URDF). The vehicle frame is the chassis
-/// frame: origin on the centre line, midway between the axles, at wheel-axle height; x forward, z up.
+/// Physical parameters of the Clearpath Grizzly (from its public URDF). The vehicle frame is the
+/// chassis frame: origin on the centre line, midway between the axles, at wheel-axle height; x
+/// forward, z up.
 struct GrizzlyParams {
   double chassis_length_m = 1.75;
   double chassis_width_m = 0.71;
@@ -35,8 +36,9 @@ struct GrizzlyParams {
   double track_m = 1.074;
   double wheel_radius_m = 0.3175;
   double wheel_width_m = 0.267;
-  double wheel_friction = 0.5;         ///< sliding friction of tyre on ground (MuJoCo takes the larger of tyre and ground)
-  double wheel_motor_gain = 3000.0;    ///< velocity actuator gain, N m s / rad
+  double wheel_friction =
+      0.5;  ///< sliding friction of tyre on ground (MuJoCo takes the larger of tyre and ground)
+  double wheel_motor_gain = 3000.0;  ///< velocity actuator gain, N m s / rad
   double wheel_torque_limit_nm = 1500.0;
   double max_wheel_speed_radps = 15.75;  ///< 5 m/s top speed at the tyre
   /// Effective track multiplier of the skid-steer model: omega = (v_right - v_left) / (k * track).
@@ -56,8 +58,8 @@ struct WheelSpeeds {
   double rear_right = 0.0;
 };
 
-/// Skid-steer inverse kinematics: the wheel speeds that give `twist`, saturated at the wheel speed limit
-/// while keeping the ratio of the two sides (so the path's curvature is kept).
+/// Skid-steer inverse kinematics: the wheel speeds that give `twist`, saturated at the wheel speed
+/// limit while keeping the ratio of the two sides (so the path's curvature is kept).
 WheelSpeeds SkidSteerWheelSpeeds(const TwistCommand& twist, const GrizzlyParams& params);
 
 /// Skid-steer forward kinematics: the twist the wheel speeds give on level ground without slip.
@@ -75,16 +77,17 @@ struct GrizzlyNames {
       "grizzly_motor_fl", "grizzly_motor_fr", "grizzly_motor_rl", "grizzly_motor_rr"};
 };
 
-/// MJCF fragments of the Grizzly, to be placed inside a world's <asset>, <worldbody> and <actuator>.
+/// MJCF fragments of the Grizzly, to be placed inside a world's <asset>, <worldbody> and
+/// <actuator>.
 struct GrizzlyMjcf {
   std::string assets;
   std::string body;
   std::string actuators;
 };
 
-/// Generates the Grizzly's MJCF from its parameters and the stereo rig: chassis on a free joint, front
-/// axle on a passive roll joint, four wheels on hinges with velocity actuators, both stereo eyes and two
-/// headlights (the renderer drops them from the scene while they are off).
+/// Generates the Grizzly's MJCF from its parameters and the stereo rig: chassis on a free joint,
+/// front axle on a passive roll joint, four wheels on hinges with velocity actuators, both stereo
+/// eyes and two headlights (the renderer drops them from the scene while they are off).
 GrizzlyMjcf MakeGrizzlyMjcf(const GrizzlyParams& params, const StereoRig& rig);
 
 }  // namespace vtrb::robot

@@ -5,8 +5,8 @@
 
 namespace vtrb {
 
-/// Rigid transform. Convention used throughout the project: `T_a_b` is the pose of frame b expressed in
-/// frame a, so that `p_a = T_a_b * p_b`, and `T_a_c = T_a_b * T_b_c`.
+/// Rigid transform. Convention used throughout the project: `T_a_b` is the pose of frame b
+/// expressed in frame a, so that `p_a = T_a_b * p_b`, and `T_a_c = T_a_b * T_b_c`.
 using Pose3 = Eigen::Isometry3d;
 
 /// Heading (rotation about +z, radians) of a pose whose z axis is roughly up.

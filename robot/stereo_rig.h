@@ -1,8 +1,7 @@
 #pragma once
 
-#include <optional>
-
 #include <Eigen/Core>
+#include <optional>
 
 #include "robot/pose.h"
 
@@ -17,19 +16,20 @@ struct StereoPixel {
 
 /// Calibration of a rectified stereo camera (Bumblebee-XB3-like) and its mount on the vehicle.
 ///
-/// Camera frames follow the vision convention: x right, y down, z forward (the optical axis). The right
-/// eye sits `baseline_m` along +x of the left eye, with the same orientation. Pixel coordinates put the
-/// centre of pixel (0, 0) at (0, 0), so a centred principal point is ((width - 1) / 2, (height - 1) / 2).
+/// Camera frames follow the vision convention: x right, y down, z forward (the optical axis). The
+/// right eye sits `baseline_m` along +x of the left eye, with the same orientation. Pixel
+/// coordinates put the centre of pixel (0, 0) at (0, 0), so a centred principal point is ((width -
+/// 1) / 2, (height - 1) / 2).
 class StereoRig {
  public:
   struct Config {
-    int width = 512;                ///< pixels
-    int height = 384;               ///< pixels
-    double focal_px = 388.4;        ///< fu = fv, pixels
-    double baseline_m = 0.240;      ///< metres between the optical centres
+    int width = 512;            ///< pixels
+    int height = 384;           ///< pixels
+    double focal_px = 388.4;    ///< fu = fv, pixels
+    double baseline_m = 0.240;  ///< metres between the optical centres
     /// Left eye's optical centre in the vehicle frame (x forward, y left, z up), metres.
     Eigen::Vector3d left_position_vehicle{0.159, 0.120, 1.528};
-    double pitch_down_deg = 19.3;   ///< rotation of the optical axis below the vehicle's horizon
+    double pitch_down_deg = 19.3;  ///< rotation of the optical axis below the vehicle's horizon
   };
 
   /// Throws vtrb::InputError if a field is out of range.
@@ -55,7 +55,8 @@ class StereoRig {
   std::optional<StereoPixel> ProjectLeftCamera(const Eigen::Vector3d& p_left) const;
   /// Projects a point given in the vehicle frame (metres).
   std::optional<StereoPixel> ProjectVehicle(const Eigen::Vector3d& p_vehicle) const;
-  /// Inverse stereo model: the left-camera-frame point (metres) seen at (u, v) with `disparity` > 0.
+  /// Inverse stereo model: the left-camera-frame point (metres) seen at (u, v) with `disparity` >
+  /// 0.
   Eigen::Vector3d Triangulate(const StereoPixel& pixel) const;
 
  private:

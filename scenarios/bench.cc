@@ -19,7 +19,8 @@ double Median(std::vector<double> values) {
 }
 
 double MillisecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
 }
 
 }  // namespace
@@ -39,9 +40,10 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
   sim::World world(generated, config);
   world.PlaceOnRoute(0.0);
   sim::StereoRenderer renderer(world, {});
-  const sim::Lighting noon = sim::DaylightLighting(
-      sim::ComputeSunPosition({43.7822, -79.4661, -4.0}, sim::ParseLocalDateTime("2021-08-03 12:00")),
-      {});
+  const sim::Lighting noon =
+      sim::DaylightLighting(sim::ComputeSunPosition({43.7822, -79.4661, -4.0},
+                                                    sim::ParseLocalDateTime("2021-08-03 12:00")),
+                            {});
 
   // Drive along the route, rendering at 10 Hz; time the renders and the physics separately.
   std::vector<double> render_ms;

@@ -13,7 +13,7 @@ struct BenchRequest {
   std::string features = "sift";  ///< for the feature stages (later issues)
   int width = 512;
   int height = 384;
-  int frames = 30;  ///< stereo pairs rendered while driving along the route
+  int frames = 30;                 ///< stereo pairs rendered while driving along the route
   std::filesystem::path work_dir;  ///< where the world is generated
 };
 

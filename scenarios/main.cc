@@ -1,15 +1,14 @@
 // vtrbench: the command-line interface. Parses arguments, calls the library, maps errors to exit
 // codes: 0 ran, 2 bad input (one line "error: ..."), 1 internal error.
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "robot/input_error.h"
 #include "scenarios/bench.h"
@@ -68,7 +67,8 @@ int Main(int argc, char** argv) {
   // bench
   vtrb::scenarios::BenchRequest bench;
   std::string size = "512x384";
-  CLI::App* bench_cmd = app.add_subcommand("bench", "Median milliseconds per stage on this machine");
+  CLI::App* bench_cmd =
+      app.add_subcommand("bench", "Median milliseconds per stage on this machine");
   bench_cmd->add_option("--scene", bench.scene, "World name or file")->capture_default_str();
   bench_cmd->add_option("--features", bench.features, "sift, orb or learned")
       ->capture_default_str();
@@ -90,7 +90,8 @@ int Main(int argc, char** argv) {
     render.times = SplitCommas(times);
     render.out = out;
     const auto result = vtrb::scenarios::RunRender(render);
-    for (const auto& dir : result.image_dirs) std::cout << "wrote " << dir.string() << "/{left,right}.png\n";
+    for (const auto& dir : result.image_dirs)
+      std::cout << "wrote " << dir.string() << "/{left,right}.png\n";
     std::cout << "wrote " << result.contact_sheet.string() << "\n"
               << "renderer: " << result.gl_renderer << ", " << result.mean_render_ms
               << " ms per stereo pair\n";
@@ -108,7 +109,8 @@ int Main(int argc, char** argv) {
     }
   } else if (bench_cmd->parsed()) {
     std::tie(bench.width, bench.height) = ParseSize(size);
-    bench.work_dir = std::filesystem::temp_directory_path() / ("vtrbench_bench_" + std::to_string(::getpid()));
+    bench.work_dir =
+        std::filesystem::temp_directory_path() / ("vtrbench_bench_" + std::to_string(::getpid()));
     const auto figures = vtrb::scenarios::RunBench(bench);
     std::filesystem::remove_all(bench.work_dir);
     std::cout << nlohmann::json(figures).dump() << "\n";

@@ -47,7 +47,8 @@ RenderResult RunRender(const RenderRequest& request) {
 
   // Build the world and put the vehicle on its route.
   std::filesystem::create_directories(request.out);
-  const scenes::GeneratedWorld generated = scenes::GenerateWorld(description, request.out / "world");
+  const scenes::GeneratedWorld generated =
+      scenes::GenerateWorld(description, request.out / "world");
   if (request.at_m > generated.route.Length()) {
     throw InputError("--at: " + std::to_string(request.at_m) + " m is beyond the route's end (" +
                      std::to_string(generated.route.Length()) + " m)");
@@ -66,7 +67,8 @@ RenderResult RunRender(const RenderRequest& request) {
     const sim::Lighting lighting = sim::DaylightLighting(sun, {});
     const auto start = std::chrono::steady_clock::now();
     frames.push_back(renderer.Render(world, lighting));
-    total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    total_ms +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
     std::string folder = request.times[i];
     folder.erase(2, 1);
@@ -80,7 +82,8 @@ RenderResult RunRender(const RenderRequest& request) {
 
   // Contact sheet of the left eye, labelled hh:mm.
   std::vector<ContactTile> tiles;
-  for (std::size_t i = 0; i < frames.size(); ++i) tiles.push_back({&frames[i].left, request.times[i]});
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    tiles.push_back({&frames[i].left, request.times[i]});
   result.contact_sheet = request.out / "contact_sheet.png";
   WritePng(result.contact_sheet, MakeContactSheet(tiles, 8, 256));
   return result;

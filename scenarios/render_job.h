@@ -11,10 +11,10 @@ namespace vtrb::scenarios {
 
 /// What `vtrbench render` renders: a world at one place on its route, at several local times.
 struct RenderRequest {
-  std::string scene = "proving_ground";  ///< shipped world name or path to a world YAML
-  std::string date = "2021-08-03";       ///< YYYY-MM-DD, local
-  std::vector<std::string> times;        ///< HH:MM, local
-  double at_m = 0.0;                     ///< distance along the world's route, metres
+  std::string scene = "proving_ground";             ///< shipped world name or path to a world YAML
+  std::string date = "2021-08-03";                  ///< YYYY-MM-DD, local
+  std::vector<std::string> times;                   ///< HH:MM, local
+  double at_m = 0.0;                                ///< distance along the world's route, metres
   sim::GeoLocation where{43.7822, -79.4661, -4.0};  ///< UTIAS, Toronto, EDT
   std::filesystem::path out;
   sim::World::Config world;

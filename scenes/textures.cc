@@ -28,8 +28,8 @@ std::int64_t Wrap(std::int64_t i, std::int64_t period) { return ((i % period) + 
 
 double Smooth(double t) { return t * t * (3.0 - 2.0 * t); }
 
-/// Periodic value noise in [0, 1): `cells_x` by `cells_y` lattice cells across the unit square, wrapping
-/// at its edges (so the texture tiles).
+/// Periodic value noise in [0, 1): `cells_x` by `cells_y` lattice cells across the unit square,
+/// wrapping at its edges (so the texture tiles).
 double ValueNoise(double x, double y, int cells_x, int cells_y, std::uint64_t seed) {
   const double fx = x * cells_x;
   const double fy = y * cells_y;
@@ -63,8 +63,8 @@ double Fbm(double x, double y, int cells, int octaves, std::uint64_t seed) {
   return sum / total;
 }
 
-/// Distance to the nearest and second-nearest feature point of a periodic cellular (Worley) pattern,
-/// in cell units, and the id of the nearest cell.
+/// Distance to the nearest and second-nearest feature point of a periodic cellular (Worley)
+/// pattern, in cell units, and the id of the nearest cell.
 struct Cellular {
   double f1;
   double f2;
@@ -110,8 +110,8 @@ Rgb Shade(TextureKind kind, double x, double y, std::uint64_t seed) {
     case TextureKind::kGrass: {
       // Patches of lush and dry grass, with fine blade streaks and dark gaps between tufts.
       const double patch = Fbm(x, y, 4, 3, seed);
-      const double blades = ValueNoise(x, y + 0.03 * ValueNoise(x, y, 16, seed + 5), 128, 24,
-                                       seed + 1);
+      const double blades =
+          ValueNoise(x, y + 0.03 * ValueNoise(x, y, 16, seed + 5), 128, 24, seed + 1);
       const double tufts = Fbm(x, y, 24, 3, seed + 2);
       Rgb c = Lerp({0.16, 0.36, 0.08}, {0.42, 0.50, 0.18}, patch * 1.4 - 0.2);
       c = Scale(c, 0.55 + 0.6 * blades * tufts + 0.25 * tufts);
@@ -134,7 +134,8 @@ Rgb Shade(TextureKind kind, double x, double y, std::uint64_t seed) {
       return Scale(c, 0.35 + 0.65 * seam);
     }
     case TextureKind::kAsphalt: {
-      const double speckle = Hash01(static_cast<std::int64_t>(x * 1024), static_cast<std::int64_t>(y * 1024), seed);
+      const double speckle =
+          Hash01(static_cast<std::int64_t>(x * 1024), static_cast<std::int64_t>(y * 1024), seed);
       const double stains = Fbm(x, y, 4, 4, seed + 1);
       const Cellular grit = Worley(x, y, 96, seed + 2);
       double g = 0.16 + 0.10 * stains + 0.12 * (speckle > 0.93 ? 1.0 : speckle * 0.3);
@@ -143,9 +144,12 @@ Rgb Shade(TextureKind kind, double x, double y, std::uint64_t seed) {
     }
     case TextureKind::kConcrete: {
       const double base = Fbm(x, y, 8, 5, seed);
-      const double pores = Hash01(static_cast<std::int64_t>(x * 512), static_cast<std::int64_t>(y * 512), seed + 1);
+      const double pores =
+          Hash01(static_cast<std::int64_t>(x * 512), static_cast<std::int64_t>(y * 512), seed + 1);
       // Expansion joints in the middle of the tile's quarters, away from its wrap-around edges.
-      const double joint = (std::fmod(x * 4.0 + 0.5, 1.0) < 0.02 || std::fmod(y * 4.0 + 0.5, 1.0) < 0.02) ? 0.6 : 1.0;
+      const double joint =
+          (std::fmod(x * 4.0 + 0.5, 1.0) < 0.02 || std::fmod(y * 4.0 + 0.5, 1.0) < 0.02) ? 0.6
+                                                                                         : 1.0;
       const double g = (0.50 + 0.25 * base - (pores > 0.97 ? 0.15 : 0.0)) * joint;
       return {g, g * 0.98, g * 0.94};
     }
@@ -193,23 +197,32 @@ Rgb Shade(TextureKind kind, double x, double y, std::uint64_t seed) {
 
 const std::vector<TextureKind>& AllTextureKinds() {
   static const std::vector<TextureKind> kinds = {
-      TextureKind::kGrass,    TextureKind::kDirt,  TextureKind::kGravel,
-      TextureKind::kAsphalt,  TextureKind::kConcrete, TextureKind::kBrick,
-      TextureKind::kBark,     TextureKind::kFoliage,  TextureKind::kMetal};
+      TextureKind::kGrass,   TextureKind::kDirt,     TextureKind::kGravel,
+      TextureKind::kAsphalt, TextureKind::kConcrete, TextureKind::kBrick,
+      TextureKind::kBark,    TextureKind::kFoliage,  TextureKind::kMetal};
   return kinds;
 }
 
 std::string_view TextureName(TextureKind kind) {
   switch (kind) {
-    case TextureKind::kGrass: return "grass";
-    case TextureKind::kDirt: return "dirt";
-    case TextureKind::kGravel: return "gravel";
-    case TextureKind::kAsphalt: return "asphalt";
-    case TextureKind::kConcrete: return "concrete";
-    case TextureKind::kBrick: return "brick";
-    case TextureKind::kBark: return "bark";
-    case TextureKind::kFoliage: return "foliage";
-    case TextureKind::kMetal: return "metal";
+    case TextureKind::kGrass:
+      return "grass";
+    case TextureKind::kDirt:
+      return "dirt";
+    case TextureKind::kGravel:
+      return "gravel";
+    case TextureKind::kAsphalt:
+      return "asphalt";
+    case TextureKind::kConcrete:
+      return "concrete";
+    case TextureKind::kBrick:
+      return "brick";
+    case TextureKind::kBark:
+      return "bark";
+    case TextureKind::kFoliage:
+      return "foliage";
+    case TextureKind::kMetal:
+      return "metal";
   }
   return "unknown";
 }
@@ -233,7 +246,8 @@ robot::RgbImage MakeTexture(TextureKind kind, int size_px, std::uint64_t seed) {
       const double x = (col + 0.5) / size_px;
       const Rgb c = Shade(kind, x, y, kind_seed);
       for (int k = 0; k < 3; ++k) {
-        out[3 * col + k] = static_cast<std::uint8_t>(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0));
+        out[3 * col + k] =
+            static_cast<std::uint8_t>(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0));
       }
     }
   }

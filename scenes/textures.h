@@ -12,7 +12,17 @@ namespace vtrb::scenes {
 
 /// Kinds of procedural surface texture. Each is tileable and rich in corners and blobs at several
 /// scales, so that stereo matching and feature detectors find texture on it.
-enum class TextureKind { kGrass, kDirt, kGravel, kAsphalt, kConcrete, kBrick, kBark, kFoliage, kMetal };
+enum class TextureKind {
+  kGrass,
+  kDirt,
+  kGravel,
+  kAsphalt,
+  kConcrete,
+  kBrick,
+  kBark,
+  kFoliage,
+  kMetal
+};
 
 /// All kinds, in declaration order.
 const std::vector<TextureKind>& AllTextureKinds();
@@ -21,8 +31,9 @@ std::string_view TextureName(TextureKind kind);
 /// The kind named `name`, if any.
 std::optional<TextureKind> TextureFromName(std::string_view name);
 
-/// Generates a seamless (tileable) square texture of `size_px` pixels. Pure function of its arguments:
-/// the same inputs give the same bytes on every machine (integer hashing, no library RNG).
+/// Generates a seamless (tileable) square texture of `size_px` pixels. Pure function of its
+/// arguments: the same inputs give the same bytes on every machine (integer hashing, no library
+/// RNG).
 robot::RgbImage MakeTexture(TextureKind kind, int size_px, std::uint64_t seed);
 
 }  // namespace vtrb::scenes

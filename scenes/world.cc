@@ -5,14 +5,14 @@
 #include <cstdlib>
 #include <map>
 #include <numbers>
-#include <sstream>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "robot/atomic_file.h"
 #include "robot/check.h"
 #include "robot/input_error.h"
+#include "robot/mjcf_text.h"
 #include "scenes/yaml_reader.h"
 
 #ifndef VTRB_SHIPPED_WORLDS_DIR
@@ -22,24 +22,21 @@
 namespace vtrb::scenes {
 namespace {
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(9);
-  out << value;
-  return out.str();
-}
-
-std::string Vec(double x, double y, double z) { return Num(x) + " " + Num(y) + " " + Num(z); }
-
 /// Real-world size of one texture tile, metres, by kind.
 double TileMetres(TextureKind kind) {
   switch (kind) {
-    case TextureKind::kBrick: return 1.2;
-    case TextureKind::kBark: return 1.0;
-    case TextureKind::kMetal: return 1.0;
-    case TextureKind::kGravel: return 2.0;
-    case TextureKind::kFoliage: return 2.0;
-    default: return 4.0;
+    case TextureKind::kBrick:
+      return 1.2;
+    case TextureKind::kBark:
+      return 1.0;
+    case TextureKind::kMetal:
+      return 1.0;
+    case TextureKind::kGravel:
+      return 2.0;
+    case TextureKind::kFoliage:
+      return 2.0;
+    default:
+      return 4.0;
   }
 }
 
@@ -132,32 +129,33 @@ SceneObject ReadObject(yaml::MapReader& map) {
 /// Appends the MJCF of one object to `out`; `index` makes default names unique.
 void EmitObject(const SceneObject& object, std::size_t index, std::uint64_t seed,
                 std::ostringstream& out) {
-  const std::string name =
-      "obj_" + (object.name.empty() ? std::to_string(index) : object.name);
+  const std::string name = "obj_" + (object.name.empty() ? std::to_string(index) : object.name);
   const auto& p = object.position;
   switch (object.kind) {
     case SceneObject::Kind::kBox:
       out << "    <geom name=\"" << name << "\" type=\"box\" size=\""
-          << Vec(0.5 * object.size[0], 0.5 * object.size[1], 0.5 * object.size[2]) << "\" pos=\""
-          << Vec(p[0], p[1], p[2]) << "\" euler=\"0 0 " << Num(object.yaw_deg)
-          << "\" material=\"" << MaterialName(object.texture) << "\"/>\n";
+          << MjcfVector(0.5 * object.size[0], 0.5 * object.size[1], 0.5 * object.size[2])
+          << "\" pos=\"" << MjcfVector(p[0], p[1], p[2]) << "\" euler=\"0 0 "
+          << MjcfNumber(object.yaw_deg) << "\" material=\"" << MaterialName(object.texture)
+          << "\"/>\n";
       break;
     case SceneObject::Kind::kSphere:
-      out << "    <geom name=\"" << name << "\" type=\"sphere\" size=\"" << Num(object.radius_m)
-          << "\" pos=\"" << Vec(p[0], p[1], p[2]) << "\" material=\""
-          << MaterialName(object.texture) << "\"/>\n";
+      out << "    <geom name=\"" << name << "\" type=\"sphere\" size=\""
+          << MjcfNumber(object.radius_m) << "\" pos=\"" << MjcfVector(p[0], p[1], p[2])
+          << "\" material=\"" << MaterialName(object.texture) << "\"/>\n";
       break;
     case SceneObject::Kind::kPole:
-      out << "    <geom name=\"" << name << "\" type=\"cylinder\" size=\"" << Num(object.radius_m)
-          << "\" fromto=\"" << Vec(p[0], p[1], 0) << " " << Vec(p[0], p[1], object.height_m)
-          << "\" material=\"" << MaterialName(object.texture) << "\"/>\n";
+      out << "    <geom name=\"" << name << "\" type=\"cylinder\" size=\""
+          << MjcfNumber(object.radius_m) << "\" fromto=\"" << MjcfVector(p[0], p[1], 0) << " "
+          << MjcfVector(p[0], p[1], object.height_m) << "\" material=\""
+          << MaterialName(object.texture) << "\"/>\n";
       break;
     case SceneObject::Kind::kTree: {
       // Trunk up to the crown's base, then a few overlapping foliage ellipsoids placed by the seed.
       const double crown_base = 0.45 * object.height_m;
       out << "    <geom name=\"" << name << "_trunk\" type=\"cylinder\" size=\""
-          << Num(object.radius_m) << "\" fromto=\"" << Vec(p[0], p[1], 0) << " "
-          << Vec(p[0], p[1], crown_base + 0.3 * (object.height_m - crown_base))
+          << MjcfNumber(object.radius_m) << "\" fromto=\"" << MjcfVector(p[0], p[1], 0) << " "
+          << MjcfVector(p[0], p[1], crown_base + 0.3 * (object.height_m - crown_base))
           << "\" material=\"" << MaterialName(TextureKind::kBark) << "\"/>\n";
       const double r = object.crown_radius_m;
       const double crown_mid = 0.5 * (crown_base + object.height_m);
@@ -167,13 +165,14 @@ void EmitObject(const SceneObject& object, std::size_t index, std::uint64_t seed
         const std::uint64_t h = (seed + index * 7919 + k * 104729) * 0x9e3779b97f4a7c15ULL;
         const double a = 2.0 * std::numbers::pi * ((h >> 8) % 1000) / 1000.0;
         const double d = (k == 0 ? 0.0 : 0.45 * r);
-        const double dz = (k == 0 ? 0.0 : (static_cast<double>((h >> 20) % 1000) / 1000.0 - 0.5) * half_height);
+        const double dz =
+            (k == 0 ? 0.0 : (static_cast<double>((h >> 20) % 1000) / 1000.0 - 0.5) * half_height);
         const double s = (k == 0 ? 1.0 : 0.7);
         out << "    <geom name=\"" << name << "_crown" << k
             << "\" type=\"ellipsoid\" contype=\"0\" conaffinity=\"0\" group=\"2\" size=\""
-            << Vec(s * r, s * r, s * half_height) << "\" pos=\""
-            << Vec(p[0] + d * std::cos(a), p[1] + d * std::sin(a), crown_mid + dz) << "\" material=\""
-            << MaterialName(TextureKind::kFoliage) << "\"/>\n";
+            << MjcfVector(s * r, s * r, s * half_height) << "\" pos=\""
+            << MjcfVector(p[0] + d * std::cos(a), p[1] + d * std::sin(a), crown_mid + dz)
+            << "\" material=\"" << MaterialName(TextureKind::kFoliage) << "\"/>\n";
       }
       break;
     }
@@ -186,13 +185,14 @@ void EmitObject(const SceneObject& object, std::size_t index, std::uint64_t seed
       for (int k = 0; k < posts; ++k) {
         const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(k) / (posts - 1));
         out << "    <geom name=\"" << name << "_post" << k << "\" type=\"cylinder\" size=\"0.035\" "
-            << "fromto=\"" << Vec(q.x(), q.y(), 0) << " " << Vec(q.x(), q.y(), object.height_m)
-            << "\" material=\"" << MaterialName(TextureKind::kMetal) << "\"/>\n";
+            << "fromto=\"" << MjcfVector(q.x(), q.y(), 0) << " "
+            << MjcfVector(q.x(), q.y(), object.height_m) << "\" material=\""
+            << MaterialName(TextureKind::kMetal) << "\"/>\n";
       }
       for (double h : {object.height_m - 0.02, 0.5 * object.height_m}) {
-        out << "    <geom name=\"" << name << "_rail" << Num(h) << "\" type=\"capsule\" "
-            << "size=\"0.02\" contype=\"0\" conaffinity=\"0\" group=\"2\" fromto=\"" << Vec(a.x(), a.y(), h)
-            << " " << Vec(b.x(), b.y(), h) << "\" material=\""
+        out << "    <geom name=\"" << name << "_rail" << MjcfNumber(h) << "\" type=\"capsule\" "
+            << "size=\"0.02\" contype=\"0\" conaffinity=\"0\" group=\"2\" fromto=\""
+            << MjcfVector(a.x(), a.y(), h) << " " << MjcfVector(b.x(), b.y(), h) << "\" material=\""
             << MaterialName(TextureKind::kMetal) << "\"/>\n";
       }
       break;
@@ -338,19 +338,20 @@ GeneratedWorld GenerateWorld(const WorldDescription& description,
     const std::string file = "textures/" + std::string(TextureName(kind)) + ".png";
     WriteFileAtomically(directory / file,
                         std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-    const double tile = kind == description.ground_texture ? description.ground_tile_m
-                                                           : TileMetres(kind);
+    const double tile =
+        kind == description.ground_texture ? description.ground_tile_m : TileMetres(kind);
     assets << "    <texture name=\"tex_" << TextureName(kind) << "\" type=\"2d\" file=\"" << file
            << "\"/>\n"
            << "    <material name=\"" << MaterialName(kind) << "\" texture=\"tex_"
-           << TextureName(kind) << "\" texrepeat=\"" << Num(1.0 / tile) << " " << Num(1.0 / tile)
+           << TextureName(kind) << "\" texrepeat=\"" << MjcfNumber(1.0 / tile) << " "
+           << MjcfNumber(1.0 / tile)
            << "\" texuniform=\"true\" specular=\"0.05\" shininess=\"0.05\"/>\n";
   }
 
   // Ground plane, finely gridded so that per-vertex lighting (spotlights) shows on it.
   std::ostringstream body;
   body << "    <geom name=\"ground\" type=\"plane\" size=\""
-       << Vec(0.5 * description.ground_size_m[0], 0.5 * description.ground_size_m[1], 1.0)
+       << MjcfVector(0.5 * description.ground_size_m[0], 0.5 * description.ground_size_m[1], 1.0)
        << "\" material=\"" << MaterialName(description.ground_texture)
        << "\" condim=\"3\" friction=\"0.5 0.005 0.0001\"/>\n";
 
@@ -362,10 +363,11 @@ GeneratedWorld GenerateWorld(const WorldDescription& description,
     const Eigen::Vector2d b = route.points()[i + 1];
     const Eigen::Vector2d mid = 0.5 * (a + b);
     const double yaw = std::atan2(b.y() - a.y(), b.x() - a.x()) * 180.0 / std::numbers::pi;
-    body << "    <geom name=\"track" << i << "\" type=\"box\" contype=\"0\" conaffinity=\"0\" group=\"2\" size=\""
-         << Vec(0.5 * (b - a).norm(), track_half_width, 0.008) << "\" pos=\""
-         << Vec(mid.x(), mid.y(), 0.0) << "\" euler=\"0 0 " << Num(yaw) << "\" material=\""
-         << MaterialName(TextureKind::kGravel) << "\"/>\n";
+    body << "    <geom name=\"track" << i
+         << "\" type=\"box\" contype=\"0\" conaffinity=\"0\" group=\"2\" size=\""
+         << MjcfVector(0.5 * (b - a).norm(), track_half_width, 0.008) << "\" pos=\""
+         << MjcfVector(mid.x(), mid.y(), 0.0) << "\" euler=\"0 0 " << MjcfNumber(yaw)
+         << "\" material=\"" << MaterialName(TextureKind::kGravel) << "\"/>\n";
   }
 
   // Objects.

@@ -1,19 +1,18 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "scenes/textures.h"
 
 namespace vtrb::scenes {
 
-/// A route to teach: a polyline on the ground, world frame (x east, y north), metres. Distances along it
-/// are arc length from the first point.
+/// A route to teach: a polyline on the ground, world frame (x east, y north), metres. Distances
+/// along it are arc length from the first point.
 class Route {
  public:
   /// Throws vtrb::InputError if there are fewer than two points or two consecutive points coincide.
@@ -33,8 +32,8 @@ class Route {
   std::vector<double> cumulative_;
 };
 
-/// One object of a world description. Positions are world frame, metres; `position` z is the height of
-/// the object's base above the ground (boxes: their centre).
+/// One object of a world description. Positions are world frame, metres; `position` z is the height
+/// of the object's base above the ground (boxes: their centre).
 struct SceneObject {
   enum class Kind { kBox, kPole, kTree, kFence, kSphere };
   Kind kind = Kind::kBox;
@@ -42,9 +41,9 @@ struct SceneObject {
   std::array<double, 3> position{0, 0, 0};
   std::array<double, 3> size{1, 1, 1};  ///< box: full lengths; sphere: radius in [0]
   double yaw_deg = 0.0;
-  double height_m = 3.0;     ///< pole, tree, fence
-  double radius_m = 0.1;     ///< pole and tree trunk
-  double crown_radius_m = 2.0;  ///< tree
+  double height_m = 3.0;           ///< pole, tree, fence
+  double radius_m = 0.1;           ///< pole and tree trunk
+  double crown_radius_m = 2.0;     ///< tree
   std::array<double, 2> to{0, 0};  ///< fence: end point (position is the start)
   TextureKind texture = TextureKind::kConcrete;
 };
@@ -62,17 +61,19 @@ struct WorldDescription {
   std::vector<SceneObject> objects;
 };
 
-/// Reads a world description. Throws vtrb::InputError with file:line:col and the field on bad input.
+/// Reads a world description. Throws vtrb::InputError with file:line:col and the field on bad
+/// input.
 WorldDescription LoadWorldDescription(const std::filesystem::path& file);
 
 /// Directory of the shipped world descriptions (scenes/worlds), overridable with $VTRB_WORLDS_DIR.
 std::filesystem::path ShippedWorldsDir();
 
-/// A world given by name (a shipped world) or by a path to a YAML description. Throws vtrb::InputError
-/// naming the world when there is no such name or file.
+/// A world given by name (a shipped world) or by a path to a YAML description. Throws
+/// vtrb::InputError naming the world when there is no such name or file.
 std::filesystem::path ResolveWorldFile(const std::string& name_or_file);
 
-/// A world ready for the simulator: MJCF fragments that reference generated texture files, and the route.
+/// A world ready for the simulator: MJCF fragments that reference generated texture files, and the
+/// route.
 struct GeneratedWorld {
   std::string name;
   std::filesystem::path directory;  ///< holds the generated textures; MJCF paths are relative to it
@@ -82,8 +83,9 @@ struct GeneratedWorld {
   Route route;
 };
 
-/// Generates the world's textures into `directory` (created if needed; files are written atomically)
-/// and its MJCF fragments. Deterministic: the same description gives byte-identical files.
+/// Generates the world's textures into `directory` (created if needed; files are written
+/// atomically) and its MJCF fragments. Deterministic: the same description gives byte-identical
+/// files.
 GeneratedWorld GenerateWorld(const WorldDescription& description,
                              const std::filesystem::path& directory);
 

@@ -1,12 +1,12 @@
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
 #include <array>
 #include <filesystem>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "robot/input_error.h"
 
@@ -15,12 +15,14 @@ namespace vtrb::yaml {
 /// Where a YAML node came from, for error messages: "file:line:col".
 std::string Where(const std::string& file, const YAML::Node& node);
 
-/// Loads a YAML file. Throws vtrb::InputError ("file: cannot open" or "file:line:col: syntax error").
+/// Loads a YAML file. Throws vtrb::InputError ("file: cannot open" or "file:line:col: syntax
+/// error").
 YAML::Node LoadFile(const std::filesystem::path& file);
 
-/// Reads one YAML mapping into typed fields. Every key must be read exactly once through this object;
-/// `Finish()` rejects the keys that were not (unknown keys are errors). Wrong types and values that
-/// `Check` rejects raise vtrb::InputError with "file:line:col: field 'path.key': what is allowed".
+/// Reads one YAML mapping into typed fields. Every key must be read exactly once through this
+/// object; `Finish()` rejects the keys that were not (unknown keys are errors). Wrong types and
+/// values that `Check` rejects raise vtrb::InputError with "file:line:col: field 'path.key': what
+/// is allowed".
 class MapReader {
  public:
   /// `path` is the dotted name of this mapping inside the document ("" for the root).

@@ -41,7 +41,8 @@ Lighting DaylightLighting(const SunPosition& sun, const DaylightConfig& config) 
   // near black at night.
   using Rgb = std::array<float, 3>;
   auto mix = [](const Rgb& a, const Rgb& b, double t) {
-    return Rgb{static_cast<float>(a[0] + (b[0] - a[0]) * t), static_cast<float>(a[1] + (b[1] - a[1]) * t),
+    return Rgb{static_cast<float>(a[0] + (b[0] - a[0]) * t),
+               static_cast<float>(a[1] + (b[1] - a[1]) * t),
                static_cast<float>(a[2] + (b[2] - a[2]) * t)};
   };
   const Rgb night_zenith{0.01f, 0.012f, 0.025f};

@@ -46,17 +46,28 @@ bool HasExtension(const char* extensions, const char* name) {
 
 std::string EglErrorName(EGLint error) {
   switch (error) {
-    case EGL_SUCCESS: return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    default: return "EGL error " + std::to_string(error);
+    case EGL_SUCCESS:
+      return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED:
+      return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS:
+      return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC:
+      return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+      return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+      return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT:
+      return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY:
+      return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+      return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER:
+      return "EGL_BAD_PARAMETER";
+    default:
+      return "EGL error " + std::to_string(error);
   }
 }
 
@@ -82,11 +93,23 @@ Attempt CreateContext(EGLDisplay display) {
     return attempt;
   }
   AcquireDisplay(display);
-  const EGLint config_attributes[] = {EGL_RED_SIZE,        8, EGL_GREEN_SIZE, 8,
-                                      EGL_BLUE_SIZE,       8, EGL_ALPHA_SIZE, 8,
-                                      EGL_DEPTH_SIZE,      24, EGL_STENCIL_SIZE, 8,
-                                      EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE,
-                                      EGL_PBUFFER_BIT,     EGL_NONE};
+  const EGLint config_attributes[] = {EGL_RED_SIZE,
+                                      8,
+                                      EGL_GREEN_SIZE,
+                                      8,
+                                      EGL_BLUE_SIZE,
+                                      8,
+                                      EGL_ALPHA_SIZE,
+                                      8,
+                                      EGL_DEPTH_SIZE,
+                                      24,
+                                      EGL_STENCIL_SIZE,
+                                      8,
+                                      EGL_RENDERABLE_TYPE,
+                                      EGL_OPENGL_BIT,
+                                      EGL_SURFACE_TYPE,
+                                      EGL_PBUFFER_BIT,
+                                      EGL_NONE};
   EGLConfig config = nullptr;
   EGLint count = 0;
   if (eglChooseConfig(display, config_attributes, &config, 1, &count) != EGL_TRUE || count < 1) {
@@ -142,7 +165,8 @@ Attempt TryDevicePlatform() {
     // Software devices (Mesa's llvmpipe) are left to the surfaceless platform.
     const char* extensions = query_device_string(devices[i], EGL_EXTENSIONS);
     if (HasExtension(extensions, "EGL_MESA_device_software")) continue;
-    Attempt attempt = CreateContext(get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr));
+    Attempt attempt =
+        CreateContext(get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr));
     if (attempt.context != EGL_NO_CONTEXT) return attempt;
     failures += " device " + std::to_string(i) + ": " + attempt.failure + ";";
   }
@@ -158,7 +182,8 @@ Attempt TrySurfacelessPlatform() {
   auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
       eglGetProcAddress("eglGetPlatformDisplayEXT"));
   if (get_platform_display == nullptr) return {.failure = "eglGetPlatformDisplayEXT missing"};
-  return CreateContext(get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr));
+  return CreateContext(
+      get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr));
 }
 
 }  // namespace
@@ -182,17 +207,22 @@ EglContext::EglContext() : impl_(std::make_unique<Impl>()) {
   Attempt attempt;
   if (choice.empty() || choice == "device") {
     attempt = TryDevicePlatform();
-    if (attempt.context != EGL_NO_CONTEXT) platform_ = "device";
-    else report += "device platform: " + attempt.failure + "; ";
+    if (attempt.context != EGL_NO_CONTEXT)
+      platform_ = "device";
+    else
+      report += "device platform: " + attempt.failure + "; ";
   }
   if (platform_.empty() && (choice.empty() || choice == "surfaceless")) {
     attempt = TrySurfacelessPlatform();
-    if (attempt.context != EGL_NO_CONTEXT) platform_ = "surfaceless";
-    else report += "surfaceless platform: " + attempt.failure;
+    if (attempt.context != EGL_NO_CONTEXT)
+      platform_ = "surfaceless";
+    else
+      report += "surfaceless platform: " + attempt.failure;
   }
   if (platform_.empty()) {
-    throw std::runtime_error("cannot create a headless OpenGL context (" + report +
-                             "); install Mesa's EGL (libegl-mesa0, libgl1-mesa-dri) or a GPU driver");
+    throw std::runtime_error(
+        "cannot create a headless OpenGL context (" + report +
+        "); install Mesa's EGL (libegl-mesa0, libgl1-mesa-dri) or a GPU driver");
   }
   impl_->display = attempt.display;
   impl_->context = attempt.context;

@@ -1,9 +1,9 @@
 #pragma once
 // RAII owners of MuJoCo's C handles. Included only by sim's sources (it pulls in mujoco.h).
 
-#include <memory>
-
 #include <mujoco/mujoco.h>
+
+#include <memory>
 
 namespace vtrb::sim {
 

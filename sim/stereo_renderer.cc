@@ -21,7 +21,8 @@ void FlipRowsInto(const std::vector<std::uint8_t>& bottom_up, robot::RgbImage& i
 }
 
 /// Paints the pixels that saw no geometry (window depth 1, bottom-up rows) with the sky gradient,
-/// by the elevation of each pixel's ray. `R_world_camera` maps the vision camera frame to the world.
+/// by the elevation of each pixel's ray. `R_world_camera` maps the vision camera frame to the
+/// world.
 void PaintSky(const std::vector<float>& depth, const robot::StereoRig& rig,
               const Eigen::Matrix3d& R_world_camera, const Lighting& lighting,
               robot::RgbImage& image) {
@@ -40,7 +41,8 @@ void PaintSky(const std::vector<float>& depth, const robot::StereoRig& rig,
       const double sin_elevation = std::clamp(up / std::sqrt(x * x + y * y + 1.0), 0.0, 1.0);
       const double t = std::sqrt(sin_elevation);
       for (int k = 0; k < 3; ++k) {
-        const double c = lighting.sky_horizon[k] + (lighting.sky_zenith[k] - lighting.sky_horizon[k]) * t;
+        const double c =
+            lighting.sky_horizon[k] + (lighting.sky_zenith[k] - lighting.sky_horizon[k]) * t;
         out[3 * col + k] = static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
       }
     }
@@ -129,7 +131,8 @@ robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& li
   // Sun: aim its shadow box at the ground ahead of the vehicle, from far along the sun direction.
   mjvLight& sun = r.scene.lights[r.scene_light_index[world.sun_light_id()]];
   const Pose3 T_world_vehicle = world.T_world_vehicle();
-  const Eigen::Vector3d focus = T_world_vehicle * Eigen::Vector3d(0.4 * world.config().shadow_half_width_m, 0, 0);
+  const Eigen::Vector3d focus =
+      T_world_vehicle * Eigen::Vector3d(0.4 * world.config().shadow_half_width_m, 0, 0);
   const Eigen::Vector3d to_sun = lighting.to_sun_world.normalized();
   const Eigen::Vector3d sun_pos = focus + 200.0 * to_sun;
   for (int k = 0; k < 3; ++k) {
@@ -175,7 +178,8 @@ robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& li
     depth.height = rig.height();
     depth.metres.resize(r.depth.size());
     for (int row = 0; row < rig.height(); ++row) {
-      const float* src = r.depth.data() + static_cast<std::size_t>(rig.height() - 1 - row) * rig.width();
+      const float* src =
+          r.depth.data() + static_cast<std::size_t>(rig.height() - 1 - row) * rig.width();
       float* dst = depth.metres.data() + static_cast<std::size_t>(row) * rig.width();
       for (int col = 0; col < rig.width(); ++col) {
         const double z = src[col];

@@ -1,9 +1,8 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <memory>
-
-#include <Eigen/Core>
 
 #include "robot/stereo_frame.h"
 #include "sim/egl_context.h"
@@ -11,13 +10,13 @@
 
 namespace vtrb::sim {
 
-/// The light in the scene at one instant: the sun and sky ambient, and whether the headlights are on.
-/// Colours are linear RGB in [0, 1] as fixed-function OpenGL takes them.
+/// The light in the scene at one instant: the sun and sky ambient, and whether the headlights are
+/// on. Colours are linear RGB in [0, 1] as fixed-function OpenGL takes them.
 struct Lighting {
   Eigen::Vector3d to_sun_world{0.3, -0.5, 0.8};  ///< direction from the scene towards the sun
   std::array<float, 3> sun_diffuse{0.75f, 0.73f, 0.68f};
   std::array<float, 3> sun_specular{0.2f, 0.2f, 0.2f};
-  std::array<float, 3> ambient{0.32f, 0.33f, 0.36f};  ///< sky light, carried by the sun light
+  std::array<float, 3> ambient{0.32f, 0.33f, 0.36f};      ///< sky light, carried by the sun light
   std::array<float, 3> sky_zenith{0.33f, 0.52f, 0.84f};   ///< sky colour straight up, 0..1 sRGB
   std::array<float, 3> sky_horizon{0.74f, 0.81f, 0.90f};  ///< sky colour at the horizon
   bool sun_casts_shadows = true;

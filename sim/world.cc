@@ -7,17 +7,11 @@
 #include "robot/atomic_file.h"
 #include "robot/check.h"
 #include "robot/input_error.h"
+#include "robot/mjcf_text.h"
 #include "sim/mujoco_handles.h"
 
 namespace vtrb::sim {
 namespace {
-
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(9);
-  out << value;
-  return out.str();
-}
 
 int RequireId(const mjModel* model, mjtObj type, const char* name) {
   const int id = mj_name2id(model, type, name);
@@ -43,18 +37,18 @@ std::string ComposeWorldMjcf(const scenes::GeneratedWorld& scene, const World::C
   std::ostringstream xml;
   xml << "<mujoco model=\"" << scene.name << "\">\n"
       << "  <compiler angle=\"degree\" texturedir=\"" << scene.directory.string() << "\"/>\n"
-      << "  <option timestep=\"" << Num(config.timestep_ns * 1e-9)
+      << "  <option timestep=\"" << MjcfNumber(config.timestep_ns * 1e-9)
       << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"10\"/>\n"
       << "  <size nconmax=\"400\" njmax=\"2000\"/>\n"
-      << "  <statistic extent=\"" << Num(extent) << "\" center=\"0 0 0\"/>\n"
+      << "  <statistic extent=\"" << MjcfNumber(extent) << "\" center=\"0 0 0\"/>\n"
       << "  <visual>\n"
       << "    <global offwidth=\"" << rig.width() << "\" offheight=\"" << rig.height() << "\"/>\n"
       << "    <quality shadowsize=\"" << config.shadow_map_px << "\" offsamples=\""
       << config.multisamples << "\"/>\n"
-      << "    <map znear=\"" << Num(znear_m / extent) << "\" zfar=\"" << Num(zfar_m / extent)
-      << "\" shadowclip=\"" << Num(config.shadow_half_width_m / extent)
-      << "\" fogstart=\"" << Num(1000.0 / extent) << "\" fogend=\"" << Num(2000.0 / extent)
-      << "\"/>\n"
+      << "    <map znear=\"" << MjcfNumber(znear_m / extent) << "\" zfar=\""
+      << MjcfNumber(zfar_m / extent) << "\" shadowclip=\""
+      << MjcfNumber(config.shadow_half_width_m / extent) << "\" fogstart=\""
+      << MjcfNumber(1000.0 / extent) << "\" fogend=\"" << MjcfNumber(2000.0 / extent) << "\"/>\n"
       << "    <headlight active=\"0\" ambient=\"0 0 0\" diffuse=\"0 0 0\" specular=\"0 0 0\"/>\n"
       << "  </visual>\n"
       << "  <asset>\n"
@@ -62,7 +56,8 @@ std::string ComposeWorldMjcf(const scenes::GeneratedWorld& scene, const World::C
       << "rgb2=\"0.86 0.90 0.95\" width=\"256\" height=\"256\"/>\n"
       << scene.assets_xml << grizzly.assets << "  </asset>\n"
       << "  <worldbody>\n"
-      // The sun: directional, casting shadows; the renderer sets its direction and colour per frame.
+      // The sun: directional, casting shadows; the renderer sets its direction and colour per
+      // frame.
       << "    <light name=\"sun\" mode=\"fixed\" directional=\"true\" castshadow=\"true\" "
       << "pos=\"0 0 100\" dir=\"0 0 -1\" diffuse=\"0.8 0.8 0.8\" ambient=\"0.3 0.3 0.3\" "
       << "specular=\"0.2 0.2 0.2\"/>\n"
@@ -139,8 +134,8 @@ void World::PlaceVehicle(double x, double y, double yaw, double settle_s) {
   mj_forward(m, d);
 
   // Let the suspension settle, then restart the clock.
-  const auto settle_steps = static_cast<std::int64_t>(std::llround(settle_s * 1e9)) /
-                            config_.timestep_ns;
+  const auto settle_steps =
+      static_cast<std::int64_t>(std::llround(settle_s * 1e9)) / config_.timestep_ns;
   for (std::int64_t i = 0; i < settle_steps; ++i) mj_step(m, d);
   t_ns_ = 0;
 }

@@ -25,9 +25,9 @@ class World {
     std::int64_t timestep_ns = 2'000'000;  ///< physics step, 2 ms
     robot::GrizzlyParams grizzly;
     robot::StereoRig::Config rig;
-    int shadow_map_px = 2048;   ///< sun shadow map resolution
+    int shadow_map_px = 2048;           ///< sun shadow map resolution
     double shadow_half_width_m = 25.0;  ///< half-width of the square the sun's shadows cover
-    int multisamples = 0;       ///< MSAA samples of the off-screen buffer
+    int multisamples = 0;               ///< MSAA samples of the off-screen buffer
   };
 
   /// Composes the scene with the robot, writes the composed MJCF next to the scene's textures and
@@ -44,8 +44,8 @@ class World {
   /// Path of the composed MJCF (useful to open in MuJoCo's viewer).
   const std::filesystem::path& mjcf_path() const { return mjcf_path_; }
 
-  /// Puts the vehicle at rest at (x, y) with heading `yaw` (world frame, metres, radians), standing on
-  /// the ground, lets it settle for `settle_s` seconds of physics, and resets time to zero.
+  /// Puts the vehicle at rest at (x, y) with heading `yaw` (world frame, metres, radians), standing
+  /// on the ground, lets it settle for `settle_s` seconds of physics, and resets time to zero.
   void PlaceVehicle(double x, double y, double yaw, double settle_s = 1.0);
   /// Places the vehicle `distance_m` along the route, facing along it.
   void PlaceOnRoute(double distance_m, double settle_s = 1.0);
@@ -61,7 +61,8 @@ class World {
 
   /// Ground-truth pose of the vehicle frame in the world frame.
   Pose3 T_world_vehicle() const;
-  /// Ground-truth velocity of the vehicle in its own frame: forward speed (m/s) and yaw rate (rad/s).
+  /// Ground-truth velocity of the vehicle in its own frame: forward speed (m/s) and yaw rate
+  /// (rad/s).
   robot::TwistCommand VehicleTwist() const;
   /// Height of the ground below (x, y), metres, by a ray cast against the static world.
   double GroundHeight(double x, double y) const;

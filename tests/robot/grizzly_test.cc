@@ -39,9 +39,9 @@ TEST(GrizzlyMjcf, HasBodiesCamerasLightsAndMotors) {
   const GrizzlyParams params;
   const StereoRig rig({});
   const GrizzlyMjcf mjcf = MakeGrizzlyMjcf(params, rig);
-  for (const char* name : {GrizzlyNames::kRootJoint, GrizzlyNames::kLeftCamera,
-                           GrizzlyNames::kRightCamera, GrizzlyNames::kHeadlightLeft,
-                           GrizzlyNames::kHeadlightRight, "grizzly_axle_roll"}) {
+  for (const char* name :
+       {GrizzlyNames::kRootJoint, GrizzlyNames::kLeftCamera, GrizzlyNames::kRightCamera,
+        GrizzlyNames::kHeadlightLeft, GrizzlyNames::kHeadlightRight, "grizzly_axle_roll"}) {
     EXPECT_NE(mjcf.body.find(std::string("\"") + name + "\""), std::string::npos) << name;
   }
   for (const char* name : GrizzlyNames::kWheelActuators) {

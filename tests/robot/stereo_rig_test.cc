@@ -1,8 +1,8 @@
 #include "robot/stereo_rig.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "robot/input_error.h"
 
@@ -32,14 +32,16 @@ TEST(StereoRig, MountIsAProperRotationPitchedDown) {
   EXPECT_NEAR(std::asin(-axis.z()) * 180.0 / M_PI, 19.3, 1e-9);
   EXPECT_GT(axis.x(), 0.9);
   // Right eye 0.24 m to the vehicle's right of the left eye.
-  const Eigen::Vector3d offset = rig.T_vehicle_right().translation() - rig.T_vehicle_left().translation();
+  const Eigen::Vector3d offset =
+      rig.T_vehicle_right().translation() - rig.T_vehicle_left().translation();
   EXPECT_NEAR((offset - Eigen::Vector3d(0, -0.24, 0)).norm(), 0.0, 1e-12);
 }
 
 TEST(StereoRig, ProjectionAndTriangulationAreInverse) {
   const StereoRig rig({});
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, -0.2, 4.0), Eigen::Vector3d(-2.0, 1.0, 15.0),
-                                  Eigen::Vector3d(0.0, 0.0, 1.0)}) {
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0.3, -0.2, 4.0), Eigen::Vector3d(-2.0, 1.0, 15.0),
+        Eigen::Vector3d(0.0, 0.0, 1.0)}) {
     const auto pixel = rig.ProjectLeftCamera(p);
     ASSERT_TRUE(pixel.has_value());
     EXPECT_NEAR(pixel->disparity, rig.fu() * rig.baseline() / p.z(), 1e-12);

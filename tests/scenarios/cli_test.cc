@@ -1,13 +1,13 @@
 // Runs the vtrbench executable as a user would and checks exit codes, messages and outputs.
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <string>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace {
 
@@ -17,7 +17,8 @@ struct Result {
 };
 
 Result RunCli(const std::string& arguments) {
-  const std::string command = std::string("env -u DISPLAY ") + VTRB_CLI_PATH + " " + arguments + " 2>&1";
+  const std::string command =
+      std::string("env -u DISPLAY ") + VTRB_CLI_PATH + " " + arguments + " 2>&1";
   Result result;
   FILE* pipe = ::popen(command.c_str(), "r");
   std::array<char, 4096> buffer{};
@@ -34,11 +35,14 @@ std::filesystem::path TempDir(const std::string& name) {
   return dir;
 }
 
-int CountLines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+int CountLines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
 
 TEST(Cli, RenderWritesBothEyesPerTimeAndAContactSheet) {
   const auto out = TempDir("render");
-  const Result r = RunCli("render --scene proving_ground --time 07:16,12:00 --at 5 --out " + out.string());
+  const Result r =
+      RunCli("render --scene proving_ground --time 07:16,12:00 --at 5 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* dir : {"0716", "1200"}) {
     EXPECT_GT(std::filesystem::file_size(out / dir / "left.png"), 10000u) << dir;
@@ -48,7 +52,8 @@ TEST(Cli, RenderWritesBothEyesPerTimeAndAContactSheet) {
 }
 
 TEST(Cli, UnknownWorldNameIsExitTwoWithOneLine) {
-  const Result r = RunCli("render --scene atlantis --time 12:00 --out " + TempDir("unknown").string());
+  const Result r =
+      RunCli("render --scene atlantis --time 12:00 --out " + TempDir("unknown").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(CountLines(r.output), 1) << r.output;
   EXPECT_EQ(r.output.rfind("error: ", 0), 0u) << r.output;
@@ -56,7 +61,8 @@ TEST(Cli, UnknownWorldNameIsExitTwoWithOneLine) {
 }
 
 TEST(Cli, MissingWorldFileIsExitTwoNamingIt) {
-  const Result r = RunCli("render --scene /nonexistent/w.yaml --time 12:00 --out " + TempDir("missing").string());
+  const Result r = RunCli("render --scene /nonexistent/w.yaml --time 12:00 --out " +
+                          TempDir("missing").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(CountLines(r.output), 1) << r.output;
   EXPECT_NE(r.output.find("/nonexistent/w.yaml"), std::string::npos) << r.output;
@@ -65,9 +71,11 @@ TEST(Cli, MissingWorldFileIsExitTwoNamingIt) {
 TEST(Cli, MalformedWorldFileIsExitTwoWithFileLineAndField) {
   const auto dir = TempDir("malformed");
   const auto world = dir / "broken.yaml";
-  std::ofstream(world) << "name: broken\nroute: [[0, 0], [10, 0]]\nobjects:\n  - {kind: box, size: [1, 1]}\n";
+  std::ofstream(world)
+      << "name: broken\nroute: [[0, 0], [10, 0]]\nobjects:\n  - {kind: box, size: [1, 1]}\n";
   const auto out = dir / "out";
-  const Result r = RunCli("render --scene " + world.string() + " --time 12:00 --out " + out.string());
+  const Result r =
+      RunCli("render --scene " + world.string() + " --time 12:00 --out " + out.string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(CountLines(r.output), 1) << r.output;
   EXPECT_NE(r.output.find("broken.yaml:4:"), std::string::npos) << r.output;
@@ -75,7 +83,8 @@ TEST(Cli, MalformedWorldFileIsExitTwoWithFileLineAndField) {
   EXPECT_FALSE(std::filesystem::exists(out)) << "bad input must not write outputs";
 
   std::ofstream(world) << "name: broken\nroute: [[0, 0], [10, 0]\n";
-  const Result syntax = RunCli("render --scene " + world.string() + " --time 12:00 --out " + out.string());
+  const Result syntax =
+      RunCli("render --scene " + world.string() + " --time 12:00 --out " + out.string());
   EXPECT_EQ(syntax.exit_code, 2);
   EXPECT_NE(syntax.output.find("broken.yaml:"), std::string::npos) << syntax.output;
 }
@@ -84,19 +93,24 @@ TEST(Cli, BadTimeAndDateAreExitTwo) {
   const auto out = TempDir("badtime").string();
   EXPECT_EQ(RunCli("render --scene proving_ground --time 25:00 --out " + out).exit_code, 2);
   EXPECT_EQ(RunCli("render --scene proving_ground --time noon --out " + out).exit_code, 2);
-  EXPECT_EQ(RunCli("render --scene proving_ground --date 2021-02-30 --time 12:00 --out " + out).exit_code, 2);
-  EXPECT_EQ(RunCli("render --scene proving_ground --time 12:00 --at 5000 --out " + out).exit_code, 2);
+  EXPECT_EQ(
+      RunCli("render --scene proving_ground --date 2021-02-30 --time 12:00 --out " + out).exit_code,
+      2);
+  EXPECT_EQ(RunCli("render --scene proving_ground --time 12:00 --at 5000 --out " + out).exit_code,
+            2);
   EXPECT_EQ(RunCli("render --time 12:00 --out " + out).exit_code, 2);  // --scene missing
   EXPECT_EQ(RunCli("frobnicate").exit_code, 2);
 }
 
 TEST(Cli, SunPrintsElevationAndAzimuth) {
-  const Result r = RunCli("sun --lat 43.7822 --lon -79.4661 --utc-offset -4 --datetime \"2021-08-03 19:57\"");
+  const Result r =
+      RunCli("sun --lat 43.7822 --lon -79.4661 --utc-offset -4 --datetime \"2021-08-03 19:57\"");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto json = nlohmann::json::parse(r.output);
   EXPECT_NEAR(json.at("elevation_deg").get<double>(), 6.084, 0.5);
   EXPECT_NEAR(json.at("azimuth_deg").get<double>(), 288.090, 0.5);
-  EXPECT_EQ(RunCli("sun --lat 95 --lon 0 --utc-offset 0 --datetime \"2021-08-03 12:00\"").exit_code, 2);
+  EXPECT_EQ(RunCli("sun --lat 95 --lon 0 --utc-offset 0 --datetime \"2021-08-03 12:00\"").exit_code,
+            2);
   EXPECT_EQ(RunCli("sun --lat 45 --lon 0 --utc-offset 0 --datetime yesterday").exit_code, 2);
 }
 

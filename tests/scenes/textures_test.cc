@@ -1,8 +1,8 @@
 #include "scenes/textures.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace vtrb::scenes {
 namespace {
@@ -11,7 +11,8 @@ namespace {
 double ColumnDifference(const robot::RgbImage& image, int a, int b) {
   double sum = 0.0;
   for (int row = 0; row < image.height; ++row) {
-    for (int k = 0; k < 3; ++k) sum += std::abs(image.Row(row)[3 * a + k] - image.Row(row)[3 * b + k]);
+    for (int k = 0; k < 3; ++k)
+      sum += std::abs(image.Row(row)[3 * a + k] - image.Row(row)[3 * b + k]);
   }
   return sum / (3.0 * image.height);
 }

@@ -1,9 +1,9 @@
 #include "scenes/world.h"
 
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "robot/input_error.h"
 

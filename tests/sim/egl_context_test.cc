@@ -1,8 +1,8 @@
 #include "sim/egl_context.h"
 
-#include <cstdlib>
-
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 
 namespace vtrb::sim {
 namespace {

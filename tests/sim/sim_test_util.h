@@ -1,10 +1,10 @@
 #pragma once
 // Helpers shared by the sim tests: small hand-written worlds.
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "scenes/world.h"
 #include "sim/world.h"
@@ -30,7 +30,8 @@ inline scenes::GeneratedWorld FlatWorld(const std::filesystem::path& dir,
       .assets_xml = R"(    <material name="grey" rgba="0.5 0.5 0.5 1"/>
     <material name="marker" rgba="1 0 0 1" emission="1"/>
 )",
-      .worldbody_xml = R"(    <geom name="ground" type="plane" size="200 200 1" material="grey" friction="0.5 0.005 0.0001"/>
+      .worldbody_xml =
+          R"(    <geom name="ground" type="plane" size="200 200 1" material="grey" friction="0.5 0.005 0.0001"/>
 )" + extra_body,
       .extent_m = 60.0,
       .route = scenes::Route({{0.0, 0.0}, {100.0, 0.0}})};

@@ -1,9 +1,9 @@
 #include "sim/stereo_renderer.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdlib>
-
-#include <gtest/gtest.h>
 
 #include "tests/sim/sim_test_util.h"
 
@@ -64,8 +64,8 @@ TEST_F(StereoRendererTest, MarkerProjectsWhereTheRigPredicts) {
   const std::vector<Eigen::Vector3d> markers = {{6.0, 0.5, 0.6}, {9.0, -1.5, 1.2}, {4.0, 1.0, 0.3}};
   for (const Eigen::Vector3d& marker : markers) {
     std::ostringstream body;
-    body << "    <geom type=\"sphere\" size=\"0.06\" pos=\"" << marker.x() << " " << marker.y() << " "
-         << marker.z() << "\" material=\"marker\" contype=\"0\" conaffinity=\"0\"/>\n";
+    body << "    <geom type=\"sphere\" size=\"0.06\" pos=\"" << marker.x() << " " << marker.y()
+         << " " << marker.z() << "\" material=\"marker\" contype=\"0\" conaffinity=\"0\"/>\n";
     World world(FlatWorld(TestDir(), body.str()), {});
     world.PlaceVehicle(0, 0, 0);
     StereoRenderer renderer(world, {.depth = true});
@@ -77,8 +77,7 @@ TEST_F(StereoRendererTest, MarkerProjectsWhereTheRigPredicts) {
     const Eigen::Vector3d p_vehicle = world.T_world_vehicle().inverse() * marker;
     const auto left = world.rig().ProjectVehicle(p_vehicle);
     ASSERT_TRUE(left.has_value());
-    const Eigen::Vector3d p_right =
-        world.rig().T_vehicle_right().inverse() * p_vehicle;
+    const Eigen::Vector3d p_right = world.rig().T_vehicle_right().inverse() * p_vehicle;
     const double u_right = world.rig().cu() + world.rig().fu() * p_right.x() / p_right.z();
 
     const Blob seen_left = FindRed(frame.left);
@@ -102,8 +101,8 @@ TEST_F(StereoRendererTest, MarkerProjectsWhereTheRigPredicts) {
 
 TEST_F(StereoRendererTest, SameInputsRenderIdenticalBytes) {
   auto render_once = [](const std::filesystem::path& dir) {
-    const scenes::GeneratedWorld scene = FlatWorld(dir,
-        "    <geom type=\"box\" size=\"1 1 1\" pos=\"8 2 1\" rgba=\"0.8 0.6 0.2 1\"/>\n");
+    const scenes::GeneratedWorld scene = FlatWorld(
+        dir, "    <geom type=\"box\" size=\"1 1 1\" pos=\"8 2 1\" rgba=\"0.8 0.6 0.2 1\"/>\n");
     World world(scene, {});
     world.PlaceVehicle(0, 0, 0.2);
     world.SetTwist({0.5, 0.1});
@@ -120,8 +119,9 @@ TEST_F(StereoRendererTest, SameInputsRenderIdenticalBytes) {
 
 TEST_F(StereoRendererTest, SunCastsShadowsThatMoveWithIt) {
   // A tall box beside the path: its shadow darkens different ground pixels as the sun moves.
-  World world(FlatWorld(TestDir(), "    <geom type=\"box\" size=\"0.3 0.3 3\" pos=\"7 -2 3\" "
-                                   "rgba=\"0.6 0.6 0.6 1\"/>\n"),
+  World world(FlatWorld(TestDir(),
+                        "    <geom type=\"box\" size=\"0.3 0.3 3\" pos=\"7 -2 3\" "
+                        "rgba=\"0.6 0.6 0.6 1\"/>\n"),
               {});
   world.PlaceVehicle(0, 0, 0);
   StereoRenderer renderer(world, {});
@@ -131,7 +131,8 @@ TEST_F(StereoRendererTest, SunCastsShadowsThatMoveWithIt) {
     return sum / image.pixels.size();
   };
   Lighting lighting;
-  lighting.to_sun_world = Eigen::Vector3d(0.0, -1.0, 1.0);  // from the right: shadow across the path
+  lighting.to_sun_world =
+      Eigen::Vector3d(0.0, -1.0, 1.0);  // from the right: shadow across the path
   const robot::StereoFrame shadowed = renderer.Render(world, lighting);
   lighting.sun_casts_shadows = false;
   const robot::StereoFrame unshadowed = renderer.Render(world, lighting);

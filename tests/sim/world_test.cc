@@ -1,9 +1,9 @@
 #include "sim/world.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "robot/input_error.h"
 #include "tests/sim/sim_test_util.h"
@@ -112,8 +112,8 @@ TEST_F(WorldTest, EffectiveTrackFactorMatchesTheSimulation) {
   // Calibration: driving with the configured factor, the factor implied by the measured yaw rate
   // (configured * commanded / measured) is the one the simulated skid steer really has. Over the
   // path tracker's working range it must agree with the configured one within 15%: the simulated
-  // tyres' lateral scrub is not linear, so the implied factor falls from ~3.75 at 0.15 rad/s to ~3.0
-  // at 0.45 rad/s (README: skid-steer calibration).
+  // tyres' lateral scrub is not linear, so the implied factor falls from ~3.75 at 0.15 rad/s to
+  // ~3.0 at 0.45 rad/s (README: skid-steer calibration).
   World& world = MakeWorld();
   const double configured = world.config().grizzly.effective_track_factor;
   for (const double v : {0.5, 0.8}) {
