@@ -28,9 +28,17 @@ endif()
 add_subdirectory(robot)
 add_subdirectory(scenes)
 add_subdirectory(sim)
-
-
+add_subdirectory(localization)
 add_subdirectory(scenarios)
+
+# The architecture's one rule the build checks: localization must run on real camera images, so it
+# never links the simulator.
+get_target_property(vtrb_localization_links vtrb_localization LINK_LIBRARIES)
+foreach(forbidden vtrbench::sim vtrb_sim mujoco::mujoco)
+  if(forbidden IN_LIST vtrb_localization_links)
+    message(FATAL_ERROR "localization must not link ${forbidden}")
+  endif()
+endforeach()
 
 if(VTRB_BUILD_TESTS)
   enable_testing()

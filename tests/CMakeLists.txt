@@ -26,3 +26,5 @@ vtrb_add_test(sim_world_test sim/world_test.cc LIBS vtrbench::sim)
 vtrb_add_test(sim_stereo_renderer_test sim/stereo_renderer_test.cc LIBS vtrbench::sim)
 vtrb_add_test(scenarios_cli_test scenarios/cli_test.cc LIBS nlohmann_json::nlohmann_json)
 add_dependencies(scenarios_cli_test vtrbench)
+vtrb_add_test(localization_stereo_matcher_test localization/stereo_matcher_test.cc
+  LIBS vtrbench::localization opencv_imgproc)

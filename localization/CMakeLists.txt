@@ -1,0 +1,9 @@
+# localization: stereo, features, matching, pose estimation, VO, map, localization. Depends on robot
+# only (it must run on real camera images too); it never links sim.
+add_library(vtrb_localization
+  stereo/stereo_matcher.cc
+)
+add_library(vtrbench::localization ALIAS vtrb_localization)
+target_link_libraries(vtrb_localization
+  PUBLIC vtrbench::robot opencv_core
+  PRIVATE vtrbench::options opencv_imgproc opencv_calib3d)

@@ -1,0 +1,76 @@
+#include "localization/stereo/stereo_matcher.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+
+#include "robot/input_error.h"
+
+namespace vtrb::localization {
+namespace {
+
+/// A rectified pair of a fronto-parallel textured plane at constant disparity `shift` pixels:
+/// right(u) = left(u + shift).
+std::pair<robot::RgbImage, robot::RgbImage> ShiftedPair(int width, int height, int shift) {
+  cv::Mat noise(height, width + shift, CV_8UC1);
+  cv::RNG rng(12345);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(noise, noise, cv::Size(3, 3), 0.8);
+  auto to_rgb = [&](int offset) {
+    robot::RgbImage image(width, height);
+    for (int row = 0; row < height; ++row) {
+      for (int col = 0; col < width; ++col) {
+        const std::uint8_t g = noise.at<std::uint8_t>(row, col + offset);
+        std::fill_n(image.Row(row) + 3 * col, 3, g);
+      }
+    }
+    return image;
+  };
+  return {to_rgb(0), to_rgb(shift)};
+}
+
+TEST(StereoMatcher, RecoversAConstantDisparityAndItsDepth) {
+  const robot::StereoRig rig({});
+  const StereoMatcher matcher(rig, {});
+  const int shift = 12;
+  const auto [left, right] = ShiftedPair(rig.width(), rig.height(), shift);
+  const DisparityMap map = matcher.Match(left, right);
+
+  // Inside the image (away from the search band on the left), disparities are the shift.
+  std::vector<float> valid;
+  for (int row = 20; row < rig.height() - 20; ++row) {
+    for (int col = 80; col < rig.width() - 20; ++col) {
+      const float d = map.disparity.at<float>(row, col);
+      if (d > 0) valid.push_back(d);
+    }
+  }
+  ASSERT_GT(valid.size(), 100000u);
+  std::nth_element(valid.begin(), valid.begin() + valid.size() / 2, valid.end());
+  EXPECT_NEAR(valid[valid.size() / 2], shift, 0.25);
+
+  // The inverse stereo model: z = f b / d.
+  Eigen::Vector3d point;
+  ASSERT_TRUE(matcher.PointAt(map, rig.cu(), rig.cv(), point));
+  EXPECT_NEAR(point.z(), rig.fu() * rig.baseline() / shift, 0.2);
+  EXPECT_NEAR(point.x(), 0.0, 1e-9);
+  EXPECT_FALSE(matcher.PointAt(map, -5, 10, point));
+}
+
+TEST(StereoMatcher, RejectsBadSettingsNamingTheField) {
+  const robot::StereoRig rig({});
+  StereoMatcher::Config config;
+  config.num_disparities = 40;
+  try {
+    StereoMatcher matcher(rig, config);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("num_disparities"), std::string::npos);
+  }
+  config = {};
+  config.block_size = 4;
+  EXPECT_THROW(StereoMatcher(rig, config), InputError);
+}
+
+}  // namespace
+}  // namespace vtrb::localization
