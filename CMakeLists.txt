@@ -29,15 +29,18 @@ add_subdirectory(robot)
 add_subdirectory(scenes)
 add_subdirectory(sim)
 add_subdirectory(localization)
+add_subdirectory(controller)
 add_subdirectory(scenarios)
 
-# The architecture's one rule the build checks: localization must run on real camera images, so it
-# never links the simulator.
-get_target_property(vtrb_localization_links vtrb_localization LINK_LIBRARIES)
-foreach(forbidden vtrbench::sim vtrb_sim mujoco::mujoco)
-  if(forbidden IN_LIST vtrb_localization_links)
-    message(FATAL_ERROR "localization must not link ${forbidden}")
-  endif()
+# The architecture's rule the build checks: localization must run on real camera images and the
+# controller on the vehicle, so neither links the simulator.
+foreach(module vtrb_localization vtrb_controller)
+  get_target_property(module_links ${module} LINK_LIBRARIES)
+  foreach(forbidden vtrbench::sim vtrb_sim vtrbench::scenes mujoco::mujoco)
+    if(forbidden IN_LIST module_links)
+      message(FATAL_ERROR "${module} must not link ${forbidden}")
+    endif()
+  endforeach()
 endforeach()
 
 if(VTRB_BUILD_TESTS)

@@ -28,3 +28,4 @@ vtrb_add_test(scenarios_cli_test scenarios/cli_test.cc LIBS nlohmann_json::nlohm
 add_dependencies(scenarios_cli_test vtrbench)
 vtrb_add_test(localization_stereo_matcher_test localization/stereo_matcher_test.cc
   LIBS vtrbench::localization opencv_imgproc)
+vtrb_add_test(controller_path_tracker_test controller/path_tracker_test.cc LIBS vtrbench::controller)

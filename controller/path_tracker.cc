@@ -1,0 +1,44 @@
+#include "controller/path_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "robot/input_error.h"
+
+namespace vtrb::controller {
+namespace {
+
+void Require(bool ok, const char* field, const char* allowed) {
+  if (!ok)
+    throw InputError(std::string("geometric tracker: field '") + field + "' must be " + allowed);
+}
+
+}  // namespace
+
+GeometricTracker::GeometricTracker(const Config& config) : config_(config) {
+  Require(config.speed_mps > 0 && config.speed_mps <= 5, "speed_mps", "in (0, 5] m/s");
+  Require(config.lateral_gain >= 0 && config.lateral_gain <= 20, "lateral_gain", "in [0, 20]");
+  Require(config.heading_gain >= 0 && config.heading_gain <= 20, "heading_gain", "in [0, 20]");
+  Require(config.max_yaw_rate_radps > 0 && config.max_yaw_rate_radps <= 5, "max_yaw_rate_radps",
+          "in (0, 5] rad/s");
+  Require(config.max_accel_mps2 > 0 && config.max_accel_mps2 <= 10, "max_accel_mps2",
+          "in (0, 10] m/s^2");
+  Require(config.rate_hz >= 1 && config.rate_hz <= 1000, "rate_hz", "in [1, 1000] Hz");
+}
+
+robot::TwistCommand GeometricTracker::Update(const PathError& error) {
+  // Speed ramps towards the cruise speed within the acceleration limit.
+  const double step = config_.max_accel_mps2 / config_.rate_hz;
+  speed_mps_ = std::clamp(config_.speed_mps, speed_mps_ - step, speed_mps_ + step);
+
+  // Yaw rate: follow the path's curvature, steer back towards it, align with it.
+  const double feed_forward = speed_mps_ * error.curvature_per_m * std::cos(error.heading_rad);
+  const double feedback = -config_.lateral_gain * speed_mps_ * error.lateral_m -
+                          config_.heading_gain * std::sin(error.heading_rad);
+  const double yaw_rate =
+      std::clamp(feed_forward + feedback, -config_.max_yaw_rate_radps, config_.max_yaw_rate_radps);
+  return {.linear_mps = speed_mps_, .angular_radps = yaw_rate};
+}
+
+}  // namespace vtrb::controller
