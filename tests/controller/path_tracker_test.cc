@@ -9,7 +9,7 @@
 namespace vtrb::controller {
 namespace {
 
-/// Unicycle simulation against a straight path along +x (errors exact), or a circle of radius R.
+/// State of a unicycle driven against a straight path along +x (the errors are exact).
 struct UnicycleState {
   double x = 0, y = 0, yaw = 0;
 };
@@ -44,10 +44,8 @@ TEST(GeometricTracker, RespectsAccelerationAndYawRateLimits) {
   GeometricTracker tracker({});
   const robot::TwistCommand first = tracker.Update({.lateral_m = 50.0});
   EXPECT_NEAR(first.linear_mps, 0.05, 1e-12);  // 0.5 m/s^2 for 0.1 s
-  EXPECT_NEAR(
-      first.angular_radps,
-      -tracker.config().max_yaw_rate_radps * 0 - 0.06 * 0 + std::max(-2.0, -1.2 * 0.05 * 50.0),
-      1e-12);
+  // Feedback asks for -1.2 * 0.05 * 50 = -3 rad/s: clamped to the limit.
+  EXPECT_NEAR(first.angular_radps, -tracker.config().max_yaw_rate_radps, 1e-12);
   for (int k = 0; k < 100; ++k) {
     const robot::TwistCommand u = tracker.Update({.lateral_m = 50.0});
     EXPECT_GE(u.angular_radps, -2.0);
