@@ -5,7 +5,8 @@
 
 namespace vtrb {
 
-/// Formats a number for an MJCF attribute: enough digits to round-trip the geometry, no trailing zeros.
+/// Formats a number for an MJCF attribute: enough digits to round-trip the geometry, no trailing
+/// zeros.
 inline std::string MjcfNumber(double value) {
   std::ostringstream out;
   out.precision(10);

@@ -76,7 +76,7 @@ class World {
   int left_camera_id() const { return left_camera_id_; }
   int right_camera_id() const { return right_camera_id_; }
   int sun_light_id() const { return sun_light_id_; }
-  std::vector<int> headlight_ids() const { return headlight_ids_; }
+  const std::vector<int>& headlight_ids() const { return headlight_ids_; }
 
  private:
   struct Impl;
