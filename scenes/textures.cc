@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "robot/check.h"
 
@@ -195,41 +196,42 @@ Rgb Shade(TextureKind kind, double x, double y, std::uint64_t seed) {
 
 }  // namespace
 
+namespace {
+
+/// Every kind with its name, in declaration order: the one place that pairs them.
+constexpr std::array<std::pair<TextureKind, std::string_view>, 9> kTextureNames = {{
+    {TextureKind::kGrass, "grass"},
+    {TextureKind::kDirt, "dirt"},
+    {TextureKind::kGravel, "gravel"},
+    {TextureKind::kAsphalt, "asphalt"},
+    {TextureKind::kConcrete, "concrete"},
+    {TextureKind::kBrick, "brick"},
+    {TextureKind::kBark, "bark"},
+    {TextureKind::kFoliage, "foliage"},
+    {TextureKind::kMetal, "metal"},
+}};
+
+}  // namespace
+
 const std::vector<TextureKind>& AllTextureKinds() {
-  static const std::vector<TextureKind> kinds = {
-      TextureKind::kGrass,   TextureKind::kDirt,     TextureKind::kGravel,
-      TextureKind::kAsphalt, TextureKind::kConcrete, TextureKind::kBrick,
-      TextureKind::kBark,    TextureKind::kFoliage,  TextureKind::kMetal};
+  static const std::vector<TextureKind> kinds = [] {
+    std::vector<TextureKind> all;
+    for (const auto& [kind, name] : kTextureNames) all.push_back(kind);
+    return all;
+  }();
   return kinds;
 }
 
 std::string_view TextureName(TextureKind kind) {
-  switch (kind) {
-    case TextureKind::kGrass:
-      return "grass";
-    case TextureKind::kDirt:
-      return "dirt";
-    case TextureKind::kGravel:
-      return "gravel";
-    case TextureKind::kAsphalt:
-      return "asphalt";
-    case TextureKind::kConcrete:
-      return "concrete";
-    case TextureKind::kBrick:
-      return "brick";
-    case TextureKind::kBark:
-      return "bark";
-    case TextureKind::kFoliage:
-      return "foliage";
-    case TextureKind::kMetal:
-      return "metal";
+  for (const auto& [k, name] : kTextureNames) {
+    if (k == kind) return name;
   }
   return "unknown";
 }
 
 std::optional<TextureKind> TextureFromName(std::string_view name) {
-  for (TextureKind kind : AllTextureKinds()) {
-    if (TextureName(kind) == name) return kind;
+  for (const auto& [kind, kind_name] : kTextureNames) {
+    if (kind_name == name) return kind;
   }
   return std::nullopt;
 }

@@ -4,8 +4,7 @@
 // geometric position of the sun's centre without atmospheric refraction. Accurate to a few
 // hundredths of a degree for years 1950-2100.
 
-#ifndef VTRB_SIM_SUN_H_
-#define VTRB_SIM_SUN_H_
+#pragma once
 
 #include <array>
 #include <string_view>
@@ -53,5 +52,3 @@ SunPosition ComputeSunPosition(const GeoLocation& where, const LocalDateTime& wh
 std::array<double, 3> SunDirectionEnu(const SunPosition& sun);
 
 }  // namespace vtrb::sim
-
-#endif  // VTRB_SIM_SUN_H_
