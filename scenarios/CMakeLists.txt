@@ -3,10 +3,11 @@ add_library(vtrb_scenarios
   bench.cc
   image_io.cc
   render_job.cc
+  world_job.cc
 )
 add_library(vtrbench::scenarios ALIAS vtrb_scenarios)
 target_link_libraries(vtrb_scenarios
-  PUBLIC vtrbench::robot vtrbench::scenes vtrbench::sim
+  PUBLIC vtrbench::robot vtrbench::scenes vtrbench::sim nlohmann_json::nlohmann_json
   PRIVATE vtrbench::options opencv_core opencv_imgproc opencv_imgcodecs)
 
 add_executable(vtrbench main.cc)

@@ -13,6 +13,7 @@
 #include "robot/input_error.h"
 #include "scenarios/bench.h"
 #include "scenarios/render_job.h"
+#include "scenarios/world_job.h"
 #include "sim/sun.h"
 
 namespace {
@@ -75,6 +76,17 @@ int Main(int argc, char** argv) {
   bench_cmd->add_option("--size", size, "Image size WxH")->capture_default_str();
   bench_cmd->add_option("--frames", bench.frames, "Stereo pairs to time")->capture_default_str();
 
+  // world
+  vtrb::scenarios::WorldRequest world;
+  std::string world_out;
+  std::int64_t world_seed = -1;
+  CLI::App* world_cmd = app.add_subcommand(
+      "world", "Generate a world, check that its route is drivable, and draw its map");
+  world_cmd->add_option("--scene", world.scene, "World name or world YAML file")->required();
+  world_cmd->add_option("--seed", world_seed, "Seed overriding the description's")
+      ->check(CLI::NonNegativeNumber);
+  world_cmd->add_option("--out", world_out, "Output directory")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -107,6 +119,10 @@ int Main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw vtrb::InputError(e.what());
     }
+  } else if (world_cmd->parsed()) {
+    world.out = world_out;
+    if (world_seed >= 0) world.seed = static_cast<std::uint64_t>(world_seed);
+    std::cout << vtrb::scenarios::RunWorld(world).dump(2) << "\n";
   } else if (bench_cmd->parsed()) {
     std::tie(bench.width, bench.height) = ParseSize(size);
     bench.work_dir =

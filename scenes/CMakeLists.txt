@@ -1,8 +1,12 @@
 # scenes: world descriptions and the world generator. Writes MJCF fragments and texture files; needs no
 # MuJoCo runtime.
 add_library(vtrb_scenes
+  drivability.cc
+  route.cc
+  terrain.cc
   textures.cc
   world.cc
+  world_description.cc
   yaml_reader.cc
 )
 add_library(vtrbench::scenes ALIAS vtrb_scenes)

@@ -190,6 +190,45 @@ Rgb Shade(TextureKind kind, double x, double y, std::uint64_t seed) {
       const double g = 0.40 + 0.18 * brushed + 0.25 * wear;
       return {g, g, g * 1.02};
     }
+    case TextureKind::kFacade: {
+      // Concrete panels with two by two windows per tile: dark glass with a sky reflection that
+      // brightens upwards, framed, each pane a little different.
+      const double wx = std::fmod(x * 2.0, 1.0);
+      const double wy = std::fmod(y * 2.0, 1.0);
+      const int pane = static_cast<int>(x * 2.0) + 2 * static_cast<int>(y * 2.0);
+      const bool frame = wx > 0.22 && wx < 0.78 && wy > 0.25 && wy < 0.80;
+      const bool glass = wx > 0.25 && wx < 0.75 && wy > 0.28 && wy < 0.77;
+      if (glass) {
+        const double tone = Hash01(pane, 11, seed);
+        const double reflection = 0.6 * (wy - 0.28) / 0.49 + 0.25 * Fbm(x, y, 16, 2, seed + 3);
+        return Lerp({0.08, 0.10, 0.13}, {0.40, 0.46, 0.52}, 0.5 * tone + 0.5 * reflection);
+      }
+      if (frame) return {0.20, 0.20, 0.21};
+      // Panel joints run mid-tile, away from the wrap-around edges.
+      const double panel =
+          (std::fmod(y * 4.0 + 0.5, 1.0) < 0.03 || std::abs(wx - 0.5) < 0.008) ? 0.7 : 1.0;
+      const double g = (0.55 + 0.2 * Fbm(x, y, 12, 4, seed + 1)) * panel;
+      return {g, g * 0.97, g * 0.92};
+    }
+    case TextureKind::kStone: {
+      // Grey rock with cracks along cell edges and patches of lichen.
+      const Cellular cracks = Worley(x, y, 10, seed);
+      const double base = Fbm(x, y, 8, 5, seed + 1);
+      Rgb c = Lerp({0.30, 0.29, 0.27}, {0.62, 0.60, 0.56}, base * 1.3 - 0.15);
+      const double lichen = Fbm(x, y, 6, 3, seed + 2);
+      if (lichen > 0.62) c = Lerp(c, {0.55, 0.58, 0.30}, (lichen - 0.62) * 4.0);
+      const double crack = std::clamp((cracks.f2 - cracks.f1) * 10.0, 0.0, 1.0);
+      return Scale(c, 0.45 + 0.55 * crack);
+    }
+    case TextureKind::kPaint: {
+      // Near-white paint, worn through in spots to the dark surface underneath.
+      const double wear = Fbm(x, y, 16, 4, seed);
+      const double grit =
+          Hash01(static_cast<std::int64_t>(x * 512), static_cast<std::int64_t>(y * 512), seed + 1);
+      if (wear > 0.68 || grit > 0.985) return {0.22, 0.22, 0.23};
+      const double g = 0.82 + 0.15 * Fbm(x, y, 32, 2, seed + 2);
+      return {g, g, g * 0.98};
+    }
   }
   return {1.0, 0.0, 1.0};
 }
@@ -199,7 +238,7 @@ Rgb Shade(TextureKind kind, double x, double y, std::uint64_t seed) {
 namespace {
 
 /// Every kind with its name, in declaration order: the one place that pairs them.
-constexpr std::array<std::pair<TextureKind, std::string_view>, 9> kTextureNames = {{
+constexpr std::array<std::pair<TextureKind, std::string_view>, 12> kTextureNames = {{
     {TextureKind::kGrass, "grass"},
     {TextureKind::kDirt, "dirt"},
     {TextureKind::kGravel, "gravel"},
@@ -209,6 +248,9 @@ constexpr std::array<std::pair<TextureKind, std::string_view>, 9> kTextureNames 
     {TextureKind::kBark, "bark"},
     {TextureKind::kFoliage, "foliage"},
     {TextureKind::kMetal, "metal"},
+    {TextureKind::kFacade, "facade"},
+    {TextureKind::kStone, "stone"},
+    {TextureKind::kPaint, "paint"},
 }};
 
 }  // namespace

@@ -21,7 +21,10 @@ enum class TextureKind {
   kBrick,
   kBark,
   kFoliage,
-  kMetal
+  kMetal,
+  kFacade,  ///< a building's wall with a grid of windows
+  kStone,   ///< weathered rock
+  kPaint,   ///< worn road paint, near white (tinted by its material)
 };
 
 /// All kinds, in declaration order.

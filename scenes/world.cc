@@ -1,26 +1,24 @@
+// Generating a world: textures, heightfield, MJCF fragments and obstacle footprints.
 #include "scenes/world.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <map>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 #include <sstream>
 
 #include "robot/atomic_file.h"
 #include "robot/check.h"
-#include "robot/input_error.h"
 #include "robot/mjcf_text.h"
-#include "scenes/yaml_reader.h"
-
-#ifndef VTRB_SHIPPED_WORLDS_DIR
-#error "VTRB_SHIPPED_WORLDS_DIR must name the scenes/worlds directory"
-#endif
 
 namespace vtrb::scenes {
 namespace {
+
+using Kind = SceneObject::Kind;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 /// Real-world size of one texture tile, metres, by kind.
 double TileMetres(TextureKind kind) {
@@ -28,308 +26,465 @@ double TileMetres(TextureKind kind) {
     case TextureKind::kBrick:
       return 1.2;
     case TextureKind::kBark:
-      return 1.0;
     case TextureKind::kMetal:
+    case TextureKind::kPaint:
       return 1.0;
     case TextureKind::kGravel:
-      return 2.0;
     case TextureKind::kFoliage:
+    case TextureKind::kStone:
       return 2.0;
+    case TextureKind::kFacade:
+      return 7.0;
     default:
       return 4.0;
   }
 }
 
-std::string MaterialName(TextureKind kind) { return "mat_" + std::string(TextureName(kind)); }
-
-/// Reads a texture name; an error lists the allowed names.
-TextureKind ReadTexture(yaml::MapReader& map, const std::string& key, TextureKind fallback) {
-  std::string name;
-  if (!map.Optional(key, name)) return fallback;
-  const auto kind = TextureFromName(name);
-  std::string allowed = "one of";
-  for (TextureKind k : AllTextureKinds()) allowed += " " + std::string(TextureName(k));
-  map.Check(kind.has_value(), key, allowed);
-  return *kind;
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
 }
 
-SceneObject ReadObject(yaml::MapReader& map) {
-  SceneObject object;
-  std::string kind;
-  map.Required("kind", kind);
-  map.Optional("name", object.name);
-  const std::map<std::string, SceneObject::Kind> kinds = {{"box", SceneObject::Kind::kBox},
-                                                          {"pole", SceneObject::Kind::kPole},
-                                                          {"tree", SceneObject::Kind::kTree},
-                                                          {"fence", SceneObject::Kind::kFence},
-                                                          {"sphere", SceneObject::Kind::kSphere}};
-  map.Check(kinds.contains(kind), "kind", "one of box, pole, tree, fence, sphere");
-  object.kind = kinds.at(kind);
+/// A small deterministic generator (splitmix64) with a uniform draw that is the same on every
+/// platform (unlike the standard library's distributions).
+class Draw {
+ public:
+  explicit Draw(std::uint64_t seed) : state_(seed) {}
+  double Uniform(double lo, double hi) {
+    state_ += 0x9e3779b97f4a7c15ULL;
+    return lo + (hi - lo) * static_cast<double>(Mix(state_) >> 11) * (1.0 / 9007199254740992.0);
+  }
 
-  // Each kind reads only its own fields, so a field of another kind is reported as unknown.
-  switch (object.kind) {
-    case SceneObject::Kind::kBox:
-      map.Required("position", object.position);
-      map.Required("size", object.size);
-      map.Optional("yaw_deg", object.yaw_deg);
-      map.Check(std::ranges::all_of(object.size, [](double s) { return s > 0 && s < 500; }), "size",
-                "three lengths in (0, 500) m");
-      object.texture = ReadTexture(map, "texture", TextureKind::kConcrete);
-      break;
-    case SceneObject::Kind::kSphere:
-      map.Required("position", object.position);
-      map.Required("radius_m", object.radius_m);
-      map.Check(object.radius_m > 0 && object.radius_m < 100, "radius_m", "in (0, 100) m");
-      object.texture = ReadTexture(map, "texture", TextureKind::kMetal);
-      break;
-    case SceneObject::Kind::kPole: {
-      std::array<double, 2> xy{};
-      map.Required("position", xy);
-      object.position = {xy[0], xy[1], 0.0};
-      map.Optional("height_m", object.height_m);
-      map.Optional("radius_m", object.radius_m);
-      map.Check(object.height_m > 0 && object.height_m < 100, "height_m", "in (0, 100) m");
-      map.Check(object.radius_m > 0 && object.radius_m < 5, "radius_m", "in (0, 5) m");
-      object.texture = ReadTexture(map, "texture", TextureKind::kMetal);
-      break;
-    }
-    case SceneObject::Kind::kTree: {
-      std::array<double, 2> xy{};
-      map.Required("position", xy);
-      object.position = {xy[0], xy[1], 0.0};
-      object.height_m = 7.0;
-      object.radius_m = 0.2;
-      map.Optional("height_m", object.height_m);
-      map.Optional("trunk_radius_m", object.radius_m);
-      map.Optional("crown_radius_m", object.crown_radius_m);
-      map.Check(object.height_m > 1 && object.height_m < 60, "height_m", "in (1, 60) m");
-      map.Check(object.radius_m > 0.02 && object.radius_m < 3, "trunk_radius_m", "in (0.02, 3) m");
-      map.Check(object.crown_radius_m > 0.2 && object.crown_radius_m < 20, "crown_radius_m",
-                "in (0.2, 20) m");
-      break;
-    }
-    case SceneObject::Kind::kFence: {
-      std::array<double, 2> from{};
-      map.Required("from", from);
-      map.Required("to", object.to);
-      object.position = {from[0], from[1], 0.0};
-      object.height_m = 1.8;
-      map.Optional("height_m", object.height_m);
-      map.Check(object.height_m > 0.2 && object.height_m < 10, "height_m", "in (0.2, 10) m");
-      map.Check(std::hypot(object.to[0] - from[0], object.to[1] - from[1]) > 0.5, "to",
-                "at least 0.5 m from 'from'");
-      object.texture = TextureKind::kMetal;
-      break;
+ private:
+  std::uint64_t state_;
+};
+
+/// Distance from `p` to the polyline `points`, metres.
+double DistanceToPolyline(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& p) {
+  double best = 1e18;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    const Eigen::Vector2d d = points[i + 1] - points[i];
+    const double t = std::clamp((p - points[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (points[i] + t * d - p).norm());
+  }
+  return best;
+}
+
+/// Drops interior points where the polyline goes on straight (within 0.05 degrees).
+std::vector<Eigen::Vector2d> DropStraightPoints(const std::vector<Eigen::Vector2d>& points) {
+  std::vector<Eigen::Vector2d> out = {points.front()};
+  for (std::size_t i = 1; i + 1 < points.size(); ++i) {
+    const Eigen::Vector2d a = (points[i] - out.back()).normalized();
+    const Eigen::Vector2d b = (points[i + 1] - points[i]).normalized();
+    if (a.x() * b.y() - a.y() * b.x() > std::sin(0.05 * kDegToRad) ||
+        a.x() * b.y() - a.y() * b.x() < -std::sin(0.05 * kDegToRad) || a.dot(b) < 0) {
+      out.push_back(points[i]);
     }
   }
-  map.Finish();
-  return object;
+  out.push_back(points.back());
+  return out;
 }
 
-/// Appends the MJCF of one object to `out`; `index` makes default names unique.
-void EmitObject(const SceneObject& object, std::size_t index, std::uint64_t seed,
-                std::ostringstream& out) {
+/// Writes the MJCF of a world's geometry and collects the obstacles' footprints.
+class Emitter {
+ public:
+  Emitter(const WorldDescription& description, const std::optional<TerrainGrid>& terrain)
+      : description_(description), terrain_(terrain) {}
+
+  double Ground(double x, double y) const { return terrain_ ? terrain_->HeightAt(x, y) : 0.0; }
+
+  /// The name of a material with `texture`, tinted by `rgb` (white = none); declared once.
+  std::string Material(TextureKind texture, std::array<double, 3> rgb = {1, 1, 1},
+                       double specular = 0.05) {
+    std::ostringstream name;
+    name << "mat_" << TextureName(texture);
+    if (rgb != std::array<double, 3>{1, 1, 1}) {
+      for (double c : rgb) name << "_" << std::lround(c * 100);
+    }
+    if (!materials_.contains(name.str())) {
+      textures_.insert(texture);
+      const double tile = texture == description_.ground_texture ? description_.ground_tile_m
+                                                                 : TileMetres(texture);
+      std::ostringstream xml;
+      xml << "    <material name=\"" << name.str() << "\" texture=\"tex_" << TextureName(texture)
+          << "\" texrepeat=\"" << MjcfNumber(1.0 / tile) << " " << MjcfNumber(1.0 / tile)
+          << "\" texuniform=\"true\" rgba=\"" << MjcfVector(rgb[0], rgb[1], rgb[2])
+          << " 1\" specular=\"" << MjcfNumber(specular) << "\" shininess=\"0.1\"/>\n";
+      materials_[name.str()] = xml.str();
+    }
+    return name.str();
+  }
+
+  /// One geom line; `attributes` holds everything but the name and material.
+  void Geom(const std::string& name, const std::string& attributes, const std::string& material,
+            bool collides) {
+    body_ << "    <geom name=\"" << name << "\" " << attributes << " material=\"" << material
+          << "\"" << (collides ? "" : " contype=\"0\" conaffinity=\"0\" group=\"2\"") << "/>\n";
+  }
+
+  void Circle(const std::string& name, double x, double y, double radius) {
+    Footprint f;
+    f.name = name;
+    f.centre = {x, y};
+    f.radius_m = radius;
+    obstacles_.push_back(f);
+  }
+  void Rectangle(const std::string& name, const Eigen::Vector2d& centre,
+                 const Eigen::Vector2d& half_size, double yaw_rad) {
+    Footprint f;
+    f.name = name;
+    f.centre = centre;
+    f.half_size_m = half_size;
+    f.yaw_rad = yaw_rad;
+    obstacles_.push_back(f);
+  }
+
+  /// Thin boxes laid on the ground along `points` (an open polyline), between arc lengths in
+  /// `intervals`, `lateral_m` to the left of it: a track, a road, a line or a curb. Segments follow
+  /// the terrain; on flat ground straight runs are one box.
+  void Strip(const std::string& name, const std::vector<Eigen::Vector2d>& points,
+             const std::vector<std::array<double, 2>>& intervals, double lateral_m,
+             double half_width_m, double height_m, double lift_m, const std::string& material,
+             bool collides) {
+    const Route line(points);
+    const double max_piece = terrain_ ? 2.0 : 1e9;
+    int piece = 0;
+    for (const auto& [s0_raw, s1_raw] : intervals) {
+      const double s0 = std::max(0.0, s0_raw);
+      const double s1 = std::min(line.Length(), s1_raw);
+      if (s1 - s0 < 0.05) continue;
+
+      // The interval's own polyline: its ends and the route points inside it.
+      std::vector<Eigen::Vector2d> part = {line.PointAt(s0)};
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        if (line.cumulative()[i] > s0 + 1e-6 && line.cumulative()[i] < s1 - 1e-6) {
+          part.push_back(points[i]);
+        }
+      }
+      part.push_back(line.PointAt(s1));
+      if (!terrain_) part = DropStraightPoints(part);
+
+      // Boxes between consecutive points, split to follow the terrain; each is lengthened by
+      // the gap its corner would open on the outside.
+      for (std::size_t i = 0; i + 1 < part.size(); ++i) {
+        const Eigen::Vector2d a0 = part[i];
+        const Eigen::Vector2d b0 = part[i + 1];
+        const int splits = std::max(1, static_cast<int>(std::ceil((b0 - a0).norm() / max_piece)));
+        double overlap = 0.0;
+        if (i + 2 < part.size()) {
+          const Eigen::Vector2d u = (b0 - a0).normalized();
+          const Eigen::Vector2d v = (part[i + 2] - b0).normalized();
+          const double turn = std::acos(std::clamp(u.dot(v), -1.0, 1.0));
+          overlap = std::min(half_width_m + std::abs(lateral_m), 3.0) * std::tan(0.5 * turn);
+        }
+        for (int k = 0; k < splits; ++k) {
+          const Eigen::Vector2d a = a0 + (b0 - a0) * (double(k) / splits);
+          const Eigen::Vector2d b = a0 + (b0 - a0) * (double(k + 1) / splits);
+          const Eigen::Vector2d along = (b - a).normalized();
+          const Eigen::Vector2d left(-along.y(), along.x());
+          const Eigen::Vector2d mid = 0.5 * (a + b) + lateral_m * left;
+          const double extra = (k + 1 == splits) ? overlap : 0.0;
+          // On terrain, pieces overlap a little so that no seam opens between their tilts.
+          const double half_length = 0.5 * (b - a).norm() + 0.5 * extra + (terrain_ ? 0.04 : 0.0);
+          const Eigen::Vector2d centre = mid + 0.5 * extra * along;
+          // Tilt with the ground: axes along and across the slope.
+          const double dz_along = Ground(b.x(), b.y()) - Ground(a.x(), a.y());
+          const Eigen::Vector3d x_axis(b.x() - a.x(), b.y() - a.y(), dz_along);
+          const double dz_left = Ground(mid.x() + left.x(), mid.y() + left.y()) -
+                                 Ground(mid.x() - left.x(), mid.y() - left.y());
+          const Eigen::Vector3d y_axis(2 * left.x(), 2 * left.y(), dz_left);
+          const double z = Ground(centre.x(), centre.y()) + lift_m + 0.5 * height_m;
+          std::ostringstream attributes;
+          attributes << "type=\"box\" size=\""
+                     << MjcfVector(half_length, half_width_m, 0.5 * height_m) << "\" pos=\""
+                     << MjcfVector(centre.x(), centre.y(), z) << "\" xyaxes=\""
+                     << MjcfVector(x_axis.x(), x_axis.y(), x_axis.z()) << " "
+                     << MjcfVector(y_axis.x(), y_axis.y(), y_axis.z()) << "\"";
+          const std::string piece_name = name + "_" + std::to_string(piece++);
+          Geom(piece_name, attributes.str(), material, collides);
+          if (collides) {
+            Rectangle(piece_name, centre, {half_length, half_width_m},
+                      std::atan2(along.y(), along.x()));
+          }
+        }
+      }
+    }
+  }
+
+  void Object(const SceneObject& object, std::size_t index);
+
+  std::string AssetsXml(const std::filesystem::path& directory) const;
+  std::string BodyXml() const { return body_.str(); }
+  std::vector<Footprint> TakeObstacles() { return std::move(obstacles_); }
+
+ private:
+  /// A uniform draw in [0, 1) fixed by the world's seed, an object and a purpose.
+  double Hash01(std::size_t index, int purpose) const {
+    return static_cast<double>(
+               Mix(description_.seed * 0x2545F4914F6CDD1DULL + index * 7919 + purpose) >> 11) *
+           (1.0 / 9007199254740992.0);
+  }
+
+  const WorldDescription& description_;
+  const std::optional<TerrainGrid>& terrain_;
+  std::ostringstream body_;
+  std::map<std::string, std::string> materials_;
+  std::set<TextureKind> textures_;
+  std::vector<Footprint> obstacles_;
+};
+
+void Emitter::Object(const SceneObject& object, std::size_t index) {
   const std::string name = "obj_" + (object.name.empty() ? std::to_string(index) : object.name);
-  const auto& p = object.position;
+  const double x = object.position[0];
+  const double y = object.position[1];
+  const double ground = Ground(x, y);
+  const double yaw = object.yaw_deg * kDegToRad;
+  auto cylinder = [](double radius, double x0, double y0, double z0, double x1, double y1,
+                     double z1) {
+    return "type=\"cylinder\" size=\"" + MjcfNumber(radius) + "\" fromto=\"" +
+           MjcfVector(x0, y0, z0) + " " + MjcfVector(x1, y1, z1) + "\"";
+  };
+  auto box = [](const Eigen::Vector3d& half, const Eigen::Vector3d& pos, double yaw_rad) {
+    return "type=\"box\" size=\"" + MjcfVector(half.x(), half.y(), half.z()) + "\" pos=\"" +
+           MjcfVector(pos.x(), pos.y(), pos.z()) + "\" euler=\"0 0 " +
+           MjcfNumber(yaw_rad / kDegToRad) + "\"";
+  };
+  const Eigen::Vector2d forward(std::cos(yaw), std::sin(yaw));
+
   switch (object.kind) {
-    case SceneObject::Kind::kBox:
-      out << "    <geom name=\"" << name << "\" type=\"box\" size=\""
-          << MjcfVector(0.5 * object.size[0], 0.5 * object.size[1], 0.5 * object.size[2])
-          << "\" pos=\"" << MjcfVector(p[0], p[1], p[2]) << "\" euler=\"0 0 "
-          << MjcfNumber(object.yaw_deg) << "\" material=\"" << MaterialName(object.texture)
-          << "\"/>\n";
+    case Kind::kBox: {
+      const Eigen::Vector3d half(0.5 * object.size[0], 0.5 * object.size[1],
+                                 0.5 * object.size[2]);
+      Geom(name, box(half, {x, y, ground + object.position[2]}, yaw), Material(object.texture),
+           true);
+      if (object.position[2] - half.z() < 2.0) Rectangle(name, {x, y}, half.head<2>(), yaw);
       break;
-    case SceneObject::Kind::kSphere:
-      out << "    <geom name=\"" << name << "\" type=\"sphere\" size=\""
-          << MjcfNumber(object.radius_m) << "\" pos=\"" << MjcfVector(p[0], p[1], p[2])
-          << "\" material=\"" << MaterialName(object.texture) << "\"/>\n";
+    }
+    case Kind::kBuilding: {
+      // Walls sunk a little into the ground (for slopes), and a darker roof slab.
+      const Eigen::Vector3d half(0.5 * object.size[0], 0.5 * object.size[1],
+                                 0.5 * object.size[2] + 0.25);
+      Geom(name, box(half, {x, y, ground + half.z() - 0.5}, yaw), Material(object.texture), true);
+      Geom(name + "_roof",
+           box({half.x() + 0.15, half.y() + 0.15, 0.12},
+               {x, y, ground + object.size[2] - 0.25 + 0.12}, yaw),
+           Material(TextureKind::kConcrete, {0.45, 0.43, 0.42}), false);
+      Rectangle(name, {x, y}, {half.x() + 0.15, half.y() + 0.15}, yaw);
       break;
-    case SceneObject::Kind::kPole:
-      out << "    <geom name=\"" << name << "\" type=\"cylinder\" size=\""
-          << MjcfNumber(object.radius_m) << "\" fromto=\"" << MjcfVector(p[0], p[1], 0) << " "
-          << MjcfVector(p[0], p[1], object.height_m) << "\" material=\""
-          << MaterialName(object.texture) << "\"/>\n";
+    }
+    case Kind::kSphere:
+      Geom(name,
+           "type=\"sphere\" size=\"" + MjcfNumber(object.radius_m) + "\" pos=\"" +
+               MjcfVector(x, y, ground + object.position[2]) + "\"",
+           Material(object.texture), true);
+      if (object.position[2] - object.radius_m < 2.0) Circle(name, x, y, object.radius_m);
       break;
-    case SceneObject::Kind::kTree: {
-      // Trunk up to the crown's base, then a few overlapping foliage ellipsoids placed by the seed.
+    case Kind::kPole:
+      Geom(name, cylinder(object.radius_m, x, y, ground - 0.2, x, y, ground + object.height_m),
+           Material(object.texture), true);
+      Circle(name, x, y, object.radius_m);
+      break;
+    case Kind::kLamp: {
+      // Post, an arm reaching out along yaw_deg, and the lamp head at its end.
+      const double top = ground + object.height_m;
+      const Eigen::Vector2d tip = Eigen::Vector2d(x, y) + 1.4 * forward;
+      const std::string metal = Material(TextureKind::kMetal, {0.55, 0.57, 0.6});
+      Geom(name, cylinder(object.radius_m, x, y, ground - 0.2, x, y, top), metal, true);
+      Geom(name + "_arm",
+           "type=\"capsule\" size=\"0.045\" fromto=\"" + MjcfVector(x, y, top - 0.05) + " " +
+               MjcfVector(tip.x(), tip.y(), top + 0.1) + "\"",
+           metal, false);
+      Geom(name + "_head", box({0.35, 0.16, 0.08}, {tip.x(), tip.y(), top + 0.02}, yaw),
+           Material(TextureKind::kMetal, {0.3, 0.3, 0.32}), false);
+      Circle(name, x, y, object.radius_m);
+      break;
+    }
+    case Kind::kTree: {
+      // Trunk up into the crown, then overlapping foliage ellipsoids placed by the seed.
       const double crown_base = 0.45 * object.height_m;
-      out << "    <geom name=\"" << name << "_trunk\" type=\"cylinder\" size=\""
-          << MjcfNumber(object.radius_m) << "\" fromto=\"" << MjcfVector(p[0], p[1], 0) << " "
-          << MjcfVector(p[0], p[1], crown_base + 0.3 * (object.height_m - crown_base))
-          << "\" material=\"" << MaterialName(TextureKind::kBark) << "\"/>\n";
+      Geom(name + "_trunk",
+           cylinder(object.radius_m, x, y, ground - 0.2, x, y,
+                    ground + crown_base + 0.3 * (object.height_m - crown_base)),
+           Material(TextureKind::kBark), true);
+      Circle(name + "_trunk", x, y, object.radius_m);
       const double r = object.crown_radius_m;
       const double crown_mid = 0.5 * (crown_base + object.height_m);
       const double half_height = 0.5 * (object.height_m - crown_base);
+      double lowest = 1e9;
       for (int k = 0; k < 4; ++k) {
-        // Deterministic offsets from a per-tree hash.
-        const std::uint64_t h = (seed + index * 7919 + k * 104729) * 0x9e3779b97f4a7c15ULL;
-        const double a = 2.0 * std::numbers::pi * ((h >> 8) % 1000) / 1000.0;
+        const double a = 2.0 * std::numbers::pi * Hash01(index, 10 + k);
         const double d = (k == 0 ? 0.0 : 0.45 * r);
-        const double dz =
-            (k == 0 ? 0.0 : (static_cast<double>((h >> 20) % 1000) / 1000.0 - 0.5) * half_height);
+        const double dz = (k == 0 ? 0.0 : (Hash01(index, 20 + k) - 0.5) * half_height);
         const double s = (k == 0 ? 1.0 : 0.7);
-        out << "    <geom name=\"" << name << "_crown" << k
-            << "\" type=\"ellipsoid\" contype=\"0\" conaffinity=\"0\" group=\"2\" size=\""
-            << MjcfVector(s * r, s * r, s * half_height) << "\" pos=\""
-            << MjcfVector(p[0] + d * std::cos(a), p[1] + d * std::sin(a), crown_mid + dz)
-            << "\" material=\"" << MaterialName(TextureKind::kFoliage) << "\"/>\n";
+        lowest = std::min(lowest, crown_mid + dz - s * half_height);
+        Geom(name + "_crown" + std::to_string(k),
+             "type=\"ellipsoid\" size=\"" + MjcfVector(s * r, s * r, s * half_height) +
+                 "\" pos=\"" +
+                 MjcfVector(x + d * std::cos(a), y + d * std::sin(a), ground + crown_mid + dz) +
+                 "\"",
+             Material(TextureKind::kFoliage), false);
       }
+      // A crown low enough to sweep the camera counts as an obstacle.
+      if (lowest < 2.2) Circle(name + "_crown", x, y, 0.45 * r + 0.7 * r);
       break;
     }
-    case SceneObject::Kind::kFence: {
-      // Posts every 2.5 m, a top rail and a mid rail.
-      const Eigen::Vector2d a(p[0], p[1]);
+    case Kind::kBush: {
+      const double r = object.radius_m;
+      for (int k = 0; k < 3; ++k) {
+        const double a = 2.0 * std::numbers::pi * Hash01(index, 30 + k);
+        const double d = (k == 0 ? 0.0 : 0.35 * r);
+        const double s = (k == 0 ? 1.0 : 0.75);
+        Geom(name + "_" + std::to_string(k),
+             "type=\"ellipsoid\" size=\"" +
+                 MjcfVector(s * r * 0.8, s * r * 0.8, s * 0.5 * object.height_m) + "\" pos=\"" +
+                 MjcfVector(x + d * std::cos(a), y + d * std::sin(a),
+                            ground + 0.45 * object.height_m) +
+                 "\"",
+             Material(TextureKind::kFoliage, {0.85, 0.95, 0.8}), k == 0);
+      }
+      Circle(name, x, y, r);
+      break;
+    }
+    case Kind::kRock: {
+      const double r = object.radius_m;
+      const double squash = 0.5 + 0.3 * Hash01(index, 40);
+      Geom(name,
+           "type=\"ellipsoid\" size=\"" + MjcfVector(r, r * (0.7 + 0.3 * Hash01(index, 41)),
+                                                     r * squash) +
+               "\" pos=\"" + MjcfVector(x, y, ground + 0.3 * r * squash) + "\" euler=\"0 0 " +
+               MjcfNumber(360.0 * Hash01(index, 42)) + "\"",
+           Material(object.texture), true);
+      Circle(name, x, y, r);
+      break;
+    }
+    case Kind::kCar: {
+      // Body, cabin with dark windows, four wheels.
+      const std::string paint = Material(TextureKind::kMetal, object.colour, 0.5);
+      Geom(name, box({2.2, 0.9, 0.36}, {x, y, ground + 0.62}, yaw), paint, true);
+      const Eigen::Vector2d cabin = Eigen::Vector2d(x, y) - 0.25 * forward;
+      Geom(name + "_cabin", box({1.15, 0.8, 0.3}, {cabin.x(), cabin.y(), ground + 1.27}, yaw),
+           Material(TextureKind::kFacade, {0.35, 0.38, 0.45}, 0.6), false);
+      const Eigen::Vector2d side(-forward.y(), forward.x());
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Vector2d c = Eigen::Vector2d(x, y) + (k < 2 ? 1.35 : -1.35) * forward +
+                                  (k % 2 == 0 ? 0.8 : -0.8) * side;
+        const Eigen::Vector2d a = c - 0.11 * side;
+        const Eigen::Vector2d b = c + 0.11 * side;
+        Geom(name + "_wheel" + std::to_string(k),
+             cylinder(0.32, a.x(), a.y(), ground + 0.32, b.x(), b.y(), ground + 0.32),
+             Material(TextureKind::kMetal, {0.12, 0.12, 0.12}), false);
+      }
+      Rectangle(name, {x, y}, {2.25, 0.95}, yaw);
+      break;
+    }
+    case Kind::kFence: {
+      // Posts every 2.5 m, a top rail, a mid rail and a bottom wire.
+      const Eigen::Vector2d a(x, y);
       const Eigen::Vector2d b(object.to[0], object.to[1]);
       const double length = (b - a).norm();
       const int posts = static_cast<int>(std::ceil(length / 2.5)) + 1;
+      const std::string metal = Material(TextureKind::kMetal);
       for (int k = 0; k < posts; ++k) {
         const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(k) / (posts - 1));
-        out << "    <geom name=\"" << name << "_post" << k << "\" type=\"cylinder\" size=\"0.035\" "
-            << "fromto=\"" << MjcfVector(q.x(), q.y(), 0) << " "
-            << MjcfVector(q.x(), q.y(), object.height_m) << "\" material=\""
-            << MaterialName(TextureKind::kMetal) << "\"/>\n";
+        const double g = Ground(q.x(), q.y());
+        Geom(name + "_post" + std::to_string(k),
+             cylinder(0.035, q.x(), q.y(), g - 0.2, q.x(), q.y(), g + object.height_m), metal,
+             true);
       }
-      for (double h : {object.height_m - 0.02, 0.5 * object.height_m}) {
-        out << "    <geom name=\"" << name << "_rail" << MjcfNumber(h) << "\" type=\"capsule\" "
-            << "size=\"0.02\" contype=\"0\" conaffinity=\"0\" group=\"2\" fromto=\""
-            << MjcfVector(a.x(), a.y(), h) << " " << MjcfVector(b.x(), b.y(), h) << "\" material=\""
-            << MaterialName(TextureKind::kMetal) << "\"/>\n";
+      for (double h : {object.height_m - 0.02, 0.5 * object.height_m, 0.1}) {
+        Geom(name + "_rail" + MjcfNumber(h),
+             "type=\"capsule\" size=\"0.02\" fromto=\"" +
+                 MjcfVector(a.x(), a.y(), Ground(a.x(), a.y()) + h) + " " +
+                 MjcfVector(b.x(), b.y(), Ground(b.x(), b.y()) + h) + "\"",
+             metal, false);
       }
+      Rectangle(name, 0.5 * (a + b), {0.5 * length, 0.05},
+                std::atan2(b.y() - a.y(), b.x() - a.x()));
+      break;
+    }
+    case Kind::kTallGrass: {
+      // Tufts: thin upright blades of grass in random directions, visual only (drivable).
+      const double area = std::numbers::pi * object.radius_m * object.radius_m;
+      const int tufts = std::min(400, static_cast<int>(std::lround(area * object.density_per_m2)));
+      const std::string grass = Material(TextureKind::kGrass, {1.0, 0.95, 0.6});
+      for (int k = 0; k < tufts; ++k) {
+        const double angle = 2.0 * std::numbers::pi * Hash01(index, 1000 + 3 * k);
+        const double dist = object.radius_m * std::sqrt(Hash01(index, 1001 + 3 * k));
+        const double h = object.height_m * (0.6 + 0.6 * Hash01(index, 1002 + 3 * k));
+        const double px = x + dist * std::cos(angle);
+        const double py = y + dist * std::sin(angle);
+        Geom(name + "_" + std::to_string(k),
+             box({0.22, 0.012, 0.5 * h}, {px, py, Ground(px, py) + 0.5 * h - 0.05},
+                 7.0 * angle),
+             grass, false);
+      }
+      break;
+    }
+    case Kind::kRoad: {
+      // Paving, then lines on it, then curbs beside it (with gaps for driveways).
+      const std::vector<Eigen::Vector2d> points =
+          SmoothRoute(object.points, object.closed,
+                      object.corner_radius_m < 0 ? 1.5 * object.width_m : object.corner_radius_m,
+                      1.0);
+      const double length = Route(points).Length();
+      const double half = 0.5 * object.width_m;
+      Strip(name, points, {{0, length}}, 0.0, half, 0.02, 0.0, Material(object.texture), false);
+      const std::string white = Material(TextureKind::kPaint, {0.95, 0.95, 0.92});
+      const std::string yellow = Material(TextureKind::kPaint, {0.95, 0.78, 0.2});
+      if (object.centre_line) {
+        std::vector<std::array<double, 2>> dashes = {{0, length}};
+        if (object.dashed) {
+          dashes.clear();
+          for (double s = 0; s < length; s += 9.0) dashes.push_back({s, s + 3.0});
+        }
+        Strip(name + "_centre", points, dashes, 0.0, 0.06, 0.01, 0.02, yellow, false);
+      }
+      if (object.edge_lines) {
+        for (double side : {-1.0, 1.0}) {
+          Strip(name + (side < 0 ? "_edge_r" : "_edge_l"), points, {{0, length}},
+                side * (half - 0.35), 0.07, 0.01, 0.02, white, false);
+        }
+      }
+      if (object.curbs) {
+        std::vector<std::array<double, 2>> kept;
+        double from = 0.0;
+        std::vector<std::array<double, 2>> gaps = object.curb_gaps_m;
+        std::sort(gaps.begin(), gaps.end());
+        for (const auto& gap : gaps) {
+          if (gap[0] > from) kept.push_back({from, gap[0]});
+          from = std::max(from, gap[1]);
+        }
+        if (from < length) kept.push_back({from, length});
+        const std::string concrete = Material(TextureKind::kConcrete, {0.85, 0.85, 0.85});
+        for (double side : {-1.0, 1.0}) {
+          Strip(name + (side < 0 ? "_curb_r" : "_curb_l"), points, kept, side * (half + 0.1), 0.1,
+                0.15, -0.01, concrete, true);
+        }
+      }
+      break;
+    }
+    case Kind::kMarking: {
+      const Route line(object.points);
+      std::vector<std::array<double, 2>> dashes = {{0, line.Length()}};
+      if (object.dashed) {
+        dashes.clear();
+        for (double s = 0; s < line.Length(); s += 1.2) dashes.push_back({s, s + 0.6});
+      }
+      Strip(name, object.points, dashes, 0.0, 0.5 * object.width_m, 0.01, 0.025,
+            Material(TextureKind::kPaint, object.colour), false);
       break;
     }
   }
 }
 
-}  // namespace
-
-Route::Route(std::vector<Eigen::Vector2d> points) : points_(std::move(points)) {
-  if (points_.size() < 2) throw InputError("route: needs at least two points");
-  cumulative_.push_back(0.0);
-  for (std::size_t i = 1; i < points_.size(); ++i) {
-    const double step = (points_[i] - points_[i - 1]).norm();
-    if (step < 1e-6) {
-      throw InputError("route: points " + std::to_string(i - 1) + " and " + std::to_string(i) +
-                       " coincide");
-    }
-    cumulative_.push_back(cumulative_.back() + step);
-  }
-}
-
-std::size_t Route::SegmentAt(double distance_m) const {
-  const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), distance_m);
-  const auto index = static_cast<std::size_t>(std::distance(cumulative_.begin(), it));
-  return std::clamp<std::size_t>(index, 1, points_.size() - 1) - 1;
-}
-
-Eigen::Vector2d Route::PointAt(double distance_m) const {
-  const double s = std::clamp(distance_m, 0.0, Length());
-  const std::size_t i = SegmentAt(s);
-  const double t = (s - cumulative_[i]) / (cumulative_[i + 1] - cumulative_[i]);
-  return points_[i] + t * (points_[i + 1] - points_[i]);
-}
-
-double Route::HeadingAt(double distance_m) const {
-  const std::size_t i = SegmentAt(std::clamp(distance_m, 0.0, Length()));
-  const Eigen::Vector2d d = points_[i + 1] - points_[i];
-  return std::atan2(d.y(), d.x());
-}
-
-WorldDescription LoadWorldDescription(const std::filesystem::path& file) {
-  yaml::MapReader root(yaml::LoadFile(file), file.string(), "");
-  WorldDescription world;
-
-  // Top-level fields.
-  root.Required("name", world.name);
-  int seed = 1;
-  root.Optional("seed", seed);
-  root.Check(seed >= 0, "seed", "a non-negative integer");
-  world.seed = static_cast<std::uint64_t>(seed);
-  root.Optional("extent_m", world.extent_m);
-  root.Check(world.extent_m >= 5 && world.extent_m <= 5000, "extent_m", "in [5, 5000] m");
-  root.Optional("texture_size_px", world.texture_size_px);
-  root.Check(world.texture_size_px >= 64 && world.texture_size_px <= 2048, "texture_size_px",
-             "in [64, 2048]");
-
-  // Ground.
-  yaml::MapReader ground = root.Child("ground");
-  ground.Optional("size_m", world.ground_size_m);
-  ground.Check(world.ground_size_m[0] >= 1 && world.ground_size_m[1] >= 1, "size_m",
-               "two lengths >= 1 m");
-  world.ground_texture = ReadTexture(ground, "texture", world.ground_texture);
-  ground.Optional("tile_m", world.ground_tile_m);
-  ground.Check(world.ground_tile_m > 0.05 && world.ground_tile_m < 100, "tile_m",
-               "in (0.05, 100) m");
-  ground.Finish();
-
-  // Route.
-  std::vector<std::array<double, 2>> route;
-  root.Required("route", route);
-  root.Check(route.size() >= 2, "route", "a list of at least two [x, y] points");
-  for (const auto& p : route) world.route.emplace_back(p[0], p[1]);
-  try {
-    Route check(world.route);
-  } catch (const InputError& e) {
-    root.Fail("route", std::string("is not a valid path: ") + e.what());
-  }
-
-  // Objects.
-  for (yaml::MapReader& object : root.ChildList("objects")) {
-    world.objects.push_back(ReadObject(object));
-  }
-  root.Finish();
-  return world;
-}
-
-std::filesystem::path ShippedWorldsDir() {
-  if (const char* dir = std::getenv("VTRB_WORLDS_DIR"); dir != nullptr && *dir != '\0') return dir;
-  return VTRB_SHIPPED_WORLDS_DIR;
-}
-
-std::filesystem::path ResolveWorldFile(const std::string& name_or_file) {
-  // A path: anything with a directory part or a YAML extension.
-  const std::filesystem::path as_path(name_or_file);
-  const bool looks_like_file = name_or_file.find('/') != std::string::npos ||
-                               as_path.extension() == ".yaml" || as_path.extension() == ".yml";
-  if (looks_like_file) {
-    if (!std::filesystem::is_regular_file(as_path)) {
-      throw InputError(name_or_file + ": world file not found");
-    }
-    return as_path;
-  }
-
-  // A name: one of the shipped worlds.
-  const std::filesystem::path shipped = ShippedWorldsDir() / (name_or_file + ".yaml");
-  if (std::filesystem::is_regular_file(shipped)) return shipped;
-  std::vector<std::string> names;
-  std::error_code error;
-  for (const auto& entry : std::filesystem::directory_iterator(ShippedWorldsDir(), error)) {
-    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
-  }
-  std::sort(names.begin(), names.end());
-  std::string known;
-  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("unknown world '" + name_or_file + "' (shipped worlds: " + known + ")");
-}
-
-GeneratedWorld GenerateWorld(const WorldDescription& description,
-                             const std::filesystem::path& directory) {
-  // Textures used by the world: the ground's, the objects', and those trees and fences always use.
-  std::vector<TextureKind> used = {description.ground_texture, TextureKind::kGravel};
-  for (const SceneObject& object : description.objects) {
-    used.push_back(object.texture);
-    if (object.kind == SceneObject::Kind::kTree) {
-      used.push_back(TextureKind::kBark);
-      used.push_back(TextureKind::kFoliage);
-    }
-  }
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-
-  // Write each texture as PNG (deterministic encoder settings) and declare it with its material.
+std::string Emitter::AssetsXml(const std::filesystem::path& directory) const {
+  // Each texture as PNG (deterministic encoder settings), then the materials that use them.
   std::filesystem::create_directories(directory / "textures");
   std::ostringstream assets;
-  for (TextureKind kind : used) {
-    const robot::RgbImage image = MakeTexture(kind, description.texture_size_px, description.seed);
+  for (TextureKind kind : textures_) {
+    const robot::RgbImage image = MakeTexture(kind, description_.texture_size_px, description_.seed);
     cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.pixels.data()));
     cv::Mat bgr;
     cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
@@ -338,49 +493,150 @@ GeneratedWorld GenerateWorld(const WorldDescription& description,
     const std::string file = "textures/" + std::string(TextureName(kind)) + ".png";
     WriteFileAtomically(directory / file,
                         std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-    const double tile =
-        kind == description.ground_texture ? description.ground_tile_m : TileMetres(kind);
     assets << "    <texture name=\"tex_" << TextureName(kind) << "\" type=\"2d\" file=\"" << file
-           << "\"/>\n"
-           << "    <material name=\"" << MaterialName(kind) << "\" texture=\"tex_"
-           << TextureName(kind) << "\" texrepeat=\"" << MjcfNumber(1.0 / tile) << " "
-           << MjcfNumber(1.0 / tile)
-           << "\" texuniform=\"true\" specular=\"0.05\" shininess=\"0.05\"/>\n";
+           << "\"/>\n";
+  }
+  for (const auto& [name, xml] : materials_) assets << xml;
+  return assets.str();
+}
+
+}  // namespace
+
+double Footprint::DistanceTo(const Eigen::Vector2d& point) const {
+  if (radius_m > 0.0) return (point - centre).norm() - radius_m;
+  // The point in the rectangle's frame, folded into its first quadrant.
+  const Eigen::Vector2d d = point - centre;
+  const double c = std::cos(yaw_rad);
+  const double s = std::sin(yaw_rad);
+  const Eigen::Vector2d q(std::abs(c * d.x() + s * d.y()) - half_size_m.x(),
+                          std::abs(-s * d.x() + c * d.y()) - half_size_m.y());
+  return q.cwiseMax(0.0).norm() + std::min(std::max(q.x(), q.y()), 0.0);
+}
+
+double GeneratedWorld::GroundHeight(double x, double y) const {
+  return terrain ? terrain->HeightAt(x, y) : 0.0;
+}
+
+std::vector<SceneObject> ExpandObjects(const WorldDescription& description) {
+  std::vector<SceneObject> objects = description.objects;
+  const std::vector<Eigen::Vector2d> route = SmoothRoute(
+      description.route.points, description.route.closed, description.route.corner_radius_m, 0.5);
+  std::vector<Eigen::Vector2d> placed;
+  for (std::size_t g = 0; g < description.generators.size(); ++g) {
+    const ObjectGenerator& generator = description.generators[g];
+    Draw draw(Mix(description.seed * 1000003ULL + g));
+
+    // One object from the prototype at (x, y), with the generator's random size and yaw.
+    auto make = [&](const Eigen::Vector2d& xy, double yaw_deg) {
+      SceneObject object = generator.prototype;
+      const double scale = draw.Uniform(generator.scale[0], generator.scale[1]);
+      object.position[0] = xy.x();
+      object.position[1] = xy.y();
+      object.height_m *= scale;
+      object.radius_m *= scale;
+      object.crown_radius_m *= scale;
+      for (double& s : object.size) s *= scale;
+      for (Eigen::Vector2d& p : object.points) p += xy;
+      object.yaw_deg = yaw_deg + draw.Uniform(-1, 1) * generator.yaw_jitter_deg;
+      if (!object.name.empty()) object.name += "_" + std::to_string(objects.size());
+      objects.push_back(object);
+      placed.push_back(xy);
+    };
+
+    if (generator.layout == ObjectGenerator::Layout::kScatter) {
+      // Rejection sampling: away from the route and from everything placed so far.
+      const auto& r = generator.region;
+      int made = 0;
+      for (int attempt = 0; attempt < 50 * generator.count && made < generator.count; ++attempt) {
+        const Eigen::Vector2d xy(draw.Uniform(r[0], r[2]), draw.Uniform(r[1], r[3]));
+        if (DistanceToPolyline(route, xy) < generator.route_clearance_m) continue;
+        if (std::ranges::any_of(placed, [&](const Eigen::Vector2d& p) {
+              return (p - xy).norm() < generator.min_spacing_m;
+            })) {
+          continue;
+        }
+        make(xy, generator.prototype.yaw_deg + draw.Uniform(0, 360));
+        ++made;
+      }
+    } else {
+      // A row of places, some left empty, each jittered.
+      const Eigen::Vector2d from(generator.from[0], generator.from[1]);
+      const Eigen::Vector2d to(generator.to[0], generator.to[1]);
+      const int places = static_cast<int>(std::floor((to - from).norm() / generator.spacing_m)) + 1;
+      const double row_yaw = std::atan2(to.y() - from.y(), to.x() - from.x()) / kDegToRad;
+      for (int k = 0; k < places; ++k) {
+        const Eigen::Vector2d at =
+            places == 1 ? from : from + (to - from).normalized() * (k * generator.spacing_m);
+        const double keep = draw.Uniform(0, 1);
+        const Eigen::Vector2d jitter(draw.Uniform(-1, 1), draw.Uniform(-1, 1));
+        if (keep >= generator.fill) continue;
+        make(at + generator.jitter_m * jitter, row_yaw + generator.prototype.yaw_deg);
+      }
+    }
+  }
+  return objects;
+}
+
+GeneratedWorld GenerateWorld(const WorldDescription& description,
+                             const std::filesystem::path& directory) {
+  std::filesystem::create_directories(directory);
+
+  // Terrain, when the ground is not flat.
+  std::optional<TerrainGrid> terrain;
+  if (!description.terrain.flat()) {
+    terrain.emplace(description.terrain,
+                    Eigen::Vector2d(description.ground_size_m[0], description.ground_size_m[1]),
+                    description.seed);
+    terrain->WriteMujocoHeightfield(directory / "terrain.bin");
+  }
+  Emitter emit(description, terrain);
+
+  // Ground: a plane (below the heightfield, if any, to fill the view past its edge), finely
+  // gridded so that per-vertex lighting (headlights) shows on it.
+  std::ostringstream ground;
+  const std::string ground_material = emit.Material(description.ground_texture);
+  const double plane_z = terrain ? terrain->min_height() - 0.05 : 0.0;
+  ground << "    <geom name=\"ground\" type=\"plane\" size=\""
+         << MjcfVector(terrain ? 2.0 * description.ground_size_m[0] : 0.5 * description.ground_size_m[0],
+                       terrain ? 2.0 * description.ground_size_m[1] : 0.5 * description.ground_size_m[1],
+                       1.0)
+         << "\" pos=\"0 0 " << MjcfNumber(plane_z) << "\" material=\"" << ground_material
+         << "\" condim=\"3\" friction=\"0.5 0.005 0.0001\"/>\n";
+  std::string hfield_asset;
+  if (terrain) {
+    ground << "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\"0 0 "
+           << MjcfNumber(terrain->min_height()) << "\" material=\"" << ground_material
+           << "\" condim=\"3\" friction=\"0.5 0.005 0.0001\"/>\n";
+    hfield_asset = "    <hfield name=\"terrain\" file=\"terrain.bin\" size=\"" +
+                   MjcfVector(0.5 * description.ground_size_m[0],
+                              0.5 * description.ground_size_m[1],
+                              std::max(terrain->max_height() - terrain->min_height(), 1e-3)) +
+                   " 0.5\"/>\n";
   }
 
-  // Ground plane, finely gridded so that per-vertex lighting (spotlights) shows on it.
-  std::ostringstream body;
-  body << "    <geom name=\"ground\" type=\"plane\" size=\""
-       << MjcfVector(0.5 * description.ground_size_m[0], 0.5 * description.ground_size_m[1], 1.0)
-       << "\" material=\"" << MaterialName(description.ground_texture)
-       << "\" condim=\"3\" friction=\"0.5 0.005 0.0001\"/>\n";
-
-  // The route as a gravel track: thin visual-only strips with discs at the joints.
-  const Route route(description.route);
-  const double track_half_width = 1.1;
-  for (std::size_t i = 0; i + 1 < route.points().size(); ++i) {
-    const Eigen::Vector2d a = route.points()[i];
-    const Eigen::Vector2d b = route.points()[i + 1];
-    const Eigen::Vector2d mid = 0.5 * (a + b);
-    const double yaw = std::atan2(b.y() - a.y(), b.x() - a.x()) * 180.0 / std::numbers::pi;
-    body << "    <geom name=\"track" << i
-         << "\" type=\"box\" contype=\"0\" conaffinity=\"0\" group=\"2\" size=\""
-         << MjcfVector(0.5 * (b - a).norm(), track_half_width, 0.008) << "\" pos=\""
-         << MjcfVector(mid.x(), mid.y(), 0.0) << "\" euler=\"0 0 " << MjcfNumber(yaw)
-         << "\" material=\"" << MaterialName(TextureKind::kGravel) << "\"/>\n";
+  // The route as a track laid on the ground.
+  const RouteDescription& r = description.route;
+  const Route route(SmoothRoute(r.points, r.closed, r.corner_radius_m, 0.5));
+  std::ostringstream unused;
+  if (r.surface) {
+    emit.Strip("track", route.points(), {{0, route.Length()}}, 0.0, 0.5 * r.width_m, 0.016, -0.008,
+               emit.Material(*r.surface), false);
   }
 
-  // Objects.
-  for (std::size_t i = 0; i < description.objects.size(); ++i) {
-    EmitObject(description.objects[i], i, description.seed, body);
-  }
+  // Objects, the described ones and the generated ones.
+  const std::vector<SceneObject> objects = ExpandObjects(description);
+  for (std::size_t i = 0; i < objects.size(); ++i) emit.Object(objects[i], i);
 
   return GeneratedWorld{.name = description.name,
                         .directory = directory,
-                        .assets_xml = assets.str(),
-                        .worldbody_xml = body.str(),
+                        .assets_xml = hfield_asset + emit.AssetsXml(directory),
+                        .worldbody_xml = ground.str() + emit.BodyXml(),
                         .extent_m = description.extent_m,
-                        .route = route};
+                        .route = route,
+                        .route_closed = r.closed,
+                        .terrain = std::move(terrain),
+                        .obstacles = emit.TakeObstacles(),
+                        .object_count = objects.size()};
 }
 
 }  // namespace vtrb::scenes

@@ -72,7 +72,7 @@ TEST(Cli, MalformedWorldFileIsExitTwoWithFileLineAndField) {
   const auto dir = TempDir("malformed");
   const auto world = dir / "broken.yaml";
   std::ofstream(world)
-      << "name: broken\nroute: [[0, 0], [10, 0]]\nobjects:\n  - {kind: box, size: [1, 1]}\n";
+      << "name: broken\nroute: {points: [[0, 0], [10, 0]]}\nobjects:\n  - {kind: box, size: [1, 1]}\n";
   const auto out = dir / "out";
   const Result r =
       RunCli("render --scene " + world.string() + " --time 12:00 --out " + out.string());

@@ -40,7 +40,7 @@ std::string LoadError(const std::string& yaml) {
   return "";
 }
 
-constexpr const char* kMinimal = "name: tiny\nroute: [[0, 0], [10, 0]]\n";
+constexpr const char* kMinimal = "name: tiny\nroute: {points: [[0, 0], [10, 0]]}\n";
 
 TEST(Route, LengthPointsAndHeadings) {
   const Route route({{0, 0}, {10, 0}, {10, 5}});
@@ -58,7 +58,7 @@ TEST(WorldDescription, ShippedProvingGroundLoads) {
   const WorldDescription world = LoadWorldDescription(ResolveWorldFile("proving_ground"));
   EXPECT_EQ(world.name, "proving_ground");
   EXPECT_GE(world.objects.size(), 10u);
-  EXPECT_GT(Route(world.route).Length(), 150.0);
+  EXPECT_GT(Route(SmoothRoute(world.route.points, false, 4.0, 0.5)).Length(), 150.0);
 }
 
 TEST(WorldDescription, UnknownNameListsTheShippedWorlds) {

@@ -1,0 +1,365 @@
+// Reading world descriptions from YAML, and finding the shipped worlds.
+#include <algorithm>
+#include <cstdlib>
+#include <map>
+
+#include "robot/input_error.h"
+#include "robot/mjcf_text.h"
+#include "scenes/world.h"
+#include "scenes/yaml_reader.h"
+
+#ifndef VTRB_SHIPPED_WORLDS_DIR
+#error "VTRB_SHIPPED_WORLDS_DIR must name the scenes/worlds directory"
+#endif
+
+namespace vtrb::scenes {
+namespace {
+
+using Kind = SceneObject::Kind;
+
+/// Every object kind with its YAML name: the one place that pairs them.
+const std::vector<std::pair<Kind, std::string>>& KindNames() {
+  static const std::vector<std::pair<Kind, std::string>> names = {
+      {Kind::kBox, "box"},         {Kind::kBuilding, "building"},
+      {Kind::kPole, "pole"},       {Kind::kLamp, "lamp"},
+      {Kind::kTree, "tree"},       {Kind::kBush, "bush"},
+      {Kind::kRock, "rock"},       {Kind::kCar, "car"},
+      {Kind::kFence, "fence"},     {Kind::kSphere, "sphere"},
+      {Kind::kTallGrass, "tall_grass"}, {Kind::kRoad, "road"},
+      {Kind::kMarking, "marking"}};
+  return names;
+}
+
+/// Reads a texture name; an error lists the allowed names.
+TextureKind ReadTexture(yaml::MapReader& map, const std::string& key, TextureKind fallback) {
+  std::string name;
+  if (!map.Optional(key, name)) return fallback;
+  const auto kind = TextureFromName(name);
+  std::string allowed = "one of";
+  for (TextureKind k : AllTextureKinds()) allowed += " " + std::string(TextureName(k));
+  map.Check(kind.has_value(), key, allowed);
+  return *kind;
+}
+
+void ReadRange(yaml::MapReader& map, const std::string& key, double& value, double lo, double hi,
+               const std::string& unit) {
+  map.Optional(key, value);
+  map.Check(value > lo && value < hi, key,
+            "in (" + MjcfNumber(lo) + ", " + MjcfNumber(hi) + ")" + unit);
+}
+
+std::vector<Eigen::Vector2d> ReadPoints(yaml::MapReader& map, const std::string& key,
+                                        std::size_t min_points) {
+  std::vector<std::array<double, 2>> raw;
+  map.Required(key, raw);
+  map.Check(raw.size() >= min_points, key,
+            "a list of at least " + std::to_string(min_points) + " [x, y] points");
+  std::vector<Eigen::Vector2d> points;
+  for (const auto& p : raw) points.emplace_back(p[0], p[1]);
+  return points;
+}
+
+void ReadColour(yaml::MapReader& map, std::array<double, 3>& colour) {
+  map.Optional("colour", colour);
+  map.Check(std::ranges::all_of(colour, [](double c) { return c >= 0 && c <= 1; }), "colour",
+            "three values in [0, 1]");
+}
+
+/// Reads one object. A `prototype` (of a generator) has no position: the generator places it.
+SceneObject ReadObject(yaml::MapReader& map, bool prototype) {
+  SceneObject object;
+  std::string kind;
+  map.Required("kind", kind);
+  map.Optional("name", object.name);
+  std::string allowed = "one of";
+  bool found = false;
+  for (const auto& [k, name] : KindNames()) {
+    allowed += " " + name;
+    if (name == kind) {
+      object.kind = k;
+      found = true;
+    }
+  }
+  map.Check(found, "kind", allowed);
+  auto read_xy = [&] {
+    if (prototype) return;
+    std::array<double, 2> xy{};
+    map.Required("position", xy);
+    object.position = {xy[0], xy[1], 0.0};
+  };
+
+  // Each kind reads only its own fields, so a field of another kind is reported as unknown.
+  switch (object.kind) {
+    case Kind::kBox:
+      if (!prototype) map.Required("position", object.position);
+      map.Required("size", object.size);
+      map.Optional("yaw_deg", object.yaw_deg);
+      map.Check(std::ranges::all_of(object.size, [](double s) { return s > 0 && s < 500; }), "size",
+                "three lengths in (0, 500) m");
+      object.texture = ReadTexture(map, "texture", TextureKind::kConcrete);
+      break;
+    case Kind::kBuilding:
+      read_xy();
+      map.Required("size", object.size);
+      map.Optional("yaw_deg", object.yaw_deg);
+      map.Check(std::ranges::all_of(object.size, [](double s) { return s > 1 && s < 500; }), "size",
+                "three lengths in (1, 500) m");
+      object.texture = ReadTexture(map, "texture", TextureKind::kFacade);
+      break;
+    case Kind::kSphere:
+      if (!prototype) map.Required("position", object.position);
+      map.Required("radius_m", object.radius_m);
+      map.Check(object.radius_m > 0 && object.radius_m < 100, "radius_m", "in (0, 100) m");
+      object.texture = ReadTexture(map, "texture", TextureKind::kMetal);
+      break;
+    case Kind::kPole:
+      read_xy();
+      ReadRange(map, "height_m", object.height_m, 0, 100, " m");
+      ReadRange(map, "radius_m", object.radius_m, 0, 5, " m");
+      object.texture = ReadTexture(map, "texture", TextureKind::kMetal);
+      break;
+    case Kind::kLamp:
+      read_xy();
+      object.height_m = 6.0;
+      object.radius_m = 0.09;
+      ReadRange(map, "height_m", object.height_m, 2, 30, " m");
+      map.Optional("yaw_deg", object.yaw_deg);
+      object.texture = TextureKind::kMetal;
+      break;
+    case Kind::kTree:
+      read_xy();
+      object.height_m = 7.0;
+      object.radius_m = 0.2;
+      ReadRange(map, "height_m", object.height_m, 1, 60, " m");
+      ReadRange(map, "trunk_radius_m", object.radius_m, 0.02, 3, " m");
+      ReadRange(map, "crown_radius_m", object.crown_radius_m, 0.2, 20, " m");
+      object.texture = TextureKind::kBark;
+      break;
+    case Kind::kBush:
+      read_xy();
+      object.radius_m = 0.8;
+      object.height_m = 1.0;
+      ReadRange(map, "radius_m", object.radius_m, 0.1, 10, " m");
+      ReadRange(map, "height_m", object.height_m, 0.1, 6, " m");
+      object.texture = TextureKind::kFoliage;
+      break;
+    case Kind::kRock:
+      read_xy();
+      object.radius_m = 0.6;
+      ReadRange(map, "radius_m", object.radius_m, 0.05, 10, " m");
+      object.texture = ReadTexture(map, "texture", TextureKind::kStone);
+      break;
+    case Kind::kCar:
+      read_xy();
+      map.Optional("yaw_deg", object.yaw_deg);
+      ReadColour(map, object.colour);
+      object.texture = TextureKind::kMetal;
+      break;
+    case Kind::kFence: {
+      std::array<double, 2> from{};
+      map.Required("from", from);
+      map.Required("to", object.to);
+      object.position = {from[0], from[1], 0.0};
+      object.height_m = 1.8;
+      ReadRange(map, "height_m", object.height_m, 0.2, 10, " m");
+      map.Check(std::hypot(object.to[0] - from[0], object.to[1] - from[1]) > 0.5, "to",
+                "at least 0.5 m from 'from'");
+      object.texture = TextureKind::kMetal;
+      break;
+    }
+    case Kind::kTallGrass:
+      read_xy();
+      object.radius_m = 3.0;
+      object.height_m = 0.8;
+      ReadRange(map, "radius_m", object.radius_m, 0.2, 30, " m");
+      ReadRange(map, "height_m", object.height_m, 0.1, 3, " m");
+      ReadRange(map, "density_per_m2", object.density_per_m2, 0, 20, " per m^2");
+      object.texture = TextureKind::kGrass;
+      break;
+    case Kind::kRoad:
+      object.points = ReadPoints(map, "points", 2);
+      ReadRange(map, "width_m", object.width_m, 1, 50, " m");
+      map.Optional("corner_radius_m", object.corner_radius_m);
+      map.Check(object.corner_radius_m <= 200, "corner_radius_m", "at most 200 m");
+      map.Optional("closed", object.closed);
+      map.Optional("centre_line", object.centre_line);
+      map.Optional("dashed", object.dashed);
+      map.Optional("edge_lines", object.edge_lines);
+      map.Optional("curbs", object.curbs);
+      map.Optional("curb_gaps_m", object.curb_gaps_m);
+      map.Check(std::ranges::all_of(object.curb_gaps_m, [](const auto& g) { return g[1] > g[0]; }),
+                "curb_gaps_m", "a list of [from, to] arc lengths with to > from");
+      object.texture = ReadTexture(map, "texture", TextureKind::kAsphalt);
+      break;
+    case Kind::kMarking:
+      object.points = ReadPoints(map, "points", 2);
+      object.width_m = 0.12;
+      object.colour = {0.92, 0.92, 0.88};
+      ReadRange(map, "width_m", object.width_m, 0.01, 5, " m");
+      map.Optional("dashed", object.dashed);
+      ReadColour(map, object.colour);
+      object.texture = TextureKind::kPaint;
+      break;
+  }
+  if (prototype) {
+    map.Check(object.kind != Kind::kRoad && object.kind != Kind::kFence, "kind",
+              "an object a generator can place (not a road or a fence)");
+  }
+  map.Finish();
+  return object;
+}
+
+ObjectGenerator ReadGenerator(yaml::MapReader& map) {
+  ObjectGenerator generator;
+  std::string layout;
+  map.Required("layout", layout);
+  map.Check(layout == "scatter" || layout == "row", "layout", "scatter or row");
+  generator.layout =
+      layout == "scatter" ? ObjectGenerator::Layout::kScatter : ObjectGenerator::Layout::kRow;
+  yaml::MapReader object = map.Child("object", true);
+  generator.prototype = ReadObject(object, true);
+  if (generator.layout == ObjectGenerator::Layout::kScatter) {
+    map.Required("count", generator.count);
+    map.Check(generator.count >= 0 && generator.count <= 5000, "count", "in [0, 5000]");
+    map.Required("region", generator.region);
+    map.Check(generator.region[2] > generator.region[0] && generator.region[3] > generator.region[1],
+              "region", "[x_min, y_min, x_max, y_max] with max > min");
+    map.Optional("route_clearance_m", generator.route_clearance_m);
+    map.Check(generator.route_clearance_m >= 0, "route_clearance_m", ">= 0 m");
+    map.Optional("min_spacing_m", generator.min_spacing_m);
+    map.Check(generator.min_spacing_m >= 0, "min_spacing_m", ">= 0 m");
+  } else {
+    map.Required("from", generator.from);
+    map.Required("to", generator.to);
+    map.Required("spacing_m", generator.spacing_m);
+    map.Check(generator.spacing_m > 0.1, "spacing_m", "> 0.1 m");
+    map.Optional("fill", generator.fill);
+    map.Check(generator.fill >= 0 && generator.fill <= 1, "fill", "in [0, 1]");
+  }
+  map.Optional("jitter_m", generator.jitter_m);
+  map.Check(generator.jitter_m >= 0 && generator.jitter_m < 50, "jitter_m", "in [0, 50) m");
+  map.Optional("scale", generator.scale);
+  map.Check(generator.scale[0] > 0.05 && generator.scale[1] >= generator.scale[0] &&
+                generator.scale[1] < 20,
+            "scale", "[min, max] factors with 0.05 < min <= max < 20");
+  map.Optional("yaw_jitter_deg", generator.yaw_jitter_deg);
+  map.Finish();
+  return generator;
+}
+
+}  // namespace
+
+WorldDescription LoadWorldDescription(const std::filesystem::path& file) {
+  yaml::MapReader root(yaml::LoadFile(file), file.string(), "");
+  WorldDescription world;
+
+  // Top-level fields.
+  root.Required("name", world.name);
+  int seed = 1;
+  root.Optional("seed", seed);
+  root.Check(seed >= 0, "seed", "a non-negative integer");
+  world.seed = static_cast<std::uint64_t>(seed);
+  root.Optional("extent_m", world.extent_m);
+  root.Check(world.extent_m >= 5 && world.extent_m <= 5000, "extent_m", "in [5, 5000] m");
+  root.Optional("texture_size_px", world.texture_size_px);
+  root.Check(world.texture_size_px >= 64 && world.texture_size_px <= 2048, "texture_size_px",
+             "in [64, 2048]");
+
+  // Ground and terrain.
+  yaml::MapReader ground = root.Child("ground");
+  ground.Optional("size_m", world.ground_size_m);
+  ground.Check(world.ground_size_m[0] >= 1 && world.ground_size_m[1] >= 1 &&
+                   world.ground_size_m[0] <= 5000 && world.ground_size_m[1] <= 5000,
+               "size_m", "two lengths in [1, 5000] m");
+  world.ground_texture = ReadTexture(ground, "texture", world.ground_texture);
+  ground.Optional("tile_m", world.ground_tile_m);
+  ground.Check(world.ground_tile_m > 0.05 && world.ground_tile_m < 100, "tile_m",
+               "in (0.05, 100) m");
+  yaml::MapReader terrain = ground.Child("terrain");
+  TerrainDescription& t = world.terrain;
+  terrain.Optional("amplitude_m", t.amplitude_m);
+  terrain.Check(t.amplitude_m >= 0 && t.amplitude_m <= 50, "amplitude_m", "in [0, 50] m");
+  ReadRange(terrain, "wavelength_m", t.wavelength_m, 1, 1000, " m");
+  ReadRange(terrain, "resolution_m", t.resolution_m, 0.05, 10, " m");
+  terrain.Optional("octaves", t.octaves);
+  terrain.Check(t.octaves >= 1 && t.octaves <= 6, "octaves", "in [1, 6]");
+  terrain.Finish();
+  if (!t.flat()) {
+    const double cells = (world.ground_size_m[0] / t.resolution_m + 1) *
+                         (world.ground_size_m[1] / t.resolution_m + 1);
+    ground.Check(cells <= 4e6, "terrain", "at most 4 million grid points (size / resolution)");
+  }
+  ground.Finish();
+
+  // Route.
+  yaml::MapReader route = root.Child("route", true);
+  RouteDescription& r = world.route;
+  r.points = ReadPoints(route, "points", 2);
+  route.Optional("closed", r.closed);
+  route.Optional("corner_radius_m", r.corner_radius_m);
+  route.Check(r.corner_radius_m >= 0 && r.corner_radius_m <= 100, "corner_radius_m",
+              "in [0, 100] m");
+  ReadRange(route, "width_m", r.width_m, 0.5, 20, " m");
+  if (route.Has("surface")) {
+    std::string surface;
+    route.Required("surface", surface);
+    if (surface == "none") {
+      r.surface.reset();
+    } else {
+      r.surface = ReadTexture(route, "surface", TextureKind::kGravel);
+    }
+  }
+  try {
+    Route check(SmoothRoute(r.points, r.closed, r.corner_radius_m, 0.5));
+  } catch (const InputError& e) {
+    route.Fail("points", std::string("is not a valid path: ") + e.what());
+  }
+  route.Finish();
+
+  // Objects and generators.
+  for (yaml::MapReader& object : root.ChildList("objects")) {
+    world.objects.push_back(ReadObject(object, false));
+  }
+  for (yaml::MapReader& generator : root.ChildList("generate")) {
+    world.generators.push_back(ReadGenerator(generator));
+  }
+  root.Finish();
+  return world;
+}
+
+std::filesystem::path ShippedWorldsDir() {
+  if (const char* dir = std::getenv("VTRB_WORLDS_DIR"); dir != nullptr && *dir != '\0') return dir;
+  return VTRB_SHIPPED_WORLDS_DIR;
+}
+
+std::vector<std::string> ShippedWorldNames() {
+  std::vector<std::string> names;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(ShippedWorldsDir(), error)) {
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::filesystem::path ResolveWorldFile(const std::string& name_or_file) {
+  // A path: anything with a directory part or a YAML extension.
+  const std::filesystem::path as_path(name_or_file);
+  const bool looks_like_file = name_or_file.find('/') != std::string::npos ||
+                               as_path.extension() == ".yaml" || as_path.extension() == ".yml";
+  if (looks_like_file) {
+    if (!std::filesystem::is_regular_file(as_path)) {
+      throw InputError(name_or_file + ": world file not found");
+    }
+    return as_path;
+  }
+
+  // A name: one of the shipped worlds.
+  const std::filesystem::path shipped = ShippedWorldsDir() / (name_or_file + ".yaml");
+  if (std::filesystem::is_regular_file(shipped)) return shipped;
+  std::string known;
+  for (const auto& n : ShippedWorldNames()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("unknown world '" + name_or_file + "' (shipped worlds: " + known + ")");
+}
+
+}  // namespace vtrb::scenes
