@@ -3,6 +3,7 @@ add_library(vtrb_scenarios
   bench.cc
   image_io.cc
   render_job.cc
+  teach_driver.cc
   world_job.cc
 )
 add_library(vtrbench::scenarios ALIAS vtrb_scenarios)

@@ -2,8 +2,8 @@
 
 #include <Eigen/Geometry>
 #include <chrono>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -42,9 +42,9 @@ robot::RgbImage DrawMap(const scenes::GeneratedWorld& world, double px_per_m) {
       const double x = box.min().x() + (c + 0.5) / px_per_m;
       const double y = box.max().y() - (r + 0.5) / px_per_m;
       const double t = world.terrain ? (world.GroundHeight(x, y) - lo) / range : 0.5;
-      image.at<cv::Vec3b>(r, c) = cv::Vec3b(static_cast<uchar>(120 + 80 * t),
-                                            static_cast<uchar>(160 + 70 * t),
-                                            static_cast<uchar>(110 + 70 * t));
+      image.at<cv::Vec3b>(r, c) =
+          cv::Vec3b(static_cast<uchar>(120 + 80 * t), static_cast<uchar>(160 + 70 * t),
+                    static_cast<uchar>(110 + 70 * t));
     }
   }
 
@@ -63,7 +63,8 @@ robot::RgbImage DrawMap(const scenes::GeneratedWorld& world, double px_per_m) {
     cv::Point2f corners[4];
     rect.points(corners);
     std::vector<cv::Point> polygon;
-    for (const auto& c : corners) polygon.emplace_back(int(std::lround(c.x)), int(std::lround(c.y)));
+    for (const auto& c : corners)
+      polygon.emplace_back(int(std::lround(c.x)), int(std::lround(c.y)));
     cv::fillConvexPoly(image, polygon, obstacle, cv::LINE_AA);
   }
   std::vector<cv::Point> line;
@@ -93,22 +94,21 @@ nlohmann::json RunWorld(const WorldRequest& request) {
 
   // Check the route and report.
   const scenes::DrivabilityReport report = scenes::CheckDrivability(world, {});
-  nlohmann::json result = {
-      {"name", world.name},
-      {"seed", description.seed},
-      {"route_length_m", report.length_m},
-      {"route_closed", world.route_closed},
-      {"objects", world.object_count},
-      {"obstacles", world.obstacles.size()},
-      {"terrain", world.terrain.has_value()},
-      {"min_clearance_m", report.min_clearance_m},
-      {"nearest_obstacle", report.nearest_obstacle},
-      {"max_grade_deg", report.max_grade_deg},
-      {"max_cross_slope_deg", report.max_cross_slope_deg},
-      {"max_curvature_per_m", report.max_curvature_per_m},
-      {"drivable", report.drivable()},
-      {"problems", report.problems},
-      {"generate_ms", generate_ms}};
+  nlohmann::json result = {{"name", world.name},
+                           {"seed", description.seed},
+                           {"route_length_m", report.length_m},
+                           {"route_closed", world.route_closed},
+                           {"objects", world.object_count},
+                           {"obstacles", world.obstacles.size()},
+                           {"terrain", world.terrain.has_value()},
+                           {"min_clearance_m", report.min_clearance_m},
+                           {"nearest_obstacle", report.nearest_obstacle},
+                           {"max_grade_deg", report.max_grade_deg},
+                           {"max_cross_slope_deg", report.max_cross_slope_deg},
+                           {"max_curvature_per_m", report.max_curvature_per_m},
+                           {"drivable", report.drivable()},
+                           {"problems", report.problems},
+                           {"generate_ms", generate_ms}};
   WritePng(request.out / "map.png", DrawMap(world, 4.0));
   WriteFileAtomically(request.out / "world.json", result.dump(2) + "\n");
   return result;

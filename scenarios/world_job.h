@@ -1,18 +1,17 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json_fwd.hpp>
 
 namespace vtrb::scenarios {
 
 /// What `vtrbench world` does: generate a world, check its route, and draw a map of it.
 struct WorldRequest {
-  std::string scene;                   ///< world name or YAML file
-  std::optional<std::uint64_t> seed;   ///< overrides the description's seed
-  std::filesystem::path out;           ///< generated files, world.json and map.png go here
+  std::string scene;                  ///< world name or YAML file
+  std::optional<std::uint64_t> seed;  ///< overrides the description's seed
+  std::filesystem::path out;          ///< generated files, world.json and map.png go here
 };
 
 /// Generates the world into `out`, checks that its route is drivable, writes `out/map.png` (a

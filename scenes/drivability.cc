@@ -33,8 +33,8 @@ DrivabilityReport CheckDrivability(const GeneratedWorld& world, const Drivabilit
       const Eigen::Vector2d gradient = world.terrain->GradientAt(p.x(), p.y());
       report.max_grade_deg =
           std::max(report.max_grade_deg, std::atan(std::abs(gradient.dot(along))) * kRadToDeg);
-      report.max_cross_slope_deg = std::max(
-          report.max_cross_slope_deg, std::atan(std::abs(gradient.dot(across))) * kRadToDeg);
+      report.max_cross_slope_deg = std::max(report.max_cross_slope_deg,
+                                            std::atan(std::abs(gradient.dot(across))) * kRadToDeg);
     }
   }
   report.max_curvature_per_m = route.MaxCurvature();
@@ -54,8 +54,8 @@ DrivabilityReport CheckDrivability(const GeneratedWorld& world, const Drivabilit
     problem("grade ", report.max_grade_deg, " deg exceeds ", limits.max_grade_deg, " deg");
   }
   if (report.max_cross_slope_deg > limits.max_cross_slope_deg) {
-    problem("cross slope ", report.max_cross_slope_deg, " deg exceeds ",
-            limits.max_cross_slope_deg, " deg");
+    problem("cross slope ", report.max_cross_slope_deg, " deg exceeds ", limits.max_cross_slope_deg,
+            " deg");
   }
   if (report.max_curvature_per_m > limits.max_curvature_per_m) {
     problem("curvature ", report.max_curvature_per_m, " 1/m exceeds ", limits.max_curvature_per_m,

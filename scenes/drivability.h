@@ -10,9 +10,9 @@ namespace vtrb::scenes {
 /// What the Grizzly can drive: its size, the slopes it climbs and the curves it follows at the
 /// teach speed.
 struct DrivabilityLimits {
-  double half_width_m = 0.67;  ///< half the width over the tyres (track 1.074 m + tyre 0.267 m)
-  double margin_m = 0.3;       ///< clearance kept beyond the half-width
-  double max_grade_deg = 15.0;        ///< slope along the route
+  double half_width_m = 0.67;   ///< half the width over the tyres (track 1.074 m + tyre 0.267 m)
+  double margin_m = 0.3;        ///< clearance kept beyond the half-width
+  double max_grade_deg = 15.0;  ///< slope along the route
   double max_cross_slope_deg = 10.0;  ///< slope across the route
   double max_curvature_per_m = 1.0 / 2.5;
   double sample_spacing_m = 0.25;  ///< the route is checked at this spacing

@@ -105,8 +105,8 @@ class Emitter {
     }
     if (!materials_.contains(name.str())) {
       textures_.insert(texture);
-      const double tile = texture == description_.ground_texture ? description_.ground_tile_m
-                                                                 : TileMetres(texture);
+      const double tile =
+          texture == description_.ground_texture ? description_.ground_tile_m : TileMetres(texture);
       std::ostringstream xml;
       xml << "    <material name=\"" << name.str() << "\" texture=\"tex_" << TextureName(texture)
           << "\" texrepeat=\"" << MjcfNumber(1.0 / tile) << " " << MjcfNumber(1.0 / tile)
@@ -255,8 +255,7 @@ void Emitter::Object(const SceneObject& object, std::size_t index) {
 
   switch (object.kind) {
     case Kind::kBox: {
-      const Eigen::Vector3d half(0.5 * object.size[0], 0.5 * object.size[1],
-                                 0.5 * object.size[2]);
+      const Eigen::Vector3d half(0.5 * object.size[0], 0.5 * object.size[1], 0.5 * object.size[2]);
       Geom(name, box(half, {x, y, ground + object.position[2]}, yaw), Material(object.texture),
            true);
       if (object.position[2] - half.z() < 2.0) Rectangle(name, {x, y}, half.head<2>(), yaw);
@@ -313,7 +312,7 @@ void Emitter::Object(const SceneObject& object, std::size_t index) {
       const double crown_mid = 0.5 * (crown_base + object.height_m);
       const double half_height = 0.5 * (object.height_m - crown_base);
       double lowest = 1e9;
-      for (int k = 0; k < 4; ++k) {
+      for (int k = 0; k < 3; ++k) {
         const double a = 2.0 * std::numbers::pi * Hash01(index, 10 + k);
         const double d = (k == 0 ? 0.0 : 0.45 * r);
         const double dz = (k == 0 ? 0.0 : (Hash01(index, 20 + k) - 0.5) * half_height);
@@ -351,9 +350,9 @@ void Emitter::Object(const SceneObject& object, std::size_t index) {
       const double r = object.radius_m;
       const double squash = 0.5 + 0.3 * Hash01(index, 40);
       Geom(name,
-           "type=\"ellipsoid\" size=\"" + MjcfVector(r, r * (0.7 + 0.3 * Hash01(index, 41)),
-                                                     r * squash) +
-               "\" pos=\"" + MjcfVector(x, y, ground + 0.3 * r * squash) + "\" euler=\"0 0 " +
+           "type=\"ellipsoid\" size=\"" +
+               MjcfVector(r, r * (0.7 + 0.3 * Hash01(index, 41)), r * squash) + "\" pos=\"" +
+               MjcfVector(x, y, ground + 0.3 * r * squash) + "\" euler=\"0 0 " +
                MjcfNumber(360.0 * Hash01(index, 42)) + "\"",
            Material(object.texture), true);
       Circle(name, x, y, r);
@@ -405,29 +404,29 @@ void Emitter::Object(const SceneObject& object, std::size_t index) {
       break;
     }
     case Kind::kTallGrass: {
-      // Tufts: thin upright blades of grass in random directions, visual only (drivable).
+      // Clumps of upright blades in random directions, visual only (drivable). Each clump is one
+      // thin panel: a few per patch keep the world's geom count (render and physics cost) low.
       const double area = std::numbers::pi * object.radius_m * object.radius_m;
-      const int tufts = std::min(400, static_cast<int>(std::lround(area * object.density_per_m2)));
+      const int clumps =
+          std::clamp(static_cast<int>(std::lround(area * object.density_per_m2 / 10.0)), 1, 40);
       const std::string grass = Material(TextureKind::kGrass, {1.0, 0.95, 0.6});
-      for (int k = 0; k < tufts; ++k) {
+      for (int k = 0; k < clumps; ++k) {
         const double angle = 2.0 * std::numbers::pi * Hash01(index, 1000 + 3 * k);
         const double dist = object.radius_m * std::sqrt(Hash01(index, 1001 + 3 * k));
-        const double h = object.height_m * (0.6 + 0.6 * Hash01(index, 1002 + 3 * k));
+        const double h = object.height_m * (0.7 + 0.5 * Hash01(index, 1002 + 3 * k));
         const double px = x + dist * std::cos(angle);
         const double py = y + dist * std::sin(angle);
         Geom(name + "_" + std::to_string(k),
-             box({0.22, 0.012, 0.5 * h}, {px, py, Ground(px, py) + 0.5 * h - 0.05},
-                 7.0 * angle),
+             box({0.45, 0.015, 0.5 * h}, {px, py, Ground(px, py) + 0.5 * h - 0.05}, 7.0 * angle),
              grass, false);
       }
       break;
     }
     case Kind::kRoad: {
       // Paving, then lines on it, then curbs beside it (with gaps for driveways).
-      const std::vector<Eigen::Vector2d> points =
-          SmoothRoute(object.points, object.closed,
-                      object.corner_radius_m < 0 ? 1.5 * object.width_m : object.corner_radius_m,
-                      1.0);
+      const std::vector<Eigen::Vector2d> points = SmoothRoute(
+          object.points, object.closed,
+          object.corner_radius_m < 0 ? 1.5 * object.width_m : object.corner_radius_m, 1.0);
       const double length = Route(points).Length();
       const double half = 0.5 * object.width_m;
       Strip(name, points, {{0, length}}, 0.0, half, 0.02, 0.0, Material(object.texture), false);
@@ -484,7 +483,8 @@ std::string Emitter::AssetsXml(const std::filesystem::path& directory) const {
   std::filesystem::create_directories(directory / "textures");
   std::ostringstream assets;
   for (TextureKind kind : textures_) {
-    const robot::RgbImage image = MakeTexture(kind, description_.texture_size_px, description_.seed);
+    const robot::RgbImage image =
+        MakeTexture(kind, description_.texture_size_px, description_.seed);
     cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.pixels.data()));
     cv::Mat bgr;
     cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
@@ -591,33 +591,50 @@ GeneratedWorld GenerateWorld(const WorldDescription& description,
   }
   Emitter emit(description, terrain);
 
-  // Ground: a plane (below the heightfield, if any, to fill the view past its edge), finely
-  // gridded so that per-vertex lighting (headlights) shows on it.
+  // Ground. Planes render as a grid of quads (their third size is its spacing), and per-vertex
+  // lighting (headlights) needs a fine grid, which costs render time: so a finely gridded plane
+  // covers the route and its surroundings, and a coarse one, a little lower, the rest. With a
+  // heightfield, only the coarse plane, below it, fills the view past its edge.
+  const RouteDescription& r = description.route;
+  const Route route(SmoothRoute(r.points, r.closed, r.corner_radius_m, 0.5));
+  Eigen::Vector2d lo = route.points().front();
+  Eigen::Vector2d hi = lo;
+  for (const auto& p : route.points()) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Eigen::Vector2d half_ground(0.5 * description.ground_size_m[0],
+                                    0.5 * description.ground_size_m[1]);
+  lo = (lo - Eigen::Vector2d(25, 25)).cwiseMax(-half_ground);
+  hi = (hi + Eigen::Vector2d(25, 25)).cwiseMin(half_ground);
   std::ostringstream ground;
   const std::string ground_material = emit.Material(description.ground_texture);
-  const double plane_z = terrain ? terrain->min_height() - 0.05 : 0.0;
-  ground << "    <geom name=\"ground\" type=\"plane\" size=\""
-         << MjcfVector(terrain ? 2.0 * description.ground_size_m[0] : 0.5 * description.ground_size_m[0],
-                       terrain ? 2.0 * description.ground_size_m[1] : 0.5 * description.ground_size_m[1],
-                       1.0)
-         << "\" pos=\"0 0 " << MjcfNumber(plane_z) << "\" material=\"" << ground_material
-         << "\" condim=\"3\" friction=\"0.5 0.005 0.0001\"/>\n";
-  std::string hfield_asset;
+  const std::string friction = "condim=\"3\" friction=\"0.5 0.005 0.0001\"";
   if (terrain) {
     ground << "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\"0 0 "
-           << MjcfNumber(terrain->min_height()) << "\" material=\"" << ground_material
-           << "\" condim=\"3\" friction=\"0.5 0.005 0.0001\"/>\n";
+           << MjcfNumber(terrain->min_height()) << "\" material=\"" << ground_material << "\" "
+           << friction << "/>\n";
+  } else {
+    const Eigen::Vector2d centre = 0.5 * (lo + hi);
+    ground << "    <geom name=\"ground\" type=\"plane\" size=\""
+           << MjcfVector(0.5 * (hi - lo).x(), 0.5 * (hi - lo).y(), 1.0) << "\" pos=\""
+           << MjcfVector(centre.x(), centre.y(), 0.0) << "\" material=\"" << ground_material
+           << "\" " << friction << "/>\n";
+  }
+  const double outer_z = terrain ? terrain->min_height() - 0.05 : -0.004;
+  ground << "    <geom name=\"ground_far\" type=\"plane\" size=\""
+         << MjcfVector(1.5 * half_ground.x(), 1.5 * half_ground.y(), 10.0) << "\" pos=\"0 0 "
+         << MjcfNumber(outer_z) << "\" material=\"" << ground_material
+         << "\" contype=\"0\" conaffinity=\"0\" group=\"2\"/>\n";
+  std::string hfield_asset;
+  if (terrain) {
     hfield_asset = "    <hfield name=\"terrain\" file=\"terrain.bin\" size=\"" +
-                   MjcfVector(0.5 * description.ground_size_m[0],
-                              0.5 * description.ground_size_m[1],
+                   MjcfVector(half_ground.x(), half_ground.y(),
                               std::max(terrain->max_height() - terrain->min_height(), 1e-3)) +
                    " 0.5\"/>\n";
   }
 
   // The route as a track laid on the ground.
-  const RouteDescription& r = description.route;
-  const Route route(SmoothRoute(r.points, r.closed, r.corner_radius_m, 0.5));
-  std::ostringstream unused;
   if (r.surface) {
     emit.Strip("track", route.points(), {{0, route.Length()}}, 0.0, 0.5 * r.width_m, 0.016, -0.008,
                emit.Material(*r.surface), false);

@@ -49,12 +49,12 @@ struct SceneObject {
   double width_m = 6.0;
   double corner_radius_m = -1.0;  ///< roads: corners become arcs (negative: 1.5 x width)
   bool closed = false;
-  bool dashed = false;                              ///< markings; a road's centre line
-  bool centre_line = true;                          ///< roads
-  bool edge_lines = true;                           ///< roads
-  bool curbs = false;                               ///< roads
+  bool dashed = false;                             ///< markings; a road's centre line
+  bool centre_line = true;                         ///< roads
+  bool edge_lines = true;                          ///< roads
+  bool curbs = false;                              ///< roads
   std::vector<std::array<double, 2>> curb_gaps_m;  ///< roads: [from, to] arc lengths without curb
-  double density_per_m2 = 4.0;                      ///< tall grass tufts per square metre
+  double density_per_m2 = 4.0;                     ///< tall grass tufts per square metre
 };
 
 /// A generator of many objects of one kind, placed by the world's seed: scattered in a region
@@ -64,17 +64,17 @@ struct ObjectGenerator {
   Layout layout = Layout::kScatter;
   /// The kind and fixed fields of every object; a marking's points are offsets from its place.
   SceneObject prototype;
-  int count = 10;                               ///< scatter: how many (fewer if no room)
+  int count = 10;                              ///< scatter: how many (fewer if no room)
   std::array<double, 4> region{0, 0, 10, 10};  ///< scatter: x_min, y_min, x_max, y_max
-  double route_clearance_m = 3.0;               ///< scatter: keep this far from the route
-  double min_spacing_m = 2.0;                   ///< scatter: between generated objects
-  std::array<double, 2> from{0, 0};             ///< row: first place
-  std::array<double, 2> to{10, 0};              ///< row: last place
-  double spacing_m = 3.0;                       ///< row: distance between places
-  double fill = 1.0;                            ///< row: share of places taken
-  double jitter_m = 0.0;                        ///< random offset of each object
-  std::array<double, 2> scale{1.0, 1.0};        ///< random size factor range
-  double yaw_jitter_deg = 0.0;                  ///< random yaw offset of each object
+  double route_clearance_m = 3.0;              ///< scatter: keep this far from the route
+  double min_spacing_m = 2.0;                  ///< scatter: between generated objects
+  std::array<double, 2> from{0, 0};            ///< row: first place
+  std::array<double, 2> to{10, 0};             ///< row: last place
+  double spacing_m = 3.0;                      ///< row: distance between places
+  double fill = 1.0;                           ///< row: share of places taken
+  double jitter_m = 0.0;                       ///< random offset of each object
+  std::array<double, 2> scale{1.0, 1.0};       ///< random size factor range
+  double yaw_jitter_deg = 0.0;                 ///< random yaw offset of each object
 };
 
 /// The route to teach: control points, smoothed into a drivable path when generated.
@@ -120,9 +120,9 @@ std::filesystem::path ResolveWorldFile(const std::string& name_or_file);
 struct Footprint {
   std::string name;
   Eigen::Vector2d centre{0, 0};
-  double radius_m = 0.0;                  ///< > 0: a circle
-  Eigen::Vector2d half_size_m{0, 0};      ///< rectangle half lengths along its own axes
-  double yaw_rad = 0.0;                   ///< rectangle orientation
+  double radius_m = 0.0;              ///< > 0: a circle
+  Eigen::Vector2d half_size_m{0, 0};  ///< rectangle half lengths along its own axes
+  double yaw_rad = 0.0;               ///< rectangle orientation
   /// Distance from `point` to the outline (negative inside).
   double DistanceTo(const Eigen::Vector2d& point) const;
 };

@@ -19,14 +19,19 @@ using Kind = SceneObject::Kind;
 
 /// Every object kind with its YAML name: the one place that pairs them.
 const std::vector<std::pair<Kind, std::string>>& KindNames() {
-  static const std::vector<std::pair<Kind, std::string>> names = {
-      {Kind::kBox, "box"},         {Kind::kBuilding, "building"},
-      {Kind::kPole, "pole"},       {Kind::kLamp, "lamp"},
-      {Kind::kTree, "tree"},       {Kind::kBush, "bush"},
-      {Kind::kRock, "rock"},       {Kind::kCar, "car"},
-      {Kind::kFence, "fence"},     {Kind::kSphere, "sphere"},
-      {Kind::kTallGrass, "tall_grass"}, {Kind::kRoad, "road"},
-      {Kind::kMarking, "marking"}};
+  static const std::vector<std::pair<Kind, std::string>> names = {{Kind::kBox, "box"},
+                                                                  {Kind::kBuilding, "building"},
+                                                                  {Kind::kPole, "pole"},
+                                                                  {Kind::kLamp, "lamp"},
+                                                                  {Kind::kTree, "tree"},
+                                                                  {Kind::kBush, "bush"},
+                                                                  {Kind::kRock, "rock"},
+                                                                  {Kind::kCar, "car"},
+                                                                  {Kind::kFence, "fence"},
+                                                                  {Kind::kSphere, "sphere"},
+                                                                  {Kind::kTallGrass, "tall_grass"},
+                                                                  {Kind::kRoad, "road"},
+                                                                  {Kind::kMarking, "marking"}};
   return names;
 }
 
@@ -222,8 +227,9 @@ ObjectGenerator ReadGenerator(yaml::MapReader& map) {
     map.Required("count", generator.count);
     map.Check(generator.count >= 0 && generator.count <= 5000, "count", "in [0, 5000]");
     map.Required("region", generator.region);
-    map.Check(generator.region[2] > generator.region[0] && generator.region[3] > generator.region[1],
-              "region", "[x_min, y_min, x_max, y_max] with max > min");
+    map.Check(
+        generator.region[2] > generator.region[0] && generator.region[3] > generator.region[1],
+        "region", "[x_min, y_min, x_max, y_max] with max > min");
     map.Optional("route_clearance_m", generator.route_clearance_m);
     map.Check(generator.route_clearance_m >= 0, "route_clearance_m", ">= 0 m");
     map.Optional("min_spacing_m", generator.min_spacing_m);

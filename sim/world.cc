@@ -44,7 +44,8 @@ std::string ComposeWorldMjcf(const scenes::GeneratedWorld& scene, const World::C
       << "  <visual>\n"
       << "    <global offwidth=\"" << rig.width() << "\" offheight=\"" << rig.height() << "\"/>\n"
       << "    <quality shadowsize=\"" << config.shadow_map_px << "\" offsamples=\""
-      << config.multisamples << "\"/>\n"
+      << config.multisamples << "\" numslices=\"" << config.mesh_slices << "\" numstacks=\""
+      << config.mesh_stacks << "\" numquads=\"1\"/>\n"
       << "    <map znear=\"" << MjcfNumber(znear_m / extent) << "\" zfar=\""
       << MjcfNumber(zfar_m / extent) << "\" shadowclip=\""
       << MjcfNumber(config.shadow_half_width_m / extent) << "\" fogstart=\""
@@ -119,8 +120,10 @@ void World::PlaceVehicle(double x, double y, double yaw, double settle_s) {
   mjModel* m = impl_->model.get();
   mjData* d = impl_->data.get();
 
-  // Reset the state and stand the vehicle just above the ground, wheels at rest.
+  // Reset the state and stand the vehicle just above the ground, wheels at rest. The ray cast
+  // for the ground needs the geoms' poses, which a reset clears.
   mj_resetData(m, d);
+  mj_kinematics(m, d);
   const double ground = GroundHeight(x, y);
   mjtNum* q = d->qpos + root_joint_qpos_;
   q[0] = x;

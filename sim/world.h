@@ -28,6 +28,10 @@ class World {
     int shadow_map_px = 2048;           ///< sun shadow map resolution
     double shadow_half_width_m = 25.0;  ///< half-width of the square the sun's shadows cover
     int multisamples = 0;               ///< MSAA samples of the off-screen buffer
+    /// Tessellation of rendered spheres, ellipsoids, cylinders and capsules: the triangle count
+    /// drives render time on a software rasteriser (three passes with sun shadows).
+    int mesh_slices = 12;
+    int mesh_stacks = 8;
   };
 
   /// Composes the scene with the robot, writes the composed MJCF next to the scene's textures and

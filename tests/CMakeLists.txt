@@ -38,3 +38,8 @@ add_dependencies(scenarios_cli_test vtrbench)
 vtrb_add_test(localization_stereo_matcher_test localization/stereo_matcher_test.cc
   LIBS vtrbench::localization opencv_imgproc)
 vtrb_add_test(controller_path_tracker_test controller/path_tracker_test.cc LIBS vtrbench::controller)
+vtrb_add_test(sim_shipped_worlds_test sim/shipped_worlds_test.cc LIBS vtrbench::sim)
+vtrb_add_test(scenarios_teach_driver_test scenarios/teach_driver_test.cc LIBS vtrbench::scenarios)
+vtrb_add_test(scenarios_teach_driver_slow_test scenarios/teach_driver_test.cc
+  LIBS vtrbench::scenarios LABELS slow)
+target_compile_definitions(scenarios_teach_driver_slow_test PRIVATE VTRB_SLOW_TESTS)

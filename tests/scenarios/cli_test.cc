@@ -71,8 +71,8 @@ TEST(Cli, MissingWorldFileIsExitTwoNamingIt) {
 TEST(Cli, MalformedWorldFileIsExitTwoWithFileLineAndField) {
   const auto dir = TempDir("malformed");
   const auto world = dir / "broken.yaml";
-  std::ofstream(world)
-      << "name: broken\nroute: {points: [[0, 0], [10, 0]]}\nobjects:\n  - {kind: box, size: [1, 1]}\n";
+  std::ofstream(world) << "name: broken\nroute: {points: [[0, 0], [10, 0]]}\nobjects:\n  - {kind: "
+                          "box, size: [1, 1]}\n";
   const auto out = dir / "out";
   const Result r =
       RunCli("render --scene " + world.string() + " --time 12:00 --out " + out.string());
@@ -112,6 +112,47 @@ TEST(Cli, SunPrintsElevationAndAzimuth) {
   EXPECT_EQ(RunCli("sun --lat 95 --lon 0 --utc-offset 0 --datetime \"2021-08-03 12:00\"").exit_code,
             2);
   EXPECT_EQ(RunCli("sun --lat 45 --lon 0 --utc-offset 0 --datetime yesterday").exit_code, 2);
+}
+
+TEST(Cli, RenderWorksForEveryShippedWorld) {
+  for (const char* world : {"campus", "field", "parking_lot", "offroad", "train_meadow",
+                            "train_yard", "proving_ground"}) {
+    const auto out = TempDir(std::string("render_") + world);
+    const Result r = RunCli(std::string("render --scene ") + world +
+                            " --time 12:00 --at 10 --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << world << ": " << r.output;
+    // A real image: compressed PNG of a textured view is tens of kilobytes.
+    EXPECT_GT(std::filesystem::file_size(out / "1200" / "left.png"), 50000u) << world;
+  }
+}
+
+TEST(Cli, WorldReportsADrivableRouteAndDrawsAMap) {
+  const auto out = TempDir("world");
+  const Result r = RunCli("world --scene parking_lot --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto report = nlohmann::json::parse(r.output);
+  EXPECT_TRUE(report.at("drivable").get<bool>());
+  EXPECT_NEAR(report.at("route_length_m").get<double>(), 218.0, 5.0);
+  EXPECT_GE(report.at("min_clearance_m").get<double>(), 0.97);
+  EXPECT_GT(std::filesystem::file_size(out / "map.png"), 5000u);
+  EXPECT_TRUE(std::filesystem::exists(out / "world.json"));
+  // Another seed moves the generated cars and trees: another report.
+  const Result other = RunCli("world --scene parking_lot --seed 5 --out " + out.string() + "_5");
+  ASSERT_EQ(other.exit_code, 0) << other.output;
+  EXPECT_NE(nlohmann::json::parse(other.output).at("objects"), report.at("objects"));
+}
+
+TEST(Cli, WorldWithABadGeneratorIsExitTwoNamingFileLineAndField) {
+  const auto dir = TempDir("bad_generator");
+  const auto world = dir / "broken.yaml";
+  std::ofstream(world) << "name: broken\nroute: {points: [[0, 0], [10, 0]]}\ngenerate:\n"
+                       << "  - {layout: scatter, object: {kind: bush}, count: many, region: "
+                          "[0, 0, 5, 5]}\n";
+  const Result r = RunCli("world --scene " + world.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(CountLines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("broken.yaml:4:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("generate[0].count"), std::string::npos) << r.output;
 }
 
 }  // namespace
