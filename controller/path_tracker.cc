@@ -25,17 +25,43 @@ GeometricTracker::GeometricTracker(const Config& config) : config_(config) {
   Require(config.max_accel_mps2 > 0 && config.max_accel_mps2 <= 10, "max_accel_mps2",
           "in (0, 10] m/s^2");
   Require(config.rate_hz >= 1 && config.rate_hz <= 1000, "rate_hz", "in [1, 1000] Hz");
+  Require(config.stop_decel_mps2 > 0 && config.stop_decel_mps2 <= config.max_accel_mps2,
+          "stop_decel_mps2", "in (0, max_accel_mps2] m/s^2");
+  Require(config.stop_tolerance_m >= 0 && config.stop_tolerance_m <= 0.5, "stop_tolerance_m",
+          "in [0, 0.5] m");
 }
 
 robot::TwistCommand GeometricTracker::Update(const PathError& error) {
-  // Speed ramps towards the cruise speed within the acceleration limit.
-  const double step = config_.max_accel_mps2 / config_.rate_hz;
-  speed_mps_ = std::clamp(config_.speed_mps, speed_mps_ - step, speed_mps_ + step);
+  return Control(error, config_.speed_mps);
+}
 
-  // Yaw rate: follow the path's curvature, steer back towards it, align with it.
+robot::TwistCommand GeometricTracker::Update(const LocalPath& path) {
+  // No path: stop, holding the heading.
+  if (path.points.empty()) return Control({}, 0.0);
+
+  // Errors at the closest point; speed on the stop curve to the end.
+  const LocalPathGeometry geometry(path);
+  const VehicleOnPath at = LocateVehicle(geometry);
+  double target = config_.speed_mps;
+  if (at.remaining_m <= config_.stop_tolerance_m) {
+    target = 0.0;
+  } else {
+    target = std::min(target, std::sqrt(2.0 * config_.stop_decel_mps2 * at.remaining_m));
+  }
+  return Control(at.error, target);
+}
+
+robot::TwistCommand GeometricTracker::Control(const PathError& error, double target_speed_mps) {
+  // Speed ramps towards the target within the acceleration limit.
+  const double step = config_.max_accel_mps2 / config_.rate_hz;
+  speed_mps_ = std::clamp(target_speed_mps, speed_mps_ - step, speed_mps_ + step);
+
+  // Yaw rate: follow the path's curvature, steer back towards it, align with it (not while
+  // stopping: the vehicle does not turn on the spot at the end).
   const double feed_forward = speed_mps_ * error.curvature_per_m * std::cos(error.heading_rad);
-  const double feedback = -config_.lateral_gain * speed_mps_ * error.lateral_m -
-                          config_.heading_gain * std::sin(error.heading_rad);
+  const double align =
+      target_speed_mps > 0 ? config_.heading_gain * std::sin(error.heading_rad) : 0;
+  const double feedback = -config_.lateral_gain * speed_mps_ * error.lateral_m - align;
   const double yaw_rate =
       std::clamp(feed_forward + feedback, -config_.max_yaw_rate_radps, config_.max_yaw_rate_radps);
   return {.linear_mps = speed_mps_, .angular_radps = yaw_rate};

@@ -38,3 +38,4 @@ add_dependencies(scenarios_cli_test vtrbench)
 vtrb_add_test(localization_stereo_matcher_test localization/stereo_matcher_test.cc
   LIBS vtrbench::localization opencv_imgproc)
 vtrb_add_test(controller_path_tracker_test controller/path_tracker_test.cc LIBS vtrbench::controller)
+vtrb_add_test(controller_closed_loop_test controller/closed_loop_test.cc LIBS vtrbench::controller)

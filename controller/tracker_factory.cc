@@ -1,0 +1,18 @@
+#include "controller/tracker_factory.h"
+
+#include "robot/input_error.h"
+
+namespace vtrb::controller {
+
+std::unique_ptr<PathTracker> MakeTracker(const TrackerConfig& config) {
+  return MakeTracker(config.type, config);
+}
+
+std::unique_ptr<PathTracker> MakeTracker(std::string_view type, const TrackerConfig& config) {
+  if (type == "geometric") return std::make_unique<GeometricTracker>(config.geometric);
+  if (type == "mpc") return std::make_unique<MpcTracker>(config.mpc);
+  throw InputError("tracker: field 'type' is '" + std::string(type) +
+                   "', must be one of: geometric, mpc");
+}
+
+}  // namespace vtrb::controller
