@@ -177,8 +177,12 @@ double TaughtPath::Closest(const Eigen::Vector2d& p, double s_min, double s_max)
   for (size_t i = 0; i + 1 < points_.size(); ++i) {
     if (s_[i + 1] < s_min) continue;
     if (s_[i] > s_max) break;
+    // The part of the segment inside the window.
     const Eigen::Vector2d ab = points_[i + 1] - points_[i];
-    const double t = std::clamp(ab.dot(p - points_[i]) / ab.squaredNorm(), 0.0, 1.0);
+    const double length = s_[i + 1] - s_[i];
+    const double t_min = std::clamp((s_min - s_[i]) / length, 0.0, 1.0);
+    const double t_max = std::clamp((s_max - s_[i]) / length, 0.0, 1.0);
+    const double t = std::clamp(ab.dot(p - points_[i]) / ab.squaredNorm(), t_min, t_max);
     const double d2 = (p - points_[i] - t * ab).squaredNorm();
     if (d2 < best_d2) {
       best_d2 = d2;

@@ -98,7 +98,8 @@ class TaughtPath {
 
   /// The path's sample at arc length s (clamped to [0, length]), in the path's frame.
   PathPoint At(double s_m) const;
-  /// Arc length of the point closest to p among segments that touch [s_min, s_max].
+  /// Arc length of the point closest to p among the path's points with arc length in
+  /// [s_min, s_max].
   double Closest(const Eigen::Vector2d& p_frame, double s_min, double s_max) const;
   /// Signed lateral distance of p from the path at the closest arc length in [s_min, s_max].
   double LateralError(const Eigen::Vector2d& p_frame, double s_min, double s_max) const;
@@ -131,11 +132,14 @@ class LocalPathBuilder {
   LocalPathBuilder(const TaughtPath& path, const Config& config);
 
   /// The local path for the estimated pose. The first call searches the first search_ahead_m of
-  /// the path; later calls search a window around the previous progress.
+  /// the path (a loop's end is not mistaken for its start); later calls search a window around
+  /// the previous progress.
   LocalPath Build(const Pose3& T_frame_vehicle);
 
   /// Arc length along the taught path of the vehicle's closest point at the last Build, metres.
   double progress_m() const { return progress_m_; }
+  /// Restarts the search at this arc length (the first Build otherwise searches from the start).
+  void SetProgress(double progress_m) { progress_m_ = progress_m; }
 
  private:
   const TaughtPath& path_;

@@ -63,6 +63,7 @@ void MpcTracker::Reset() {
   last_ = {};
   have_plan_ = false;
   commands_.setZero();
+  multipliers_.resize(0);
   plan_ = {};
 }
 
@@ -78,6 +79,7 @@ robot::TwistCommand MpcTracker::Limit(double v, double omega) const {
 
 robot::TwistCommand MpcTracker::Stop() {
   have_plan_ = false;
+  multipliers_.resize(0);
   plan_ = {};
   plan_.stopping = true;
   last_ = Limit(0.0, 0.0);
@@ -97,7 +99,13 @@ robot::TwistCommand MpcTracker::Update(const LocalPath& path) {
   const int n = config_.horizon_steps;
   if (have_plan_) {
     commands_.topRows(n - 1) = commands_.bottomRows(n - 1).eval();
+    // Multipliers shift with the commands, in both blocks (limits, rates) of 2N rows.
+    for (int block = 0; block < 2; ++block) {
+      auto rows = multipliers_.segment(block * 2 * n, 2 * n);
+      rows.head(2 * n - 2) = rows.tail(2 * n - 2).eval();
+    }
   } else {
+    multipliers_.resize(0);
     double t = 0.0;
     for (int k = 0; k < n; ++k) {
       t += dt_[k];
@@ -229,7 +237,8 @@ void MpcTracker::Iterate(const LocalPathGeometry& geometry, const SpeedProfile& 
   }
 
   // Solve and take the step.
-  const DenseQpSolver::Result result = solver_.Solve(H, g, A, lower, upper);
+  const DenseQpSolver::Result result = solver_.Solve(H, g, A, lower, upper, multipliers_);
+  multipliers_ = result.y;
   plan_.qp_iterations += result.iterations;
   plan_.converged = plan_.converged && result.converged;
   const Eigen::VectorXd next = u + result.z;

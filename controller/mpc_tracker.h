@@ -37,13 +37,13 @@ class MpcTracker final : public PathTracker {
     double max_angular_radps = 2.0;
     double max_linear_accel_mps2 = 1.0;     ///< on the command, both ways
     double max_angular_accel_radps2 = 2.0;  ///< on the command, both ways
-    double lateral_weight = 40.0;           ///< per m^2 s of lateral error
+    double lateral_weight = 20.0;           ///< per m^2 s of lateral error
     double heading_weight = 4.0;            ///< per rad^2 s of heading error
     double terminal_weight_s = 0.5;         ///< terminal cost = this x the running weights
     double speed_weight = 2.0;              ///< per (m/s)^2 s of speed below/above the schedule
-    double yaw_rate_weight = 0.2;           ///< per (rad/s)^2 s of omega off v x curvature
+    double yaw_rate_weight = 1.0;           ///< per (rad/s)^2 s of omega off v x curvature
     double accel_weight = 0.05;             ///< per (m/s^2)^2 s
-    double angular_accel_weight = 0.02;     ///< per (rad/s^2)^2 s
+    double angular_accel_weight = 0.1;      ///< per (rad/s^2)^2 s
     int sqp_iterations = 2;                 ///< linearise-and-solve rounds per control period
     DenseQpSolver::Config qp;
 
@@ -80,8 +80,9 @@ class MpcTracker final : public PathTracker {
 
   Config config_;
   DenseQpSolver solver_;
-  std::vector<double> dt_;     ///< horizon step lengths, seconds
-  Eigen::MatrixX2d commands_;  ///< the current plan, N x (v, omega)
+  std::vector<double> dt_;       ///< horizon step lengths, seconds
+  Eigen::MatrixX2d commands_;    ///< the current plan, N x (v, omega)
+  Eigen::VectorXd multipliers_;  ///< the QP's last multipliers (warm start), 4N or empty
   bool have_plan_ = false;
   robot::TwistCommand last_;  ///< command of the previous period
   Plan plan_;

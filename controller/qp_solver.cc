@@ -31,10 +31,12 @@ DenseQpSolver::DenseQpSolver(const Config& config) : config_(config) {
 
 DenseQpSolver::Result DenseQpSolver::Solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
                                            const Eigen::MatrixXd& A, const Eigen::VectorXd& l,
-                                           const Eigen::VectorXd& u) const {
+                                           const Eigen::VectorXd& u,
+                                           const Eigen::VectorXd& y_start) const {
   const Eigen::Index n = H.rows();
   const Eigen::Index m = A.rows();
   VTRB_CHECK(H.cols() == n && g.size() == n && A.cols() == n && l.size() == m && u.size() == m);
+  VTRB_CHECK(y_start.size() == 0 || y_start.size() == m);
 
   // The KKT system of the x-update, factored once per step size.
   double rho = config_.rho;
@@ -49,7 +51,7 @@ DenseQpSolver::Result DenseQpSolver::Solve(const Eigen::MatrixXd& H, const Eigen
   Result result;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   Eigen::VectorXd z = Eigen::VectorXd::Zero(m).cwiseMax(l).cwiseMin(u);
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
+  Eigen::VectorXd y = y_start.size() ? y_start : Eigen::VectorXd::Zero(m);
   Eigen::VectorXd Ax(m), Hx(n), Aty(n);
   const double g_norm = InfNorm(g);
   for (int k = 1; k <= config_.max_iterations; ++k) {
@@ -88,6 +90,7 @@ DenseQpSolver::Result DenseQpSolver::Solve(const Eigen::MatrixXd& H, const Eigen
     }
   }
   result.z = x;
+  result.y = y;
   return result;
 }
 

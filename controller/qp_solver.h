@@ -12,7 +12,7 @@ namespace vtrb::controller {
 class DenseQpSolver {
  public:
   struct Config {
-    int max_iterations = 400;
+    int max_iterations = 200;
     double tolerance = 1e-5;  ///< absolute primal and dual residual, infinity norm
     double rho = 0.1;         ///< initial ADMM step size
     double sigma = 1e-6;      ///< proximal regularisation
@@ -24,6 +24,7 @@ class DenseQpSolver {
 
   struct Result {
     Eigen::VectorXd z;  ///< the minimiser
+    Eigen::VectorXd y;  ///< multipliers of the constraints (for a warm start)
     int iterations = 0;
     bool converged = false;
     double primal_residual = 0.0;  ///< max |A z - projection onto [l, u]|
@@ -34,9 +35,10 @@ class DenseQpSolver {
   explicit DenseQpSolver(const Config& config);
 
   /// H positive semi-definite n x n, A m x n, l <= u (entries may be +-infinity). Starts from
-  /// z = 0 and zero multipliers.
+  /// z = 0 and the multipliers y_start (size m; empty: zero).
   Result Solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& A,
-               const Eigen::VectorXd& l, const Eigen::VectorXd& u) const;
+               const Eigen::VectorXd& l, const Eigen::VectorXd& u,
+               const Eigen::VectorXd& y_start = {}) const;
 
   const Config& config() const { return config_; }
 

@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Adds one GoogleTest executable: vtrb_add_test(NAME SOURCE LIBS... [LABELS label...] [GL]).
+# Adds one GoogleTest executable: vtrb_add_test(NAME SOURCE LIBS... [LABELS label...] [GL]). Its
+# tests are named NAME.Suite.Test, so `ctest -R controller` selects a module.
 # GL marks tests that render: under the sanitizers, Mesa's software driver leaves ~112 bytes that
 # LeakSanitizer cannot attribute (the driver is unloaded by then), so leak checking is off for
 # them; address and undefined-behaviour checks stay on.
@@ -22,7 +23,7 @@ function(vtrb_add_test name source)
   if(properties)
     list(PREPEND properties PROPERTIES)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${properties})
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 ${properties})
 endfunction()
 
 vtrb_add_test(robot_stereo_rig_test robot/stereo_rig_test.cc LIBS vtrbench::robot)
@@ -38,4 +39,18 @@ add_dependencies(scenarios_cli_test vtrbench)
 vtrb_add_test(localization_stereo_matcher_test localization/stereo_matcher_test.cc
   LIBS vtrbench::localization opencv_imgproc)
 vtrb_add_test(controller_path_tracker_test controller/path_tracker_test.cc LIBS vtrbench::controller)
+vtrb_add_test(controller_local_path_test controller/local_path_test.cc LIBS vtrbench::controller)
+vtrb_add_test(controller_speed_profile_test controller/speed_profile_test.cc LIBS vtrbench::controller)
+vtrb_add_test(controller_qp_solver_test controller/qp_solver_test.cc LIBS vtrbench::controller)
+vtrb_add_test(controller_mpc_tracker_test controller/mpc_tracker_test.cc LIBS vtrbench::controller)
+vtrb_add_test(controller_tracker_factory_test controller/tracker_factory_test.cc
+  LIBS vtrbench::controller)
 vtrb_add_test(controller_closed_loop_test controller/closed_loop_test.cc LIBS vtrbench::controller)
+
+# Benchmarks (timings, not tests): run by hand, figures go into the README's performance table.
+if(VTRB_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(controller_tracker_benchmark controller/tracker_benchmark.cc)
+  target_link_libraries(controller_tracker_benchmark PRIVATE vtrbench::controller vtrbench::options
+    benchmark::benchmark)
+endif()

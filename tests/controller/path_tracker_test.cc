@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "robot/input_error.h"
@@ -53,6 +54,30 @@ TEST(GeometricTracker, RespectsAccelerationAndYawRateLimits) {
   GeometricTracker::Config bad;
   bad.speed_mps = -1;
   EXPECT_THROW(GeometricTracker{bad}, InputError);
+}
+
+TEST(GeometricTracker, OnALocalPathSlowsDownAndStopsAtTheEnd) {
+  GeometricTracker tracker({});
+  // The vehicle drives along x towards the end of a straight path at x = 6.
+  double x = 0.0;
+  double previous = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    LocalPath path;
+    path.distance_to_end_m = 6.0 - x;
+    for (double s = 0.0; s <= std::min(5.0, 6.0 - x) + 1e-9; s += 0.1) {
+      path.points.push_back({.x_m = s});
+    }
+    if (path.points.empty()) path.points.push_back({.x_m = 6.0 - x});
+    const robot::TwistCommand u = tracker.Update(path);
+    EXPECT_LE(std::abs(u.linear_mps - previous), 0.05 + 1e-12);
+    EXPECT_NEAR(u.angular_radps, 0.0, 1e-12);
+    previous = u.linear_mps;
+    x += u.linear_mps * 0.1;
+  }
+  EXPECT_EQ(previous, 0.0);
+  EXPECT_NEAR(x, 6.0, 0.02);
+  // No path: stop.
+  EXPECT_LE(tracker.Update(LocalPath{}).linear_mps, 0.0);
 }
 
 }  // namespace

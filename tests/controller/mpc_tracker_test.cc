@@ -1,0 +1,147 @@
+#include "controller/mpc_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "robot/input_error.h"
+#include "tests/controller/closed_loop.h"
+
+namespace vtrb::controller {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+/// A local path along +x from the vehicle, every 0.1 m for 5 m (or to its end).
+LocalPath StraightAhead(double lateral_offset_m = 0.0, double distance_to_end_m = 100.0) {
+  LocalPath path;
+  path.distance_to_end_m = distance_to_end_m;
+  for (double s = 0.0; s <= std::min(5.0, distance_to_end_m) + 1e-9; s += 0.1) {
+    path.points.push_back({.x_m = s, .y_m = -lateral_offset_m});
+  }
+  return path;
+}
+
+TEST(MpcTracker, AcceleratesWithinTheLimitToTheScheduledSpeed) {
+  MpcTracker tracker({});
+  const double step = tracker.config().max_linear_accel_mps2 / tracker.config().rate_hz;
+  double previous = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const robot::TwistCommand u = tracker.Update(StraightAhead());
+    // At the limit from standstill, then easing onto the schedule's 0.8 m/s; never beyond.
+    if (k < 4) {
+      EXPECT_NEAR(u.linear_mps, previous + step, 1e-6) << "period " << k;
+    }
+    EXPECT_GE(u.linear_mps, previous - 1e-9) << "period " << k;
+    EXPECT_LE(u.linear_mps, previous + step + 1e-12) << "period " << k;
+    EXPECT_NEAR(u.angular_radps, 0.0, 1e-6);
+    previous = u.linear_mps;
+  }
+  EXPECT_NEAR(previous, 0.8, 1e-3);
+  // The plan: N commands and N + 1 states along the path.
+  const MpcTracker::Plan& plan = tracker.plan();
+  EXPECT_EQ(plan.commands.rows(), tracker.config().horizon_steps);
+  ASSERT_EQ(plan.states.size(), static_cast<size_t>(tracker.config().horizon_steps + 1));
+  EXPECT_NEAR(plan.states.back().x(), 0.8 * (0.1 + 8 * 0.15), 1e-3);
+  EXPECT_TRUE(plan.converged);
+}
+
+TEST(MpcTracker, TurnsTowardsThePathAndIsDeterministic) {
+  MpcTracker a({}), b({});
+  for (int k = 0; k < 10; ++k) {
+    const LocalPath path = StraightAhead(0.5);  // the vehicle is 0.5 m left of the path
+    const robot::TwistCommand ua = a.Update(path);
+    const robot::TwistCommand ub = b.Update(path);
+    EXPECT_EQ(ua.linear_mps, ub.linear_mps);  // bit for bit
+    EXPECT_EQ(ua.angular_radps, ub.angular_radps);
+    if (k > 2) {
+      EXPECT_LT(ua.angular_radps, -0.05) << "not turning right towards the path";
+    }
+  }
+}
+
+TEST(MpcTracker, StopsAtTheEndAndWithoutAPath) {
+  MpcTracker tracker({});
+  for (int k = 0; k < 20; ++k) tracker.Update(StraightAhead());
+  // At the end: ramps down at the limit, no turning, then rests.
+  double previous = tracker.Update(StraightAhead(0.0, 0.005)).linear_mps;
+  EXPECT_TRUE(tracker.plan().stopping);
+  for (int k = 0; k < 10; ++k) {
+    const robot::TwistCommand u = tracker.Update(StraightAhead(0.0, 0.005));
+    EXPECT_NEAR(u.linear_mps, std::max(previous - 0.1, 0.0), 1e-12);
+    previous = u.linear_mps;
+  }
+  EXPECT_EQ(previous, 0.0);
+  // No path: the same.
+  tracker.Reset();
+  const robot::TwistCommand none = tracker.Update(LocalPath{});
+  EXPECT_EQ(none.linear_mps, 0.0);
+  EXPECT_EQ(none.angular_radps, 0.0);
+}
+
+TEST(MpcTracker, RecoversFromLargeInitialErrorsWithinTheLimits) {
+  // 1 m and 30 deg off, either side, on the curvy path, with actuator lag.
+  for (double side : {1.0, -1.0}) {
+    MpcTracker tracker({});
+    const testing::RunResult run = testing::RunClosedLoop(tracker, testing::CurvyPath(), side * 1.0,
+                                                          side * 30 * kDeg, {.lag_s = 0.1});
+    EXPECT_TRUE(run.stopped);
+    double worst_after_3m = 0.0;
+    for (const testing::Sample& s : run.samples) {
+      if (s.progress_m > 3.0) worst_after_3m = std::max(worst_after_3m, std::abs(s.lateral_m));
+      ASSERT_LE(std::abs(s.command.angular_radps), 2.0 + 1e-12);
+      ASSERT_GE(s.command.linear_mps, 0.0);
+      ASSERT_LE(s.command.linear_mps, 0.8 + 1e-12);
+    }
+    EXPECT_LT(worst_after_3m, 0.02) << "side " << side;
+    EXPECT_LT(testing::LateralRmse(run, 3.0), 0.005) << "side " << side;
+  }
+}
+
+TEST(MpcTracker, SpeedScheduleSlowsInTightCurves) {
+  // The curvy path's corners are 3 m in radius (1/3 1/m, above the last bound of 0.25 1/m).
+  MpcTracker tracker({});
+  const testing::RunResult run =
+      testing::RunClosedLoop(tracker, testing::CurvyPath(), 0.3, 10 * kDeg, {.lag_s = 0.1});
+  const TaughtPath path(testing::CurvyPath(), {});
+  double fastest_in_corner = 0.0, fastest_on_straight = 0.0;
+  for (const testing::Sample& s : run.samples) {
+    const double curvature = std::abs(path.At(s.progress_m).curvature_per_m);
+    if (curvature > 0.3) fastest_in_corner = std::max(fastest_in_corner, s.command.linear_mps);
+    if (curvature < 1e-6) fastest_on_straight = std::max(fastest_on_straight, s.command.linear_mps);
+  }
+  EXPECT_LE(fastest_in_corner, 0.6 + 1e-9);
+  EXPECT_NEAR(fastest_on_straight, 0.8, 1e-9);
+}
+
+TEST(MpcTracker, RejectsBadConfigNamingTheField) {
+  const auto field_of = [](const MpcTracker::Config& config) -> std::string {
+    try {
+      MpcTracker tracker(config);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  MpcTracker::Config config;
+  config.horizon_steps = 1;
+  EXPECT_NE(field_of(config).find("'horizon_steps'"), std::string::npos);
+  config = {};
+  config.max_angular_radps = 0.0;
+  EXPECT_NE(field_of(config).find("'max_angular_radps'"), std::string::npos);
+  config = {};
+  config.speed.speeds_mps.pop_back();
+  EXPECT_NE(field_of(config).find("'speed.speeds_mps'"), std::string::npos);
+  config = {};
+  config.speed.planned_decel_mps2 = 2.0;  // above max_linear_accel_mps2
+  EXPECT_NE(field_of(config).find("'speed.planned_decel_mps2'"), std::string::npos);
+  config = {};
+  config.qp.tolerance = 0.0;
+  EXPECT_NE(field_of(config).find("'tolerance'"), std::string::npos);
+  config = {};
+  EXPECT_EQ(field_of(config), "");
+}
+
+}  // namespace
+}  // namespace vtrb::controller

@@ -1,0 +1,74 @@
+#include "controller/tracker_factory.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "robot/input_error.h"
+
+namespace vtrb::controller {
+namespace {
+
+TEST(MakeTracker, MakesEachTypeWithItsConfig) {
+  TrackerConfig config;
+  config.geometric.speed_mps = 0.5;
+  config.mpc.horizon_steps = 12;
+  const std::unique_ptr<PathTracker> geometric = MakeTracker("geometric", config);
+  const auto* g = dynamic_cast<const GeometricTracker*>(geometric.get());
+  ASSERT_NE(g, nullptr);
+  EXPECT_EQ(g->config(), config.geometric);
+
+  config.type = "mpc";
+  const std::unique_ptr<PathTracker> mpc = MakeTracker(config);
+  const auto* m = dynamic_cast<const MpcTracker*>(mpc.get());
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->config(), config.mpc);
+  EXPECT_EQ(mpc->rate_hz(), 10.0);
+}
+
+TEST(MakeTracker, RejectsAnUnknownTypeOrABadConfigNamingTheField) {
+  try {
+    MakeTracker("pure_pursuit", TrackerConfig{});
+    FAIL() << "accepted an unknown type";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("'type'"), std::string::npos) << message;
+    EXPECT_NE(message.find("geometric, mpc"), std::string::npos) << message;
+  }
+  TrackerConfig bad;
+  bad.mpc.step_s = 0.0;
+  EXPECT_THROW(MakeTracker(bad), InputError);
+  bad.type = "geometric";  // only the chosen tracker's config is checked
+  EXPECT_NO_THROW(MakeTracker(bad));
+}
+
+TEST(TrackerConfig, DefaultsEqualTheObjectsDefaults) {
+  // The factory's sub-configs are the trackers' own defaults, and the trackers keep them.
+  const TrackerConfig defaults;
+  EXPECT_EQ(defaults.type, "mpc");
+  EXPECT_EQ(defaults.mpc, MpcTracker::Config{});
+  EXPECT_EQ(defaults.geometric, GeometricTracker::Config{});
+  EXPECT_EQ(MpcTracker(MpcTracker::Config{}).config(), MpcTracker::Config{});
+  EXPECT_EQ(GeometricTracker(GeometricTracker::Config{}).config(), GeometricTracker::Config{});
+  EXPECT_EQ(DenseQpSolver(DenseQpSolver::Config{}).config(), DenseQpSolver::Config{});
+
+  // The documented defaults (VT&R3's 10 Hz, 9 steps of 0.15 s, 2 rad/s; the paper's 0.8 m/s).
+  const MpcTracker::Config& mpc = defaults.mpc;
+  EXPECT_EQ(mpc.rate_hz, 10.0);
+  EXPECT_EQ(mpc.horizon_steps, 9);
+  EXPECT_EQ(mpc.step_s, 0.15);
+  EXPECT_EQ(mpc.max_angular_radps, 2.0);
+  EXPECT_EQ(mpc.speed.max_speed_mps, 0.8);
+  EXPECT_EQ(mpc.speed.speeds_mps, (std::vector<double>{1.5, 1.0, 0.8, 0.6}));
+  EXPECT_EQ(mpc.speed.planned_decel_mps2 <= mpc.max_linear_accel_mps2, true);
+
+  // The defaults also drive the objects: the plan has the configured horizon.
+  MpcTracker tracker(mpc);
+  LocalPath path;
+  for (int i = 0; i < 30; ++i) path.points.push_back({.x_m = 0.1 * i});
+  tracker.Update(path);
+  EXPECT_EQ(tracker.plan().commands.rows(), mpc.horizon_steps);
+}
+
+}  // namespace
+}  // namespace vtrb::controller
