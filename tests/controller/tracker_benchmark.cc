@@ -1,12 +1,14 @@
 // Time per control period of the trackers (Google Benchmark): one Update on a local path of the
 // curvy test path, warm (the previous plan shifted, as in closed loop) and cold (after Reset),
-// on the path and 1 m / 30 deg off it, and over a whole closed-loop run (mean and worst call).
+// on the path and 1 m / 30 deg off it, with every QP running to its iteration limit (the bound on
+// a call), and over a whole closed-loop run (mean and worst call in thread CPU time, which a busy
+// machine's preemption does not inflate).
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include "controller/tracker_factory.h"
 #include "tests/controller/closed_loop.h"
@@ -25,9 +27,11 @@ LocalPath CornerPath(double lateral_m, double heading_rad) {
 }
 
 void Update(benchmark::State& state, const char* type, bool warm, double lateral_m,
-            double heading_rad) {
+            double heading_rad, bool every_iteration = false) {
   const LocalPath path = CornerPath(lateral_m, heading_rad);
-  auto tracker = MakeTracker(type, TrackerConfig{});
+  TrackerConfig config;
+  if (every_iteration) config.mpc.qp.tolerance = 1e-300;  // never converges: the iteration limit
+  auto tracker = MakeTracker(type, config);
   for (int i = 0; i < 20; ++i) tracker->Update(path);  // up to speed, a plan in place
   for (auto _ : state) {
     if (!warm) tracker->Reset();
@@ -39,11 +43,20 @@ BENCHMARK_CAPTURE(Update, mpc_cold_on_path, "mpc", false, 0.0, 0.0)->Unit(benchm
 BENCHMARK_CAPTURE(Update, mpc_warm_1m_30deg, "mpc", true, 1.0, 0.52)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(Update, mpc_cold_1m_30deg, "mpc", false, 1.0, 0.52)
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(Update, mpc_iteration_limit, "mpc", false, 1.0, 0.52, true)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(Update, geometric_on_path, "geometric", true, 0.0, 0.0)
     ->Unit(benchmark::kMicrosecond);
 
+/// CPU time of this thread, microseconds.
+double ThreadCpuUs() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e6 * t.tv_sec + 1e-3 * t.tv_nsec;
+}
+
 /// Every Update of a closed-loop run of the curvy path from 1 m / 30 deg off, with actuator lag:
-/// counters give the mean and the worst call (microseconds).
+/// counters give the mean and the worst call (thread CPU microseconds).
 void ClosedLoopCalls(benchmark::State& state) {
   double worst_us = 0.0, total_us = 0.0;
   long calls = 0;
@@ -54,11 +67,9 @@ void ClosedLoopCalls(benchmark::State& state) {
       explicit Timed(double* worst, double* total, long* calls)
           : inner_(MpcTracker::Config{}), worst_(worst), total_(total), calls_(calls) {}
       robot::TwistCommand Update(const LocalPath& path) override {
-        const auto start = std::chrono::steady_clock::now();
+        const double start = ThreadCpuUs();
         const robot::TwistCommand u = inner_.Update(path);
-        const double us =
-            std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
-                .count();
+        const double us = ThreadCpuUs() - start;
         *worst_ = std::max(*worst_, us);
         *total_ += us;
         ++*calls_;
