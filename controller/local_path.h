@@ -116,7 +116,8 @@ class TaughtPath {
 
 /// Builds the LocalPath for a tracker from a TaughtPath and the estimated pose T_frame_vehicle,
 /// following the vehicle's progress so that a path that crosses or nears itself is not confused.
-/// Planar: uses the pose's x, y and yaw only.
+/// Planar: uses the pose's x, y and yaw only. Keeps a reference to the path: the path must outlive
+/// the builder.
 class LocalPathBuilder {
  public:
   struct Config {

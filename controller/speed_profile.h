@@ -27,6 +27,7 @@ struct SpeedScheduleConfig {
 
 /// Speed limit along one LocalPath: schedule by curvature, then backwards so that no point asks
 /// for more deceleration than planned, down to zero at the path's end (when it is in the path).
+/// Built for one control period; keeps a reference to the config, which must outlive it.
 class SpeedProfile {
  public:
   SpeedProfile(const LocalPathGeometry& geometry, const SpeedScheduleConfig& config);
