@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "robot/check.h"
 #include "robot/input_error.h"
 
 namespace vtrb::controller {
@@ -22,6 +23,31 @@ Eigen::Vector3d Step(const Eigen::Vector3d& x, double v, double omega, double dt
 }
 
 }  // namespace
+
+UnicycleRollout RollOut(const Eigen::MatrixX2d& commands, const std::vector<double>& dt_s) {
+  const int n = static_cast<int>(commands.rows());
+  VTRB_CHECK(static_cast<int>(dt_s.size()) == n);
+  UnicycleRollout out;
+  out.states.assign(n + 1, Eigen::Vector3d::Zero());
+  out.sensitivities.assign(n + 1, Eigen::MatrixXd::Zero(3, 2 * n));
+  for (int k = 0; k < n; ++k) {
+    // The state, then G_{k+1} = A_k G_k + B_k (B_k in column block k), midpoint model.
+    const double v = commands(k, 0), w = commands(k, 1), dt = dt_s[k];
+    out.states[k + 1] = Step(out.states[k], v, w, dt);
+    const double mid = out.states[k].z() + 0.5 * w * dt;
+    const double c = std::cos(mid), s = std::sin(mid);
+    Eigen::MatrixXd& G = out.sensitivities[k + 1];
+    G = out.sensitivities[k];
+    G.row(0) += -v * dt * s * out.sensitivities[k].row(2);
+    G.row(1) += v * dt * c * out.sensitivities[k].row(2);
+    G(0, 2 * k) = dt * c;
+    G(1, 2 * k) = dt * s;
+    G(0, 2 * k + 1) = -0.5 * v * dt * dt * s;
+    G(1, 2 * k + 1) = 0.5 * v * dt * dt * c;
+    G(2, 2 * k + 1) = dt;
+  }
+  return out;
+}
 
 MpcTracker::MpcTracker(const Config& config) : config_(config), solver_(config.qp) {
   // Ranges of every field.
@@ -126,10 +152,7 @@ robot::TwistCommand MpcTracker::Update(const LocalPath& path) {
   // The first command, within the speed allowed here and the limits, exactly.
   last_ = Limit(std::min(commands_(0, 0), v_allowed), commands_(0, 1));
   plan_.commands = commands_;
-  plan_.states.assign(n + 1, Eigen::Vector3d::Zero());
-  for (int k = 0; k < n; ++k) {
-    plan_.states[k + 1] = Step(plan_.states[k], commands_(k, 0), commands_(k, 1), dt_[k]);
-  }
+  plan_.states = RollOut(commands_, dt_).states;
   return last_;
 }
 
@@ -139,37 +162,24 @@ void MpcTracker::Iterate(const LocalPathGeometry& geometry, const SpeedProfile& 
   const int nu = 2 * n;
 
   // Roll the plan out from the vehicle (the origin) and find each state's closest path point.
-  std::vector<Eigen::Vector3d> x(n + 1, Eigen::Vector3d::Zero());
+  const UnicycleRollout rollout = RollOut(commands_, dt_);
+  const std::vector<Eigen::Vector3d>& x = rollout.states;
   std::vector<PathProjection> foot(n + 1);
   foot[0] = geometry.Project(Eigen::Vector2d::Zero(), 0, 3.0);
   foot[0].s_m = vehicle_s_m;
   foot[0].segment = vehicle_segment;
   for (int k = 0; k < n; ++k) {
-    x[k + 1] = Step(x[k], commands_(k, 0), commands_(k, 1), dt_[k]);
     const double reach = foot[k].s_m + std::abs(commands_(k, 0)) * dt_[k] + 1.0;
     foot[k + 1] = geometry.Project(x[k + 1].head<2>(), foot[k].segment, reach);
   }
 
-  // Sensitivities of the states to the commands: G[k] = d x_k / d u (3 x 2N), linearised about
-  // the rollout (midpoint model).
+  // The errors linearised about the rollout, through the states' sensitivities to the commands.
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nu, nu);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(nu);
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(3, nu);
   const double terminal = config_.terminal_weight_s;
   for (int k = 0; k < n; ++k) {
-    const double v = commands_(k, 0);
-    const double w = commands_(k, 1);
+    const Eigen::MatrixXd& G = rollout.sensitivities[k + 1];
     const double dt = dt_[k];
-    const double mid = x[k].z() + 0.5 * w * dt;
-    const double c = std::cos(mid), s = std::sin(mid);
-    // G <- A_k G + B_k (in column block k).
-    G.row(0) += -v * dt * s * G.row(2);
-    G.row(1) += v * dt * c * G.row(2);
-    G(0, 2 * k) = dt * c;
-    G(1, 2 * k) = dt * s;
-    G(0, 2 * k + 1) = -0.5 * v * dt * dt * s;
-    G(1, 2 * k + 1) = 0.5 * v * dt * dt * c;
-    G(2, 2 * k + 1) = dt;
 
     // Costs on the lateral and heading errors of state k + 1 (running, plus terminal at the end).
     const PathProjection& f = foot[k + 1];

@@ -11,6 +11,16 @@
 
 namespace vtrb::controller {
 
+/// The MPC's model rolled out from the origin: a unicycle holding (v, omega) over each step with
+/// the midpoint heading, and the sensitivity of every state to every command.
+struct UnicycleRollout {
+  std::vector<Eigen::Vector3d> states;         ///< N + 1 of (x m, y m, yaw rad)
+  std::vector<Eigen::MatrixXd> sensitivities;  ///< N + 1 of 3 x 2N: d state_k / d (v_0, w_0, ..)
+};
+
+/// Rolls commands (N x (v m/s, omega rad/s)) out over steps of dt_s (N, seconds).
+UnicycleRollout RollOut(const Eigen::MatrixX2d& commands, const std::vector<double>& dt_s);
+
 /// Model-predictive path tracker on a unicycle model, after VT&R3's: at each control period it
 /// plans N commands (v, omega) over a short horizon that keep the predicted vehicle on the local
 /// path (lateral and heading errors at the predicted positions' closest points) at the speed the

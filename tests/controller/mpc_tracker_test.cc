@@ -23,6 +23,34 @@ LocalPath StraightAhead(double lateral_offset_m = 0.0, double distance_to_end_m 
   return path;
 }
 
+TEST(UnicycleRollout, SensitivitiesMatchNumericDerivatives) {
+  // A turning, accelerating plan over the default horizon's steps.
+  const std::vector<double> dt{0.1, 0.15, 0.15, 0.15, 0.15, 0.15};
+  Eigen::MatrixX2d commands(6, 2);
+  commands << 0.2, 0.5, 0.4, 1.0, 0.6, -0.3, 0.8, -1.2, 0.7, 2.0, 0.5, 0.1;
+  const UnicycleRollout rollout = RollOut(commands, dt);
+  const double h = 1e-6;
+  for (int j = 0; j < 12; ++j) {
+    Eigen::MatrixX2d plus = commands, minus = commands;
+    plus(j / 2, j % 2) += h;
+    minus(j / 2, j % 2) -= h;
+    const UnicycleRollout a = RollOut(plus, dt), b = RollOut(minus, dt);
+    for (int k = 0; k <= 6; ++k) {
+      const Eigen::Vector3d numeric = (a.states[k] - b.states[k]) / (2 * h);
+      EXPECT_LT((rollout.sensitivities[k].col(j) - numeric).lpNorm<Eigen::Infinity>(), 1e-7)
+          << "state " << k << ", command " << j << "\nanalytic "
+          << rollout.sensitivities[k].col(j).transpose() << "\nnumeric  " << numeric.transpose();
+    }
+  }
+  // The model itself: one step of a turn lands on the chord at the midpoint heading.
+  Eigen::MatrixX2d turn(1, 2);
+  turn << 1.0, 1.0;
+  const Eigen::Vector3d end = RollOut(turn, {0.5}).states[1];
+  EXPECT_NEAR(end.x(), 0.5 * std::cos(0.25), 1e-12);
+  EXPECT_NEAR(end.y(), 0.5 * std::sin(0.25), 1e-12);
+  EXPECT_NEAR(end.z(), 0.5, 1e-12);
+}
+
 TEST(MpcTracker, AcceleratesWithinTheLimitToTheScheduledSpeed) {
   MpcTracker tracker({});
   const double step = tracker.config().max_linear_accel_mps2 / tracker.config().rate_hz;
