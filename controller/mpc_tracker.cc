@@ -49,36 +49,38 @@ UnicycleRollout RollOut(const Eigen::MatrixX2d& commands, const std::vector<doub
   return out;
 }
 
-MpcTracker::MpcTracker(const Config& config) : config_(config), solver_(config.qp) {
+void MpcTracker::Config::Validate() const {
   // Ranges of every field.
-  Require(config.rate_hz >= 1 && config.rate_hz <= 100, "rate_hz", "in [1, 100] Hz");
-  Require(config.horizon_steps >= 2 && config.horizon_steps <= 50, "horizon_steps", "in [2, 50]");
-  Require(config.step_s >= 0.01 && config.step_s <= 1.0, "step_s", "in [0.01, 1] s");
-  config.speed.Validate("mpc tracker");
-  Require(config.min_speed_mps >= -config.speed.max_speed_mps && config.min_speed_mps <= 0,
-          "min_speed_mps", "in [-speed.max_speed_mps, 0] m/s");
-  Require(config.max_angular_radps > 0 && config.max_angular_radps <= 5, "max_angular_radps",
-          "in (0, 5] rad/s");
-  Require(config.max_linear_accel_mps2 > 0 && config.max_linear_accel_mps2 <= 10,
-          "max_linear_accel_mps2", "in (0, 10] m/s^2");
-  Require(config.speed.planned_decel_mps2 <= config.max_linear_accel_mps2,
-          "speed.planned_decel_mps2", "at most max_linear_accel_mps2");
-  Require(config.max_angular_accel_radps2 > 0 && config.max_angular_accel_radps2 <= 50,
+  Require(rate_hz >= 1 && rate_hz <= 100, "rate_hz", "in [1, 100] Hz");
+  Require(horizon_steps >= 2 && horizon_steps <= 50, "horizon_steps", "in [2, 50]");
+  Require(step_s >= 0.01 && step_s <= 1.0, "step_s", "in [0.01, 1] s");
+  speed.Validate("mpc tracker");
+  qp.Validate();
+  Require(min_speed_mps >= -speed.max_speed_mps && min_speed_mps <= 0, "min_speed_mps",
+          "in [-speed.max_speed_mps, 0] m/s");
+  Require(max_angular_radps > 0 && max_angular_radps <= 5, "max_angular_radps", "in (0, 5] rad/s");
+  Require(max_linear_accel_mps2 > 0 && max_linear_accel_mps2 <= 10, "max_linear_accel_mps2",
+          "in (0, 10] m/s^2");
+  Require(speed.planned_decel_mps2 <= max_linear_accel_mps2, "speed.planned_decel_mps2",
+          "at most max_linear_accel_mps2");
+  Require(max_angular_accel_radps2 > 0 && max_angular_accel_radps2 <= 50,
           "max_angular_accel_radps2", "in (0, 50] rad/s^2");
   const auto weight = [](double w, const char* field) {
     Require(w >= 0 && w <= 1e6, field, "in [0, 1e6]");
   };
-  weight(config.lateral_weight, "lateral_weight");
-  weight(config.heading_weight, "heading_weight");
-  weight(config.terminal_weight_s, "terminal_weight_s");
-  weight(config.speed_weight, "speed_weight");
-  weight(config.yaw_rate_weight, "yaw_rate_weight");
-  weight(config.accel_weight, "accel_weight");
-  weight(config.angular_accel_weight, "angular_accel_weight");
-  Require(config.speed_weight > 0, "speed_weight", "positive (it sets the speed)");
-  Require(config.sqp_iterations >= 1 && config.sqp_iterations <= 20, "sqp_iterations",
-          "in [1, 20]");
+  weight(lateral_weight, "lateral_weight");
+  weight(heading_weight, "heading_weight");
+  weight(terminal_weight_s, "terminal_weight_s");
+  weight(speed_weight, "speed_weight");
+  weight(yaw_rate_weight, "yaw_rate_weight");
+  weight(accel_weight, "accel_weight");
+  weight(angular_accel_weight, "angular_accel_weight");
+  Require(speed_weight > 0, "speed_weight", "positive (it sets the speed)");
+  Require(sqp_iterations >= 1 && sqp_iterations <= 20, "sqp_iterations", "in [1, 20]");
+}
 
+MpcTracker::MpcTracker(const Config& config) : config_(config), solver_(config.qp) {
+  config.Validate();
   // Horizon steps: one control period, then step_s.
   dt_.assign(config.horizon_steps, config.step_s);
   dt_[0] = 1.0 / config.rate_hz;

@@ -58,6 +58,9 @@ class MpcTracker final : public PathTracker {
     DenseQpSolver::Config qp;
 
     bool operator==(const Config&) const = default;
+
+    /// Throws vtrb::InputError naming the field when a value is out of range.
+    void Validate() const;
   };
 
   /// What the last Update planned (for plots and tests).

@@ -16,20 +16,20 @@ void Require(bool ok, const char* field, const char* allowed) {
 
 }  // namespace
 
-GeometricTracker::GeometricTracker(const Config& config) : config_(config) {
-  Require(config.speed_mps > 0 && config.speed_mps <= 5, "speed_mps", "in (0, 5] m/s");
-  Require(config.lateral_gain >= 0 && config.lateral_gain <= 20, "lateral_gain", "in [0, 20]");
-  Require(config.heading_gain >= 0 && config.heading_gain <= 20, "heading_gain", "in [0, 20]");
-  Require(config.max_yaw_rate_radps > 0 && config.max_yaw_rate_radps <= 5, "max_yaw_rate_radps",
+void GeometricTracker::Config::Validate() const {
+  Require(speed_mps > 0 && speed_mps <= 5, "speed_mps", "in (0, 5] m/s");
+  Require(lateral_gain >= 0 && lateral_gain <= 20, "lateral_gain", "in [0, 20]");
+  Require(heading_gain >= 0 && heading_gain <= 20, "heading_gain", "in [0, 20]");
+  Require(max_yaw_rate_radps > 0 && max_yaw_rate_radps <= 5, "max_yaw_rate_radps",
           "in (0, 5] rad/s");
-  Require(config.max_accel_mps2 > 0 && config.max_accel_mps2 <= 10, "max_accel_mps2",
-          "in (0, 10] m/s^2");
-  Require(config.rate_hz >= 1 && config.rate_hz <= 1000, "rate_hz", "in [1, 1000] Hz");
-  Require(config.stop_decel_mps2 > 0 && config.stop_decel_mps2 <= config.max_accel_mps2,
-          "stop_decel_mps2", "in (0, max_accel_mps2] m/s^2");
-  Require(config.stop_tolerance_m >= 0 && config.stop_tolerance_m <= 0.5, "stop_tolerance_m",
-          "in [0, 0.5] m");
+  Require(max_accel_mps2 > 0 && max_accel_mps2 <= 10, "max_accel_mps2", "in (0, 10] m/s^2");
+  Require(rate_hz >= 1 && rate_hz <= 1000, "rate_hz", "in [1, 1000] Hz");
+  Require(stop_decel_mps2 > 0 && stop_decel_mps2 <= max_accel_mps2, "stop_decel_mps2",
+          "in (0, max_accel_mps2] m/s^2");
+  Require(stop_tolerance_m >= 0 && stop_tolerance_m <= 0.5, "stop_tolerance_m", "in [0, 0.5] m");
 }
+
+GeometricTracker::GeometricTracker(const Config& config) : config_(config) { config.Validate(); }
 
 robot::TwistCommand GeometricTracker::Update(const PathError& error) {
   return Control(error, config_.speed_mps);

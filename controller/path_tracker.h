@@ -22,6 +22,9 @@ class GeometricTracker final : public PathTracker {
     double stop_tolerance_m = 0.01;  ///< stopped at the end when closer than this
 
     bool operator==(const Config&) const = default;
+
+    /// Throws vtrb::InputError naming the field when a value is out of range.
+    void Validate() const;
   };
 
   /// Throws vtrb::InputError naming the field when a value is out of range.

@@ -19,15 +19,16 @@ double InfNorm(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Inf
 
 }  // namespace
 
-DenseQpSolver::DenseQpSolver(const Config& config) : config_(config) {
-  Require(config.max_iterations >= 1 && config.max_iterations <= 100000, "max_iterations",
-          "in [1, 100000]");
-  Require(config.tolerance > 0 && config.tolerance <= 1, "tolerance", "in (0, 1]");
-  Require(config.rho > 0 && config.rho <= 1e6, "rho", "in (0, 1e6]");
-  Require(config.sigma > 0 && config.sigma <= 1, "sigma", "in (0, 1]");
-  Require(config.alpha > 0 && config.alpha < 2, "alpha", "in (0, 2)");
-  Require(config.adapt_every >= 0, "adapt_every", ">= 0");
+void DenseQpSolver::Config::Validate() const {
+  Require(max_iterations >= 1 && max_iterations <= 100000, "max_iterations", "in [1, 100000]");
+  Require(tolerance > 0 && tolerance <= 1, "tolerance", "in (0, 1]");
+  Require(rho > 0 && rho <= 1e6, "rho", "in (0, 1e6]");
+  Require(sigma > 0 && sigma <= 1, "sigma", "in (0, 1]");
+  Require(alpha > 0 && alpha < 2, "alpha", "in (0, 2)");
+  Require(adapt_every >= 0, "adapt_every", ">= 0");
 }
+
+DenseQpSolver::DenseQpSolver(const Config& config) : config_(config) { config.Validate(); }
 
 DenseQpSolver::Result DenseQpSolver::Solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
                                            const Eigen::MatrixXd& A, const Eigen::VectorXd& l,

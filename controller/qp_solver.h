@@ -20,6 +20,9 @@ class DenseQpSolver {
     int adapt_every = 25;     ///< iterations between step size updates (0: never)
 
     bool operator==(const Config&) const = default;
+
+    /// Throws vtrb::InputError naming the field when a value is out of range.
+    void Validate() const;
   };
 
   struct Result {

@@ -18,6 +18,10 @@ struct TrackerConfig {
   MpcTracker::Config mpc;
 
   bool operator==(const TrackerConfig&) const = default;
+
+  /// Throws vtrb::InputError naming the field when the type is unknown or a value of the chosen
+  /// tracker's config is out of range.
+  void Validate() const;
 };
 
 /// Names MakeTracker accepts.

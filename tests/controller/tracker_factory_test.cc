@@ -38,8 +38,11 @@ TEST(MakeTracker, RejectsAnUnknownTypeOrABadConfigNamingTheField) {
   TrackerConfig bad;
   bad.mpc.step_s = 0.0;
   EXPECT_THROW(MakeTracker(bad), InputError);
+  EXPECT_THROW(bad.Validate(), InputError);
   bad.type = "geometric";  // only the chosen tracker's config is checked
   EXPECT_NO_THROW(MakeTracker(bad));
+  EXPECT_NO_THROW(bad.Validate());
+  EXPECT_THROW(bad.mpc.Validate(), InputError);
 }
 
 TEST(TrackerConfig, DefaultsEqualTheObjectsDefaults) {
