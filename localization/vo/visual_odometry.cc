@@ -1,0 +1,111 @@
+#include "localization/vo/visual_odometry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "robot/input_error.h"
+
+namespace vtrb::localization {
+
+double RangeWeight(const Eigen::Vector3d& source, const Eigen::Vector3d& target) {
+  const double range = std::max(1.0, std::min(source.norm(), target.norm()));
+  return 1.0 / (range * range);
+}
+
+Pose3 ScaleMotion(const Pose3& T, std::int64_t from_dt_ns, std::int64_t to_dt_ns) {
+  if (from_dt_ns <= 0) return Pose3::Identity();
+  const double scale = static_cast<double>(to_dt_ns) / static_cast<double>(from_dt_ns);
+  const Eigen::AngleAxisd rotation(T.linear());
+  Pose3 scaled = Pose3::Identity();
+  scaled.linear() = Eigen::AngleAxisd(rotation.angle() * scale, rotation.axis()).toRotationMatrix();
+  scaled.translation() = T.translation() * scale;
+  return scaled;
+}
+
+VisualOdometry::VisualOdometry(const Config& config)
+    : config_(config), matcher_(config.matcher), ransac_(config.ransac) {
+  auto require = [](bool ok, const char* field, const char* allowed) {
+    if (!ok) throw InputError(std::string("vo: field '") + field + "' must be " + allowed);
+  };
+  require(config.keyframe_translation_m > 0.0, "keyframe_translation_m", "> 0");
+  require(config.keyframe_rotation_deg > 0.0, "keyframe_rotation_deg", "> 0");
+  require(config.failure_inliers >= config.ransac.min_inliers, "failure_inliers",
+          ">= ransac.min_inliers");
+  require(config.keyframe_inliers >= config.failure_inliers, "keyframe_inliers",
+          ">= failure_inliers");
+}
+
+VoUpdate VisualOdometry::MakeKeyframe(VoUpdate update, const StereoFeatures& live,
+                                      const Pose3& T_keyframe_live, bool after_failure) {
+  update.keyframe = KeyframeEvent{.index = next_keyframe_index_++,
+                                  .t_ns = update.t_ns,
+                                  .T_previous_keyframe = T_keyframe_live,
+                                  .features = live,
+                                  .after_failure = after_failure};
+  update.T_keyframe_live = Pose3::Identity();
+  keyframe_ = live;
+  T_keyframe_previous_ = Pose3::Identity();
+  return update;
+}
+
+VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live) {
+  VoUpdate update;
+  update.t_ns = t_ns;
+
+  // The first frame is keyframe 0.
+  if (!keyframe_) {
+    previous_t_ns_ = t_ns;
+    return MakeKeyframe(update, live, Pose3::Identity(), false);
+  }
+  if (t_ns <= previous_t_ns_) throw InputError("vo: frame times must increase");
+  const std::int64_t dt_ns = t_ns - previous_t_ns_;
+
+  // Match the live frame to the keyframe and align their landmarks: T_keyframe_live.
+  const Matches matches = matcher_.Match(live.features, keyframe_->features);
+  std::vector<Eigen::Vector3d> source;
+  std::vector<Eigen::Vector3d> target;
+  std::vector<double> weights;
+  for (const Match& match : matches) {
+    source.push_back(live.landmarks_vehicle[match.query]);
+    target.push_back(keyframe_->landmarks_vehicle[match.train]);
+    weights.push_back(RangeWeight(source.back(), target.back()));
+  }
+  const PoseEstimate estimate = ransac_.Estimate(source, target, weights);
+  update.matches = static_cast<int>(matches.size());
+  update.inliers = estimate.success ? estimate.inlier_count : 0;
+
+  // Too few inliers: predict at constant velocity and restart from this frame as a keyframe.
+  if (update.inliers < config_.failure_inliers) {
+    ++failures_;
+    update.tracked = false;
+    update.T_previous_live = ScaleMotion(T_previous_live_velocity_, previous_dt_ns_, dt_ns);
+    const Pose3 T_keyframe_live = T_keyframe_previous_ * update.T_previous_live;
+    previous_t_ns_ = t_ns;
+    previous_dt_ns_ = dt_ns;
+    T_previous_live_velocity_ = update.T_previous_live;
+    return MakeKeyframe(update, live, T_keyframe_live, true);
+  }
+
+  // Tracked: keep the frame-to-frame motion for predictions.
+  const Pose3 T_keyframe_live = estimate.T_target_source;
+  update.T_previous_live = T_keyframe_previous_.inverse() * T_keyframe_live;
+  T_previous_live_velocity_ = update.T_previous_live;
+  previous_dt_ns_ = dt_ns;
+  previous_t_ns_ = t_ns;
+  update.T_keyframe_live = T_keyframe_live;
+  T_keyframe_previous_ = T_keyframe_live;
+
+  // A new keyframe when far enough from the current one, or when tracking thins out.
+  const double translation = T_keyframe_live.translation().norm();
+  const double rotation_deg =
+      Eigen::AngleAxisd(T_keyframe_live.linear()).angle() * 180.0 / std::numbers::pi;
+  if (translation > config_.keyframe_translation_m ||
+      rotation_deg > config_.keyframe_rotation_deg || update.inliers < config_.keyframe_inliers) {
+    return MakeKeyframe(update, live, T_keyframe_live, false);
+  }
+  return update;
+}
+
+}  // namespace vtrb::localization

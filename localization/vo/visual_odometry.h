@@ -1,0 +1,89 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "localization/features/features.h"
+#include "localization/matching/descriptor_matcher.h"
+#include "localization/pose/point_alignment.h"
+#include "robot/pose.h"
+
+namespace vtrb::localization {
+
+/// A new keyframe made by visual odometry.
+struct KeyframeEvent {
+  int index = 0;          ///< 0, 1, 2, ... in the order they were made
+  std::int64_t t_ns = 0;  ///< capture time of its frame
+  /// Pose of the new keyframe in the previous one (identity for the first keyframe).
+  Pose3 T_previous_keyframe = Pose3::Identity();
+  StereoFeatures features;      ///< its features and landmarks (vehicle frame)
+  bool after_failure = false;   ///< made because tracking failed (the relative pose is a guess)
+};
+
+/// What one frame gave.
+struct VoUpdate {
+  std::int64_t t_ns = 0;
+  /// Pose of the live vehicle frame in the current keyframe's vehicle frame (after any keyframe
+  /// change this frame caused: identity when the live frame became the keyframe).
+  Pose3 T_keyframe_live = Pose3::Identity();
+  /// Motion since the previous frame, T_previous_live (estimated, or predicted on failure).
+  Pose3 T_previous_live = Pose3::Identity();
+  int matches = 0;
+  int inliers = 0;
+  bool tracked = true;  ///< false: VO failed (< failure_inliers) and the motion is predicted
+  std::optional<KeyframeEvent> keyframe;  ///< set when this frame became a keyframe
+};
+
+/// Stereo visual odometry, frame to keyframe: the live frame's landmarks are matched to the
+/// keyframe's by descriptor and aligned by RANSAC + SVD (vehicle frames). A new keyframe is made
+/// when the live frame has moved more than `keyframe_translation_m` or `keyframe_rotation_deg`
+/// from the keyframe, or has fewer than `keyframe_inliers` inliers. With fewer than
+/// `failure_inliers` the frame is not tracked: the motion is predicted at constant velocity, the
+/// frame becomes the new keyframe (so that tracking restarts from it), and both are flagged.
+class VisualOdometry {
+ public:
+  struct Config {
+    double keyframe_translation_m = 0.3;
+    double keyframe_rotation_deg = 3.0;
+    int keyframe_inliers = 50;
+    int failure_inliers = 15;
+    DescriptorMatcher::Config matcher;
+    RansacPoseEstimator::Config ransac{.iterations = 300, .inlier_tolerance_m = 0.15,
+                                       .stop_inlier_ratio = 0.9, .min_inliers = 6, .seed = 7};
+  };
+
+  /// Throws vtrb::InputError naming the field when a value is out of range.
+  explicit VisualOdometry(const Config& config);
+
+  /// Tracks one frame (times strictly increasing). The first frame becomes keyframe 0.
+  VoUpdate Track(std::int64_t t_ns, const StereoFeatures& live);
+
+  /// Number of frames not tracked so far.
+  int failures() const { return failures_; }
+  const Config& config() const { return config_; }
+
+ private:
+  VoUpdate MakeKeyframe(VoUpdate update, const StereoFeatures& live, const Pose3& T_keyframe_live,
+                        bool after_failure);
+
+  Config config_;
+  DescriptorMatcher matcher_;
+  RansacPoseEstimator ransac_;
+  std::optional<StereoFeatures> keyframe_;
+  int next_keyframe_index_ = 0;
+  Pose3 T_keyframe_previous_ = Pose3::Identity();  ///< the previous frame in the keyframe
+  Pose3 T_previous_live_velocity_ = Pose3::Identity();  ///< last frame-to-frame motion
+  std::int64_t previous_t_ns_ = 0;
+  std::int64_t previous_dt_ns_ = 0;
+  int failures_ = 0;
+};
+
+/// Weight of a landmark pair for the SVD solver: stereo depth noise grows with range, so nearer
+/// pairs count more (1 / max(1 m, range)^2 of the nearer of the two, range from the vehicle origin).
+double RangeWeight(const Eigen::Vector3d& source, const Eigen::Vector3d& target);
+
+/// Motion `T` (a frame-to-frame step taken over `from_dt_ns`) scaled to last `to_dt_ns`, at
+/// constant velocity (rotation angle and translation scaled alike).
+Pose3 ScaleMotion(const Pose3& T, std::int64_t from_dt_ns, std::int64_t to_dt_ns);
+
+}  // namespace vtrb::localization
