@@ -38,3 +38,13 @@ add_dependencies(scenarios_cli_test vtrbench)
 vtrb_add_test(localization_stereo_matcher_test localization/stereo_matcher_test.cc
   LIBS vtrbench::localization opencv_imgproc)
 vtrb_add_test(controller_path_tracker_test controller/path_tracker_test.cc LIBS vtrbench::controller)
+vtrb_add_test(localization_extractor_factory_test localization/extractor_factory_test.cc
+  LIBS vtrbench::localization opencv_imgproc)
+vtrb_add_test(localization_stereo_features_test localization/stereo_features_test.cc
+  LIBS vtrbench::localization)
+vtrb_add_test(localization_descriptor_matcher_test localization/descriptor_matcher_test.cc
+  LIBS vtrbench::localization opencv_imgproc)
+vtrb_add_test(localization_point_alignment_test localization/point_alignment_test.cc
+  LIBS vtrbench::localization)
+vtrb_add_test(localization_pose_graph_test localization/pose_graph_test.cc
+  LIBS vtrbench::localization)

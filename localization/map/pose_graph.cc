@@ -130,13 +130,13 @@ void WriteVertex(Writer& out, const Vertex& vertex) {
     for (int axis = 0; axis < 3; ++axis) out.Put(vertex.features.landmarks_vehicle[i](axis));
   }
   // Descriptors: type, rows, columns, then the rows' bytes.
-  const cv::Mat descriptors = features.descriptors.isContinuous()
-                                  ? features.descriptors
-                                  : features.descriptors.clone();
+  const cv::Mat descriptors =
+      features.descriptors.isContinuous() ? features.descriptors : features.descriptors.clone();
   out.Put<std::int32_t>(descriptors.empty() ? -1 : descriptors.type());
   out.Put<std::uint32_t>(static_cast<std::uint32_t>(descriptors.rows));
   out.Put<std::uint32_t>(static_cast<std::uint32_t>(descriptors.cols));
-  if (!descriptors.empty()) out.PutBytes(descriptors.data, descriptors.total() * descriptors.elemSize());
+  if (!descriptors.empty())
+    out.PutBytes(descriptors.data, descriptors.total() * descriptors.elemSize());
 }
 
 Vertex ReadVertex(Reader& in) {
@@ -178,7 +178,9 @@ VertexId PoseGraph::AddKeyframe(std::uint32_t run, std::int64_t t_ns, StereoFeat
   const VertexId id{run, RunSize(run)};
   AddVertex({.id = id, .t_ns = t_ns, .features = std::move(features)});
   if (id.index > 0) {
-    AddEdge({.from = {run, id.index - 1}, .to = id, .kind = EdgeKind::kTemporal,
+    AddEdge({.from = {run, id.index - 1},
+             .to = id,
+             .kind = EdgeKind::kTemporal,
              .T_from_to = T_previous_new});
   }
   return id;

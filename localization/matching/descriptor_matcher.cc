@@ -88,8 +88,7 @@ Matches DescriptorMatcher::Match(const Features& query, const Features& train) c
 
 Matches DescriptorMatcher::MatchGuided(
     const Features& query, const Features& train,
-    const std::vector<std::optional<Eigen::Vector2f>>& predicted_query_px,
-    double radius_px) const {
+    const std::vector<std::optional<Eigen::Vector2f>>& predicted_query_px, double radius_px) const {
   CheckCompatible(query, train);
   const int n_query = query.descriptors.rows;
   const int n_train = train.descriptors.rows;

@@ -113,8 +113,8 @@ PoseEstimate RansacPoseEstimator::Estimate(const std::vector<Eigen::Vector3d>& s
     int b = pick(rng);
     int c = pick(rng);
     if (a == b || b == c || a == c) continue;
-    const std::optional<Pose3> hypothesis = AlignPoints(
-        {source[a], source[b], source[c]}, {target[a], target[b], target[c]});
+    const std::optional<Pose3> hypothesis =
+        AlignPoints({source[a], source[b], source[c]}, {target[a], target[b], target[c]});
     if (!hypothesis) continue;
     std::vector<int> inliers = InliersOf(*hypothesis, source, target, config_.inlier_tolerance_m);
     if (inliers.size() > best_inliers.size()) {

@@ -26,7 +26,8 @@ StereoFeatures MakeStereoFeatures(const Features& features, const DisparityMap& 
     out.features.descriptors.create(static_cast<int>(kept.size()), features.descriptors.cols,
                                     features.descriptors.type());
     for (std::size_t row = 0; row < kept.size(); ++row) {
-      features.descriptors.row(kept[row]).copyTo(out.features.descriptors.row(static_cast<int>(row)));
+      features.descriptors.row(kept[row]).copyTo(
+          out.features.descriptors.row(static_cast<int>(row)));
     }
   }
   return out;

@@ -16,8 +16,8 @@ struct KeyframeEvent {
   std::int64_t t_ns = 0;  ///< capture time of its frame
   /// Pose of the new keyframe in the previous one (identity for the first keyframe).
   Pose3 T_previous_keyframe = Pose3::Identity();
-  StereoFeatures features;      ///< its features and landmarks (vehicle frame)
-  bool after_failure = false;   ///< made because tracking failed (the relative pose is a guess)
+  StereoFeatures features;     ///< its features and landmarks (vehicle frame)
+  bool after_failure = false;  ///< made because tracking failed (the relative pose is a guess)
 };
 
 /// What one frame gave.
@@ -48,8 +48,11 @@ class VisualOdometry {
     int keyframe_inliers = 50;
     int failure_inliers = 15;
     DescriptorMatcher::Config matcher;
-    RansacPoseEstimator::Config ransac{.iterations = 300, .inlier_tolerance_m = 0.15,
-                                       .stop_inlier_ratio = 0.9, .min_inliers = 6, .seed = 7};
+    RansacPoseEstimator::Config ransac{.iterations = 300,
+                                       .inlier_tolerance_m = 0.15,
+                                       .stop_inlier_ratio = 0.9,
+                                       .min_inliers = 6,
+                                       .seed = 7};
   };
 
   /// Throws vtrb::InputError naming the field when a value is out of range.
@@ -71,7 +74,7 @@ class VisualOdometry {
   RansacPoseEstimator ransac_;
   std::optional<StereoFeatures> keyframe_;
   int next_keyframe_index_ = 0;
-  Pose3 T_keyframe_previous_ = Pose3::Identity();  ///< the previous frame in the keyframe
+  Pose3 T_keyframe_previous_ = Pose3::Identity();       ///< the previous frame in the keyframe
   Pose3 T_previous_live_velocity_ = Pose3::Identity();  ///< last frame-to-frame motion
   std::int64_t previous_t_ns_ = 0;
   std::int64_t previous_dt_ns_ = 0;
@@ -79,7 +82,8 @@ class VisualOdometry {
 };
 
 /// Weight of a landmark pair for the SVD solver: stereo depth noise grows with range, so nearer
-/// pairs count more (1 / max(1 m, range)^2 of the nearer of the two, range from the vehicle origin).
+/// pairs count more (1 / max(1 m, range)^2 of the nearer of the two, range from the vehicle
+/// origin).
 double RangeWeight(const Eigen::Vector3d& source, const Eigen::Vector3d& target);
 
 /// Motion `T` (a frame-to-frame step taken over `from_dt_ns`) scaled to last `to_dt_ns`, at

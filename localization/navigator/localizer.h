@@ -1,0 +1,67 @@
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "localization/map/pose_graph.h"
+#include "localization/matching/descriptor_matcher.h"
+#include "localization/pose/point_alignment.h"
+#include "robot/stereo_rig.h"
+
+namespace vtrb::localization {
+
+/// Outcome of localizing one live keyframe against the taught path; a failure is a value.
+struct LocalizationResult {
+  bool success = false;  ///< false: fewer than min_inliers at every candidate vertex
+  VertexId vertex;       ///< the taught vertex it was localized against (best inliers)
+  Pose3 T_vertex_live = Pose3::Identity();  ///< live vehicle frame in the vertex's vehicle frame
+  int matches = 0;                          ///< descriptor matches at `vertex`
+  int inliers = 0;                          ///< RANSAC inliers at `vertex`
+  int candidates = 0;                       ///< vertices tried
+};
+
+/// Localizes live keyframes against the teach run of a map: the taught vertex nearest the prior
+/// estimate and a few vertices ahead and behind are tried, each by descriptor matching (guided by
+/// the prior: map landmarks projected into the live image, or unguided) and RANSAC + SVD on the
+/// landmarks (vehicle frames); the candidate with the most inliers wins.
+class Localizer {
+ public:
+  struct Config {
+    int search_vertices = 3;         ///< candidates this many vertices ahead and behind, >= 0
+    double guided_radius_px = 40.0;  ///< guided matching radius, pixels, > 0
+    DescriptorMatcher::Config matcher;
+    RansacPoseEstimator::Config ransac{.iterations = 300,
+                                       .inlier_tolerance_m = 0.15,
+                                       .stop_inlier_ratio = 0.9,
+                                       .min_inliers = 6,
+                                       .seed = 11};
+  };
+
+  /// `map` must outlive the localizer; its teach run must be non-empty. Throws vtrb::InputError
+  /// naming the field when a value is out of range, or when the map has no teach run.
+  Localizer(const PoseGraph& map, const robot::StereoRig& rig, const Config& config);
+
+  /// Localizes `live` given the prior T_map_live (map frame = the first taught vertex's vehicle
+  /// frame). `near_index` narrows the search for the nearest vertex to +-2 search windows around
+  /// it (empty: all taught vertices). `guided`: match within the radius of the prior's
+  /// predictions; otherwise match against all of a vertex's features.
+  LocalizationResult Localize(const StereoFeatures& live, const Pose3& T_map_live_prior,
+                              std::optional<std::uint32_t> near_index, bool guided) const;
+
+  /// Index of the taught vertex nearest `position_map` (metres, map frame, planar distance).
+  std::uint32_t NearestVertex(const Eigen::Vector3d& position_map,
+                              std::optional<std::uint32_t> near_index) const;
+  /// Poses of the taught vertices in the map frame, T_map_vertex.
+  const std::vector<Pose3>& T_map_vertices() const { return T_map_vertex_; }
+  const Config& config() const { return config_; }
+
+ private:
+  const PoseGraph& map_;
+  robot::StereoRig rig_;
+  Config config_;
+  DescriptorMatcher matcher_;
+  RansacPoseEstimator ransac_;
+  std::vector<Pose3> T_map_vertex_;
+};
+
+}  // namespace vtrb::localization

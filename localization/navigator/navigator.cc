@@ -1,0 +1,119 @@
+#include "localization/navigator/navigator.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "robot/input_error.h"
+
+namespace vtrb::localization {
+namespace {
+
+double WrapAngle(double angle) {
+  angle = std::remainder(angle, 2.0 * std::numbers::pi);
+  return angle <= -std::numbers::pi ? angle + 2.0 * std::numbers::pi : angle;
+}
+
+}  // namespace
+
+Navigator::Navigator(const PoseGraph& map, const robot::StereoRig& rig, const Config& config)
+    : config_(config), localizer_(map, rig, config.localizer) {
+  if (!(config.curvature_half_window_m > 0.0)) {
+    throw InputError("navigator: field 'curvature_half_window_m' must be > 0");
+  }
+  // The taught path: vertex positions, dropping repeats of the same place (a stopped teach).
+  for (const Pose3& T_map_vertex : localizer_.T_map_vertices()) {
+    const Eigen::Vector2d point = T_map_vertex.translation().head<2>();
+    if (!path_.empty() && (point - path_.back()).norm() < 1e-6) continue;
+    path_distance_.push_back(path_.empty() ? 0.0
+                                           : path_distance_.back() + (point - path_.back()).norm());
+    path_.push_back(point);
+  }
+  if (path_.size() < 2) throw InputError("navigator: the taught path needs >= 2 distinct vertices");
+}
+
+void Navigator::Start(const Pose3& T_map_vehicle) {
+  T_map_keyframe_ = T_map_vehicle;
+  state_ = Relate(T_map_vehicle);
+  ever_localized_ = false;
+}
+
+double Navigator::HeadingAt(double distance_m) const {
+  // Heading of the segment that holds `distance_m` (clamped to the path).
+  std::size_t segment = 0;
+  while (segment + 2 < path_.size() && path_distance_[segment + 1] < distance_m) ++segment;
+  const Eigen::Vector2d direction = path_[segment + 1] - path_[segment];
+  return std::atan2(direction.y(), direction.x());
+}
+
+PathState Navigator::Relate(const Pose3& T_map_vehicle) const {
+  PathState relation = state_;
+  relation.T_map_vehicle = T_map_vehicle;
+  const Eigen::Vector2d position = T_map_vehicle.translation().head<2>();
+
+  // The nearest point of the path's segments.
+  double best_squared = std::numeric_limits<double>::infinity();
+  std::size_t best_segment = 0;
+  double best_t = 0.0;
+  for (std::size_t i = 0; i + 1 < path_.size(); ++i) {
+    const Eigen::Vector2d segment = path_[i + 1] - path_[i];
+    const double t =
+        std::clamp((position - path_[i]).dot(segment) / segment.squaredNorm(), 0.0, 1.0);
+    const double squared = (path_[i] + t * segment - position).squaredNorm();
+    if (squared < best_squared) {
+      best_squared = squared;
+      best_segment = i;
+      best_t = t;
+    }
+  }
+
+  // Distance along, signed lateral error (left positive) and heading error there.
+  const Eigen::Vector2d segment = path_[best_segment + 1] - path_[best_segment];
+  const Eigen::Vector2d tangent = segment.normalized();
+  const Eigen::Vector2d offset = position - (path_[best_segment] + best_t * segment);
+  relation.distance_along_m = path_distance_[best_segment] + best_t * segment.norm();
+  relation.lateral_error_m = tangent.x() * offset.y() - tangent.y() * offset.x();
+  relation.heading_error_rad =
+      WrapAngle(YawOf(T_map_vehicle) - std::atan2(tangent.y(), tangent.x()));
+
+  // Curvature: change of heading over an arc centred there, clamped to the path.
+  const double half = config_.curvature_half_window_m;
+  const double from = std::max(0.0, relation.distance_along_m - half);
+  const double to = std::min(path_distance_.back(), relation.distance_along_m + half);
+  relation.curvature_per_m =
+      to - from > 1e-6 ? WrapAngle(HeadingAt(to) - HeadingAt(from)) / (to - from) : 0.0;
+  return relation;
+}
+
+NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
+  NavigatorUpdate update;
+  state_.vo_distance_since_localization_m += vo.T_previous_live.translation().norm();
+
+  // A live keyframe: move the keyframe estimate with VO, then localize it against the path.
+  if (vo.keyframe) {
+    T_map_keyframe_ = T_map_keyframe_ * vo.keyframe->T_previous_keyframe;
+    const LocalizationResult result =
+        localizer_.Localize(vo.keyframe->features, T_map_keyframe_,
+                            ever_localized_ ? std::optional(state_.vertex.index) : std::nullopt,
+                            ever_localized_ && state_.localized);
+    ++state_.attempts;
+    state_.vertex = result.vertex;
+    if (result.success) {
+      T_map_keyframe_ = localizer_.T_map_vertices()[result.vertex.index] * result.T_vertex_live;
+      state_.localized = true;
+      state_.vo_distance_since_localization_m = 0.0;
+      ever_localized_ = true;
+    } else {
+      ++state_.failures;
+      state_.localized = false;
+    }
+    update.localization = result;
+  }
+
+  // The live estimate and its relation to the path.
+  state_ = Relate(T_map_keyframe_ * vo.T_keyframe_live);
+  update.state = state_;
+  return update;
+}
+
+}  // namespace vtrb::localization

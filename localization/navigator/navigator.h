@@ -1,0 +1,72 @@
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "localization/map/pose_graph.h"
+#include "localization/navigator/localizer.h"
+#include "localization/vo/visual_odometry.h"
+#include "robot/stereo_rig.h"
+
+namespace vtrb::localization {
+
+/// Where the vehicle is relative to the taught path, from the navigator's estimate.
+struct PathState {
+  double distance_along_m = 0.0;   ///< arc length of the nearest point of the taught path
+  double lateral_error_m = 0.0;    ///< signed distance from the path, positive = left of it
+  double heading_error_rad = 0.0;  ///< vehicle yaw minus path heading, in (-pi, pi], + = CCW
+  double curvature_per_m = 0.0;    ///< path curvature there, 1/m, positive = turning left
+  bool localized = false;  ///< the last localization attempt succeeded (false: driving on VO)
+  double vo_distance_since_localization_m = 0.0;  ///< driven on VO since the last success
+  int attempts = 0;                               ///< localization attempts (one per live keyframe)
+  int failures = 0;                               ///< attempts with fewer than min_inliers
+  VertexId vertex;                          ///< the taught vertex of the last localization attempt
+  Pose3 T_map_vehicle = Pose3::Identity();  ///< the estimate, map frame
+};
+
+/// What one VO update did in the navigator.
+struct NavigatorUpdate {
+  PathState state;
+  std::optional<LocalizationResult> localization;  ///< set at a live keyframe
+};
+
+/// The repeat-mode estimator: propagates the estimate with VO, localizes each new live keyframe
+/// against the taught vertex nearest the estimate (guided by the VO-propagated prior once
+/// localized), and reports the pose relative to the taught path.
+class Navigator {
+ public:
+  struct Config {
+    Localizer::Config localizer;
+    /// Half-length of the arc over which path curvature is measured, metres.
+    double curvature_half_window_m = 1.0;
+  };
+
+  /// `map` must outlive the navigator. Throws vtrb::InputError when a value is out of range or
+  /// the map's teach run has fewer than 2 vertices.
+  Navigator(const PoseGraph& map, const robot::StereoRig& rig, const Config& config);
+
+  /// Starts a repeat at the estimate T_map_vehicle (map frame = first taught vertex's vehicle
+  /// frame). Not yet localized: the first attempt matches unguided.
+  void Start(const Pose3& T_map_vehicle);
+
+  /// Takes one VO update (in order, from a VisualOdometry started at the same frame as Start).
+  NavigatorUpdate Update(const VoUpdate& vo);
+
+  /// The state now.
+  const PathState& state() const { return state_; }
+  /// The taught path's geometry for an arbitrary map-frame pose (without changing the state).
+  PathState Relate(const Pose3& T_map_vehicle) const;
+
+ private:
+  Config config_;
+  Localizer localizer_;
+  std::vector<Eigen::Vector2d> path_;  ///< taught vertex positions, map frame x, y
+  std::vector<double> path_distance_;  ///< arc length at each vertex
+  Pose3 T_map_keyframe_ = Pose3::Identity();
+  PathState state_;
+  bool ever_localized_ = false;
+
+  double HeadingAt(double distance_m) const;
+};
+
+}  // namespace vtrb::localization
