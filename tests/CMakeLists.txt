@@ -48,3 +48,7 @@ vtrb_add_test(localization_point_alignment_test localization/point_alignment_tes
   LIBS vtrbench::localization)
 vtrb_add_test(localization_pose_graph_test localization/pose_graph_test.cc
   LIBS vtrbench::localization)
+vtrb_add_test(localization_visual_odometry_test localization/visual_odometry_test.cc
+  LIBS vtrbench::localization vtrbench::sim vtrbench::scenes GL)
+vtrb_add_test(localization_visual_odometry_slow_test localization/visual_odometry_slow_test.cc
+  LIBS vtrbench::localization vtrbench::sim vtrbench::scenes LABELS slow GL)

@@ -1,0 +1,94 @@
+#include "localization/vo/visual_odometry.h"
+
+#include <gtest/gtest.h>
+
+#include "robot/input_error.h"
+#include "tests/localization/vo_drift_util.h"
+
+namespace vtrb::localization {
+namespace {
+
+using testing::MeasureDrift;
+using testing::VoDrift;
+
+TEST(VisualOdometry, DriftsLessThanTwoPercentOverTenMetresAtNoon) {
+  const VoDrift drift = MeasureDrift({.from_m = 0.0, .to_m = 10.0}, "sift");
+  EXPECT_GT(drift.distance_m, 9.0);
+  EXPECT_EQ(drift.failures, 0);
+  EXPECT_GT(drift.keyframes, 10);
+  EXPECT_LT(drift.end_error_m, 0.02 * drift.distance_m);
+}
+
+/// StereoFeatures of `count` points in front of the vehicle with distinct descriptors.
+StereoFeatures Landmarks(int count) {
+  StereoFeatures features;
+  features.features.kind = "sift";
+  features.features.descriptors.create(count, 8, CV_32F);
+  for (int i = 0; i < count; ++i) {
+    features.features.keypoints.emplace_back(i, i);
+    features.features.scores.push_back(1.0f);
+    features.landmarks_vehicle.emplace_back(4.0 + 0.1 * i, -3.0 + 0.07 * (i % 50), 0.05 * (i % 7));
+  }
+  cv::RNG rng(5);
+  rng.fill(features.features.descriptors, cv::RNG::UNIFORM, 0.0, 100.0);
+  return features;
+}
+
+/// The same features seen from a vehicle at T_first_live.
+StereoFeatures Moved(const StereoFeatures& features, const Pose3& T_first_live) {
+  StereoFeatures moved = features;
+  for (auto& p : moved.landmarks_vehicle) p = T_first_live.inverse() * p;
+  return moved;
+}
+
+TEST(VisualOdometry, MakesKeyframesByDistanceAndHandlesFailureAtConstantVelocity) {
+  const StereoFeatures scene = Landmarks(200);
+  VisualOdometry vo({});
+  const std::int64_t dt = 100'000'000;
+
+  // Frame 0 is keyframe 0; 0.1 m steps keep it until the live frame is > 0.3 m away.
+  VoUpdate update = vo.Track(0, scene);
+  ASSERT_TRUE(update.keyframe);
+  EXPECT_EQ(update.keyframe->index, 0);
+  for (int step = 1; step <= 3; ++step) {
+    update = vo.Track(step * dt, Moved(scene, PlanarPose(0.1 * step, 0, 0)));
+    EXPECT_TRUE(update.tracked);
+    EXPECT_EQ(update.inliers, 200);
+    EXPECT_FALSE(update.keyframe) << step;
+    EXPECT_NEAR(update.T_keyframe_live.translation().x(), 0.1 * step, 1e-9);
+  }
+  update = vo.Track(4 * dt, Moved(scene, PlanarPose(0.4, 0, 0)));
+  ASSERT_TRUE(update.keyframe);
+  EXPECT_EQ(update.keyframe->index, 1);
+  EXPECT_NEAR(update.keyframe->T_previous_keyframe.translation().x(), 0.4, 1e-9);
+  EXPECT_TRUE(update.T_keyframe_live.isApprox(Pose3::Identity()));
+
+  // A frame with nothing to match: VO fails, predicts 0.1 m at constant velocity, re-keyframes.
+  StereoFeatures blank = Landmarks(200);
+  blank.features.descriptors.setTo(cv::Scalar(0.0f));
+  update = vo.Track(5 * dt, blank);
+  EXPECT_FALSE(update.tracked);
+  ASSERT_TRUE(update.keyframe);
+  EXPECT_TRUE(update.keyframe->after_failure);
+  EXPECT_NEAR(update.T_previous_live.translation().x(), 0.1, 1e-9);
+  EXPECT_NEAR(update.keyframe->T_previous_keyframe.translation().x(), 0.1, 1e-9);
+  EXPECT_EQ(vo.failures(), 1);
+
+  // A rotation over 3 degrees makes a keyframe too.
+  VisualOdometry turning({});
+  turning.Track(0, scene);
+  EXPECT_FALSE(turning.Track(dt, Moved(scene, PlanarPose(0, 0, 0.04))).keyframe);
+  EXPECT_TRUE(turning.Track(2 * dt, Moved(scene, PlanarPose(0, 0, 0.06))).keyframe);
+}
+
+TEST(VisualOdometry, RejectsBadSettingsNamingTheField) {
+  try {
+    VisualOdometry({.failure_inliers = 60});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("keyframe_inliers"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace vtrb::localization
