@@ -52,3 +52,5 @@ vtrb_add_test(localization_visual_odometry_test localization/visual_odometry_tes
   LIBS vtrbench::localization vtrbench::sim vtrbench::scenes GL)
 vtrb_add_test(localization_visual_odometry_slow_test localization/visual_odometry_slow_test.cc
   LIBS vtrbench::localization vtrbench::sim vtrbench::scenes LABELS slow GL)
+vtrb_add_test(localization_navigator_test localization/navigator_test.cc
+  LIBS vtrbench::localization vtrbench::sim vtrbench::scenes GL)

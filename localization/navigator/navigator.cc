@@ -28,6 +28,7 @@ Navigator::Navigator(const PoseGraph& map, const robot::StereoRig& rig, const Co
     path_distance_.push_back(path_.empty() ? 0.0
                                            : path_distance_.back() + (point - path_.back()).norm());
     path_.push_back(point);
+    path_yaw_.push_back(YawOf(T_map_vertex));
   }
   if (path_.size() < 2) throw InputError("navigator: the taught path needs >= 2 distinct vertices");
 }
@@ -39,11 +40,13 @@ void Navigator::Start(const Pose3& T_map_vehicle) {
 }
 
 double Navigator::HeadingAt(double distance_m) const {
-  // Heading of the segment that holds `distance_m` (clamped to the path).
+  // The segment that holds `distance_m` (clamped to the path).
   std::size_t segment = 0;
   while (segment + 2 < path_.size() && path_distance_[segment + 1] < distance_m) ++segment;
-  const Eigen::Vector2d direction = path_[segment + 1] - path_[segment];
-  return std::atan2(direction.y(), direction.x());
+  // The taught vehicle heading, interpolated between the segment's vertices.
+  const double length = path_distance_[segment + 1] - path_distance_[segment];
+  const double t = std::clamp((distance_m - path_distance_[segment]) / length, 0.0, 1.0);
+  return path_yaw_[segment] + t * WrapAngle(path_yaw_[segment + 1] - path_yaw_[segment]);
 }
 
 PathState Navigator::Relate(const Pose3& T_map_vehicle) const {
@@ -67,14 +70,15 @@ PathState Navigator::Relate(const Pose3& T_map_vehicle) const {
     }
   }
 
-  // Distance along, signed lateral error (left positive) and heading error there.
+  // Distance along, signed lateral error (left positive), and the heading error against the
+  // taught vehicle heading there (smoother than the direction of the short segments).
   const Eigen::Vector2d segment = path_[best_segment + 1] - path_[best_segment];
   const Eigen::Vector2d tangent = segment.normalized();
   const Eigen::Vector2d offset = position - (path_[best_segment] + best_t * segment);
   relation.distance_along_m = path_distance_[best_segment] + best_t * segment.norm();
   relation.lateral_error_m = tangent.x() * offset.y() - tangent.y() * offset.x();
   relation.heading_error_rad =
-      WrapAngle(YawOf(T_map_vehicle) - std::atan2(tangent.y(), tangent.x()));
+      WrapAngle(YawOf(T_map_vehicle) - HeadingAt(relation.distance_along_m));
 
   // Curvature: change of heading over an arc centred there, clamped to the path.
   const double half = config_.curvature_half_window_m;

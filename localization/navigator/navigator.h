@@ -12,11 +12,12 @@ namespace vtrb::localization {
 
 /// Where the vehicle is relative to the taught path, from the navigator's estimate.
 struct PathState {
-  double distance_along_m = 0.0;   ///< arc length of the nearest point of the taught path
-  double lateral_error_m = 0.0;    ///< signed distance from the path, positive = left of it
-  double heading_error_rad = 0.0;  ///< vehicle yaw minus path heading, in (-pi, pi], + = CCW
-  double curvature_per_m = 0.0;    ///< path curvature there, 1/m, positive = turning left
-  bool localized = false;  ///< the last localization attempt succeeded (false: driving on VO)
+  double distance_along_m = 0.0;  ///< arc length of the nearest point of the taught path
+  double lateral_error_m = 0.0;   ///< signed distance from the path, positive = left of it
+  /// Vehicle yaw minus the taught vehicle yaw there, in (-pi, pi], positive = counter-clockwise.
+  double heading_error_rad = 0.0;
+  double curvature_per_m = 0.0;  ///< path curvature there, 1/m, positive = turning left
+  bool localized = false;        ///< the last localization attempt succeeded (false: driving on VO)
   double vo_distance_since_localization_m = 0.0;  ///< driven on VO since the last success
   int attempts = 0;                               ///< localization attempts (one per live keyframe)
   int failures = 0;                               ///< attempts with fewer than min_inliers
@@ -62,6 +63,7 @@ class Navigator {
   Localizer localizer_;
   std::vector<Eigen::Vector2d> path_;  ///< taught vertex positions, map frame x, y
   std::vector<double> path_distance_;  ///< arc length at each vertex
+  std::vector<double> path_yaw_;       ///< taught vehicle heading at each vertex, map frame
   Pose3 T_map_keyframe_ = Pose3::Identity();
   PathState state_;
   bool ever_localized_ = false;

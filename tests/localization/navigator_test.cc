@@ -1,0 +1,155 @@
+#include "localization/navigator/navigator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "robot/input_error.h"
+#include "tests/localization/sim_drive_util.h"
+
+namespace vtrb::localization {
+namespace {
+
+using testing::Drive;
+using testing::DriveAlongRoute;
+using testing::FrontEnd;
+using testing::NoonWorld;
+
+/// A teach run without features along `poses` (T_previous_new from consecutive poses).
+PoseGraph PathOnlyMap(const std::vector<Pose3>& T_map_vertex) {
+  PoseGraph map;
+  for (std::size_t i = 0; i < T_map_vertex.size(); ++i) {
+    const Pose3 T_previous_new =
+        i == 0 ? Pose3::Identity() : T_map_vertex[i - 1].inverse() * T_map_vertex[i];
+    map.AddKeyframe(PoseGraph::kTeachRun, static_cast<std::int64_t>(i), {}, T_previous_new);
+  }
+  return map;
+}
+
+TEST(Navigator, RelatesAPoseToTheTaughtPath) {
+  // Taught: 10 m straight along +x, then a left arc of radius 5 m.
+  std::vector<Pose3> poses;
+  for (int i = 0; i <= 33; ++i) poses.push_back(PlanarPose(0.3 * i, 0.0, 0.0));
+  const double radius = 5.0;
+  for (int i = 1; i <= 40; ++i) {
+    const double angle = 0.06 * i;
+    poses.push_back(
+        PlanarPose(9.9 + radius * std::sin(angle), radius * (1 - std::cos(angle)), angle));
+  }
+  const PoseGraph map = PathOnlyMap(poses);
+  const Navigator navigator(map, robot::StereoRig({}), {});
+
+  // On the straight, 0.4 m left of it and turned 0.1 rad to the right.
+  PathState state = navigator.Relate(PlanarPose(4.0, 0.4, -0.1));
+  EXPECT_NEAR(state.distance_along_m, 4.0, 1e-9);
+  EXPECT_NEAR(state.lateral_error_m, 0.4, 1e-9);
+  EXPECT_NEAR(state.heading_error_rad, -0.1, 1e-9);
+  EXPECT_NEAR(state.curvature_per_m, 0.0, 1e-9);
+  // Right of the path is negative.
+  EXPECT_NEAR(navigator.Relate(PlanarPose(2.0, -0.25, 0.0)).lateral_error_m, -0.25, 1e-9);
+
+  // In the arc: curvature 1 / radius (chords of the sampled arc), inside the bend is left.
+  const double angle = 1.2;
+  const Pose3 on_arc = PlanarPose(9.9 + (radius - 0.3) * std::sin(angle),
+                                  radius - (radius - 0.3) * std::cos(angle), angle + 0.05);
+  state = navigator.Relate(on_arc);
+  EXPECT_NEAR(state.curvature_per_m, 1.0 / radius, 0.01);
+  EXPECT_NEAR(state.lateral_error_m, 0.3, 0.01);
+  EXPECT_NEAR(state.heading_error_rad, 0.05, 0.03);
+  EXPECT_NEAR(state.distance_along_m, 9.9 + radius * angle, 0.05);
+}
+
+TEST(Navigator, RejectsAMapWithoutATaughtPath) {
+  EXPECT_THROW(Navigator(PoseGraph(), robot::StereoRig({}), {}), InputError);
+  EXPECT_THROW(Navigator(PathOnlyMap({Pose3::Identity()}), robot::StereoRig({}), {}), InputError);
+}
+
+/// Signed lateral distance (left positive) of `position` from the polyline `path` (x, y).
+double LateralOf(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& position) {
+  double best = std::numeric_limits<double>::infinity();
+  double lateral = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::Vector2d segment = path[i + 1] - path[i];
+    const double t =
+        std::clamp((position - path[i]).dot(segment) / segment.squaredNorm(), 0.0, 1.0);
+    const Eigen::Vector2d offset = position - (path[i] + t * segment);
+    if (offset.norm() < best) {
+      best = offset.norm();
+      const Eigen::Vector2d tangent = segment.normalized();
+      lateral = tangent.x() * offset.y() - tangent.y() * offset.x();
+    }
+  }
+  return lateral;
+}
+
+TEST(Navigator, LocalizesARepeatDrivenHalfAMetreBesideTheTeach) {
+  NoonWorld noon(sim::testing::TestDir());
+  const FrontEnd front_end(noon.world.rig(), {.kind = "sift", .max_features = 1000});
+
+  // Teach: drive the route's first 9 m at noon; each VO keyframe becomes a taught vertex.
+  PoseGraph map;
+  std::vector<Eigen::Vector2d> taught_path_world;
+  {
+    VisualOdometry vo({});
+    DriveAlongRoute(noon, {.from_m = 0.0, .to_m = 9.0, .frame_period_ns = 300'000'000},
+                    [&](const robot::StereoFrame& frame, const Pose3& T_world_vehicle) {
+                      const VoUpdate update = vo.Track(frame.t_ns, front_end.Process(frame));
+                      if (!update.keyframe) return;
+                      map.AddKeyframe(PoseGraph::kTeachRun, frame.t_ns, update.keyframe->features,
+                                      update.keyframe->T_previous_keyframe);
+                      taught_path_world.push_back(T_world_vehicle.translation().head<2>());
+                    });
+  }
+  ASSERT_GT(map.RunSize(PoseGraph::kTeachRun), 20u);
+
+  // Repeat 0.5 m to the left, starting where the teach started as far as the estimate knows.
+  VisualOdometry vo({});
+  Navigator navigator(map, noon.world.rig(), {});
+  navigator.Start(Pose3::Identity());
+  int localized = 0;
+  double worst_lateral_m = 0.0;
+  double worst_heading_rad = 0.0;
+  DriveAlongRoute(
+      noon, {.from_m = 0.5, .to_m = 8.0, .offset_m = 0.5, .frame_period_ns = 300'000'000},
+      [&](const robot::StereoFrame& frame, const Pose3& T_world_vehicle) {
+        const NavigatorUpdate update =
+            navigator.Update(vo.Track(frame.t_ns, front_end.Process(frame)));
+        if (!update.localization || !update.localization->success) return;
+        ++localized;
+        // Ground truth: lateral offset from the driven teach path; heading along the route.
+        const double true_lateral =
+            LateralOf(taught_path_world, T_world_vehicle.translation().head<2>());
+        const double true_heading = std::remainder(
+            YawOf(T_world_vehicle) - noon.world.route().HeadingAt(0.0), 2.0 * std::numbers::pi);
+        worst_lateral_m =
+            std::max(worst_lateral_m, std::abs(update.state.lateral_error_m - true_lateral));
+        worst_heading_rad =
+            std::max(worst_heading_rad, std::abs(update.state.heading_error_rad - true_heading));
+        std::printf(
+            "loc: along %.2f m, lateral %.3f m (true %.3f), heading %.2f deg (true %.2f), "
+            "inliers %d at vertex %u\n",
+            update.state.distance_along_m, update.state.lateral_error_m, true_lateral,
+            update.state.heading_error_rad * 180 / std::numbers::pi,
+            true_heading * 180 / std::numbers::pi, update.localization->inliers,
+            update.localization->vertex.index);
+      });
+
+  // Every attempt localized, each within 5 cm of the true lateral offset.
+  const PathState& state = navigator.state();
+  std::printf("attempts %d, failures %d, worst lateral error %.3f m, worst heading %.2f deg\n",
+              state.attempts, state.failures, worst_lateral_m,
+              worst_heading_rad * 180 / std::numbers::pi);
+  EXPECT_GT(state.attempts, 15);
+  EXPECT_EQ(state.failures, 0);
+  EXPECT_EQ(localized, state.attempts);
+  EXPECT_TRUE(state.localized);
+  EXPECT_LT(state.vo_distance_since_localization_m, 0.5);
+  EXPECT_LT(worst_lateral_m, 0.05);
+  EXPECT_LT(worst_heading_rad, 1.0 * std::numbers::pi / 180.0);
+  EXPECT_NEAR(state.lateral_error_m, 0.5, 0.1);
+}
+
+}  // namespace
+}  // namespace vtrb::localization
