@@ -7,7 +7,7 @@ add_library(vtrb_scenarios
 add_library(vtrbench::scenarios ALIAS vtrb_scenarios)
 target_link_libraries(vtrb_scenarios
   PUBLIC vtrbench::robot vtrbench::scenes vtrbench::sim
-  PRIVATE vtrbench::options opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE vtrbench::localization vtrbench::options opencv_core opencv_imgproc opencv_imgcodecs)
 
 add_executable(vtrbench main.cc)
 target_link_libraries(vtrbench PRIVATE vtrbench::scenarios vtrbench::options CLI11::CLI11

@@ -2,8 +2,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
+#include <optional>
 #include <vector>
 
+#include "localization/features/extractor_factory.h"
+#include "localization/matching/descriptor_matcher.h"
+#include "localization/pose/point_alignment.h"
+#include "localization/stereo/stereo_features.h"
+#include "localization/stereo/stereo_matcher.h"
+#include "localization/vo/visual_odometry.h"
 #include "robot/input_error.h"
 #include "scenarios/render_job.h"
 #include "sim/daylight.h"
@@ -30,6 +38,8 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
     throw InputError("--features: must be sift, orb or learned, not '" + request.features + "'");
   }
   if (request.frames < 3) throw InputError("bench: frames must be >= 3");
+  const std::unique_ptr<localization::FeatureExtractor> extractor =
+      localization::MakeFeatureExtractor({.kind = request.features});
 
   // A world with the camera at the requested size (focal length scaled with the width).
   sim::World::Config config;
@@ -40,27 +50,70 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
   sim::World world(generated, config);
   world.PlaceOnRoute(0.0);
   sim::StereoRenderer renderer(world, {});
+  const localization::StereoMatcher stereo(world.rig(), {});
+  const localization::VisualOdometry::Config vo;  // matching and RANSAC as VO runs them
+  const localization::DescriptorMatcher matcher(vo.matcher);
+  const localization::RansacPoseEstimator ransac(vo.ransac);
   const sim::Lighting noon =
       sim::DaylightLighting(sim::ComputeSunPosition({43.7822, -79.4661, -4.0},
                                                     sim::ParseLocalDateTime("2021-08-03 12:00")),
                             {});
 
-  // Drive along the route, rendering at 10 Hz; time the renders and the physics separately.
+  // Drive along the route, rendering at 10 Hz; time the renders, the physics and the front end
+  // (stereo, features, frame-to-frame matching and RANSAC, as VO runs them) separately.
   std::vector<double> render_ms;
   std::vector<double> physics_ms;
+  std::vector<double> stereo_ms;
+  std::vector<double> extract_ms;
+  std::vector<double> match_ms;
+  std::vector<double> ransac_ms;
   world.SetTwist({.linear_mps = 0.8, .angular_radps = 0.0});
   renderer.Render(world, noon);  // warm-up: first use uploads textures
+  std::optional<localization::StereoFeatures> previous;
   for (int i = 0; i < request.frames; ++i) {
     auto start = std::chrono::steady_clock::now();
     world.StepFor(100'000'000);
     physics_ms.push_back(MillisecondsSince(start));
     start = std::chrono::steady_clock::now();
-    renderer.Render(world, noon);
+    const robot::StereoFrame frame = renderer.Render(world, noon);
     render_ms.push_back(MillisecondsSince(start));
+
+    // Stereo disparity, then features of the left image lifted to 3D.
+    start = std::chrono::steady_clock::now();
+    const localization::DisparityMap disparity = stereo.Match(frame.left, frame.right);
+    stereo_ms.push_back(MillisecondsSince(start));
+    start = std::chrono::steady_clock::now();
+    const localization::Features features = extractor->Extract(frame.left);
+    extract_ms.push_back(MillisecondsSince(start));
+    localization::StereoFeatures live =
+        localization::MakeStereoFeatures(features, disparity, stereo, world.rig());
+
+    // Matching against the previous frame, then RANSAC on the matched landmarks.
+    if (previous) {
+      start = std::chrono::steady_clock::now();
+      const localization::Matches matches = matcher.Match(live.features, previous->features);
+      match_ms.push_back(MillisecondsSince(start));
+      std::vector<Eigen::Vector3d> source;
+      std::vector<Eigen::Vector3d> target;
+      std::vector<double> weights;
+      for (const localization::Match& match : matches) {
+        source.push_back(live.landmarks_vehicle[match.query]);
+        target.push_back(previous->landmarks_vehicle[match.train]);
+        weights.push_back(localization::RangeWeight(source.back(), target.back()));
+      }
+      start = std::chrono::steady_clock::now();
+      ransac.Estimate(source, target, weights);
+      ransac_ms.push_back(MillisecondsSince(start));
+    }
+    previous = std::move(live);
   }
   const double steps_per_tick = 100'000'000.0 / config.timestep_ns;
   return {{"render_ms", Median(render_ms)},
-          {"physics_steps_per_s", steps_per_tick / (Median(physics_ms) * 1e-3)}};
+          {"physics_steps_per_s", steps_per_tick / (Median(physics_ms) * 1e-3)},
+          {"stereo_ms", Median(stereo_ms)},
+          {"extract_ms", Median(extract_ms)},
+          {"match_ms", Median(match_ms)},
+          {"ransac_ms", Median(ransac_ms)}};
 }
 
 }  // namespace vtrb::scenarios

@@ -10,7 +10,7 @@ namespace vtrb::scenarios {
 /// What `vtrbench bench` measures.
 struct BenchRequest {
   std::string scene = "proving_ground";
-  std::string features = "sift";  ///< for the feature stages (later issues)
+  std::string features = "sift";  ///< extractor of the feature stages: sift or orb
   int width = 512;
   int height = 384;
   int frames = 30;                 ///< stereo pairs rendered while driving along the route
@@ -18,7 +18,10 @@ struct BenchRequest {
 };
 
 /// Median wall-clock milliseconds per stage on this machine (render_ms: one stereo pair with sun
-/// shadows, at noon, while driving), and physics_steps_per_s (Grizzly driving on the ground).
+/// shadows, at noon, while driving; stereo_ms: SGBM disparity; extract_ms: features of the left
+/// image; match_ms: descriptor matching against the previous frame; ransac_ms: RANSAC + SVD on
+/// the matched landmarks), and physics_steps_per_s (Grizzly driving on the ground). Throws
+/// vtrb::InputError for an unknown or not yet built feature kind.
 std::map<std::string, double> RunBench(const BenchRequest& request);
 
 }  // namespace vtrb::scenarios

@@ -99,18 +99,34 @@ Matches DescriptorMatcher::MatchGuided(
   }
   const float radius_squared = static_cast<float>(radius_px * radius_px);
 
-  // Nearest neighbours both ways over the candidate pairs (all pairs when not guided).
+  // Nearest neighbours both ways over the candidate pairs. Unguided float descriptors: all
+  // pairs, from OpenCV's vectorised distance matrix; otherwise pair by pair (only the pairs
+  // within the radius when guided).
   std::vector<Nearest> of_query(n_query);
   std::vector<Nearest> of_train(n_train);
-  for (int j = 0; j < n_train; ++j) {
-    if (guided && !predicted_query_px[j]) continue;
+  if (!guided && query.descriptors.type() == CV_32F) {
+    cv::Mat distances;
+    cv::batchDistance(query.descriptors, train.descriptors, distances, CV_32F, cv::noArray(),
+                      cv::NORM_L2);
     for (int i = 0; i < n_query; ++i) {
-      if (guided && (query.keypoints[i] - *predicted_query_px[j]).squaredNorm() > radius_squared) {
-        continue;
+      const float* row = distances.ptr<float>(i);
+      for (int j = 0; j < n_train; ++j) {
+        of_query[i].Offer(j, row[j]);
+        of_train[j].Offer(i, row[j]);
       }
-      const float distance = Distance(query.descriptors, i, train.descriptors, j);
-      of_query[i].Offer(j, distance);
-      of_train[j].Offer(i, distance);
+    }
+  } else {
+    for (int j = 0; j < n_train; ++j) {
+      if (guided && !predicted_query_px[j]) continue;
+      for (int i = 0; i < n_query; ++i) {
+        if (guided &&
+            (query.keypoints[i] - *predicted_query_px[j]).squaredNorm() > radius_squared) {
+          continue;
+        }
+        const float distance = Distance(query.descriptors, i, train.descriptors, j);
+        of_query[i].Offer(j, distance);
+        of_train[j].Offer(i, distance);
+      }
     }
   }
 
