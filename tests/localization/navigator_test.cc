@@ -86,7 +86,7 @@ double LateralOf(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d
 
 TEST(Navigator, LocalizesARepeatDrivenHalfAMetreBesideTheTeach) {
   NoonWorld noon(sim::testing::TestDir());
-  const FrontEnd front_end(noon.world.rig(), {.kind = "sift", .max_features = 1000});
+  const FrontEnd front_end(noon.world.rig(), {.kind = "orb", .max_features = 1000});
 
   // Teach: drive the route's first 9 m at noon; each VO keyframe becomes a taught vertex.
   PoseGraph map;

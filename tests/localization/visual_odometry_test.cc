@@ -12,7 +12,7 @@ using testing::MeasureDrift;
 using testing::VoDrift;
 
 TEST(VisualOdometry, DriftsLessThanTwoPercentOverTenMetresAtNoon) {
-  const VoDrift drift = MeasureDrift({.from_m = 0.0, .to_m = 10.0}, "sift");
+  const VoDrift drift = MeasureDrift({.from_m = 0.0, .to_m = 10.0}, "orb");
   EXPECT_GT(drift.distance_m, 9.0);
   EXPECT_EQ(drift.failures, 0);
   EXPECT_GT(drift.keyframes, 10);

@@ -114,4 +114,16 @@ TEST(Cli, SunPrintsElevationAndAzimuth) {
   EXPECT_EQ(RunCli("sun --lat 45 --lon 0 --utc-offset 0 --datetime yesterday").exit_code, 2);
 }
 
+TEST(Cli, BenchReportsMedianMillisecondsPerStage) {
+  const Result r = RunCli("bench --features orb --frames 3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto json = nlohmann::json::parse(r.output);
+  for (const char* stage : {"render_ms", "stereo_ms", "extract_ms", "match_ms", "ransac_ms"}) {
+    EXPECT_GT(json.at(stage).get<double>(), 0.0) << stage;
+  }
+  const Result bad = RunCli("bench --features surf --frames 3");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_EQ(CountLines(bad.output), 1) << bad.output;
+}
+
 }  // namespace
