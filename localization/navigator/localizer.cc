@@ -54,9 +54,14 @@ LocalizationResult Localizer::Localize(const StereoFeatures& live, const Pose3& 
   const int count = static_cast<int>(T_map_vertex_.size());
   const int nearest = static_cast<int>(NearestVertex(T_map_live_prior.translation(), near_index));
 
-  // Try the nearest vertex and its neighbours along the path; keep the most inliers.
-  for (int index = std::max(0, nearest - config_.search_vertices);
-       index <= std::min(count - 1, nearest + config_.search_vertices); ++index) {
+  // Try the nearest vertex, then its neighbours outwards (ahead first); keep the most inliers,
+  // so that a tie goes to the vertex nearer the prior.
+  std::vector<int> order = {nearest};
+  for (int step = 1; step <= config_.search_vertices; ++step) {
+    if (nearest + step < count) order.push_back(nearest + step);
+    if (nearest - step >= 0) order.push_back(nearest - step);
+  }
+  for (const int index : order) {
     const VertexId id{PoseGraph::kTeachRun, static_cast<std::uint32_t>(index)};
     const StereoFeatures& taught = map_.vertex(id).features;
     ++best.candidates;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <random>
 
 #include "robot/input_error.h"
 #include "tests/localization/sim_drive_util.h"
@@ -64,6 +65,73 @@ TEST(Navigator, RelatesAPoseToTheTaughtPath) {
 TEST(Navigator, RejectsAMapWithoutATaughtPath) {
   EXPECT_THROW(Navigator(PoseGraph(), robot::StereoRig({}), {}), InputError);
   EXPECT_THROW(Navigator(PathOnlyMap({Pose3::Identity()}), robot::StereoRig({}), {}), InputError);
+}
+
+/// Features of a scene of `count` landmarks ahead of the vehicle (vehicle frame), with random
+/// descriptors drawn from `seed`, as seen from `T_scene_vehicle`.
+StereoFeatures SceneFeatures(int count, std::uint64_t seed, const Pose3& T_scene_vehicle) {
+  StereoFeatures features;
+  features.features.kind = "sift";
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ahead(3.0, 15.0);
+  std::uniform_real_distribution<double> side(-4.0, 4.0);
+  std::uniform_real_distribution<double> up(0.0, 2.0);
+  for (int i = 0; i < count; ++i) {
+    features.landmarks_vehicle.push_back(T_scene_vehicle.inverse() *
+                                         Eigen::Vector3d(ahead(rng), side(rng), up(rng)));
+    features.features.keypoints.emplace_back(i % 512, i % 384);
+    features.features.scores.push_back(1.0f);
+  }
+  features.features.descriptors.create(count, 16, CV_32F);
+  cv::RNG descriptor_rng(seed);
+  descriptor_rng.fill(features.features.descriptors, cv::RNG::UNIFORM, 0.0, 100.0);
+  return features;
+}
+
+TEST(Navigator, CountsFailuresAndTheDistanceDrivenOnVoUntilItLocalizesAgain) {
+  // Taught: three vertices 0.3 m apart along +x, all seeing the same scene.
+  PoseGraph map;
+  for (int i = 0; i < 3; ++i) {
+    map.AddKeyframe(PoseGraph::kTeachRun, i, SceneFeatures(200, 1, PlanarPose(0.3 * i, 0, 0)),
+                    i == 0 ? Pose3::Identity() : PlanarPose(0.3, 0, 0));
+  }
+  Navigator navigator(map, robot::StereoRig({}), {});
+  navigator.Start(Pose3::Identity());
+
+  // Two live keyframes of an unknown scene: both attempts fail, the estimate runs on VO.
+  for (int k = 1; k <= 2; ++k) {
+    VoUpdate vo;
+    vo.T_previous_live = PlanarPose(0.2, 0, 0);
+    vo.keyframe = KeyframeEvent{.index = k,
+                                .T_previous_keyframe = PlanarPose(0.2, 0, 0),
+                                .features = SceneFeatures(200, 99 + k, Pose3::Identity())};
+    const NavigatorUpdate update = navigator.Update(vo);
+    ASSERT_TRUE(update.localization);
+    EXPECT_FALSE(update.localization->success);
+    EXPECT_FALSE(update.state.localized);
+  }
+  EXPECT_EQ(navigator.state().attempts, 2);
+  EXPECT_EQ(navigator.state().failures, 2);
+  EXPECT_NEAR(navigator.state().vo_distance_since_localization_m, 0.4, 1e-9);
+  EXPECT_NEAR(navigator.state().distance_along_m, 0.4, 1e-9);
+
+  // The taught scene again, seen 0.25 m left of vertex 2: localized, VO distance reset.
+  VoUpdate vo;
+  vo.T_previous_live = PlanarPose(0.2, 0, 0);
+  vo.keyframe = KeyframeEvent{.index = 3,
+                              .T_previous_keyframe = PlanarPose(0.2, 0, 0),
+                              .features = SceneFeatures(200, 1, PlanarPose(0.6, 0.25, 0.0))};
+  const NavigatorUpdate update = navigator.Update(vo);
+  ASSERT_TRUE(update.localization);
+  EXPECT_TRUE(update.localization->success);
+  EXPECT_EQ(update.localization->vertex.index, 2u);
+  EXPECT_EQ(update.localization->inliers, 200);
+  EXPECT_TRUE(update.state.localized);
+  EXPECT_EQ(update.state.attempts, 3);
+  EXPECT_EQ(update.state.failures, 2);
+  EXPECT_EQ(update.state.vo_distance_since_localization_m, 0.0);
+  EXPECT_NEAR(update.state.lateral_error_m, 0.25, 1e-6);
+  EXPECT_NEAR(update.state.distance_along_m, 0.6, 1e-6);
 }
 
 /// Signed lateral distance (left positive) of `position` from the polyline `path` (x, y).
