@@ -1,10 +1,9 @@
 #include "localization/matching/descriptor_matcher.h"
 
-#include <bit>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <opencv2/core.hpp>
+#include <opencv2/core/hal/hal.hpp>
 #include <string>
 
 #include "robot/input_error.h"
@@ -42,31 +41,14 @@ void CheckCompatible(const Features& query, const Features& train) {
   }
 }
 
-/// Descriptor distance of query row i and train row j: L2 (float) or Hamming (binary).
+/// Descriptor distance of query row i and train row j: L2 (float) or Hamming (binary), through
+/// OpenCV's vectorised kernels.
 float Distance(const cv::Mat& query, int i, const cv::Mat& train, int j) {
   if (query.type() == CV_32F) {
-    const float* a = query.ptr<float>(i);
-    const float* b = train.ptr<float>(j);
-    float sum = 0.f;
-    for (int k = 0; k < query.cols; ++k) {
-      const float d = a[k] - b[k];
-      sum += d * d;
-    }
-    return std::sqrt(sum);
+    return std::sqrt(cv::hal::normL2Sqr_(query.ptr<float>(i), train.ptr<float>(j), query.cols));
   }
-  const std::uint8_t* a = query.ptr<std::uint8_t>(i);
-  const std::uint8_t* b = train.ptr<std::uint8_t>(j);
-  int bits = 0;
-  int k = 0;
-  for (; k + 8 <= query.cols; k += 8) {
-    std::uint64_t x = 0;
-    std::uint64_t y = 0;
-    std::memcpy(&x, a + k, 8);
-    std::memcpy(&y, b + k, 8);
-    bits += std::popcount(x ^ y);
-  }
-  for (; k < query.cols; ++k) bits += std::popcount(static_cast<unsigned>(a[k] ^ b[k]));
-  return static_cast<float>(bits);
+  return static_cast<float>(
+      cv::hal::normHamming(query.ptr<std::uint8_t>(i), train.ptr<std::uint8_t>(j), query.cols));
 }
 
 }  // namespace
