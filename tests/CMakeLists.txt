@@ -39,6 +39,22 @@ add_dependencies(scenarios_cli_test vtrbench)
 vtrb_add_test(localization_stereo_matcher_test localization/stereo_matcher_test.cc
   LIBS vtrbench::localization opencv_imgproc)
 vtrb_add_test(controller_path_tracker_test controller/path_tracker_test.cc LIBS vtrbench::controller)
+vtrb_add_test(localization_extractor_factory_test localization/extractor_factory_test.cc
+  LIBS vtrbench::localization opencv_imgproc)
+vtrb_add_test(localization_stereo_features_test localization/stereo_features_test.cc
+  LIBS vtrbench::localization)
+vtrb_add_test(localization_descriptor_matcher_test localization/descriptor_matcher_test.cc
+  LIBS vtrbench::localization opencv_imgproc)
+vtrb_add_test(localization_point_alignment_test localization/point_alignment_test.cc
+  LIBS vtrbench::localization)
+vtrb_add_test(localization_pose_graph_test localization/pose_graph_test.cc
+  LIBS vtrbench::localization)
+vtrb_add_test(localization_visual_odometry_test localization/visual_odometry_test.cc
+  LIBS vtrbench::localization vtrbench::sim vtrbench::scenes GL)
+vtrb_add_test(localization_visual_odometry_slow_test localization/visual_odometry_slow_test.cc
+  LIBS vtrbench::localization vtrbench::sim vtrbench::scenes LABELS slow GL)
+vtrb_add_test(localization_navigator_test localization/navigator_test.cc
+  LIBS vtrbench::localization vtrbench::sim vtrbench::scenes GL)
 vtrb_add_test(sim_shipped_worlds_test sim/shipped_worlds_test.cc LIBS vtrbench::sim)
 vtrb_add_test(scenarios_teach_driver_test scenarios/teach_driver_test.cc LIBS vtrbench::scenarios)
 vtrb_add_test(scenarios_teach_driver_slow_test scenarios/teach_driver_test.cc
