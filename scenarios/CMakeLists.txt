@@ -3,13 +3,15 @@ add_library(vtrb_scenarios
   bench.cc
   image_io.cc
   render_job.cc
+  runner.cc
+  scenario.cc
   teach_driver.cc
   world_job.cc
 )
 add_library(vtrbench::scenarios ALIAS vtrb_scenarios)
 target_link_libraries(vtrb_scenarios
   PUBLIC vtrbench::robot vtrbench::scenes vtrbench::sim nlohmann_json::nlohmann_json
-  PRIVATE vtrbench::localization vtrbench::options opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE vtrbench::localization vtrbench::controller vtrbench::options opencv_core opencv_imgproc opencv_imgcodecs)
 
 add_executable(vtrbench main.cc)
 target_link_libraries(vtrbench PRIVATE vtrbench::scenarios vtrbench::options CLI11::CLI11

@@ -1,0 +1,319 @@
+#include "scenarios/runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "controller/local_path.h"
+#include "controller/tracker_factory.h"
+#include "localization/features/extractor_factory.h"
+#include "localization/map/pose_graph.h"
+#include "localization/navigator/navigator.h"
+#include "localization/stereo/stereo_features.h"
+#include "localization/stereo/stereo_matcher.h"
+#include "localization/vo/visual_odometry.h"
+#include "robot/atomic_file.h"
+#include "robot/input_error.h"
+#include "scenarios/image_io.h"
+#include "scenarios/render_job.h"
+#include "scenarios/teach_driver.h"
+#include "sim/daylight.h"
+#include "sim/stereo_renderer.h"
+
+namespace vtrb::scenarios {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// The perception front end of one frame: SGBM disparity, features, landmarks.
+class FrontEnd {
+ public:
+  FrontEnd(const robot::StereoRig& rig, const std::string& features)
+      : rig_(rig),
+        matcher_(rig, {}),
+        extractor_(localization::MakeFeatureExtractor({.kind = features})) {}
+
+  localization::StereoFeatures Process(const robot::StereoFrame& frame) const {
+    const localization::DisparityMap disparity = matcher_.Match(frame.left, frame.right);
+    return localization::MakeStereoFeatures(extractor_->Extract(frame.left), disparity, matcher_,
+                                            rig_);
+  }
+
+ private:
+  robot::StereoRig rig_;
+  localization::StereoMatcher matcher_;
+  std::unique_ptr<localization::FeatureExtractor> extractor_;
+};
+
+/// Lighting of a scenario at a local date-time (sun and sky; headlights by sun elevation).
+sim::Lighting LightingAt(const Scenario& scenario, const std::string& datetime) {
+  return sim::DaylightLighting(
+      sim::ComputeSunPosition(scenario.place, sim::ParseLocalDateTime(datetime)), {});
+}
+
+/// One TUM trajectory line: t x y z qx qy qz qw.
+std::string TumLine(double t_s, const Pose3& T) {
+  const Eigen::Quaterniond q(T.linear());
+  std::ostringstream line;
+  line.precision(9);
+  line << t_s << " " << T.translation().x() << " " << T.translation().y() << " "
+       << T.translation().z() << " " << q.x() << " " << q.y() << " " << q.z() << " " << q.w()
+       << "\n";
+  return line.str();
+}
+
+/// Distance from `p` to a polyline, metres.
+double DistanceToPolyline(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& p) {
+  double best = 1e18;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    const Eigen::Vector2d d = points[i + 1] - points[i];
+    const double t = std::clamp((p - points[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (points[i] + t * d - p).norm());
+  }
+  return best;
+}
+
+nlohmann::json Quartiles(std::vector<int> values) {
+  if (values.empty()) return {{"min", 0}, {"q1", 0}, {"median", 0}, {"q3", 0}, {"max", 0}};
+  std::sort(values.begin(), values.end());
+  auto at = [&](double q) {
+    const double pos = q * (values.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(pos));
+    const auto hi = std::min(lo + 1, values.size() - 1);
+    return values[lo] + (pos - lo) * (values[hi] - values[lo]);
+  };
+  return {{"min", values.front()}, {"q1", at(0.25)}, {"median", at(0.5)},
+          {"q3", at(0.75)},        {"max", values.back()}};
+}
+
+}  // namespace
+
+nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) {
+  const auto wall_start = Clock::now();
+  auto report = [&](double fraction, const std::string& status) {
+    if (options.progress) options.progress(fraction, status);
+  };
+
+  // The world, the part of its route to teach, the simulator and the renderer.
+  std::filesystem::create_directories(options.out);
+  const scenes::GeneratedWorld generated =
+      LoadAndGenerateWorld(scenario.world, options.out / "world");
+  const scenes::Route& full = generated.route;
+  if (scenario.route_from_m >= full.Length() - 3.0) {
+    throw InputError("route.from_m: " + std::to_string(scenario.route_from_m) +
+                     " m is beyond the world's route (" + std::to_string(full.Length()) + " m)");
+  }
+  const double end_m = scenario.route_length_m > 0
+                           ? std::min(full.Length(), scenario.route_from_m + scenario.route_length_m)
+                           : full.Length();
+  std::vector<Eigen::Vector2d> part = {full.PointAt(scenario.route_from_m)};
+  for (std::size_t i = 0; i < full.points().size(); ++i) {
+    const double s = full.cumulative()[i];
+    if (s > scenario.route_from_m + 1e-6 && s < end_m - 1e-6) part.push_back(full.points()[i]);
+  }
+  part.push_back(full.PointAt(end_m));
+  const scenes::Route route(part);
+  sim::World world(generated, {});
+  sim::StereoRenderer renderer(world, {});
+  const robot::StereoRig& rig = world.rig();
+  const FrontEnd front_end(rig, scenario.features);
+  const auto frame_ns = static_cast<std::int64_t>(std::llround(1e9 / scenario.camera_rate_hz));
+  const double dt_s = frame_ns * 1e-9;
+  WriteFileAtomically(options.out / "scenario.yaml", ScenarioYaml(scenario));
+  const double total_work = 1.0 + scenario.repeats.size();
+
+  // Teach: the scripted driver follows the route on ground truth while VO makes keyframes, which
+  // become the map's teach run; the ground-truth trajectory is the taught path for the metrics.
+  report(0.0, "teach");
+  const Eigen::Vector2d start = route.PointAt(0.0);
+  world.PlaceVehicle(start.x(), start.y(), route.HeadingAt(0.0));
+  TeachDriver driver(route, {.speed_mps = scenario.teach_speed_mps, .seed = scenario.teach_seed});
+  localization::VisualOdometry teach_vo({});
+  localization::PoseGraph map;
+  std::vector<Eigen::Vector2d> taught_gt;  // ground-truth teach path, world x, y
+  Pose3 T_world_map = Pose3::Identity();
+  int teach_keyframes = 0;
+  const sim::Lighting teach_light = LightingAt(scenario, scenario.teach_datetime);
+  const double teach_limit_s = 3.0 * route.Length() / scenario.teach_speed_mps + 30.0;
+  while (!driver.finished() && world.t_ns() * 1e-9 < teach_limit_s) {
+    const Pose3 T_world_vehicle = world.T_world_vehicle();
+    const localization::VoUpdate vo =
+        teach_vo.Track(world.t_ns(), front_end.Process(renderer.Render(world, teach_light)));
+    if (vo.keyframe) {
+      if (teach_keyframes == 0) T_world_map = T_world_vehicle;
+      map.AddKeyframe(localization::PoseGraph::kTeachRun, vo.keyframe->t_ns,
+                      vo.keyframe->features, vo.keyframe->T_previous_keyframe);
+      ++teach_keyframes;
+    }
+    if (taught_gt.empty() || (T_world_vehicle.translation().head<2>() - taught_gt.back()).norm() >
+                                 0.05) {
+      taught_gt.push_back(T_world_vehicle.translation().head<2>());
+    }
+    world.SetTwist(driver.Update(T_world_vehicle, dt_s));
+    world.StepFor(frame_ns);
+    report(driver.progress_m() / route.Length() / total_work, "teach");
+  }
+  if (!driver.finished() || teach_keyframes < 2) {
+    throw std::runtime_error("teach did not reach the route's end");
+  }
+  localization::SavePoseGraph(map, options.out / "map.vtrbmap");
+  double teach_distance = 0.0;
+  for (std::size_t i = 1; i < taught_gt.size(); ++i) {
+    teach_distance += (taught_gt[i] - taught_gt[i - 1]).norm();
+  }
+
+  // The taught path for the controller, from the map (estimated, map frame).
+  std::vector<Eigen::Vector2d> taught_map;
+  for (const Pose3& T : map.RunPoses(localization::PoseGraph::kTeachRun)) {
+    const Eigen::Vector2d p = T.translation().head<2>();
+    if (taught_map.empty() || (p - taught_map.back()).norm() > 1e-3) taught_map.push_back(p);
+  }
+  const controller::TaughtPath taught_path(taught_map, {});
+
+  // Repeats.
+  nlohmann::json repeats = nlohmann::json::array();
+  std::mt19937_64 offsets(scenario.repeat_seed);
+  for (std::size_t r = 0; r < scenario.repeats.size(); ++r) {
+    const RepeatSpec& spec = scenario.repeats[r];
+    const auto repeat_wall = Clock::now();
+    const std::filesystem::path dir = options.out / ("repeat_" + std::to_string(r));
+    std::filesystem::create_directories(dir);
+    const sim::Lighting light = LightingAt(scenario, spec.datetime);
+
+    // Start at the route's start, offset sideways by a seeded amount.
+    const double offset =
+        scenario.start_offset_m * (2.0 * static_cast<double>(offsets() >> 11) * 0x1.0p-53 - 1.0);
+    const double heading = route.HeadingAt(0.0);
+    const Eigen::Vector2d p0 = start + offset * Eigen::Vector2d(-std::sin(heading), std::cos(heading));
+    world.PlaceVehicle(p0.x(), p0.y(), heading);
+    localization::VisualOdometry vo({});
+    localization::Navigator navigator(map, rig, {});
+    navigator.Start(Pose3::Identity());
+    controller::LocalPathBuilder local_path(taught_path, {});
+    std::unique_ptr<controller::PathTracker> tracker = controller::MakeTracker(scenario.controller);
+
+    // Lock-step loop: render, perceive, navigate, control, simulate.
+    std::ostringstream frames;
+    frames << "t_s,distance_along_m,lateral_estimated_m,lateral_true_m,localized,vo_inliers,"
+              "localization_inliers,linear_mps,angular_radps\n";
+    std::string tum_estimated;
+    std::string tum_true;
+    std::vector<int> inliers;
+    double sum_sq = 0.0;
+    double max_error = 0.0;
+    int samples = 0;
+    bool left_corridor = false;
+    bool completed = false;
+    bool stalled = false;
+    double distance = 0.0;
+    double vo_distance_failed = 0.0;
+    double still_s = 0.0;
+    int saved_images = 0;
+    Eigen::Vector2d previous = world.T_world_vehicle().translation().head<2>();
+    const double limit_s = 3.0 * route.Length() / scenario.teach_speed_mps + 60.0;
+    while (world.t_ns() * 1e-9 < limit_s) {
+      const double t_s = world.t_ns() * 1e-9;
+      const Pose3 T_world_true = world.T_world_vehicle();
+      const robot::StereoFrame frame = renderer.Render(world, light);
+      const localization::VoUpdate update = vo.Track(world.t_ns(), front_end.Process(frame));
+      const localization::NavigatorUpdate nav = navigator.Update(update);
+      if (nav.localization) inliers.push_back(nav.localization->inliers);
+      if (!nav.state.localized) vo_distance_failed += update.T_previous_live.translation().norm();
+
+      // Control on the estimate (or on ground truth in oracle mode).
+      const Pose3 T_map_true = T_world_map.inverse() * T_world_true;
+      const Pose3 T_map_vehicle = options.oracle ? T_map_true : nav.state.T_map_vehicle;
+      const controller::LocalPath path = local_path.Build(T_map_vehicle);
+      const robot::TwistCommand twist = tracker->Update(path);
+
+      // Ground-truth metrics against the ground-truth taught path.
+      const Eigen::Vector2d position = T_world_true.translation().head<2>();
+      const double error = DistanceToPolyline(taught_gt, position);
+      sum_sq += error * error;
+      max_error = std::max(max_error, error);
+      ++samples;
+      distance += (position - previous).norm();
+      previous = position;
+      frames << t_s << "," << nav.state.distance_along_m << "," << nav.state.lateral_error_m << ","
+             << error << "," << (nav.state.localized ? 1 : 0) << "," << update.inliers << ","
+             << (nav.localization ? nav.localization->inliers : -1) << "," << twist.linear_mps
+             << "," << twist.angular_radps << "\n";
+      tum_estimated += TumLine(t_s, T_world_map * nav.state.T_map_vehicle);
+      tum_true += TumLine(t_s, T_world_true);
+      const double along = local_path.progress_m() / taught_path.length_m();
+      if (scenario.images_per_repeat > 0 &&
+          along >= double(saved_images) / scenario.images_per_repeat) {
+        WritePng(dir / ("left_" + std::to_string(saved_images) + ".png"), frame.left);
+        ++saved_images;
+      }
+      if (error > scenario.corridor_m) {
+        left_corridor = true;
+        break;
+      }
+
+      // Done at the end; stalled if standing still for 10 s before it.
+      if (path.distance_to_end_m < 0.3 && twist.linear_mps == 0.0) {
+        completed = true;
+        break;
+      }
+      still_s = std::abs(twist.linear_mps) < 0.02 ? still_s + dt_s : 0.0;
+      if (still_s > 10.0) {
+        stalled = true;
+        break;
+      }
+      world.SetTwist(twist);
+      world.StepFor(frame_ns);
+      report((1.0 + r + along) / total_work, "repeat " + spec.label);
+    }
+
+    // Outputs of the repeat.
+    WriteFileAtomically(dir / "frames.csv", frames.str());
+    WriteFileAtomically(dir / "trajectory_estimated.tum", tum_estimated);
+    WriteFileAtomically(dir / "trajectory_true.tum", tum_true);
+    const localization::PathState& state = navigator.state();
+    repeats.push_back(
+        {{"label", spec.label},
+         {"datetime", spec.datetime.substr(0, 10) + "T" + spec.datetime.substr(11, 5)},
+         {"features", scenario.features},
+         {"completed", completed},
+         {"autonomous", completed && !left_corridor && !stalled},
+         {"left_corridor", left_corridor},
+         {"stalled", stalled},
+         {"distance_m", distance},
+         {"rmse_m", std::sqrt(sum_sq / std::max(samples, 1))},
+         {"max_error_m", max_error},
+         {"localization_attempts", state.attempts},
+         {"localization_failures", state.failures},
+         {"vo_distance_during_failures_m", vo_distance_failed},
+         {"inliers", Quartiles(inliers)},
+         {"sim_s", world.t_ns() * 1e-9},
+         {"wall_s", SecondsSince(repeat_wall)}});
+  }
+
+  // The summary.
+  nlohmann::json summary = {
+      {"scenario", scenario.name},
+      {"scene", generated.name},
+      {"oracle", options.oracle},
+      {"teach",
+       {{"datetime", scenario.teach_datetime.substr(0, 10) + "T" +
+                         scenario.teach_datetime.substr(11, 5)},
+        {"distance_m", teach_distance},
+        {"keyframes", teach_keyframes}}},
+      {"repeats", repeats},
+      {"wall_s", SecondsSince(wall_start)}};
+  WriteFileAtomically(options.out / "summary.json", summary.dump(2) + "\n");
+  report(1.0, "done");
+  return summary;
+}
+
+}  // namespace vtrb::scenarios

@@ -1,0 +1,31 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "scenarios/scenario.h"
+
+namespace vtrb::scenarios {
+
+/// Options of one run that are not part of the scenario.
+struct RunOptions {
+  std::filesystem::path out;
+  /// Hands the controller the ground-truth pose instead of the navigator's estimate (a test mode
+  /// that isolates the controller; localization still runs and is counted).
+  bool oracle = false;
+  /// Called with a progress fraction in [0, 1] and a short status (for a progress bar).
+  std::function<void(double, const std::string&)> progress;
+};
+
+/// Runs a scenario in lock step: teaches the route once with the scripted driver (building and
+/// saving the map), then drives every repeat autonomously from the route's start (with a small
+/// seeded lateral offset) on the navigator's estimate. Writes into `options.out`: scenario.yaml
+/// (the effective config), map.vtrbmap, summary.json and per repeat a folder with frames.csv,
+/// estimated and ground-truth trajectories (TUM format) and a few left camera images. Returns the
+/// summary. Throws vtrb::InputError on bad input (world, features) before writing results.
+nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options);
+
+}  // namespace vtrb::scenarios

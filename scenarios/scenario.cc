@@ -1,0 +1,162 @@
+#include "scenarios/scenario.h"
+
+#include <sstream>
+
+#include "robot/input_error.h"
+#include "robot/mjcf_text.h"
+#include "scenes/yaml_reader.h"
+
+namespace vtrb::scenarios {
+namespace {
+
+/// Checks that `text` is a local date-time the sun model accepts.
+void CheckDateTime(yaml::MapReader& map, const std::string& key, const std::string& text) {
+  try {
+    sim::ParseLocalDateTime(text);
+  } catch (const std::invalid_argument&) {
+    map.Check(false, key, "a local date-time \"YYYY-MM-DD HH:MM\"");
+  }
+}
+
+int MinutesOf(const std::string& hh_mm) {
+  return std::stoi(hh_mm.substr(0, 2)) * 60 + std::stoi(hh_mm.substr(3, 2));
+}
+
+std::string HhMm(int minutes) {
+  char text[6];
+  std::snprintf(text, sizeof(text), "%02d:%02d", minutes / 60, minutes % 60);
+  return text;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::filesystem::path& file) {
+  yaml::MapReader root(yaml::LoadFile(file), file.string(), "");
+  Scenario s;
+  root.Required("name", s.name);
+  root.Required("world", s.world);
+
+  // Place and times.
+  yaml::MapReader place = root.Child("place");
+  place.Optional("latitude_deg", s.place.latitude_deg);
+  place.Check(s.place.latitude_deg >= -90 && s.place.latitude_deg <= 90, "latitude_deg",
+              "in [-90, 90] degrees");
+  place.Optional("longitude_deg", s.place.longitude_deg);
+  place.Check(s.place.longitude_deg >= -180 && s.place.longitude_deg <= 180, "longitude_deg",
+              "in [-180, 180] degrees");
+  place.Optional("utc_offset_h", s.place.utc_offset_h);
+  place.Check(s.place.utc_offset_h >= -12 && s.place.utc_offset_h <= 14, "utc_offset_h",
+              "in [-12, 14] hours");
+  place.Finish();
+  root.Required("teach", s.teach_datetime);
+  CheckDateTime(root, "teach", s.teach_datetime);
+
+  // Repeats: a list of date-times, or a date with start, end and step.
+  yaml::MapReader repeats = root.Child("repeats", true);
+  if (repeats.Has("datetimes")) {
+    std::vector<std::string> datetimes;
+    repeats.Required("datetimes", datetimes);
+    repeats.Check(!datetimes.empty(), "datetimes", "a non-empty list");
+    for (const auto& d : datetimes) {
+      CheckDateTime(repeats, "datetimes", d);
+      const bool same_date = d.substr(0, 10) == s.teach_datetime.substr(0, 10);
+      s.repeats.push_back({same_date ? d.substr(11, 5) : d, d});
+    }
+  } else {
+    std::string date = s.teach_datetime.substr(0, 10);
+    std::string from;
+    std::string to;
+    int step_min = 60;
+    repeats.Optional("date", date);
+    repeats.Required("from", from);
+    repeats.Required("to", to);
+    repeats.Optional("step_min", step_min);
+    CheckDateTime(repeats, "from", date + " " + from);
+    CheckDateTime(repeats, "to", date + " " + to);
+    repeats.Check(step_min >= 1 && step_min <= 1440, "step_min", "in [1, 1440] minutes");
+    repeats.Check(MinutesOf(to) >= MinutesOf(from), "to", "not before 'from'");
+    for (int m = MinutesOf(from); m <= MinutesOf(to); m += step_min) {
+      s.repeats.push_back({HhMm(m), date + " " + HhMm(m)});
+    }
+  }
+  repeats.Finish();
+
+  // Route part, features, controller, speeds and limits.
+  yaml::MapReader route = root.Child("route");
+  route.Optional("from_m", s.route_from_m);
+  route.Check(s.route_from_m >= 0, "from_m", ">= 0 m");
+  route.Optional("length_m", s.route_length_m);
+  route.Check(s.route_length_m == 0 || s.route_length_m >= 3, "length_m", "0 (all) or >= 3 m");
+  route.Finish();
+  root.Optional("features", s.features);
+  root.Check(s.features == "sift" || s.features == "orb", "features", "sift or orb");
+  yaml::MapReader control = root.Child("controller");
+  control.Optional("type", s.controller.type);
+  control.Check(s.controller.type == "mpc" || s.controller.type == "geometric", "type",
+                "mpc or geometric");
+  double max_speed = s.controller.mpc.speed.max_speed_mps;
+  control.Optional("max_speed_mps", max_speed);
+  control.Check(max_speed > 0.05 && max_speed <= 3, "max_speed_mps", "in (0.05, 3] m/s");
+  s.controller.mpc.speed.max_speed_mps = max_speed;
+  s.controller.geometric.speed_mps = max_speed;
+  control.Optional("lateral_gain", s.controller.geometric.lateral_gain);
+  control.Optional("heading_gain", s.controller.geometric.heading_gain);
+  control.Optional("lateral_weight", s.controller.mpc.lateral_weight);
+  control.Optional("heading_weight", s.controller.mpc.heading_weight);
+  control.Finish();
+  try {
+    s.controller.Validate();
+  } catch (const InputError& e) {
+    root.Fail("controller", std::string("is not valid: ") + e.what());
+  }
+  root.Optional("teach_speed_mps", s.teach_speed_mps);
+  root.Check(s.teach_speed_mps > 0.05 && s.teach_speed_mps <= 3, "teach_speed_mps",
+             "in (0.05, 3] m/s");
+  root.Optional("corridor_m", s.corridor_m);
+  root.Check(s.corridor_m > 0.1 && s.corridor_m <= 10, "corridor_m", "in (0.1, 10] m");
+  root.Optional("camera_rate_hz", s.camera_rate_hz);
+  root.Check(s.camera_rate_hz >= 1 && s.camera_rate_hz <= 50, "camera_rate_hz", "in [1, 50] Hz");
+  root.Optional("start_offset_m", s.start_offset_m);
+  root.Check(s.start_offset_m >= 0 && s.start_offset_m <= 1, "start_offset_m", "in [0, 1] m");
+  yaml::MapReader seeds = root.Child("seeds");
+  int teach_seed = static_cast<int>(s.teach_seed);
+  int repeat_seed = static_cast<int>(s.repeat_seed);
+  seeds.Optional("teach", teach_seed);
+  seeds.Optional("repeats", repeat_seed);
+  seeds.Check(teach_seed >= 0, "teach", ">= 0");
+  seeds.Check(repeat_seed >= 0, "repeats", ">= 0");
+  seeds.Finish();
+  s.teach_seed = static_cast<std::uint64_t>(teach_seed);
+  s.repeat_seed = static_cast<std::uint64_t>(repeat_seed);
+  root.Optional("images_per_repeat", s.images_per_repeat);
+  root.Check(s.images_per_repeat >= 0 && s.images_per_repeat <= 100, "images_per_repeat",
+             "in [0, 100]");
+  root.Finish();
+  return s;
+}
+
+std::string ScenarioYaml(const Scenario& s) {
+  std::ostringstream out;
+  out << "name: " << s.name << "\nworld: " << s.world << "\nplace: {latitude_deg: "
+      << MjcfNumber(s.place.latitude_deg) << ", longitude_deg: " << MjcfNumber(s.place.longitude_deg)
+      << ", utc_offset_h: " << MjcfNumber(s.place.utc_offset_h) << "}\nteach: \""
+      << s.teach_datetime << "\"\nrepeats:\n  datetimes:\n";
+  for (const auto& r : s.repeats) out << "    - \"" << r.datetime << "\"\n";
+  out << "route: {from_m: " << MjcfNumber(s.route_from_m)
+      << ", length_m: " << MjcfNumber(s.route_length_m) << "}\nfeatures: " << s.features
+      << "\ncontroller: {type: " << s.controller.type
+      << ", max_speed_mps: " << MjcfNumber(s.controller.mpc.speed.max_speed_mps)
+      << ", lateral_gain: " << MjcfNumber(s.controller.geometric.lateral_gain)
+      << ", heading_gain: " << MjcfNumber(s.controller.geometric.heading_gain)
+      << ", lateral_weight: " << MjcfNumber(s.controller.mpc.lateral_weight)
+      << ", heading_weight: " << MjcfNumber(s.controller.mpc.heading_weight)
+      << "}\nteach_speed_mps: " << MjcfNumber(s.teach_speed_mps)
+      << "\ncorridor_m: " << MjcfNumber(s.corridor_m)
+      << "\ncamera_rate_hz: " << MjcfNumber(s.camera_rate_hz)
+      << "\nstart_offset_m: " << MjcfNumber(s.start_offset_m) << "\nseeds: {teach: "
+      << s.teach_seed << ", repeats: " << s.repeat_seed
+      << "}\nimages_per_repeat: " << s.images_per_repeat << "\n";
+  return out.str();
+}
+
+}  // namespace vtrb::scenarios

@@ -1,0 +1,46 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "controller/tracker_factory.h"
+#include "sim/sun.h"
+
+namespace vtrb::scenarios {
+
+/// One repeat of a scenario: when it is driven.
+struct RepeatSpec {
+  std::string label;     ///< "HH:MM" (or "YYYY-MM-DD HH:MM" when dates differ)
+  std::string datetime;  ///< local "YYYY-MM-DD HH:MM"
+};
+
+/// A closed-loop teach-and-repeat scenario, as read from YAML (scenarios/*.yaml).
+struct Scenario {
+  std::string name;
+  std::string world = "proving_ground";  ///< shipped world name or world YAML file
+  sim::GeoLocation place{43.7822, -79.4661, -4.0};  ///< where the sun is computed
+  std::string teach_datetime = "2021-08-03 12:00";
+  std::vector<RepeatSpec> repeats;
+  double route_from_m = 0.0;    ///< the part of the world's route to teach: start
+  double route_length_m = 0.0;  ///< and length (0: to the route's end)
+  std::string features = "orb";  ///< for VO and localization: sift or orb
+  controller::TrackerConfig controller;
+  double teach_speed_mps = 0.8;
+  double corridor_m = 1.5;          ///< a repeat leaving this lateral error is not autonomous
+  double camera_rate_hz = 10.0;     ///< also the navigation and control rate
+  double start_offset_m = 0.1;      ///< largest lateral offset of a repeat's start (seeded)
+  std::uint64_t teach_seed = 1;     ///< the teach driver's variation
+  std::uint64_t repeat_seed = 2;    ///< repeat start offsets
+  int images_per_repeat = 3;        ///< left camera images saved per repeat
+};
+
+/// Reads a scenario. Unknown keys, wrong types and out-of-range values throw vtrb::InputError with
+/// file:line:col and the field.
+Scenario LoadScenario(const std::filesystem::path& file);
+
+/// The scenario as YAML, every field with its effective value (written into the output folder).
+std::string ScenarioYaml(const Scenario& scenario);
+
+}  // namespace vtrb::scenarios
