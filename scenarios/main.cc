@@ -13,6 +13,7 @@
 #include "robot/input_error.h"
 #include "scenarios/bench.h"
 #include "scenarios/render_job.h"
+#include "sim/scene_lighting.h"
 #include "sim/sun.h"
 
 namespace {
@@ -38,6 +39,16 @@ std::pair<int, int> ParseSize(const std::string& text) {
   return {width, height};
 }
 
+/// Parses a fog density per metre in [0, 1].
+double ParseFogDensity(const std::string& text) {
+  double density = -1.0;
+  std::stringstream in(text);
+  if (!(in >> density) || !in.eof() || !(density >= 0.0 && density <= 1.0)) {
+    throw vtrb::InputError("--fog: '" + text + "' is not auto or a density in [0, 1] per metre");
+  }
+  return density;
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{"vtrbench: closed-loop simulation bench for visual teach and repeat"};
   app.require_subcommand(1);
@@ -50,9 +61,20 @@ int Main(int argc, char** argv) {
   render_cmd->add_option("--scene", render.scene, "World name or world YAML file")->required();
   render_cmd->add_option("--date", render.date, "Local date YYYY-MM-DD")->capture_default_str();
   render_cmd->add_option("--time", times, "Local times HH:MM[,HH:MM...]")->required();
-  render_cmd->add_option("--at", render.at_m, "Distance along the route, metres")
-      ->capture_default_str();
+  render_cmd->add_option("--at", render.at_m,
+                         "Distance along the route, metres (default: facing most nearly west)");
   render_cmd->add_option("--out", out, "Output directory")->required();
+  std::string headlights = "auto";
+  std::string fog = "auto";
+  std::string effects = "on";
+  render_cmd->add_option("--headlights", headlights, "auto (below the sun elevation), on or off")
+      ->capture_default_str();
+  render_cmd->add_option("--fog", fog, "Fog density per metre, or auto (pre-dawn fog rule)")
+      ->capture_default_str();
+  render_cmd->add_option("--noise-seed", render.camera.noise.seed, "Seed of the sensor noise")
+      ->capture_default_str();
+  render_cmd->add_option("--effects", effects, "Camera effects (flare, exposure, noise): on or off")
+      ->capture_default_str();
 
   // sun
   vtrb::sim::GeoLocation where{};
@@ -89,12 +111,19 @@ int Main(int argc, char** argv) {
   if (render_cmd->parsed()) {
     render.times = SplitCommas(times);
     render.out = out;
+    render.lighting.headlights = vtrb::sim::ParseHeadlightMode(headlights, "--headlights");
+    if (fog != "auto") render.lighting.fog_density_per_m = ParseFogDensity(fog);
+    if (effects != "on" && effects != "off") {
+      throw vtrb::InputError("--effects: '" + effects + "' is not on or off");
+    }
+    render.effects = effects == "on";
     const auto result = vtrb::scenarios::RunRender(render);
     for (const auto& dir : result.image_dirs)
       std::cout << "wrote " << dir.string() << "/{left,right}.png\n";
     std::cout << "wrote " << result.contact_sheet.string() << "\n"
+              << "at " << result.at_m << " m along the route\n"
               << "renderer: " << result.gl_renderer << ", " << result.mean_render_ms
-              << " ms per stereo pair\n";
+              << " ms per stereo pair, effects " << result.mean_effects_ms << " ms\n";
   } else if (sun_cmd->parsed()) {
     vtrb::sim::LocalDateTime when{};
     try {

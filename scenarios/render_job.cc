@@ -1,12 +1,14 @@
 #include "scenarios/render_job.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <stdexcept>
 
 #include "robot/input_error.h"
 #include "scenarios/image_io.h"
-#include "sim/daylight.h"
 #include "sim/stereo_renderer.h"
 
 namespace vtrb::scenarios {
@@ -29,6 +31,33 @@ scenes::GeneratedWorld LoadAndGenerateWorld(const std::string& scene,
   return scenes::GenerateWorld(scenes::LoadWorldDescription(file), directory);
 }
 
+double DefaultViewPoint(const scenes::Route& route) {
+  // Westness of each metre of route: -cos(heading), heading counter-clockwise from east.
+  const double length = route.Length();
+  std::vector<double> westness;
+  for (double s = 0.0; s <= length; s += 1.0) westness.push_back(-std::cos(route.HeadingAt(s)));
+  const double best = *std::max_element(westness.begin(), westness.end());
+  const double tolerance = 1.0 - std::cos(0.5 * std::numbers::pi / 180.0);
+
+  // The longest run within tolerance of the best; its middle.
+  std::size_t best_start = 0;
+  std::size_t best_length = 0;
+  for (std::size_t i = 0; i < westness.size();) {
+    if (westness[i] < best - tolerance) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j < westness.size() && westness[j] >= best - tolerance) ++j;
+    if (j - i > best_length) {
+      best_start = i;
+      best_length = j - i;
+    }
+    i = j;
+  }
+  return std::min(length, static_cast<double>(best_start) + 0.5 * (best_length - 1));
+}
+
 RenderResult RunRender(const RenderRequest& request) {
   // Check every input before anything is written.
   if (request.times.empty()) throw InputError("--time: at least one HH:MM is required");
@@ -43,32 +72,48 @@ RenderResult RunRender(const RenderRequest& request) {
   }
   const std::filesystem::path world_file = scenes::ResolveWorldFile(request.scene);
   const scenes::WorldDescription description = scenes::LoadWorldDescription(world_file);
-  if (request.at_m < 0.0) throw InputError("--at: must be >= 0 metres");
+  if (request.at_m && *request.at_m < 0.0) throw InputError("--at: must be >= 0 metres");
+  const sim::SceneLighting scene_lighting(request.lighting);
+  request.camera.Validate();
 
   // Build the world and put the vehicle on its route.
   std::filesystem::create_directories(request.out);
   const scenes::GeneratedWorld generated =
       scenes::GenerateWorld(description, request.out / "world");
-  if (request.at_m > generated.route.Length()) {
-    throw InputError("--at: " + std::to_string(request.at_m) + " m is beyond the route's end (" +
+  const double at_m = request.at_m ? *request.at_m : DefaultViewPoint(generated.route);
+  if (at_m > generated.route.Length()) {
+    throw InputError("--at: " + std::to_string(at_m) + " m is beyond the route's end (" +
                      std::to_string(generated.route.Length()) + " m)");
   }
   sim::World world(generated, request.world);
-  world.PlaceOnRoute(request.at_m);
+  world.PlaceOnRoute(at_m);
   sim::StereoRenderer renderer(world, {});
+  sim::CameraEffects effects(request.camera);
 
-  // Render each time of day; write both eyes.
+  // Render each time of day, each a fresh exposure; write both eyes.
   RenderResult result;
+  result.at_m = at_m;
   result.gl_renderer = renderer.egl().renderer();
   std::vector<robot::StereoFrame> frames;
-  double total_ms = 0.0;
+  double render_ms = 0.0;
+  double effects_ms = 0.0;
+  auto ms_since = [](std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+        .count();
+  };
   for (std::size_t i = 0; i < instants.size(); ++i) {
-    const sim::SunPosition sun = sim::ComputeSunPosition(request.where, instants[i]);
-    const sim::Lighting lighting = sim::DaylightLighting(sun, {});
-    const auto start = std::chrono::steady_clock::now();
+    auto start = std::chrono::steady_clock::now();
+    const sim::Lighting lighting = scene_lighting.At(instants[i]);
+    double lighting_ms = ms_since(start);
+    start = std::chrono::steady_clock::now();
     frames.push_back(renderer.Render(world, lighting));
-    total_ms +=
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    render_ms += ms_since(start);
+    if (request.effects) {
+      start = std::chrono::steady_clock::now();
+      effects.Reset();
+      effects.Apply(sim::LocateSunInEyes(world, lighting), frames.back());
+      effects_ms += lighting_ms + ms_since(start);
+    }
 
     std::string folder = request.times[i];
     folder.erase(2, 1);
@@ -78,7 +123,8 @@ RenderResult RunRender(const RenderRequest& request) {
     WritePng(dir / "right.png", frames.back().right);
     result.image_dirs.push_back(dir);
   }
-  result.mean_render_ms = total_ms / static_cast<double>(instants.size());
+  result.mean_render_ms = render_ms / static_cast<double>(instants.size());
+  result.mean_effects_ms = effects_ms / static_cast<double>(instants.size());
 
   // Contact sheet of the left eye, labelled hh:mm.
   std::vector<ContactTile> tiles;

@@ -1,9 +1,12 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "sim/camera_effects.h"
+#include "sim/scene_lighting.h"
 #include "sim/sun.h"
 #include "sim/world.h"
 
@@ -11,13 +14,19 @@ namespace vtrb::scenarios {
 
 /// What `vtrbench render` renders: a world at one place on its route, at several local times.
 struct RenderRequest {
-  std::string scene = "proving_ground";             ///< shipped world name or path to a world YAML
-  std::string date = "2021-08-03";                  ///< YYYY-MM-DD, local
-  std::vector<std::string> times;                   ///< HH:MM, local
-  double at_m = 0.0;                                ///< distance along the world's route, metres
-  sim::GeoLocation where{43.7822, -79.4661, -4.0};  ///< UTIAS, Toronto, EDT
+  std::string scene = "proving_ground";  ///< shipped world name or path to a world YAML
+  std::string date = "2021-08-03";       ///< YYYY-MM-DD, local
+  std::vector<std::string> times;        ///< HH:MM, local
+  /// Distance along the world's route, metres. Unset: the middle of the stretch of route that
+  /// faces most nearly west (towards the evening sun, as the paper's path did; DefaultViewPoint).
+  std::optional<double> at_m;
   std::filesystem::path out;
   sim::World::Config world;
+  /// Place (`lighting.where`), headlights and fog.
+  sim::SceneLighting::Config lighting;
+  /// Camera effects (flare, exposure, noise); `effects` false writes the plain render.
+  sim::CameraEffects::Config camera;
+  bool effects = true;
 };
 
 /// What was written.
@@ -25,12 +34,18 @@ struct RenderResult {
   std::vector<std::filesystem::path> image_dirs;  ///< out/HHMM, one per time
   std::filesystem::path contact_sheet;            ///< out/contact_sheet.png
   std::string gl_renderer;
-  double mean_render_ms = 0.0;  ///< per stereo pair
+  double at_m = 0.0;             ///< where along the route the images were taken
+  double mean_render_ms = 0.0;   ///< per stereo pair
+  double mean_effects_ms = 0.0;  ///< lighting, sun location and camera effects per stereo pair
 };
 
 /// Renders left.png and right.png per time into out/HHMM/ and a labelled contact sheet of the left
 /// images. Throws vtrb::InputError on a bad world, date or time before writing anything.
 RenderResult RunRender(const RenderRequest& request);
+
+/// The default place of `render` on a route: the middle of the longest run of 1 m samples whose
+/// heading is within 0.5 deg of the most westerly heading on the route, metres along it.
+double DefaultViewPoint(const scenes::Route& route);
 
 /// Parses "HH:MM" (00:00 to 23:59). Throws vtrb::InputError naming `what` and the text.
 std::pair<int, int> ParseClockTime(const std::string& text, const std::string& what);

@@ -1,7 +1,9 @@
 # sim: MuJoCo world, headless EGL rendering, lighting. The only module that links MuJoCo and EGL.
 add_library(vtrb_sim
+  camera_effects.cc
   daylight.cc
   egl_context.cc
+  scene_lighting.cc
   stereo_renderer.cc
   sun.cc
   world.cc

@@ -1,5 +1,7 @@
 #include "sim/stereo_renderer.h"
 
+#include <GL/gl.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -21,14 +23,16 @@ void FlipRowsInto(const std::vector<std::uint8_t>& bottom_up, robot::RgbImage& i
 }
 
 /// Paints the pixels that saw no geometry (window depth 1, bottom-up rows) with the sky gradient,
-/// by the elevation of each pixel's ray. `R_world_camera` maps the vision camera frame to the
-/// world.
+/// by the elevation of each pixel's ray, fogged by the length of the ray inside the fog layer.
+/// `R_world_camera` maps the vision camera frame to the world.
 void PaintSky(const std::vector<float>& depth, const robot::StereoRig& rig,
               const Eigen::Matrix3d& R_world_camera, const Lighting& lighting,
               robot::RgbImage& image) {
   const double fu = rig.fu();
   const double cu = rig.cu();
   const double cv = rig.cv();
+  const double fog_depth = lighting.fog_density_per_m * lighting.fog_layer_height_m;
+  const bool fog = fog_depth > 0.0;
   for (int row = 0; row < image.height; ++row) {
     const float* z = depth.data() + static_cast<std::size_t>(image.height - 1 - row) * image.width;
     std::uint8_t* out = image.Row(row);
@@ -40,9 +44,12 @@ void PaintSky(const std::vector<float>& depth, const robot::StereoRig& rig,
       const double up = R_world_camera(2, 0) * x + R_world_camera(2, 1) * y + R_world_camera(2, 2);
       const double sin_elevation = std::clamp(up / std::sqrt(x * x + y * y + 1.0), 0.0, 1.0);
       const double t = std::sqrt(sin_elevation);
+      // Share of the sky's light that comes through the fog layer (optical depth / sin elevation).
+      const double clear = fog ? std::exp(-fog_depth / std::max(sin_elevation, 1e-3)) : 1.0;
       for (int k = 0; k < 3; ++k) {
-        const double c =
+        const double sky =
             lighting.sky_horizon[k] + (lighting.sky_zenith[k] - lighting.sky_horizon[k]) * t;
+        const double c = sky * clear + lighting.fog_rgb[k] * (1.0 - clear);
         out[3 * col + k] = static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
       }
     }
@@ -102,6 +109,7 @@ StereoRenderer::StereoRenderer(const World& world, const Config& config)
     if (m->light_active[i]) r.scene_light_index[i] = slot++;
   }
   VTRB_CHECK(r.scene_light_index[world.sun_light_id()] >= 0);
+  VTRB_CHECK(r.scene_light_index[world.sky_light_id()] >= 0);
 
   const std::size_t pixels = static_cast<std::size_t>(rig.width()) * rig.height();
   r.rgb.resize(pixels * 3);
@@ -140,9 +148,29 @@ robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& li
     sun.dir[k] = static_cast<float>(-to_sun[k]);
     sun.diffuse[k] = lighting.sun_diffuse[k];
     sun.specular[k] = lighting.sun_specular[k];
-    sun.ambient[k] = lighting.ambient[k];
+    sun.ambient[k] = 0.0f;
   }
   sun.castshadow = lighting.sun_casts_shadows ? 1 : 0;
+
+  // Sky: a shadowless light from above that carries the ambient light only.
+  mjvLight& sky = r.scene.lights[r.scene_light_index[world.sky_light_id()]];
+  for (int k = 0; k < 3; ++k) {
+    sky.ambient[k] = lighting.ambient[k];
+    sky.diffuse[k] = 0.0f;
+    sky.specular[k] = 0.0f;
+  }
+  sky.castshadow = 0;
+
+  // Fog: exponential, coloured like the sky near the horizon; set in GL at run time because
+  // MuJoCo sends only its linear fog range when the context is made, and keeps the colour in the
+  // context (it restores it after the shadow pass).
+  const bool fog = lighting.fog_density_per_m > 0.0;
+  r.scene.flags[mjRND_FOG] = fog ? 1 : 0;
+  for (int k = 0; k < 3; ++k) r.context.fogRGBA[k] = lighting.fog_rgb[k];
+  r.context.fogRGBA[3] = 1.0f;
+  glFogi(GL_FOG_MODE, GL_EXP);
+  glFogf(GL_FOG_DENSITY, static_cast<float>(lighting.fog_density_per_m));
+  glFogfv(GL_FOG_COLOR, r.context.fogRGBA);
 
   // Headlights: drop them from the scene's light list when off.
   if (!lighting.headlights_on) {

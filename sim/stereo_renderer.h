@@ -10,21 +10,30 @@
 
 namespace vtrb::sim {
 
-/// The light in the scene at one instant: the sun and sky ambient, and whether the headlights are
-/// on. Colours are linear RGB in [0, 1] as fixed-function OpenGL takes them.
+/// The light in the scene at one instant: the sun and sky ambient, whether the headlights are on,
+/// and the fog. Colours are RGB in [0, 1] as fixed-function OpenGL takes them.
 struct Lighting {
   Eigen::Vector3d to_sun_world{0.3, -0.5, 0.8};  ///< direction from the scene towards the sun
   std::array<float, 3> sun_diffuse{0.75f, 0.73f, 0.68f};
   std::array<float, 3> sun_specular{0.2f, 0.2f, 0.2f};
-  std::array<float, 3> ambient{0.32f, 0.33f, 0.36f};      ///< sky light, carried by the sun light
+  /// Sky light, carried by a shadowless fill light (so shadows keep it).
+  std::array<float, 3> ambient{0.32f, 0.33f, 0.36f};
   std::array<float, 3> sky_zenith{0.33f, 0.52f, 0.84f};   ///< sky colour straight up, 0..1 sRGB
   std::array<float, 3> sky_horizon{0.74f, 0.81f, 0.90f};  ///< sky colour at the horizon
   bool sun_casts_shadows = true;
   bool headlights_on = false;
+  /// Exponential fog (OpenGL GL_EXP): a surface at distance d keeps exp(-density d) of its colour
+  /// and takes the rest from `fog_rgb`. 0: no fog. Per metre.
+  double fog_density_per_m = 0.0;
+  std::array<float, 3> fog_rgb{0.74f, 0.81f, 0.90f};  ///< colour of the fog, 0..1
+  /// The sky is seen through a fog layer this thick (metres): the horizon fogs over first.
+  double fog_layer_height_m = 40.0;
 };
 
 /// Renders the Grizzly's stereo camera off-screen (EGL, no display) through MuJoCo's renderer.
-/// Pixels that see no geometry are painted with the sky's gradient by the elevation of their ray.
+/// Pixels that see no geometry are painted with the sky's gradient by the elevation of their ray,
+/// seen through the fog layer. Fog on geometry is OpenGL's fixed-function GL_EXP fog, set at run
+/// time (MuJoCo only sends its linear fog range when the context is made).
 class StereoRenderer {
  public:
   struct Config {

@@ -59,8 +59,14 @@ std::string ComposeWorldMjcf(const scenes::GeneratedWorld& scene, const World::C
       // The sun: directional, casting shadows; the renderer sets its direction and colour per
       // frame.
       << "    <light name=\"sun\" mode=\"fixed\" directional=\"true\" castshadow=\"true\" "
-      << "pos=\"0 0 100\" dir=\"0 0 -1\" diffuse=\"0.8 0.8 0.8\" ambient=\"0.3 0.3 0.3\" "
+      << "pos=\"0 0 100\" dir=\"0 0 -1\" diffuse=\"0.8 0.8 0.8\" ambient=\"0 0 0\" "
       << "specular=\"0.2 0.2 0.2\"/>\n"
+      // The sky: a light from straight up that casts no shadows and carries the ambient light, so
+      // that shadows keep the sky's light and one light is always active (without any, MuJoCo adds
+      // a grey ambient of 0.3: at night this light is all but black).
+      << "    <light name=\"sky\" mode=\"fixed\" directional=\"true\" castshadow=\"false\" "
+      << "pos=\"0 0 100\" dir=\"0 0 -1\" diffuse=\"0 0 0\" ambient=\"0.3 0.3 0.3\" "
+      << "specular=\"0 0 0\"/>\n"
       << scene.worldbody_xml << grizzly.body << "  </worldbody>\n"
       << "  <actuator>\n"
       << grizzly.actuators << "  </actuator>\n"
@@ -102,6 +108,7 @@ World::World(const scenes::GeneratedWorld& scene, const Config& config)
   left_camera_id_ = RequireId(m, mjOBJ_CAMERA, robot::GrizzlyNames::kLeftCamera);
   right_camera_id_ = RequireId(m, mjOBJ_CAMERA, robot::GrizzlyNames::kRightCamera);
   sun_light_id_ = RequireId(m, mjOBJ_LIGHT, "sun");
+  sky_light_id_ = RequireId(m, mjOBJ_LIGHT, "sky");
   headlight_ids_ = {RequireId(m, mjOBJ_LIGHT, robot::GrizzlyNames::kHeadlightLeft),
                     RequireId(m, mjOBJ_LIGHT, robot::GrizzlyNames::kHeadlightRight)};
   for (const char* name : robot::GrizzlyNames::kWheelActuators) {
@@ -193,6 +200,19 @@ double World::GroundHeight(double x, double y) const {
   int hit_geom = -1;
   const mjtNum distance = mj_ray(m, d, start, down, groups, 1, chassis_body_, &hit_geom);
   return distance < 0 ? 0.0 : 1000.0 - distance;
+}
+
+bool World::RayBlocked(const Eigen::Vector3d& from_world, const Eigen::Vector3d& direction_world,
+                       double max_distance_m) const {
+  // Cast against every geom group, the robot's chassis body excluded (the camera sits on it).
+  const mjModel* m = impl_->model.get();
+  const mjData* d = impl_->data.get();
+  const Eigen::Vector3d dir = direction_world.normalized();
+  const mjtNum start[3] = {from_world.x(), from_world.y(), from_world.z()};
+  const mjtNum vec[3] = {dir.x(), dir.y(), dir.z()};
+  int hit_geom = -1;
+  const mjtNum distance = mj_ray(m, d, start, vec, nullptr, 1, chassis_body_, &hit_geom);
+  return distance >= 0 && distance <= max_distance_m;
 }
 
 int World::WarningCount() const {

@@ -67,6 +67,12 @@ class World {
   /// Height of the ground below (x, y), metres, by a ray cast against the static world.
   double GroundHeight(double x, double y) const;
 
+  /// Whether the ray from `from_world` along `direction_world` (world frame, metres) hits any geom
+  /// of the world or the robot (the chassis body itself excepted) within `max_distance_m`. Used to
+  /// test whether the sun is hidden from a camera.
+  bool RayBlocked(const Eigen::Vector3d& from_world, const Eigen::Vector3d& direction_world,
+                  double max_distance_m = 1e6) const;
+
   /// Number of MuJoCo warnings raised since construction (any is a modelling defect).
   int WarningCount() const;
 
@@ -76,6 +82,8 @@ class World {
   int left_camera_id() const { return left_camera_id_; }
   int right_camera_id() const { return right_camera_id_; }
   int sun_light_id() const { return sun_light_id_; }
+  /// The sky's shadowless fill light, which carries the ambient light.
+  int sky_light_id() const { return sky_light_id_; }
   const std::vector<int>& headlight_ids() const { return headlight_ids_; }
 
  private:
@@ -93,6 +101,7 @@ class World {
   int left_camera_id_ = -1;
   int right_camera_id_ = -1;
   int sun_light_id_ = -1;
+  int sky_light_id_ = -1;
   std::vector<int> headlight_ids_;
   std::vector<int> wheel_actuators_;
 };
