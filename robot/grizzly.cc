@@ -43,6 +43,16 @@ void GrizzlyParams::Validate() const {
           "in (0, 90] deg");
   Require(headlight.exponent >= 0 && headlight.exponent <= 128, "headlight.exponent",
           "in [0, 128]");
+  Require(headlight.attenuation[0] >= 0 && headlight.attenuation[1] >= 0 &&
+              headlight.attenuation[2] >= 0 &&
+              headlight.attenuation[0] + headlight.attenuation[1] + headlight.attenuation[2] > 0,
+          "headlight.attenuation", ">= 0 each, not all 0");
+  Require(headlight.diffuse[0] >= 0 && headlight.diffuse[1] >= 0 && headlight.diffuse[2] >= 0 &&
+              headlight.diffuse[0] <= 10 && headlight.diffuse[1] <= 10 &&
+              headlight.diffuse[2] <= 10,
+          "headlight.diffuse", "in [0, 10] each");
+  Require(headlight.tilt_down_deg >= -30 && headlight.tilt_down_deg <= 60,
+          "headlight.tilt_down_deg", "in [-30, 60] deg");
 }
 
 WheelSpeeds SkidSteerWheelSpeeds(const TwistCommand& twist, const GrizzlyParams& params) {

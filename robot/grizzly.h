@@ -10,14 +10,18 @@ namespace vtrb::robot {
 
 /// One headlight spotlight, mounted on the chassis. Positions in the vehicle frame, metres.
 struct HeadlightConfig {
-  double cutoff_deg = 40.0;  ///< half-angle of the cone
-  double exponent = 6.0;     ///< fall-off towards the cone's edge (OpenGL spot exponent, 0..128)
-  std::array<double, 3> attenuation{1.0, 0.0, 0.012};  ///< constant, linear, quadratic
-  std::array<double, 3> diffuse{1.0, 1.0, 0.95};       ///< colour, 0..1
-  double height_m = 0.30;                              ///< above the vehicle origin
-  double forward_m = 0.90;                             ///< ahead of the vehicle origin
-  double spacing_m = 0.60;                             ///< between the two lights
-  double tilt_down_deg = 12.0;                         ///< beam below the horizon
+  double cutoff_deg = 38.0;  ///< half-angle of the cone
+  double exponent = 4.0;     ///< fall-off towards the cone's edge (OpenGL spot exponent, 0..128)
+  /// Constant, linear, quadratic (1/m^2): with the grazing angle this lights the ground well to
+  /// about 10 m and fades out by about 20 m.
+  std::array<double, 3> attenuation{1.0, 0.0, 0.004};
+  /// Colour; above 1 so that the near ground saturates like a real headlight pool (OpenGL clamps
+  /// only the lit result).
+  std::array<double, 3> diffuse{2.2, 2.2, 2.0};
+  double height_m = 0.35;      ///< above the vehicle origin
+  double forward_m = 0.90;     ///< ahead of the vehicle origin
+  double spacing_m = 0.60;     ///< between the two lights
+  double tilt_down_deg = 4.0;  ///< beam below the horizon
 };
 
 /// Physical parameters of the Clearpath Grizzly (from its public URDF). The vehicle frame is the

@@ -9,7 +9,6 @@
 namespace vtrb::sim {
 namespace {
 
-constexpr double kGamma = 2.2;
 constexpr int kToByteSteps = 65535;
 constexpr int kNormalBits = 12;
 
@@ -78,6 +77,7 @@ std::array<SunInImage, 2> LocateSunInEyes(const World& world, const Lighting& li
 }
 
 void CameraEffects::Config::Validate() const {
+  Require(gamma >= 1.0 && gamma <= 3.0, "gamma", "in [1, 3]");
   Require(flare.max_off_axis_deg > 0 && flare.max_off_axis_deg <= 180, "flare.max_off_axis_deg",
           "in (0, 180]");
   Require(flare.veil >= 0 && flare.veil <= 10, "flare.veil", "in [0, 10]");
@@ -105,12 +105,13 @@ void CameraEffects::Config::Validate() const {
 CameraEffects::CameraEffects(const Config& config) : config_(config) {
   config_.Validate();
 
-  // Tables: 8-bit gamma to linear, linear to 8-bit gamma, and normal quantiles.
-  for (int i = 0; i < 256; ++i) to_linear_[i] = static_cast<float>(std::pow(i / 255.0, kGamma));
+  // Tables: 8-bit values to light, light to 8-bit values, and normal quantiles.
+  const double gamma = config_.gamma;
+  for (int i = 0; i < 256; ++i) to_linear_[i] = static_cast<float>(std::pow(i / 255.0, gamma));
   to_byte_.resize(kToByteSteps + 1);
   for (int i = 0; i <= kToByteSteps; ++i) {
     to_byte_[i] = static_cast<std::uint8_t>(
-        std::lround(255.0 * std::pow(static_cast<double>(i) / kToByteSteps, 1.0 / kGamma)));
+        std::lround(255.0 * std::pow(static_cast<double>(i) / kToByteSteps, 1.0 / gamma)));
   }
   const int cells = 1 << kNormalBits;
   normal_table_.resize(cells);
@@ -135,8 +136,8 @@ void CameraEffects::AddFlare(const SunInImage& sun, int width, int height,
                              std::vector<float>& linear) const {
   const Flare& f = config_.flare;
   if (!f.enabled || !sun.visible || sun.off_axis_deg >= f.max_off_axis_deg) return;
-  const double fade = 1.0 - sun.off_axis_deg / f.max_off_axis_deg;
-  const double strength = sun.intensity * fade * fade;
+  const double strength =
+      sun.intensity * (1.0 - SmoothStep(0.0, f.max_off_axis_deg, sun.off_axis_deg));
   if (strength <= 0.0) return;
 
   // Veiling glare and bloom: a uniform veil, a saturating core and a wide halo around the sun.
@@ -227,15 +228,16 @@ void CameraEffects::Apply(const std::array<SunInImage, 2>& sun, robot::StereoFra
     AddFlare(sun[e], image.width, image.height, linear);
   }
 
-  // Auto-exposure: meter both eyes (every 4th pixel of every 4th row, clipped at full scale) and
-  // move the gain towards its target, in log space, with the lag of the time constant.
+  // Auto-exposure: meter the lower two thirds of both eyes (every 4th pixel of every 4th row,
+  // clipped at full scale) and move the gain towards its target, in log space, with the lag of the
+  // time constant.
   const Exposure& x = config_.exposure;
   if (x.enabled) {
     double sum = 0.0;
     std::size_t samples = 0;
     for (int e = 0; e < 2; ++e) {
       const int width = eyes[e]->width;
-      for (int row = 2; row < eyes[e]->height; row += 4) {
+      for (int row = eyes[e]->height / 3; row < eyes[e]->height; row += 4) {
         const float* p = linear_[e].data() + static_cast<std::size_t>(row) * width * 3;
         for (int col = 2; col < width; col += 4) {
           sum += std::min(1.0f, (p[3 * col] + p[3 * col + 1] + p[3 * col + 2]) / 3.0f);

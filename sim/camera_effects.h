@@ -35,21 +35,23 @@ SunInImage LocateSun(const World& world, const Pose3& T_world_camera, const robo
 std::array<SunInImage, 2> LocateSunInEyes(const World& world, const Lighting& lighting);
 
 /// Post-processing of a rendered stereo pair into what the XB3-like camera would deliver. Works on
-/// the light the renderer gives (8-bit, gamma 2.2, taken as scene radiance at unit gain):
+/// the light the renderer gives (8-bit), taken as scene radiance at unit gain:
 ///
-///  1. to linear light;
+///  1. to light: value^gamma (gamma 1 by default: fixed-function OpenGL sums light linearly in
+///     the values it writes);
 ///  2. sun flare, when the sun is visible and within `flare.max_off_axis_deg` of the optical axis:
 ///     veiling glare (uniform), a bloom around the projected sun (a saturating core and a wide
 ///     halo), and ghosts along the line from the sun through the image centre; all scale with the
-///     sun's intensity and fade as (1 - angle / max_off_axis)^2;
-///  3. auto-exposure: the gain follows target / (mean linear brightness of both eyes), clamped to
+///     sun's intensity and fade as 1 - smoothstep(0, max_off_axis, angle);
+///  3. auto-exposure: the gain follows target / (mean brightness of the lower two thirds of both
+///     eyes, the ground, each sample clipped at full scale), clamped to
 ///     [min_gain, max_gain], with a first-order lag of `time_constant_s` in simulated time (the
 ///     first frame after construction or Reset() jumps to the target); both eyes share the gain;
 ///  4. sensor noise after the gain: shot noise (Poisson, Gaussian approximation) with `full_well_e`
 ///     electrons at full scale and unit gain, plus read noise `read_noise_e` electrons before the
 ///     gain and `adc_noise_dn` after it; so the noise grows with the gain. One seeded
 ///     std::mt19937_64 per eye; the noise never changes the exposure;
-///  5. clipping at full scale (saturation) and gamma 2.2 back to 8 bits.
+///  5. clipping at full scale (saturation) and value^(1/gamma) back to 8 bits.
 ///
 /// Same config and seed and the same frames in the same order give identical bytes.
 class CameraEffects {
@@ -57,17 +59,17 @@ class CameraEffects {
   struct Flare {
     bool enabled = true;
     double max_off_axis_deg = 60.0;  ///< no flare beyond this angle from the optical axis
-    double veil = 0.12;              ///< veiling glare added everywhere (linear, at full flare)
-    double core = 6.0;               ///< peak of the bloom's core (linear; > 1 saturates)
-    double core_radius_px = 14.0;
+    double veil = 0.06;              ///< veiling glare added everywhere (linear, at full flare)
+    double core = 8.0;               ///< peak of the bloom's core (linear; > 1 saturates)
+    double core_radius_px = 20.0;
     double halo = 0.6;  ///< halo strength at halo_radius_px from the sun
-    double halo_radius_px = 60.0;
-    double ghosts = 0.08;  ///< brightness of the ghosts
+    double halo_radius_px = 70.0;
+    double ghosts = 0.12;  ///< brightness of the ghosts
   };
   struct Exposure {
     bool enabled = true;
-    double target = 0.18;          ///< mean linear brightness the gain aims for
-    double min_gain = 0.35;        ///< bright scenes: at most this much darker than rendered
+    double target = 0.42;          ///< mean brightness (0..1) the gain aims for
+    double min_gain = 0.5;         ///< bright scenes: at most this much darker than rendered
     double max_gain = 16.0;        ///< dark scenes: at most this much brighter
     double time_constant_s = 0.5;  ///< first-order lag, simulated seconds
   };
@@ -79,6 +81,7 @@ class CameraEffects {
     double adc_noise_dn = 0.6;    ///< after the gain, 8-bit linear counts (rms)
   };
   struct Config {
+    double gamma = 1.0;  ///< encoding of the rendered and the output values, in [1, 3]
     Flare flare;
     Exposure exposure;
     Noise noise;
@@ -109,7 +112,7 @@ class CameraEffects {
 
   Config config_;
   std::array<float, 256> to_linear_{};
-  std::vector<std::uint8_t> to_byte_;  ///< linear [0, 1] in 65536 steps -> 8-bit gamma 2.2
+  std::vector<std::uint8_t> to_byte_;  ///< light [0, 1] in 65536 steps -> 8-bit
   std::vector<float> normal_table_;    ///< standard normal quantiles, 4096 equiprobable cells
   std::array<std::vector<float>, 2> linear_;
   std::mt19937_64 rng_left_;

@@ -20,8 +20,9 @@ Lighting DaylightLighting(const SunPosition& sun, const DaylightConfig& config) 
   lighting.to_sun_world = Eigen::Vector3d(enu[0], enu[1], enu[2]);
   const double elevation = sun.elevation_deg;
 
-  // Direct sun: strength grows with elevation (air mass), colour warms near the horizon.
-  const double strength = SmoothStep(-0.5, 25.0, elevation);
+  // Direct sun: strength grows with elevation (air mass), colour warms near the horizon. It stays
+  // strong down to a few degrees, so that low sun gives hard, long shadows.
+  const double strength = SmoothStep(-1.0, 12.0, elevation);
   const double warmth = 1.0 - SmoothStep(2.0, 20.0, elevation);
   const double r = 0.80 * strength;
   const double g = 0.78 * strength * (1.0 - 0.25 * warmth);
@@ -31,9 +32,11 @@ Lighting DaylightLighting(const SunPosition& sun, const DaylightConfig& config) 
                            static_cast<float>(0.25 * b)};
   lighting.sun_casts_shadows = elevation > 0.0;
 
-  // Sky ambient: full by day, fading through civil (0 to -6 deg) and nautical (-6 to -12) twilight.
-  const double day = SmoothStep(-12.0, 10.0, elevation);
-  const double sky = 0.015 + 0.30 * day;
+  // Sky ambient: full with a high sun, weaker than the direct sun on the ground at low sun, still
+  // bright in civil twilight (a camera exposes long then), fading through nautical twilight (-6 to
+  // -12 deg) to near zero at night.
+  const double sky =
+      0.01 + 0.12 * SmoothStep(-9.0, -2.0, elevation) + 0.18 * SmoothStep(-2.0, 40.0, elevation);
   lighting.ambient = {static_cast<float>(sky * 0.95), static_cast<float>(sky),
                       static_cast<float>(sky * 1.12)};
 
