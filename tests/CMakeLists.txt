@@ -40,3 +40,4 @@ vtrb_add_test(localization_stereo_matcher_test localization/stereo_matcher_test.
 vtrb_add_test(controller_path_tracker_test controller/path_tracker_test.cc LIBS vtrbench::controller)
 vtrb_add_test(sim_camera_effects_test sim/camera_effects_test.cc LIBS vtrbench::sim)
 vtrb_add_test(sim_scene_lighting_test sim/scene_lighting_test.cc LIBS vtrbench::sim)
+vtrb_add_test(sim_lighting_render_test sim/lighting_render_test.cc LIBS vtrbench::sim GL)
