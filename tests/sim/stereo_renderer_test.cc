@@ -139,7 +139,18 @@ TEST_F(StereoRendererTest, SunCastsShadowsThatMoveWithIt) {
   lighting.sun_casts_shadows = true;
   lighting.to_sun_world = Eigen::Vector3d(0.0, 1.0, 1.0);  // from the left: shadow away from view
   const robot::StereoFrame moved = renderer.Render(world, lighting);
-  EXPECT_LT(mean_brightness(shadowed.left), mean_brightness(unshadowed.left) - 1.0);
+  EXPECT_LT(mean_brightness(shadowed.left), mean_brightness(unshadowed.left) - 0.1);
+  // The shadow's band on the ground, ~7 m ahead and to the left of the pole (rows ~155-170): the
+  // sun's light is gone there, the sky's ambient stays.
+  auto band_mean = [](const robot::RgbImage& image) {
+    double sum = 0;
+    for (int row = 150; row < 175; ++row) {
+      for (int col = 20; col < 340; ++col) sum += image.Row(row)[3 * col + 1];
+    }
+    return sum / (25.0 * 320.0);
+  };
+  EXPECT_LT(band_mean(shadowed.left), band_mean(unshadowed.left) - 5.0);
+  EXPECT_GT(band_mean(shadowed.left), 10.0) << "shadows keep the sky's ambient light";
   EXPECT_NE(shadowed.left.pixels, moved.left.pixels);
 }
 
