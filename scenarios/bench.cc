@@ -6,7 +6,8 @@
 
 #include "robot/input_error.h"
 #include "scenarios/render_job.h"
-#include "sim/daylight.h"
+#include "sim/camera_effects.h"
+#include "sim/scene_lighting.h"
 #include "sim/stereo_renderer.h"
 
 namespace vtrb::scenarios {
@@ -40,26 +41,48 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
   sim::World world(generated, config);
   world.PlaceOnRoute(0.0);
   sim::StereoRenderer renderer(world, {});
-  const sim::Lighting noon =
-      sim::DaylightLighting(sim::ComputeSunPosition({43.7822, -79.4661, -4.0},
-                                                    sim::ParseLocalDateTime("2021-08-03 12:00")),
-                            {});
+  const sim::SceneLighting scene_lighting({});
+  const sim::LocalDateTime noon_start = sim::ParseLocalDateTime("2021-08-03 12:00");
+  sim::CameraEffects effects({});
 
-  // Drive along the route, rendering at 10 Hz; time the renders and the physics separately.
+  // Drive along the route, rendering at 10 Hz; time the physics, the render, and the effects
+  // (the lighting update for the frame's time, the sun's place and occlusion, camera effects).
   std::vector<double> render_ms;
   std::vector<double> physics_ms;
+  std::vector<double> effects_ms;
+  std::vector<double> flare_ms;
   world.SetTwist({.linear_mps = 0.8, .angular_radps = 0.0});
-  renderer.Render(world, noon);  // warm-up: first use uploads textures
+  renderer.Render(world, scene_lighting.At(noon_start));  // warm-up: first use uploads textures
   for (int i = 0; i < request.frames; ++i) {
     auto start = std::chrono::steady_clock::now();
     world.StepFor(100'000'000);
     physics_ms.push_back(MillisecondsSince(start));
+
     start = std::chrono::steady_clock::now();
-    renderer.Render(world, noon);
+    const sim::Lighting lighting = scene_lighting.At(noon_start, world.t_ns());
+    const double lighting_ms = MillisecondsSince(start);
+    start = std::chrono::steady_clock::now();
+    robot::StereoFrame frame = renderer.Render(world, lighting);
     render_ms.push_back(MillisecondsSince(start));
+
+    // The worst case too: a copy of the frame with the sun in view (flare over the whole image).
+    robot::StereoFrame flared = frame;
+    start = std::chrono::steady_clock::now();
+    effects.Apply(sim::LocateSunInEyes(world, lighting), frame);
+    effects_ms.push_back(lighting_ms + MillisecondsSince(start));
+    const sim::SunInImage sun{.visible = true,
+                              .u = 0.8 * request.width,
+                              .v = 0.1 * request.height,
+                              .off_axis_deg = 25.0,
+                              .intensity = 1.0};
+    start = std::chrono::steady_clock::now();
+    effects.Apply({sun, sun}, flared);
+    flare_ms.push_back(lighting_ms + MillisecondsSince(start));
   }
   const double steps_per_tick = 100'000'000.0 / config.timestep_ns;
   return {{"render_ms", Median(render_ms)},
+          {"effects_ms", Median(effects_ms)},
+          {"effects_flare_ms", Median(flare_ms)},
           {"physics_steps_per_s", steps_per_tick / (Median(physics_ms) * 1e-3)}};
 }
 

@@ -133,32 +133,48 @@ void CameraEffects::Reset() {
 }
 
 void CameraEffects::AddFlare(const SunInImage& sun, int width, int height,
-                             std::vector<float>& linear) const {
+                             std::vector<float>& linear) {
   const Flare& f = config_.flare;
   if (!f.enabled || !sun.visible || sun.off_axis_deg >= f.max_off_axis_deg) return;
   const double strength =
       sun.intensity * (1.0 - SmoothStep(0.0, f.max_off_axis_deg, sun.off_axis_deg));
   if (strength <= 0.0) return;
 
-  // Veiling glare and bloom: a uniform veil, a saturating core and a wide halo around the sun.
-  const double inv_core2 = 1.0 / (f.core_radius_px * f.core_radius_px);
-  const double inv_halo2 = 1.0 / (f.halo_radius_px * f.halo_radius_px);
-  const float veil = static_cast<float>(strength * f.veil);
-  const float core = static_cast<float>(strength * f.core);
-  const float halo = static_cast<float>(strength * 2.0 * f.halo);
-  for (int row = 0; row < height; ++row) {
-    const double dy = row - sun.v;
-    float* p = linear.data() + static_cast<std::size_t>(row) * width * 3;
-    for (int col = 0; col < width; ++col, p += 3) {
-      const double dx = col - sun.u;
-      const double r2 = dx * dx + dy * dy;
-      const double c = 1.0 / (1.0 + r2 * inv_core2);
-      const float light =
-          veil + core * static_cast<float>(c * c) + halo / static_cast<float>(1.0 + r2 * inv_halo2);
-      p[0] += light * kSunTint[0];
-      p[1] += light * kSunTint[1];
-      p[2] += light * kSunTint[2];
+  // The flare's light per pixel (one channel, tinted when added). Both eyes of a rectified rig
+  // see the sun at the same pixel, so the second eye reuses the first's field.
+  const bool same = flare_field_valid_ && flare_key_[0] == sun.u && flare_key_[1] == sun.v &&
+                    flare_key_[2] == strength &&
+                    flare_field_.size() == static_cast<std::size_t>(width) * height;
+  if (!same) {
+    flare_field_.assign(static_cast<std::size_t>(width) * height, 0.0f);
+
+    // Veiling glare and bloom: a uniform veil, a saturating core and a wide halo around the sun.
+    const float inv_core2 = static_cast<float>(1.0 / (f.core_radius_px * f.core_radius_px));
+    const float inv_halo2 = static_cast<float>(1.0 / (f.halo_radius_px * f.halo_radius_px));
+    const float veil = static_cast<float>(strength * f.veil);
+    const float core = static_cast<float>(strength * f.core);
+    const float halo = static_cast<float>(strength * 2.0 * f.halo);
+    const float su = static_cast<float>(sun.u);
+    for (int row = 0; row < height; ++row) {
+      const float dy = static_cast<float>(row - sun.v);
+      float* out = flare_field_.data() + static_cast<std::size_t>(row) * width;
+      for (int col = 0; col < width; ++col) {
+        const float dx = static_cast<float>(col) - su;
+        const float r2 = dx * dx + dy * dy;
+        const float c = 1.0f / (1.0f + r2 * inv_core2);
+        out[col] = veil + core * c * c + halo / (1.0f + r2 * inv_halo2);
+      }
     }
+    flare_key_ = {sun.u, sun.v, strength};
+    flare_field_valid_ = true;
+  }
+  const float* field = flare_field_.data();
+  const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  for (std::size_t i = 0; i < pixels; ++i) {
+    float* p = linear.data() + 3 * i;
+    p[0] += field[i] * kSunTint[0];
+    p[1] += field[i] * kSunTint[1];
+    p[2] += field[i] * kSunTint[2];
   }
 
   // Ghosts along the line from the sun through the image centre, sized with the image.
@@ -187,37 +203,58 @@ void CameraEffects::AddFlare(const SunInImage& sun, int width, int height,
 }
 
 void CameraEffects::Finish(std::vector<float>& linear, std::mt19937_64& rng,
-                           robot::RgbImage& image) const {
-  // Gain, then shot + read noise (variance in full-scale units), clip, back to 8-bit gamma.
+                           robot::RgbImage& image) {
   const Noise& n = config_.noise;
+  const std::size_t count = linear.size();
   const float gain = static_cast<float>(gain_);
+
+  // Standard normal draws for every sample: five 12-bit table indices from each 64-bit draw.
+  if (n.enabled) {
+    normals_.resize(count);
+    constexpr std::uint64_t kMask = (1u << kNormalBits) - 1;
+    constexpr int kPerDraw = 64 / kNormalBits;
+    std::size_t i = 0;
+    while (i < count) {
+      std::uint64_t bits = rng();
+      for (int k = 0; k < kPerDraw && i < count; ++k, ++i, bits >>= kNormalBits) {
+        normals_[i] = normal_table_[bits & kMask];
+      }
+    }
+  }
+
+  // Gain, then shot + read noise (variance in full-scale units), clip (a tight loop the compiler
+  // vectorises).
   const float shot = static_cast<float>(gain_ / n.full_well_e);
   const float read = static_cast<float>(n.read_noise_e * gain_ / n.full_well_e);
   const float adc = static_cast<float>(n.adc_noise_dn / 255.0);
   const float floor_variance = read * read + adc * adc;
-  const std::size_t count = linear.size();
-  std::uint64_t bits = 0;
-  int left_in_bits = 0;
-  constexpr std::uint64_t kMask = (1u << kNormalBits) - 1;
-  for (std::size_t i = 0; i < count; ++i) {
-    float v = linear[i] * gain;
-    if (n.enabled) {
-      if (left_in_bits == 0) {
-        bits = rng();
-        left_in_bits = 64 / kNormalBits;
-      }
-      const float z = normal_table_[bits & kMask];
-      bits >>= kNormalBits;
-      --left_in_bits;
-      v += std::sqrt(v * shot + floor_variance) * z;
+  float* value = linear.data();
+  if (n.enabled) {
+    const float* z = normals_.data();
+    for (std::size_t i = 0; i < count; ++i) {
+      const float v = value[i] * gain;
+      value[i] = std::clamp(v + std::sqrt(v * shot + floor_variance) * z[i], 0.0f, 1.0f);
     }
-    v = std::clamp(v, 0.0f, 1.0f);
-    image.pixels[i] = to_byte_[static_cast<std::size_t>(v * kToByteSteps + 0.5f)];
+  } else {
+    for (std::size_t i = 0; i < count; ++i) value[i] = std::clamp(value[i] * gain, 0.0f, 1.0f);
+  }
+
+  // Back to 8 bits.
+  std::uint8_t* out = image.pixels.data();
+  if (config_.gamma == 1.0) {
+    for (std::size_t i = 0; i < count; ++i) {
+      out[i] = static_cast<std::uint8_t>(value[i] * 255.0f + 0.5f);
+    }
+  } else {
+    for (std::size_t i = 0; i < count; ++i) {
+      out[i] = to_byte_[static_cast<std::size_t>(value[i] * kToByteSteps + 0.5f)];
+    }
   }
 }
 
 void CameraEffects::Apply(const std::array<SunInImage, 2>& sun, robot::StereoFrame& frame) {
   std::array<robot::RgbImage*, 2> eyes{&frame.left, &frame.right};
+  flare_field_valid_ = false;
 
   // Light reaching the sensor: the render in linear light plus the flare.
   for (int e = 0; e < 2; ++e) {

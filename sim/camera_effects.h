@@ -107,14 +107,18 @@ class CameraEffects {
   double gain() const { return gain_; }
 
  private:
-  void AddFlare(const SunInImage& sun, int width, int height, std::vector<float>& linear) const;
-  void Finish(std::vector<float>& linear, std::mt19937_64& rng, robot::RgbImage& image) const;
+  void AddFlare(const SunInImage& sun, int width, int height, std::vector<float>& linear);
+  void Finish(std::vector<float>& linear, std::mt19937_64& rng, robot::RgbImage& image);
 
   Config config_;
   std::array<float, 256> to_linear_{};
   std::vector<std::uint8_t> to_byte_;  ///< light [0, 1] in 65536 steps -> 8-bit
   std::vector<float> normal_table_;    ///< standard normal quantiles, 4096 equiprobable cells
   std::array<std::vector<float>, 2> linear_;
+  std::vector<float> normals_;      ///< standard normal draws of the current eye
+  std::vector<float> flare_field_;  ///< flare light per pixel of the last sun
+  std::array<double, 3> flare_key_{};
+  bool flare_field_valid_ = false;
   std::mt19937_64 rng_left_;
   std::mt19937_64 rng_right_;
   double gain_ = 1.0;
