@@ -48,8 +48,8 @@ Lighting DaylightLighting(const SunPosition& sun, const DaylightConfig& config) 
                static_cast<float>(a[1] + (b[1] - a[1]) * t),
                static_cast<float>(a[2] + (b[2] - a[2]) * t)};
   };
-  const Rgb night_zenith{0.01f, 0.012f, 0.025f};
-  const Rgb night_horizon{0.02f, 0.025f, 0.04f};
+  const Rgb night_zenith{0.004f, 0.005f, 0.010f};
+  const Rgb night_horizon{0.008f, 0.010f, 0.016f};
   const Rgb twilight_zenith{0.10f, 0.16f, 0.32f};
   const Rgb twilight_horizon{0.62f, 0.48f, 0.42f};
   const Rgb day_zenith{0.33f, 0.52f, 0.84f};

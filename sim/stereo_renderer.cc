@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include "robot/check.h"
@@ -51,6 +52,58 @@ void PaintSky(const std::vector<float>& depth, const robot::StereoRig& rig,
             lighting.sky_horizon[k] + (lighting.sky_zenith[k] - lighting.sky_horizon[k]) * t;
         const double c = sky * clear + lighting.fog_rgb[k] * (1.0 - clear);
         out[3 * col + k] = static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
+      }
+    }
+  }
+}
+
+/// Adds the headlight beams' light scattered by the fog along each pixel's ray, up to the surface
+/// it sees (window depth, bottom-up rows; n and f are the clip distances in metres). The lamps are
+/// taken to sit at the camera, shining along `beam_camera` (camera frame); the scattered light
+/// per metre is density * spot(angle) * attenuation(s) * exp(-density s), from 1.5 m on (the
+/// beams start below and ahead of the camera).
+void AddHeadlightFogGlow(const std::vector<float>& depth, const robot::StereoRig& rig,
+                         const robot::HeadlightConfig& headlight,
+                         const Eigen::Vector3d& beam_camera, double density, double glow, double n,
+                         double f, robot::RgbImage& image) {
+  // Scattered light reaching the camera from a ray of length d, tabulated every 0.25 m.
+  constexpr double kStep = 0.25;
+  constexpr double kStart = 1.5;
+  constexpr int kSteps = 320;  // 80 m; beyond, the beams are spent
+  std::array<float, kSteps + 1> along{};
+  double sum = 0.0;
+  for (int i = 1; i <= kSteps; ++i) {
+    const double s = i * kStep;
+    if (s > kStart) {
+      const double attenuation = 1.0 / (headlight.attenuation[0] + headlight.attenuation[1] * s +
+                                        headlight.attenuation[2] * s * s);
+      sum += density * attenuation * std::exp(-density * s) * kStep;
+    }
+    along[i] = static_cast<float>(sum);
+  }
+
+  // Per pixel: the beam's spot factor for the ray's direction times the table at its length.
+  const double cos_cutoff = std::cos(headlight.cutoff_deg * std::numbers::pi / 180.0);
+  std::array<float, 3> colour{};
+  for (int k = 0; k < 3; ++k) colour[k] = static_cast<float>(255.0 * glow * headlight.diffuse[k]);
+  for (int row = 0; row < image.height; ++row) {
+    const float* z = depth.data() + static_cast<std::size_t>(image.height - 1 - row) * image.width;
+    std::uint8_t* out = image.Row(row);
+    const double y = (row - rig.cv()) / rig.fv();
+    for (int col = 0; col < image.width; ++col) {
+      const double x = (col - rig.cu()) / rig.fu();
+      const double norm = std::sqrt(x * x + y * y + 1.0);
+      const double cos_angle = (beam_camera.x() * x + beam_camera.y() * y + beam_camera.z()) / norm;
+      if (cos_angle <= cos_cutoff) continue;
+      // The beam's spot factor, softened over the last few degrees before the cutoff.
+      const double edge = std::clamp((cos_angle - cos_cutoff) / 0.08, 0.0, 1.0);
+      const double spot = std::pow(cos_angle, headlight.exponent) * edge * edge;
+      const double eye_z = z[col] >= 1.0f ? f : n / (1.0 - z[col] * (1.0 - n / f));
+      const int index = static_cast<int>(std::min<double>(kSteps, eye_z * norm / kStep));
+      const float light = static_cast<float>(spot) * along[index];
+      for (int k = 0; k < 3; ++k) {
+        out[3 * col + k] = static_cast<std::uint8_t>(
+            std::min(255.0f, out[3 * col + k] + light * colour[k] + 0.5f));
       }
     }
   }
@@ -197,10 +250,20 @@ robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& li
   FlipRowsInto(r.rgb, frame.left);
   const Eigen::Matrix3d R_world_left = (T_world_vehicle * rig.T_vehicle_left()).linear();
   PaintSky(r.depth, rig, R_world_left, lighting, frame.left);
+  const double n = m->vis.map.znear * m->stat.extent;
+  const double f = m->vis.map.zfar * m->stat.extent;
+  const robot::HeadlightConfig& headlight = world.config().grizzly.headlight;
+  const bool glow = lighting.headlights_on && lighting.fog_density_per_m > 0.0 &&
+                    config_.headlight_fog_glow > 0.0;
+  const double tilt = headlight.tilt_down_deg * std::numbers::pi / 180.0;
+  const Eigen::Vector3d beam_camera = rig.T_vehicle_left().linear().transpose() *
+                                      Eigen::Vector3d(std::cos(tilt), 0.0, -std::sin(tilt));
+  if (glow) {
+    AddHeadlightFogGlow(r.depth, rig, headlight, beam_camera, lighting.fog_density_per_m,
+                        config_.headlight_fog_glow, n, f, frame.left);
+  }
   if (config_.depth) {
     // Window depth -> metres along the optical axis.
-    const double n = m->vis.map.znear * m->stat.extent;
-    const double f = m->vis.map.zfar * m->stat.extent;
     robot::DepthImage depth;
     depth.width = rig.width();
     depth.height = rig.height();
@@ -224,6 +287,10 @@ robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& li
   mjr_readPixels(r.rgb.data(), r.depth.data(), viewport, &r.context);
   FlipRowsInto(r.rgb, frame.right);
   PaintSky(r.depth, rig, R_world_left, lighting, frame.right);
+  if (glow) {
+    AddHeadlightFogGlow(r.depth, rig, headlight, beam_camera, lighting.fog_density_per_m,
+                        config_.headlight_fog_glow, n, f, frame.right);
+  }
   return frame;
 }
 

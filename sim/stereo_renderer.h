@@ -33,11 +33,15 @@ struct Lighting {
 /// Renders the Grizzly's stereo camera off-screen (EGL, no display) through MuJoCo's renderer.
 /// Pixels that see no geometry are painted with the sky's gradient by the elevation of their ray,
 /// seen through the fog layer. Fog on geometry is OpenGL's fixed-function GL_EXP fog, set at run
-/// time (MuJoCo only sends its linear fog range when the context is made).
+/// time (MuJoCo only sends its linear fog range when the context is made). With headlights on in
+/// fog, the light the fog scatters back from the beams is added along each pixel's ray.
 class StereoRenderer {
  public:
   struct Config {
     bool depth = false;  ///< also read back the left eye's depth (metres)
+    /// Headlight light scattered back by fog towards the camera (the glow of headlights in fog),
+    /// relative to the headlights' colour; 0: none.
+    double headlight_fog_glow = 0.15;
   };
 
   /// Creates the GL context and MuJoCo's rendering context for `world`. Throws std::runtime_error

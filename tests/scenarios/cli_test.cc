@@ -102,6 +102,24 @@ TEST(Cli, BadTimeAndDateAreExitTwo) {
   EXPECT_EQ(RunCli("frobnicate").exit_code, 2);
 }
 
+TEST(Cli, RenderLightingAndCameraOptions) {
+  const auto out = TempDir("render_options");
+  const Result r = RunCli(
+      "render --scene proving_ground --time 03:08 --headlights off --fog 0.02 --noise-seed 5 "
+      "--effects off --out " +
+      out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out / "0308" / "left.png"));
+  // Bad values are exit 2 with one line naming the option.
+  for (const std::string bad :
+       {"--headlights dim", "--fog thick", "--fog 2", "--effects maybe", "--noise-seed -x"}) {
+    const Result e = RunCli("render --scene proving_ground --time 03:08 " + bad + " --out " +
+                            TempDir("render_bad").string());
+    EXPECT_EQ(e.exit_code, 2) << bad << ": " << e.output;
+    EXPECT_EQ(CountLines(e.output), 1) << e.output;
+  }
+}
+
 TEST(Cli, SunPrintsElevationAndAzimuth) {
   const Result r =
       RunCli("sun --lat 43.7822 --lon -79.4661 --utc-offset -4 --datetime \"2021-08-03 19:57\"");

@@ -116,6 +116,21 @@ TEST_F(LightingRenderTest, FogLowersContrastWithDistance) {
   }
 }
 
+TEST_F(LightingRenderTest, HeadlightsGlowInFog) {
+  World world(FlatWorld(TestDir()), {});
+  world.PlaceVehicle(0, 0, 0);
+  StereoRenderer renderer(world, {});
+  const Lighting clear = SceneLighting({.fog_density_per_m = 0.0}).At(Toronto(3, 8));
+  ASSERT_TRUE(clear.headlights_on);
+  Lighting foggy = clear;
+  foggy.fog_density_per_m = 0.05;
+  const robot::StereoFrame a = renderer.Render(world, clear);
+  const robot::StereoFrame b = renderer.Render(world, foggy);
+  // Above the horizon, inside the beams: black night sky without fog, lit fog with it.
+  EXPECT_LT(MeanIn(a.left, 20, 50, 200, 312), 5.0);
+  EXPECT_GT(MeanIn(b.left, 20, 50, 200, 312), 25.0);
+}
+
 TEST_F(LightingRenderTest, FlareSaturatesAroundTheVisibleSunOnly) {
   // A tall wall to the left of the view, for an occluded sun.
   World world(FlatWorld(TestDir(),
