@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <vector>
 
 #include "robot/input_error.h"
@@ -22,6 +23,13 @@ double Median(std::vector<double> values) {
 double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
+}
+
+/// CPU time of the calling thread, milliseconds (unaffected by other processes taking the cores).
+double ThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
 }  // namespace
@@ -51,6 +59,7 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
   std::vector<double> physics_ms;
   std::vector<double> effects_ms;
   std::vector<double> flare_ms;
+  std::vector<double> effects_cpu_ms;
   world.SetTwist({.linear_mps = 0.8, .angular_radps = 0.0});
   renderer.Render(world, scene_lighting.At(noon_start));  // warm-up: first use uploads textures
   for (int i = 0; i < request.frames; ++i) {
@@ -59,8 +68,10 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
     physics_ms.push_back(MillisecondsSince(start));
 
     start = std::chrono::steady_clock::now();
+    double cpu_start = ThreadCpuMs();
     const sim::Lighting lighting = scene_lighting.At(noon_start, world.t_ns());
     const double lighting_ms = MillisecondsSince(start);
+    const double lighting_cpu_ms = ThreadCpuMs() - cpu_start;
     start = std::chrono::steady_clock::now();
     robot::StereoFrame frame = renderer.Render(world, lighting);
     render_ms.push_back(MillisecondsSince(start));
@@ -68,7 +79,9 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
     // The worst case too: a copy of the frame with the sun in view (flare over the whole image).
     robot::StereoFrame flared = frame;
     start = std::chrono::steady_clock::now();
+    cpu_start = ThreadCpuMs();
     effects.Apply(sim::LocateSunInEyes(world, lighting), frame);
+    effects_cpu_ms.push_back(lighting_cpu_ms + ThreadCpuMs() - cpu_start);
     effects_ms.push_back(lighting_ms + MillisecondsSince(start));
     const sim::SunInImage sun{.visible = true,
                               .u = 0.8 * request.width,
@@ -83,6 +96,7 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
   return {{"render_ms", Median(render_ms)},
           {"effects_ms", Median(effects_ms)},
           {"effects_flare_ms", Median(flare_ms)},
+          {"effects_cpu_ms", Median(effects_cpu_ms)},
           {"physics_steps_per_s", steps_per_tick / (Median(physics_ms) * 1e-3)}};
 }
 

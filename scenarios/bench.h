@@ -20,7 +20,9 @@ struct BenchRequest {
 /// Median wall-clock milliseconds per stage on this machine (render_ms: one stereo pair with sun
 /// shadows, at noon, while driving; effects_ms: the lighting update, the sun's place and occlusion
 /// and the camera effects per stereo pair at noon; effects_flare_ms: the same with the sun in
-/// view, the most the effects cost), and physics_steps_per_s (Grizzly driving on the ground).
+/// view, the most the effects cost; effects_cpu_ms: effects_ms as thread CPU time, which other
+/// processes on the cores do not inflate), and physics_steps_per_s (Grizzly driving on the
+/// ground).
 std::map<std::string, double> RunBench(const BenchRequest& request);
 
 }  // namespace vtrb::scenarios

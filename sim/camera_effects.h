@@ -59,10 +59,10 @@ class CameraEffects {
   struct Flare {
     bool enabled = true;
     double max_off_axis_deg = 60.0;  ///< no flare beyond this angle from the optical axis
-    double veil = 0.06;              ///< veiling glare added everywhere (linear, at full flare)
+    double veil = 0.08;              ///< veiling glare added everywhere (linear, at full flare)
     double core = 8.0;               ///< peak of the bloom's core (linear; > 1 saturates)
     double core_radius_px = 20.0;
-    double halo = 0.6;  ///< halo strength at halo_radius_px from the sun
+    double halo = 0.9;  ///< halo strength at halo_radius_px from the sun
     double halo_radius_px = 70.0;
     double ghosts = 0.12;  ///< brightness of the ghosts
   };

@@ -37,8 +37,11 @@ Lighting DaylightLighting(const SunPosition& sun, const DaylightConfig& config) 
   // -12 deg) to near zero at night.
   const double sky =
       0.01 + 0.12 * SmoothStep(-9.0, -2.0, elevation) + 0.18 * SmoothStep(-2.0, 40.0, elevation);
-  lighting.ambient = {static_cast<float>(sky * 0.95), static_cast<float>(sky),
-                      static_cast<float>(sky * 1.12)};
+  // The sky's light turns blue once the sun has set (the blue hour).
+  const double blue = 1.0 - SmoothStep(-5.0, 5.0, elevation);
+  lighting.ambient = {static_cast<float>(sky * (0.95 - 0.30 * blue)),
+                      static_cast<float>(sky * (1.0 - 0.08 * blue)),
+                      static_cast<float>(sky * (1.12 + 0.30 * blue))};
 
   // Sky colour: blue by day, warm at the horizon near sunrise and sunset, deep blue in twilight,
   // near black at night.
