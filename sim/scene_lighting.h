@@ -1,4 +1,13 @@
 // Scene lighting through the day: the sun, sky, headlights and fog for a place and a local time.
+//
+// Per camera frame of a closed-loop run (simulated time t_ns since the run's local start time):
+//
+//   const sim::SceneLighting scene_lighting(config.lighting);       // once
+//   sim::CameraEffects effects(config.camera);                      // once, seeded
+//   ...
+//   const sim::Lighting lighting = scene_lighting.At(start, world.t_ns());
+//   robot::StereoFrame frame = renderer.Render(world, lighting);
+//   effects.Apply(sim::LocateSunInEyes(world, lighting), frame);  // flare, exposure, noise
 
 #pragma once
 
