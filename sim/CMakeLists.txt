@@ -12,3 +12,5 @@ add_library(vtrbench::sim ALIAS vtrb_sim)
 target_link_libraries(vtrb_sim
   PUBLIC vtrbench::robot vtrbench::scenes
   PRIVATE vtrbench::options mujoco::mujoco OpenGL::EGL OpenGL::OpenGL)
+# The camera effects' per-pixel loops: let the compiler vectorise them (sqrt without errno).
+set_source_files_properties(camera_effects.cc PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")

@@ -233,10 +233,13 @@ void CameraEffects::Finish(std::vector<float>& linear, std::mt19937_64& rng,
     const float* z = normals_.data();
     for (std::size_t i = 0; i < count; ++i) {
       const float v = value[i] * gain;
-      value[i] = std::clamp(v + std::sqrt(v * shot + floor_variance) * z[i], 0.0f, 1.0f);
+      const float noisy = v + std::sqrt(v * shot + floor_variance) * z[i];
+      value[i] = std::min(1.0f, std::max(0.0f, noisy));
     }
   } else {
-    for (std::size_t i = 0; i < count; ++i) value[i] = std::clamp(value[i] * gain, 0.0f, 1.0f);
+    for (std::size_t i = 0; i < count; ++i) {
+      value[i] = std::min(1.0f, std::max(0.0f, value[i] * gain));
+    }
   }
 
   // Back to 8 bits.
