@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -14,7 +15,8 @@
 #include "localization/vo/visual_odometry.h"
 #include "robot/input_error.h"
 #include "scenarios/render_job.h"
-#include "sim/daylight.h"
+#include "sim/camera_effects.h"
+#include "sim/scene_lighting.h"
 #include "sim/stereo_renderer.h"
 
 namespace vtrb::scenarios {
@@ -29,6 +31,13 @@ double Median(std::vector<double> values) {
 double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
+}
+
+/// CPU time of the calling thread, milliseconds (unaffected by other processes taking the cores).
+double ThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
 }  // namespace
@@ -54,29 +63,54 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
   const localization::VisualOdometry::Config vo;  // matching and RANSAC as VO runs them
   const localization::DescriptorMatcher matcher(vo.matcher);
   const localization::RansacPoseEstimator ransac(vo.ransac);
-  const sim::Lighting noon =
-      sim::DaylightLighting(sim::ComputeSunPosition({43.7822, -79.4661, -4.0},
-                                                    sim::ParseLocalDateTime("2021-08-03 12:00")),
-                            {});
+  const sim::SceneLighting scene_lighting({});
+  const sim::LocalDateTime noon_start = sim::ParseLocalDateTime("2021-08-03 12:00");
+  sim::CameraEffects effects({});
 
-  // Drive along the route, rendering at 10 Hz; time the renders, the physics and the front end
-  // (stereo, features, frame-to-frame matching and RANSAC, as VO runs them) separately.
+  // Drive along the route, rendering at 10 Hz; time the physics, the render, the effects (the
+  // lighting update for the frame's time, the sun's place and occlusion, camera effects) and the
+  // front end (stereo, features, frame-to-frame matching and RANSAC, as VO runs them) separately.
   std::vector<double> render_ms;
   std::vector<double> physics_ms;
+  std::vector<double> effects_ms;
+  std::vector<double> flare_ms;
+  std::vector<double> effects_cpu_ms;
   std::vector<double> stereo_ms;
   std::vector<double> extract_ms;
   std::vector<double> match_ms;
   std::vector<double> ransac_ms;
   world.SetTwist({.linear_mps = 0.8, .angular_radps = 0.0});
-  renderer.Render(world, noon);  // warm-up: first use uploads textures
+  renderer.Render(world, scene_lighting.At(noon_start));  // warm-up: first use uploads textures
   std::optional<localization::StereoFeatures> previous;
   for (int i = 0; i < request.frames; ++i) {
     auto start = std::chrono::steady_clock::now();
     world.StepFor(100'000'000);
     physics_ms.push_back(MillisecondsSince(start));
+
     start = std::chrono::steady_clock::now();
-    const robot::StereoFrame frame = renderer.Render(world, noon);
+    double cpu_start = ThreadCpuMs();
+    const sim::Lighting lighting = scene_lighting.At(noon_start, world.t_ns());
+    const double lighting_ms = MillisecondsSince(start);
+    const double lighting_cpu_ms = ThreadCpuMs() - cpu_start;
+    start = std::chrono::steady_clock::now();
+    robot::StereoFrame frame = renderer.Render(world, lighting);
     render_ms.push_back(MillisecondsSince(start));
+
+    // The worst case too: a copy of the frame with the sun in view (flare over the whole image).
+    robot::StereoFrame flared = frame;
+    start = std::chrono::steady_clock::now();
+    cpu_start = ThreadCpuMs();
+    effects.Apply(sim::LocateSunInEyes(world, lighting), frame);
+    effects_cpu_ms.push_back(lighting_cpu_ms + ThreadCpuMs() - cpu_start);
+    effects_ms.push_back(lighting_ms + MillisecondsSince(start));
+    const sim::SunInImage sun{.visible = true,
+                              .u = 0.8 * request.width,
+                              .v = 0.1 * request.height,
+                              .off_axis_deg = 25.0,
+                              .intensity = 1.0};
+    start = std::chrono::steady_clock::now();
+    effects.Apply({sun, sun}, flared);
+    flare_ms.push_back(lighting_ms + MillisecondsSince(start));
 
     // Stereo disparity, then features of the left image lifted to 3D.
     start = std::chrono::steady_clock::now();
@@ -109,6 +143,9 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
   }
   const double steps_per_tick = 100'000'000.0 / config.timestep_ns;
   return {{"render_ms", Median(render_ms)},
+          {"effects_ms", Median(effects_ms)},
+          {"effects_flare_ms", Median(flare_ms)},
+          {"effects_cpu_ms", Median(effects_cpu_ms)},
           {"physics_steps_per_s", steps_per_tick / (Median(physics_ms) * 1e-3)},
           {"stereo_ms", Median(stereo_ms)},
           {"extract_ms", Median(extract_ms)},

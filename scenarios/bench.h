@@ -18,9 +18,12 @@ struct BenchRequest {
 };
 
 /// Median wall-clock milliseconds per stage on this machine (render_ms: one stereo pair with sun
-/// shadows, at noon, while driving; stereo_ms: SGBM disparity; extract_ms: features of the left
-/// image; match_ms: descriptor matching against the previous frame; ransac_ms: RANSAC + SVD on
-/// the matched landmarks), and physics_steps_per_s (Grizzly driving on the ground). Throws
+/// shadows, at noon, while driving; effects_ms: the lighting update, the sun's place and occlusion
+/// and the camera effects per stereo pair at noon; effects_flare_ms: the same with the sun in
+/// view, the most the effects cost; effects_cpu_ms: effects_ms as thread CPU time, which other
+/// processes on the cores do not inflate; stereo_ms: SGBM disparity; extract_ms: features of the
+/// left image; match_ms: descriptor matching against the previous frame; ransac_ms: RANSAC + SVD
+/// on the matched landmarks), and physics_steps_per_s (Grizzly driving on the ground). Throws
 /// vtrb::InputError for an unknown or not yet built feature kind.
 std::map<std::string, double> RunBench(const BenchRequest& request);
 

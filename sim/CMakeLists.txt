@@ -1,7 +1,9 @@
 # sim: MuJoCo world, headless EGL rendering, lighting. The only module that links MuJoCo and EGL.
 add_library(vtrb_sim
+  camera_effects.cc
   daylight.cc
   egl_context.cc
+  scene_lighting.cc
   stereo_renderer.cc
   sun.cc
   world.cc
@@ -10,3 +12,5 @@ add_library(vtrbench::sim ALIAS vtrb_sim)
 target_link_libraries(vtrb_sim
   PUBLIC vtrbench::robot vtrbench::scenes
   PRIVATE vtrbench::options mujoco::mujoco OpenGL::EGL OpenGL::OpenGL)
+# The camera effects' per-pixel loops: let the compiler vectorise them (sqrt without errno).
+set_source_files_properties(camera_effects.cc PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")

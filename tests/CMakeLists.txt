@@ -75,3 +75,6 @@ if(VTRB_BUILD_BENCHMARKS)
   target_link_libraries(controller_tracker_benchmark PRIVATE vtrbench::controller vtrbench::options
     benchmark::benchmark)
 endif()
+vtrb_add_test(sim_camera_effects_test sim/camera_effects_test.cc LIBS vtrbench::sim)
+vtrb_add_test(sim_scene_lighting_test sim/scene_lighting_test.cc LIBS vtrbench::sim)
+vtrb_add_test(sim_lighting_render_test sim/lighting_render_test.cc LIBS vtrbench::sim GL)
