@@ -3,6 +3,9 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <functional>
+#include <memory>
+#include <unistd.h>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -13,6 +16,8 @@
 #include "robot/input_error.h"
 #include "scenarios/bench.h"
 #include "scenarios/render_job.h"
+#include "scenarios/runner.h"
+#include "scenarios/scenario.h"
 #include "scenarios/world_job.h"
 #include "sim/scene_lighting.h"
 #include "sim/sun.h"
@@ -48,6 +53,41 @@ double ParseFogDensity(const std::string& text) {
     throw vtrb::InputError("--fog: '" + text + "' is not auto or a density in [0, 1] per metre");
   }
   return density;
+}
+
+/// A progress reporter: a redrawn bar on a terminal, a plain line per status change otherwise.
+std::function<void(double, const std::string&)> MakeProgress() {
+  const bool terminal = ::isatty(STDERR_FILENO) != 0;
+  auto last_status = std::make_shared<std::string>();
+  auto last_percent = std::make_shared<int>(-1);
+  return [=](double fraction, const std::string& status) {
+    const int percent = static_cast<int>(fraction * 100.0);
+    if (terminal) {
+      if (percent == *last_percent && status == *last_status) return;
+      const int filled = percent * 30 / 100;
+      std::cerr << "\r[" << std::string(filled, '#') << std::string(30 - filled, '.') << "] "
+                << percent << "% " << status << "        " << std::flush;
+      if (fraction >= 1.0) std::cerr << "\n";
+    } else if (status != *last_status) {
+      std::cerr << percent << "% " << status << "\n";
+    }
+    *last_percent = percent;
+    *last_status = status;
+  };
+}
+
+/// Prints one line per repeat of a run's summary.
+void PrintSummary(const nlohmann::json& summary) {
+  std::printf("%-12s %-6s %-10s %8s %8s %8s %9s %8s %8s\n", "repeat", "feat", "autonomous",
+              "dist_m", "rmse_m", "max_m", "failures", "inl_med", "wall_s");
+  for (const auto& r : summary.at("repeats")) {
+    std::printf("%-12s %-6s %-10s %8.1f %8.3f %8.3f %4d/%-4d %8.0f %8.0f\n",
+                r.at("label").get<std::string>().c_str(), r.at("features").get<std::string>().c_str(),
+                r.at("autonomous").get<bool>() ? "yes" : "NO", r.at("distance_m").get<double>(),
+                r.at("rmse_m").get<double>(), r.at("max_error_m").get<double>(),
+                r.at("localization_failures").get<int>(), r.at("localization_attempts").get<int>(),
+                r.at("inliers").at("median").get<double>(), r.at("wall_s").get<double>());
+  }
 }
 
 int Main(int argc, char** argv) {
@@ -97,6 +137,17 @@ int Main(int argc, char** argv) {
       ->capture_default_str();
   bench_cmd->add_option("--size", size, "Image size WxH")->capture_default_str();
   bench_cmd->add_option("--frames", bench.frames, "Stereo pairs to time")->capture_default_str();
+
+  // run
+  std::string scenario_file;
+  std::string run_out;
+  bool oracle = false;
+  CLI::App* run_cmd =
+      app.add_subcommand("run", "Teach a route once, then repeat it at each condition, closed loop");
+  run_cmd->add_option("scenario", scenario_file, "Scenario YAML file")->required();
+  run_cmd->add_option("--out", run_out, "Output directory")->required();
+  run_cmd->add_flag("--oracle", oracle,
+                    "Hand the controller the ground-truth pose (isolates the controller)");
 
   // world
   vtrb::scenarios::WorldRequest world;
@@ -148,6 +199,13 @@ int Main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw vtrb::InputError(e.what());
     }
+  } else if (run_cmd->parsed()) {
+    const vtrb::scenarios::Scenario scenario = vtrb::scenarios::LoadScenario(scenario_file);
+    vtrb::scenarios::RunOptions options{.out = run_out, .oracle = oracle};
+    options.progress = MakeProgress();
+    const auto summary = vtrb::scenarios::RunScenario(scenario, options);
+    PrintSummary(summary);
+    std::cout << "wrote " << (std::filesystem::path(run_out) / "summary.json").string() << "\n";
   } else if (world_cmd->parsed()) {
     world.out = world_out;
     if (world_seed >= 0) world.seed = static_cast<std::uint64_t>(world_seed);

@@ -128,6 +128,23 @@ Scenario LoadScenario(const std::filesystem::path& file) {
   seeds.Finish();
   s.teach_seed = static_cast<std::uint64_t>(teach_seed);
   s.repeat_seed = static_cast<std::uint64_t>(repeat_seed);
+  yaml::MapReader lighting = root.Child("lighting");
+  lighting.Optional("headlights", s.headlights);
+  lighting.Check(s.headlights == "auto" || s.headlights == "on" || s.headlights == "off",
+                 "headlights", "auto, on or off");
+  double fog = -1.0;
+  if (lighting.Optional("fog_density_per_m", fog)) {
+    lighting.Check(fog >= 0 && fog <= 1, "fog_density_per_m", "in [0, 1] per metre");
+    s.fog_density_per_m = fog;
+  }
+  lighting.Finish();
+  yaml::MapReader camera = root.Child("camera");
+  camera.Optional("effects", s.camera_effects);
+  int noise_seed = static_cast<int>(s.noise_seed);
+  camera.Optional("noise_seed", noise_seed);
+  camera.Check(noise_seed >= 0, "noise_seed", ">= 0");
+  s.noise_seed = static_cast<std::uint64_t>(noise_seed);
+  camera.Finish();
   root.Optional("images_per_repeat", s.images_per_repeat);
   root.Check(s.images_per_repeat >= 0 && s.images_per_repeat <= 100, "images_per_repeat",
              "in [0, 100]");
@@ -155,7 +172,11 @@ std::string ScenarioYaml(const Scenario& s) {
       << "\ncamera_rate_hz: " << MjcfNumber(s.camera_rate_hz)
       << "\nstart_offset_m: " << MjcfNumber(s.start_offset_m) << "\nseeds: {teach: "
       << s.teach_seed << ", repeats: " << s.repeat_seed
-      << "}\nimages_per_repeat: " << s.images_per_repeat << "\n";
+      << "}\nimages_per_repeat: " << s.images_per_repeat << "\nlighting: {headlights: "
+      << s.headlights;
+  if (s.fog_density_per_m) out << ", fog_density_per_m: " << MjcfNumber(*s.fog_density_per_m);
+  out << "}\ncamera: {effects: " << (s.camera_effects ? "true" : "false")
+      << ", noise_seed: " << s.noise_seed << "}\n";
   return out.str();
 }
 

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ struct Scenario {
   std::uint64_t teach_seed = 1;     ///< the teach driver's variation
   std::uint64_t repeat_seed = 2;    ///< repeat start offsets
   int images_per_repeat = 3;        ///< left camera images saved per repeat
+  std::string headlights = "auto";  ///< auto (below -6 deg sun elevation), on or off
+  std::optional<double> fog_density_per_m;  ///< fixed fog; absent: the pre-dawn fog rule
+  bool camera_effects = true;               ///< flare, auto-exposure and sensor noise
+  std::uint64_t noise_seed = 3;             ///< camera noise (each repeat adds its index)
 };
 
 /// Reads a scenario. Unknown keys, wrong types and out-of-range values throw vtrb::InputError with
