@@ -1,14 +1,15 @@
 // vtrbench: the command-line interface. Parses arguments, calls the library, maps errors to exit
 // codes: 0 ran, 2 bad input (one line "error: ..."), 1 internal error.
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <functional>
-#include <memory>
-#include <unistd.h>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -82,7 +83,8 @@ void PrintSummary(const nlohmann::json& summary) {
               "dist_m", "rmse_m", "max_m", "failures", "inl_med", "wall_s");
   for (const auto& r : summary.at("repeats")) {
     std::printf("%-12s %-6s %-10s %8.1f %8.3f %8.3f %4d/%-4d %8.0f %8.0f\n",
-                r.at("label").get<std::string>().c_str(), r.at("features").get<std::string>().c_str(),
+                r.at("label").get<std::string>().c_str(),
+                r.at("features").get<std::string>().c_str(),
                 r.at("autonomous").get<bool>() ? "yes" : "NO", r.at("distance_m").get<double>(),
                 r.at("rmse_m").get<double>(), r.at("max_error_m").get<double>(),
                 r.at("localization_failures").get<int>(), r.at("localization_attempts").get<int>(),
@@ -142,8 +144,8 @@ int Main(int argc, char** argv) {
   std::string scenario_file;
   std::string run_out;
   bool oracle = false;
-  CLI::App* run_cmd =
-      app.add_subcommand("run", "Teach a route once, then repeat it at each condition, closed loop");
+  CLI::App* run_cmd = app.add_subcommand(
+      "run", "Teach a route once, then repeat it at each condition, closed loop");
   run_cmd->add_option("scenario", scenario_file, "Scenario YAML file")->required();
   run_cmd->add_option("--out", run_out, "Output directory")->required();
   run_cmd->add_flag("--oracle", oracle,

@@ -114,8 +114,11 @@ nlohmann::json Quartiles(std::vector<int> values) {
     const auto hi = std::min(lo + 1, values.size() - 1);
     return values[lo] + (pos - lo) * (values[hi] - values[lo]);
   };
-  return {{"min", values.front()}, {"q1", at(0.25)}, {"median", at(0.5)},
-          {"q3", at(0.75)},        {"max", values.back()}};
+  return {{"min", values.front()},
+          {"q1", at(0.25)},
+          {"median", at(0.5)},
+          {"q3", at(0.75)},
+          {"max", values.back()}};
 }
 
 }  // namespace
@@ -135,9 +138,10 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     throw InputError("route.from_m: " + std::to_string(scenario.route_from_m) +
                      " m is beyond the world's route (" + std::to_string(full.Length()) + " m)");
   }
-  const double end_m = scenario.route_length_m > 0
-                           ? std::min(full.Length(), scenario.route_from_m + scenario.route_length_m)
-                           : full.Length();
+  const double end_m =
+      scenario.route_length_m > 0
+          ? std::min(full.Length(), scenario.route_from_m + scenario.route_length_m)
+          : full.Length();
   std::vector<Eigen::Vector2d> part = {full.PointAt(scenario.route_from_m)};
   for (std::size_t i = 0; i < full.points().size(); ++i) {
     const double s = full.cumulative()[i];
@@ -171,17 +175,17 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   const double teach_limit_s = 3.0 * route.Length() / scenario.teach_speed_mps + 30.0;
   while (!driver.finished() && world.t_ns() * 1e-9 < teach_limit_s) {
     const Pose3 T_world_vehicle = world.T_world_vehicle();
-    const localization::VoUpdate vo =
-        teach_vo.Track(world.t_ns(), front_end.Process(Capture(world, renderer, scene_lighting,
-                                                               teach_start, teach_camera)));
+    const localization::VoUpdate vo = teach_vo.Track(
+        world.t_ns(),
+        front_end.Process(Capture(world, renderer, scene_lighting, teach_start, teach_camera)));
     if (vo.keyframe) {
       if (teach_keyframes == 0) T_world_map = T_world_vehicle;
-      map.AddKeyframe(localization::PoseGraph::kTeachRun, vo.keyframe->t_ns,
-                      vo.keyframe->features, vo.keyframe->T_previous_keyframe);
+      map.AddKeyframe(localization::PoseGraph::kTeachRun, vo.keyframe->t_ns, vo.keyframe->features,
+                      vo.keyframe->T_previous_keyframe);
       ++teach_keyframes;
     }
-    if (taught_gt.empty() || (T_world_vehicle.translation().head<2>() - taught_gt.back()).norm() >
-                                 0.05) {
+    if (taught_gt.empty() ||
+        (T_world_vehicle.translation().head<2>() - taught_gt.back()).norm() > 0.05) {
       taught_gt.push_back(T_world_vehicle.translation().head<2>());
     }
     world.SetTwist(driver.Update(T_world_vehicle, dt_s));
@@ -220,7 +224,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     const double offset =
         scenario.start_offset_m * (2.0 * static_cast<double>(offsets() >> 11) * 0x1.0p-53 - 1.0);
     const double heading = route.HeadingAt(0.0);
-    const Eigen::Vector2d p0 = start + offset * Eigen::Vector2d(-std::sin(heading), std::cos(heading));
+    const Eigen::Vector2d p0 =
+        start + offset * Eigen::Vector2d(-std::sin(heading), std::cos(heading));
     world.PlaceVehicle(p0.x(), p0.y(), heading);
     localization::VisualOdometry vo({});
     localization::Navigator navigator(map, rig, {});
@@ -328,17 +333,16 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   }
 
   // The summary.
-  nlohmann::json summary = {
-      {"scenario", scenario.name},
-      {"scene", generated.name},
-      {"oracle", options.oracle},
-      {"teach",
-       {{"datetime", scenario.teach_datetime.substr(0, 10) + "T" +
-                         scenario.teach_datetime.substr(11, 5)},
-        {"distance_m", teach_distance},
-        {"keyframes", teach_keyframes}}},
-      {"repeats", repeats},
-      {"wall_s", SecondsSince(wall_start)}};
+  nlohmann::json summary = {{"scenario", scenario.name},
+                            {"scene", generated.name},
+                            {"oracle", options.oracle},
+                            {"teach",
+                             {{"datetime", scenario.teach_datetime.substr(0, 10) + "T" +
+                                               scenario.teach_datetime.substr(11, 5)},
+                              {"distance_m", teach_distance},
+                              {"keyframes", teach_keyframes}}},
+                            {"repeats", repeats},
+                            {"wall_s", SecondsSince(wall_start)}};
   WriteFileAtomically(options.out / "summary.json", summary.dump(2) + "\n");
   report(1.0, "done");
   return summary;

@@ -154,8 +154,9 @@ Scenario LoadScenario(const std::filesystem::path& file) {
 
 std::string ScenarioYaml(const Scenario& s) {
   std::ostringstream out;
-  out << "name: " << s.name << "\nworld: " << s.world << "\nplace: {latitude_deg: "
-      << MjcfNumber(s.place.latitude_deg) << ", longitude_deg: " << MjcfNumber(s.place.longitude_deg)
+  out << "name: " << s.name << "\nworld: " << s.world
+      << "\nplace: {latitude_deg: " << MjcfNumber(s.place.latitude_deg)
+      << ", longitude_deg: " << MjcfNumber(s.place.longitude_deg)
       << ", utc_offset_h: " << MjcfNumber(s.place.utc_offset_h) << "}\nteach: \""
       << s.teach_datetime << "\"\nrepeats:\n  datetimes:\n";
   for (const auto& r : s.repeats) out << "    - \"" << r.datetime << "\"\n";
@@ -170,10 +171,9 @@ std::string ScenarioYaml(const Scenario& s) {
       << "}\nteach_speed_mps: " << MjcfNumber(s.teach_speed_mps)
       << "\ncorridor_m: " << MjcfNumber(s.corridor_m)
       << "\ncamera_rate_hz: " << MjcfNumber(s.camera_rate_hz)
-      << "\nstart_offset_m: " << MjcfNumber(s.start_offset_m) << "\nseeds: {teach: "
-      << s.teach_seed << ", repeats: " << s.repeat_seed
-      << "}\nimages_per_repeat: " << s.images_per_repeat << "\nlighting: {headlights: "
-      << s.headlights;
+      << "\nstart_offset_m: " << MjcfNumber(s.start_offset_m) << "\nseeds: {teach: " << s.teach_seed
+      << ", repeats: " << s.repeat_seed << "}\nimages_per_repeat: " << s.images_per_repeat
+      << "\nlighting: {headlights: " << s.headlights;
   if (s.fog_density_per_m) out << ", fog_density_per_m: " << MjcfNumber(*s.fog_density_per_m);
   out << "}\ncamera: {effects: " << (s.camera_effects ? "true" : "false")
       << ", noise_seed: " << s.noise_seed << "}\n";

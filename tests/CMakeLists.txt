@@ -78,3 +78,6 @@ endif()
 vtrb_add_test(sim_camera_effects_test sim/camera_effects_test.cc LIBS vtrbench::sim)
 vtrb_add_test(sim_scene_lighting_test sim/scene_lighting_test.cc LIBS vtrbench::sim)
 vtrb_add_test(sim_lighting_render_test sim/lighting_render_test.cc LIBS vtrbench::sim GL)
+vtrb_add_test(scenarios_scenario_test scenarios/scenario_test.cc LIBS vtrbench::scenarios)
+vtrb_add_test(scenarios_runner_slow_test scenarios/runner_slow_test.cc LIBS vtrbench::scenarios
+  LABELS slow GL)

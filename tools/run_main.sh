@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds (release preset) and runs the main job headless.
-# For now the main job renders the default world at a few times of day.
+# Installs what is missing, builds (release preset) and runs the main job headless: the quickstart
+# scenario (teach 60 m of the campus loop at noon, repeat it from night to dusk), with a summary
+# table at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)"
-out=${1:-out/main}
-./build/release/scenarios/vtrbench render --scene proving_ground \
-  --time 03:08,05:50,07:16,12:00,17:06,19:57,20:51,22:18 --at 10 --out "$out"
-echo "images are in $out (contact sheet: $out/contact_sheet.png)"
+out=${1:-out/quickstart}
+./build/release/scenarios/vtrbench run scenarios/quickstart.yaml --out "$out"
+echo "outputs are in $out (summary.json, one folder per repeat)"

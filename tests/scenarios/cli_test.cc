@@ -185,4 +185,52 @@ TEST(Cli, BenchReportsMedianMillisecondsPerStage) {
   EXPECT_EQ(CountLines(bad.output), 1) << bad.output;
 }
 
+TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
+  const auto out = TempDir("run_smoke");
+  const std::string scenario = std::string(VTRB_TEST_DATA_DIR) + "/../../scenarios/ci_smoke.yaml";
+  const Result r = RunCli("run " + scenario + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("autonomous"), std::string::npos) << r.output;  // the table
+  // summary.json with the keys the checks rely on.
+  std::ifstream in(out / "summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary.at("scenario"), "ci_smoke");
+  EXPECT_EQ(summary.at("scene"), "campus");
+  EXPECT_NEAR(summary.at("teach").at("distance_m").get<double>(), 25.0, 1.0);
+  EXPECT_GT(summary.at("teach").at("keyframes").get<int>(), 40);  // one per ~0.3 m
+  ASSERT_EQ(summary.at("repeats").size(), 1u);
+  const auto& repeat = summary.at("repeats")[0];
+  for (const char* key : {"label", "datetime", "features", "completed", "autonomous", "distance_m",
+                          "rmse_m", "max_error_m", "localization_attempts", "localization_failures",
+                          "vo_distance_during_failures_m", "inliers", "sim_s", "wall_s"}) {
+    EXPECT_TRUE(repeat.contains(key)) << key;
+  }
+  EXPECT_EQ(repeat.at("datetime"), "2021-08-03T12:00");
+  EXPECT_TRUE(repeat.at("autonomous").get<bool>());
+  // At noon on the taught conditions: tracking within 5 cm RMSE, every localization succeeds.
+  EXPECT_LT(repeat.at("rmse_m").get<double>(), 0.05);
+  EXPECT_EQ(repeat.at("localization_failures").get<int>(), 0);
+  EXPECT_GT(repeat.at("localization_attempts").get<int>(), 40);
+  EXPECT_GT(repeat.at("inliers").at("median").get<double>(), 50.0);
+  // The other outputs.
+  for (const char* file :
+       {"scenario.yaml", "map.vtrbmap", "repeat_0/frames.csv", "repeat_0/trajectory_estimated.tum",
+        "repeat_0/trajectory_true.tum", "repeat_0/left_0.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+  }
+}
+
+TEST(Cli, RunWithABadScenarioIsExitTwoNamingFileLineAndField) {
+  const auto dir = TempDir("run_bad");
+  const auto scenario = dir / "bad.yaml";
+  std::ofstream(scenario) << "name: bad\nworld: campus\nteach: \"2021-08-03 12:00\"\n"
+                          << "repeats: {datetimes: [\"2021-08-03 03:00\"]}\ncorridor_m: -1\n";
+  const Result r = RunCli("run " + scenario.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(CountLines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:5:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("corridor_m"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "summary.json"));
+}
+
 }  // namespace

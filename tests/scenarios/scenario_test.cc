@@ -1,0 +1,91 @@
+#include "scenarios/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "robot/input_error.h"
+
+namespace vtrb::scenarios {
+namespace {
+
+std::filesystem::path Write(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "vtrbench_tests" / "scenario";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    LoadScenario(Write("bad_scenario.yaml", text));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr const char* kMinimal =
+    "name: tiny\nworld: proving_ground\nteach: \"2021-08-03 12:00\"\n"
+    "repeats: {datetimes: [\"2021-08-03 03:00\"]}\n";
+
+TEST(Scenario, ShippedScenariosLoad) {
+  const std::filesystem::path dir =
+      std::filesystem::path(VTRB_TEST_DATA_DIR) / ".." / ".." / "scenarios";
+  const Scenario quick = LoadScenario(dir / "quickstart.yaml");
+  EXPECT_EQ(quick.world, "campus");
+  EXPECT_EQ(quick.repeats.size(), 5u);
+  EXPECT_EQ(quick.repeats.front().label, "03:00");
+  EXPECT_DOUBLE_EQ(quick.controller.mpc.speed.max_speed_mps, 0.8);
+  const Scenario smoke = LoadScenario(dir / "ci_smoke.yaml");
+  EXPECT_EQ(smoke.repeats.size(), 1u);
+}
+
+TEST(Scenario, RepeatRangeExpandsToTimes) {
+  const Scenario s = LoadScenario(
+      Write("range.yaml",
+            "name: r\nworld: campus\nteach: \"2021-08-02 12:14\"\n"
+            "repeats: {date: \"2021-08-03\", from: \"03:00\", to: \"22:30\", step_min: 90}\n"));
+  ASSERT_EQ(s.repeats.size(), 14u);  // 03:00, 04:30, ..., 22:30
+  EXPECT_EQ(s.repeats.front().datetime, "2021-08-03 03:00");
+  EXPECT_EQ(s.repeats.back().datetime, "2021-08-03 22:30");
+}
+
+TEST(Scenario, EffectiveConfigReadsBackTheSame) {
+  const Scenario a = LoadScenario(Write("a.yaml", std::string(kMinimal) +
+                                                      "features: sift\ncorridor_m: 1.2\n"
+                                                      "lighting: {fog_density_per_m: 0.02}\n"));
+  const Scenario b = LoadScenario(Write("b.yaml", ScenarioYaml(a)));
+  EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
+  EXPECT_EQ(b.features, "sift");
+  EXPECT_DOUBLE_EQ(b.corridor_m, 1.2);
+  ASSERT_TRUE(b.fog_density_per_m.has_value());
+  EXPECT_DOUBLE_EQ(*b.fog_density_per_m, 0.02);
+}
+
+TEST(Scenario, ErrorsNameFileLineColumnAndField) {
+  // Unknown key, wrong type, out of range (nested), bad enumeration, bad date-time.
+  std::string message = ErrorOf(std::string(kMinimal) + "speed: fast\n");
+  EXPECT_NE(message.find("bad_scenario.yaml:5:1"), std::string::npos) << message;
+  EXPECT_NE(message.find("'speed'"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "corridor_m: wide\n");
+  EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
+  EXPECT_NE(message.find("corridor_m"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "controller:\n  max_speed_mps: 9\n");
+  EXPECT_NE(message.find("bad_scenario.yaml:6:"), std::string::npos) << message;
+  EXPECT_NE(message.find("controller.max_speed_mps"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "features: surf\n");
+  EXPECT_NE(message.find("sift or orb"), std::string::npos) << message;
+  message = ErrorOf(
+      "name: x\nworld: campus\nteach: \"2021-13-03 12:00\"\n"
+      "repeats: {datetimes: [\"2021-08-03 03:00\"]}\n");
+  EXPECT_NE(message.find("bad_scenario.yaml:3:"), std::string::npos) << message;
+  EXPECT_NE(message.find("'teach'"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "lighting: {headlights: maybe}\n");
+  EXPECT_NE(message.find("lighting.headlights"), std::string::npos) << message;
+  EXPECT_EQ(ErrorOf(kMinimal), "");
+}
+
+}  // namespace
+}  // namespace vtrb::scenarios
