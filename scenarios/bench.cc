@@ -7,6 +7,8 @@
 #include <optional>
 #include <vector>
 
+#include "controller/local_path.h"
+#include "controller/tracker_factory.h"
 #include "localization/features/extractor_factory.h"
 #include "localization/matching/descriptor_matcher.h"
 #include "localization/pose/point_alignment.h"
@@ -82,6 +84,11 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
   world.SetTwist({.linear_mps = 0.8, .angular_radps = 0.0});
   renderer.Render(world, scene_lighting.At(noon_start));  // warm-up: first use uploads textures
   std::optional<localization::StereoFeatures> previous;
+  // The controller on the world's route (world frame), as the runner drives it at 10 Hz.
+  const controller::TaughtPath path(generated.route.points(), {});
+  controller::LocalPathBuilder local_path(path, {});
+  const std::unique_ptr<controller::PathTracker> tracker = controller::MakeTracker({});
+  std::vector<double> control_ms;
   for (int i = 0; i < request.frames; ++i) {
     auto start = std::chrono::steady_clock::now();
     world.StepFor(100'000'000);
@@ -140,6 +147,11 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
       ransac_ms.push_back(MillisecondsSince(start));
     }
     previous = std::move(live);
+
+    // The tracker's command for the current pose.
+    start = std::chrono::steady_clock::now();
+    tracker->Update(local_path.Build(world.T_world_vehicle()));
+    control_ms.push_back(MillisecondsSince(start));
   }
   const double steps_per_tick = 100'000'000.0 / config.timestep_ns;
   return {{"render_ms", Median(render_ms)},
@@ -150,7 +162,8 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
           {"stereo_ms", Median(stereo_ms)},
           {"extract_ms", Median(extract_ms)},
           {"match_ms", Median(match_ms)},
-          {"ransac_ms", Median(ransac_ms)}};
+          {"ransac_ms", Median(ransac_ms)},
+          {"control_ms", Median(control_ms)}};
 }
 
 }  // namespace vtrb::scenarios

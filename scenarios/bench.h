@@ -23,7 +23,8 @@ struct BenchRequest {
 /// view, the most the effects cost; effects_cpu_ms: effects_ms as thread CPU time, which other
 /// processes on the cores do not inflate; stereo_ms: SGBM disparity; extract_ms: features of the
 /// left image; match_ms: descriptor matching against the previous frame; ransac_ms: RANSAC + SVD
-/// on the matched landmarks), and physics_steps_per_s (Grizzly driving on the ground). Throws
+/// on the matched landmarks; control_ms: the MPC tracker's command from the local path), and
+/// physics_steps_per_s (Grizzly driving on the ground). Throws
 /// vtrb::InputError for an unknown or not yet built feature kind.
 std::map<std::string, double> RunBench(const BenchRequest& request);
 

@@ -260,7 +260,6 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       const localization::VoUpdate update = vo.Track(world.t_ns(), front_end.Process(frame));
       const localization::NavigatorUpdate nav = navigator.Update(update);
       if (nav.localization) inliers.push_back(nav.localization->inliers);
-      if (!nav.state.localized) vo_distance_failed += update.T_previous_live.translation().norm();
 
       // Control on the estimate (or on ground truth in oracle mode).
       const Pose3 T_map_true = T_world_map.inverse() * T_world_true;
@@ -274,7 +273,9 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       sum_sq += error * error;
       max_error = std::max(max_error, error);
       ++samples;
+      // Distance driven while not localized (on VO), measured on ground truth.
       distance += (position - previous).norm();
+      if (!nav.state.localized) vo_distance_failed += (position - previous).norm();
       previous = position;
       frames << t_s << "," << nav.state.distance_along_m << "," << nav.state.lateral_error_m << ","
              << error << "," << (nav.state.localized ? 1 : 0) << "," << update.inliers << ","

@@ -23,7 +23,7 @@ int MinutesOf(const std::string& hh_mm) {
 }
 
 std::string HhMm(int minutes) {
-  char text[6];
+  char text[16];
   std::snprintf(text, sizeof(text), "%02d:%02d", minutes / 60, minutes % 60);
   return text;
 }

@@ -177,7 +177,8 @@ TEST(Cli, BenchReportsMedianMillisecondsPerStage) {
   const Result r = RunCli("bench --features orb --frames 3");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto json = nlohmann::json::parse(r.output);
-  for (const char* stage : {"render_ms", "stereo_ms", "extract_ms", "match_ms", "ransac_ms"}) {
+  for (const char* stage :
+       {"render_ms", "stereo_ms", "extract_ms", "match_ms", "ransac_ms", "control_ms"}) {
     EXPECT_GT(json.at(stage).get<double>(), 0.0) << stage;
   }
   const Result bad = RunCli("bench --features surf --frames 3");

@@ -40,6 +40,19 @@ TEST(Scenario, ShippedScenariosLoad) {
   EXPECT_DOUBLE_EQ(quick.controller.mpc.speed.max_speed_mps, 0.8);
   const Scenario smoke = LoadScenario(dir / "ci_smoke.yaml");
   EXPECT_EQ(smoke.repeats.size(), 1u);
+  // The paper's experiment: the 40 repeats of the reference table, in order.
+  const Scenario paper = LoadScenario(dir / "paper_lighting_change.yaml");
+  EXPECT_EQ(paper.teach_datetime, "2021-08-02 12:14");
+  std::ifstream table(std::filesystem::path(VTRB_TEST_DATA_DIR) /
+                      "paper_lighting_change_repeats.csv");
+  std::vector<std::string> expected;
+  for (std::string line; std::getline(table, line);) {
+    if (line.empty() || !std::isdigit(static_cast<unsigned char>(line[0]))) continue;
+    expected.push_back(line.substr(0, 10) + " " + line.substr(11, 5));
+  }
+  ASSERT_EQ(expected.size(), 40u);
+  ASSERT_EQ(paper.repeats.size(), 40u);
+  for (std::size_t i = 0; i < 40; ++i) EXPECT_EQ(paper.repeats[i].datetime, expected[i]);
 }
 
 TEST(Scenario, RepeatRangeExpandsToTimes) {
