@@ -207,7 +207,9 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     const Eigen::Vector2d p = T.translation().head<2>();
     if (taught_map.empty() || (p - taught_map.back()).norm() > 1e-3) taught_map.push_back(p);
   }
-  const controller::TaughtPath taught_path(taught_map, {});
+  // In oracle mode the controller gets ground truth, so it follows the ground-truth teach path in
+  // the world frame instead (the map's path carries the teach run's VO drift).
+  const controller::TaughtPath taught_path(options.oracle ? taught_gt : taught_map, {});
 
   // Repeats.
   nlohmann::json repeats = nlohmann::json::array();
@@ -262,9 +264,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       if (nav.localization) inliers.push_back(nav.localization->inliers);
 
       // Control on the estimate (or on ground truth in oracle mode).
-      const Pose3 T_map_true = T_world_map.inverse() * T_world_true;
-      const Pose3 T_map_vehicle = options.oracle ? T_map_true : nav.state.T_map_vehicle;
-      const controller::LocalPath path = local_path.Build(T_map_vehicle);
+      const controller::LocalPath path =
+          local_path.Build(options.oracle ? T_world_true : nav.state.T_map_vehicle);
       const robot::TwistCommand twist = tracker->Update(path);
 
       // Ground-truth metrics against the ground-truth taught path.

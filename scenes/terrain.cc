@@ -44,19 +44,26 @@ double Noise(double x, double y, std::uint64_t seed) {
 }  // namespace
 
 TerrainGrid::TerrainGrid(const TerrainDescription& terrain, const Eigen::Vector2d& size_m,
-                         std::uint64_t seed)
-    : size_m_(size_m) {
+                         std::uint64_t seed, const Eigen::Vector2d& centre_m)
+    : size_m_(size_m), centre_m_(centre_m) {
   VTRB_CHECK(terrain.resolution_m > 0.0 && size_m.minCoeff() > 0.0);
   cols_ = static_cast<int>(std::ceil(size_m.x() / terrain.resolution_m)) + 1;
   rows_ = static_cast<int>(std::ceil(size_m.y() / terrain.resolution_m)) + 1;
   heights_.resize(static_cast<std::size_t>(rows_) * cols_, 0.0f);
 
-  // Sum the octaves at every grid point.
+  // Sum the octaves at every grid point, fading to flat near the edges.
   const std::uint64_t terrain_seed = Mix(seed * 7 + 0x7e77a1);
+  const double fade_m = std::min(15.0, 0.2 * size_m.minCoeff());
+  auto fade = [&](double to_edge) {
+    const double t = std::clamp(to_edge / fade_m, 0.0, 1.0);
+    return t * t * (3.0 - 2.0 * t);
+  };
   for (int r = 0; r < rows_; ++r) {
-    const double y = -0.5 * size_m.y() + size_m.y() * r / (rows_ - 1);
+    const double ly = size_m.y() * r / (rows_ - 1);
+    const double y = centre_m.y() - 0.5 * size_m.y() + ly;
     for (int c = 0; c < cols_; ++c) {
-      const double x = -0.5 * size_m.x() + size_m.x() * c / (cols_ - 1);
+      const double lx = size_m.x() * c / (cols_ - 1);
+      const double x = centre_m.x() - 0.5 * size_m.x() + lx;
       double h = 0.0;
       double amplitude = terrain.amplitude_m;
       double wavelength = terrain.wavelength_m;
@@ -65,18 +72,19 @@ TerrainGrid::TerrainGrid(const TerrainDescription& terrain, const Eigen::Vector2
         amplitude *= 0.5;
         wavelength *= 0.5;
       }
+      h *= fade(std::min(lx, size_m.x() - lx)) * fade(std::min(ly, size_m.y() - ly));
       heights_[static_cast<std::size_t>(r) * cols_ + c] = static_cast<float>(h);
     }
   }
   const auto [lo, hi] = std::minmax_element(heights_.begin(), heights_.end());
-  min_ = *lo;
-  max_ = *hi;
+  min_ = std::min(0.0, double(*lo));  // the flat edge is part of the range
+  max_ = std::max(0.0, double(*hi));
 }
 
 double TerrainGrid::HeightAt(double x, double y) const {
   // Grid coordinates; outside the grid the ground is at 0.
-  const double gx = (x + 0.5 * size_m_.x()) / size_m_.x() * (cols_ - 1);
-  const double gy = (y + 0.5 * size_m_.y()) / size_m_.y() * (rows_ - 1);
+  const double gx = (x - centre_m_.x() + 0.5 * size_m_.x()) / size_m_.x() * (cols_ - 1);
+  const double gy = (y - centre_m_.y() + 0.5 * size_m_.y()) / size_m_.y() * (rows_ - 1);
   if (gx < 0 || gy < 0 || gx > cols_ - 1 || gy > rows_ - 1) return 0.0;
   const int c = std::min(static_cast<int>(gx), cols_ - 2);
   const int r = std::min(static_cast<int>(gy), rows_ - 2);

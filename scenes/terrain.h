@@ -18,12 +18,15 @@ struct TerrainDescription {
   bool flat() const { return amplitude_m <= 0.0; }
 };
 
-/// Heights of a terrain sampled on a regular grid over a rectangle centred on the origin. Between
-/// grid points heights are interpolated bilinearly, as the simulator's heightfield is.
+/// Heights of a terrain sampled on a regular grid over a rectangle. Between grid points heights
+/// are interpolated bilinearly, as the simulator's heightfield is. The relief fades to 0 over the
+/// last metres before the rectangle's edge, so that the flat ground beyond meets it without a step.
 class TerrainGrid {
  public:
-  /// Samples `terrain` over `size_m` (full x and y lengths) with the world's `seed`.
-  TerrainGrid(const TerrainDescription& terrain, const Eigen::Vector2d& size_m, std::uint64_t seed);
+  /// Samples `terrain` over a rectangle of `size_m` (full x and y lengths) centred on `centre_m`,
+  /// with the world's `seed`.
+  TerrainGrid(const TerrainDescription& terrain, const Eigen::Vector2d& size_m, std::uint64_t seed,
+              const Eigen::Vector2d& centre_m = Eigen::Vector2d::Zero());
 
   /// Ground height at (x, y), metres; 0 outside the grid.
   double HeightAt(double x, double y) const;
@@ -33,6 +36,7 @@ class TerrainGrid {
   int rows() const { return rows_; }  ///< along y
   int cols() const { return cols_; }  ///< along x
   const Eigen::Vector2d& size_m() const { return size_m_; }
+  const Eigen::Vector2d& centre_m() const { return centre_m_; }
   double min_height() const { return min_; }
   double max_height() const { return max_; }
 
@@ -43,6 +47,7 @@ class TerrainGrid {
 
  private:
   Eigen::Vector2d size_m_;
+  Eigen::Vector2d centre_m_;
   int rows_ = 0;
   int cols_ = 0;
   std::vector<float> heights_;  ///< row-major, row 0 at y = -size_m.y/2

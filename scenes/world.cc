@@ -581,20 +581,8 @@ GeneratedWorld GenerateWorld(const WorldDescription& description,
                              const std::filesystem::path& directory) {
   std::filesystem::create_directories(directory);
 
-  // Terrain, when the ground is not flat.
-  std::optional<TerrainGrid> terrain;
-  if (!description.terrain.flat()) {
-    terrain.emplace(description.terrain,
-                    Eigen::Vector2d(description.ground_size_m[0], description.ground_size_m[1]),
-                    description.seed);
-    terrain->WriteMujocoHeightfield(directory / "terrain.bin");
-  }
-  Emitter emit(description, terrain);
-
-  // Ground. Planes render as a grid of quads (their third size is its spacing), and per-vertex
-  // lighting (headlights) needs a fine grid, which costs render time: so a finely gridded plane
-  // covers the route and its surroundings, and a coarse one, a little lower, the rest. With a
-  // heightfield, only the coarse plane, below it, fills the view past its edge.
+  // The route, and the area around it that the camera sees up close: the fine ground and the
+  // terrain cover it (each costs render time in proportion to its area).
   const RouteDescription& r = description.route;
   const Route route(SmoothRoute(r.points, r.closed, r.corner_radius_m, 0.5));
   Eigen::Vector2d lo = route.points().front();
@@ -607,13 +595,29 @@ GeneratedWorld GenerateWorld(const WorldDescription& description,
                                     0.5 * description.ground_size_m[1]);
   lo = (lo - Eigen::Vector2d(25, 25)).cwiseMax(-half_ground);
   hi = (hi + Eigen::Vector2d(25, 25)).cwiseMin(half_ground);
+
+  // Terrain, when the ground is not flat: over the route's area and a little more, fading to the
+  // flat ground beyond.
+  std::optional<TerrainGrid> terrain;
+  if (!description.terrain.flat()) {
+    const Eigen::Vector2d t_lo = (lo - Eigen::Vector2d(15, 15)).cwiseMax(-half_ground);
+    const Eigen::Vector2d t_hi = (hi + Eigen::Vector2d(15, 15)).cwiseMin(half_ground);
+    terrain.emplace(description.terrain, t_hi - t_lo, description.seed, 0.5 * (t_lo + t_hi));
+    terrain->WriteMujocoHeightfield(directory / "terrain.bin");
+  }
+  Emitter emit(description, terrain);
+
+  // Ground. Planes render as a grid of quads (their third size is its spacing), and per-vertex
+  // lighting (headlights) needs a fine grid, which costs render time: so a finely gridded plane
+  // (or the heightfield) covers the route and its surroundings, and a coarse plane, a little
+  // lower, the rest.
   std::ostringstream ground;
   const std::string ground_material = emit.Material(description.ground_texture);
   const std::string friction = "condim=\"3\" friction=\"0.5 0.005 0.0001\"";
   if (terrain) {
-    ground << "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\"0 0 "
-           << MjcfNumber(terrain->min_height()) << "\" material=\"" << ground_material << "\" "
-           << friction << "/>\n";
+    ground << "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\""
+           << MjcfVector(terrain->centre_m().x(), terrain->centre_m().y(), terrain->min_height())
+           << "\" material=\"" << ground_material << "\" " << friction << "/>\n";
   } else {
     const Eigen::Vector2d centre = 0.5 * (lo + hi);
     ground << "    <geom name=\"ground\" type=\"plane\" size=\""
@@ -621,15 +625,28 @@ GeneratedWorld GenerateWorld(const WorldDescription& description,
            << MjcfVector(centre.x(), centre.y(), 0.0) << "\" material=\"" << ground_material
            << "\" " << friction << "/>\n";
   }
-  const double outer_z = terrain ? terrain->min_height() - 0.05 : -0.004;
-  ground << "    <geom name=\"ground_far\" type=\"plane\" size=\""
-         << MjcfVector(1.5 * half_ground.x(), 1.5 * half_ground.y(), 10.0) << "\" pos=\"0 0 "
-         << MjcfNumber(outer_z) << "\" material=\"" << ground_material
-         << "\" contype=\"0\" conaffinity=\"0\" group=\"2\"/>\n";
+  // The coarse ground: four planes around the near ground's rectangle (a ring, so that nothing
+  // overlaps the fine plane or hides the heightfield's hollows).
+  const Eigen::Vector2d inner_lo = terrain ? terrain->centre_m() - 0.5 * terrain->size_m() : lo;
+  const Eigen::Vector2d inner_hi = terrain ? terrain->centre_m() + 0.5 * terrain->size_m() : hi;
+  const Eigen::Vector2d outer = 1.5 * half_ground;
+  const std::array<std::array<double, 4>, 4> ring = {
+      {{-outer.x(), inner_hi.y(), outer.x(), outer.y()},         // north
+       {-outer.x(), -outer.y(), outer.x(), inner_lo.y()},        // south
+       {-outer.x(), inner_lo.y(), inner_lo.x(), inner_hi.y()},   // west
+       {inner_hi.x(), inner_lo.y(), outer.x(), inner_hi.y()}}};  // east
+  for (std::size_t k = 0; k < ring.size(); ++k) {
+    const auto& [x0, y0, x1, y1] = ring[k];
+    if (x1 - x0 < 0.01 || y1 - y0 < 0.01) continue;
+    ground << "    <geom name=\"ground_far" << k << "\" type=\"plane\" size=\""
+           << MjcfVector(0.5 * (x1 - x0), 0.5 * (y1 - y0), 10.0) << "\" pos=\""
+           << MjcfVector(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.0) << "\" material=\""
+           << ground_material << "\" contype=\"0\" conaffinity=\"0\" group=\"2\"/>\n";
+  }
   std::string hfield_asset;
   if (terrain) {
     hfield_asset = "    <hfield name=\"terrain\" file=\"terrain.bin\" size=\"" +
-                   MjcfVector(half_ground.x(), half_ground.y(),
+                   MjcfVector(0.5 * terrain->size_m().x(), 0.5 * terrain->size_m().y(),
                               std::max(terrain->max_height() - terrain->min_height(), 1e-3)) +
                    " 0.5\"/>\n";
   }

@@ -15,6 +15,35 @@
 namespace vtrb::sim {
 namespace {
 
+/// Drops from `scene` the geoms farther than `keep_within_m` from the left camera that lie outside
+/// a cone around its view (widened for the right eye). Planes and heightfields always stay.
+void CullOutsideView(const Pose3& T_world_left, const robot::StereoRig& rig, double keep_within_m,
+                     mjvScene& scene) {
+  const Eigen::Vector3d eye = T_world_left.translation();
+  const Eigen::Vector3d forward = T_world_left.linear().col(2);  // camera z: the optical axis
+  const double half_diagonal_px =
+      0.5 * std::hypot(static_cast<double>(rig.width()), static_cast<double>(rig.height()));
+  const double tan_half_angle = half_diagonal_px / rig.config().focal_px;
+  const double margin_m = 1.0;  // the right eye's baseline, and rounding
+  int kept = 0;
+  for (int i = 0; i < scene.ngeom; ++i) {
+    const mjvGeom& geom = scene.geoms[i];
+    bool keep = geom.type == mjGEOM_PLANE || geom.type == mjGEOM_HFIELD;
+    if (!keep) {
+      const double radius = geom.modelrbound > 0
+                                ? geom.modelrbound
+                                : std::max({geom.size[0], geom.size[1], geom.size[2]});
+      const Eigen::Vector3d offset = Eigen::Vector3d(geom.pos[0], geom.pos[1], geom.pos[2]) - eye;
+      const double along = offset.dot(forward);
+      const double across = (offset - along * forward).norm();
+      keep = offset.norm() - radius < keep_within_m ||
+             (along + radius > 0 && across - radius < along * tan_half_angle + margin_m);
+    }
+    if (keep) scene.geoms[kept++] = geom;
+  }
+  scene.ngeom = kept;
+}
+
 /// Copies a bottom-up GL read-back into a top-down image.
 void FlipRowsInto(const std::vector<std::uint8_t>& bottom_up, robot::RgbImage& image) {
   const std::size_t row_bytes = static_cast<std::size_t>(image.width) * 3;
@@ -185,6 +214,10 @@ robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& li
 
   // Build the scene from the left eye.
   mjv_updateScene(m, d, &r.option, nullptr, &r.left_camera, mjCAT_ALL, &r.scene);
+  if (config_.cull_beyond_m > 0.0) {
+    CullOutsideView(world.T_world_vehicle() * rig.T_vehicle_left(), rig, config_.cull_beyond_m,
+                    r.scene);
+  }
   r.scene.flags[mjRND_SHADOW] = lighting.sun_casts_shadows ? 1 : 0;
   r.scene.flags[mjRND_SKYBOX] = 0;  // the sky is painted from the lighting after read-back
   r.scene.flags[mjRND_REFLECTION] = 0;

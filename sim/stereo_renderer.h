@@ -42,6 +42,10 @@ class StereoRenderer {
     /// Headlight light scattered back by fog towards the camera (the glow of headlights in fog),
     /// relative to the headlights' colour; 0: none.
     double headlight_fog_glow = 0.15;
+    /// Geoms farther than this from the camera and outside its view are left out of the render
+    /// (they cost as much as visible ones on a software rasteriser). Nearer ones are always drawn,
+    /// so shadows cast into the view from beside or behind the camera stay. 0: draw everything.
+    double cull_beyond_m = 30.0;
   };
 
   /// Creates the GL context and MuJoCo's rendering context for `world`. Throws std::runtime_error

@@ -55,7 +55,7 @@ vtrb_add_test(localization_visual_odometry_slow_test localization/visual_odometr
   LIBS vtrbench::localization vtrbench::sim vtrbench::scenes LABELS slow GL)
 vtrb_add_test(localization_navigator_test localization/navigator_test.cc
   LIBS vtrbench::localization vtrbench::sim vtrbench::scenes GL)
-vtrb_add_test(sim_shipped_worlds_test sim/shipped_worlds_test.cc LIBS vtrbench::sim)
+vtrb_add_test(sim_shipped_worlds_test sim/shipped_worlds_test.cc LIBS vtrbench::sim GL)
 vtrb_add_test(scenarios_teach_driver_test scenarios/teach_driver_test.cc LIBS vtrbench::scenarios)
 vtrb_add_test(scenarios_teach_driver_slow_test scenarios/teach_driver_test.cc
   LIBS vtrbench::scenarios LABELS slow)

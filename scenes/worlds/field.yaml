@@ -9,7 +9,7 @@ ground:
   size_m: [320, 260]
   texture: grass
   tile_m: 4
-  terrain: {amplitude_m: 0.5, wavelength_m: 45, resolution_m: 1.0, octaves: 2}
+  terrain: {amplitude_m: 0.5, wavelength_m: 45, resolution_m: 2.0, octaves: 2}
 route:
   points: [[0, 0], [105, 0], [105, 42], [0, 42]]
   closed: true

@@ -9,7 +9,7 @@ ground:
   size_m: [240, 220]
   texture: grass
   tile_m: 2.5
-  terrain: {amplitude_m: 1.0, wavelength_m: 35, resolution_m: 1.0, octaves: 3}
+  terrain: {amplitude_m: 1.0, wavelength_m: 35, resolution_m: 1.5, octaves: 3}
 route:
   points: [[0, 0], [35, 8], [60, 35], [45, 70], [10, 80], [-25, 60], [-30, 25]]
   closed: true

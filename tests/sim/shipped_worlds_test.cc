@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "scenes/world.h"
+#include "sim/scene_lighting.h"
+#include "sim/stereo_renderer.h"
 #include "sim/world.h"
 #include "tests/sim/sim_test_util.h"
 
@@ -61,6 +63,26 @@ TEST(ShippedWorlds, HeightfieldMatchesTheGeneratorsTerrain) {
   }
   EXPECT_LT(worst, 0.02);
   EXPECT_GT(generated.terrain->max_height() - generated.terrain->min_height(), 1.0);
+}
+
+TEST(ShippedWorlds, CullingFarGeomsOutsideTheViewLeavesTheImageUnchanged) {
+  // The campus from its east track at noon and in the low evening sun (long shadows): drawing
+  // every geom and drawing only those near or in view give the same images, bar a few pixels.
+  World world(Generate("campus"), {});
+  world.PlaceOnRoute(120.0, 0.5);
+  StereoRenderer culled(world, {});
+  StereoRenderer everything(world, {.cull_beyond_m = 0.0});
+  const SceneLighting lighting({});
+  for (const char* when : {"2021-08-03 12:00", "2021-08-03 19:30"}) {
+    const Lighting light = lighting.At(ParseLocalDateTime(when));
+    const robot::StereoFrame a = culled.Render(world, light);
+    const robot::StereoFrame b = everything.Render(world, light);
+    int differing = 0;
+    for (std::size_t i = 0; i < a.left.pixels.size(); ++i) {
+      differing += std::abs(int(a.left.pixels[i]) - int(b.left.pixels[i])) > 2;
+    }
+    EXPECT_LT(differing, 0.002 * a.left.pixels.size()) << when;
+  }
 }
 
 }  // namespace
