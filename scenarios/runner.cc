@@ -94,17 +94,6 @@ std::string TumLine(double t_s, const Pose3& T) {
   return line.str();
 }
 
-/// Distance from `p` to a polyline, metres.
-double DistanceToPolyline(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& p) {
-  double best = 1e18;
-  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-    const Eigen::Vector2d d = points[i + 1] - points[i];
-    const double t = std::clamp((p - points[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (points[i] + t * d - p).norm());
-  }
-  return best;
-}
-
 nlohmann::json Quartiles(std::vector<int> values) {
   if (values.empty()) return {{"min", 0}, {"q1", 0}, {"median", 0}, {"q3", 0}, {"max", 0}};
   std::sort(values.begin(), values.end());
@@ -270,7 +259,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
 
       // Ground-truth metrics against the ground-truth taught path.
       const Eigen::Vector2d position = T_world_true.translation().head<2>();
-      const double error = DistanceToPolyline(taught_gt, position);
+      const double error = scenes::DistanceToPolyline(taught_gt, position);
       sum_sq += error * error;
       max_error = std::max(max_error, error);
       ++samples;

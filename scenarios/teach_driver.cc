@@ -4,19 +4,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "robot/hash.h"
 #include "robot/input_error.h"
 
 namespace vtrb::scenarios {
-namespace {
-
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 TeachDriver::TeachDriver(const scenes::Route& route, const Config& config)
     : route_(route), config_(config) {
@@ -39,8 +31,8 @@ double TeachDriver::Wander(double s, int channel) const {
   const double t = s / config_.wander_period_m;
   const double k = std::floor(t);
   auto knot = [&](double i) {
-    const std::uint64_t h = Mix(config_.seed * 0x9E3779B97F4A7C15ULL +
-                                static_cast<std::uint64_t>(i) * 31 + channel * 1000003ULL);
+    const std::uint64_t h = Mix64(config_.seed * 0x9E3779B97F4A7C15ULL +
+                                  static_cast<std::uint64_t>(i) * 31 + channel * 1000003ULL);
     return static_cast<double>(h >> 11) * (2.0 / 9007199254740992.0) - 1.0;
   };
   const double f = t - k;

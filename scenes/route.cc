@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -80,6 +81,16 @@ double Route::MaxCurvature() const {
     worst = std::max(worst, std::abs(CurvatureAt(cumulative_[i])));
   }
   return worst;
+}
+
+double DistanceToPolyline(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    const Eigen::Vector2d d = points[i + 1] - points[i];
+    const double t = std::clamp((p - points[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (points[i] + t * d - p).norm());
+  }
+  return best;
 }
 
 std::vector<Eigen::Vector2d> SmoothRoute(const std::vector<Eigen::Vector2d>& control_points,

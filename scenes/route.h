@@ -33,6 +33,9 @@ class Route {
   std::vector<double> cumulative_;
 };
 
+/// Distance from `p` to the polyline through `points` (metres, same frame).
+double DistanceToPolyline(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& p);
+
 /// Turns the control points of a route into a drivable path: each interior corner is replaced by a
 /// circular arc of `corner_radius_m` (smaller where the neighbouring legs are too short for it),
 /// and the result is sampled every `spacing_m` or closer. A `closed` route returns to its first

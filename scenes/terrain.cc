@@ -7,21 +7,16 @@
 
 #include "robot/atomic_file.h"
 #include "robot/check.h"
+#include "robot/hash.h"
 
 namespace vtrb::scenes {
 namespace {
 
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 /// Uniform value in [-1, 1) at an integer lattice point.
 double LatticeValue(std::int64_t ix, std::int64_t iy, std::uint64_t seed) {
-  const std::uint64_t h = Mix(seed ^ Mix(static_cast<std::uint64_t>(ix) * 0x632be59bd9b4e019ULL ^
-                                         Mix(static_cast<std::uint64_t>(iy))));
+  const std::uint64_t h =
+      Mix64(seed ^ Mix64(static_cast<std::uint64_t>(ix) * 0x632be59bd9b4e019ULL ^
+                         Mix64(static_cast<std::uint64_t>(iy))));
   return static_cast<double>(h >> 11) * (2.0 / 9007199254740992.0) - 1.0;
 }
 
@@ -52,7 +47,7 @@ TerrainGrid::TerrainGrid(const TerrainDescription& terrain, const Eigen::Vector2
   heights_.resize(static_cast<std::size_t>(rows_) * cols_, 0.0f);
 
   // Sum the octaves at every grid point, fading to flat near the edges.
-  const std::uint64_t terrain_seed = Mix(seed * 7 + 0x7e77a1);
+  const std::uint64_t terrain_seed = Mix64(seed * 7 + 0x7e77a1);
   const double fade_m = std::min(15.0, 0.2 * size_m.minCoeff());
   auto fade = [&](double to_edge) {
     const double t = std::clamp(to_edge / fade_m, 0.0, 1.0);

@@ -6,22 +6,16 @@
 #include <utility>
 
 #include "robot/check.h"
+#include "robot/hash.h"
 
 namespace vtrb::scenes {
 namespace {
 
-/// splitmix64 finaliser: a well-mixed 64-bit hash.
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 /// Uniform value in [0, 1) at an integer lattice point.
 double Hash01(std::int64_t ix, std::int64_t iy, std::uint64_t seed) {
-  const std::uint64_t h = Mix(seed ^ Mix(static_cast<std::uint64_t>(ix) * 0x632be59bd9b4e019ULL ^
-                                         Mix(static_cast<std::uint64_t>(iy))));
+  const std::uint64_t h =
+      Mix64(seed ^ Mix64(static_cast<std::uint64_t>(ix) * 0x632be59bd9b4e019ULL ^
+                         Mix64(static_cast<std::uint64_t>(iy))));
   return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
 }
 
@@ -281,7 +275,7 @@ std::optional<TextureKind> TextureFromName(std::string_view name) {
 robot::RgbImage MakeTexture(TextureKind kind, int size_px, std::uint64_t seed) {
   VTRB_CHECK(size_px >= 8 && size_px <= 4096);
   robot::RgbImage image(size_px, size_px);
-  const std::uint64_t kind_seed = Mix(seed * 131 + static_cast<std::uint64_t>(kind));
+  const std::uint64_t kind_seed = Mix64(seed * 131 + static_cast<std::uint64_t>(kind));
   // Shade every texel at its centre and quantise to 8 bits.
   for (int row = 0; row < size_px; ++row) {
     std::uint8_t* out = image.Row(row);

@@ -12,6 +12,7 @@
 
 #include "robot/atomic_file.h"
 #include "robot/check.h"
+#include "robot/hash.h"
 #include "robot/mjcf_text.h"
 
 namespace vtrb::scenes {
@@ -40,13 +41,6 @@ double TileMetres(TextureKind kind) {
   }
 }
 
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 /// A small deterministic generator (splitmix64) with a uniform draw that is the same on every
 /// platform (unlike the standard library's distributions).
 class Draw {
@@ -54,23 +48,12 @@ class Draw {
   explicit Draw(std::uint64_t seed) : state_(seed) {}
   double Uniform(double lo, double hi) {
     state_ += 0x9e3779b97f4a7c15ULL;
-    return lo + (hi - lo) * static_cast<double>(Mix(state_) >> 11) * (1.0 / 9007199254740992.0);
+    return lo + (hi - lo) * static_cast<double>(Mix64(state_) >> 11) * (1.0 / 9007199254740992.0);
   }
 
  private:
   std::uint64_t state_;
 };
-
-/// Distance from `p` to the polyline `points`, metres.
-double DistanceToPolyline(const std::vector<Eigen::Vector2d>& points, const Eigen::Vector2d& p) {
-  double best = 1e18;
-  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-    const Eigen::Vector2d d = points[i + 1] - points[i];
-    const double t = std::clamp((p - points[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (points[i] + t * d - p).norm());
-  }
-  return best;
-}
 
 /// Drops interior points where the polyline goes on straight (within 0.05 degrees).
 std::vector<Eigen::Vector2d> DropStraightPoints(const std::vector<Eigen::Vector2d>& points) {
@@ -223,7 +206,7 @@ class Emitter {
   /// A uniform draw in [0, 1) fixed by the world's seed, an object and a purpose.
   double Hash01(std::size_t index, int purpose) const {
     return static_cast<double>(
-               Mix(description_.seed * 0x2545F4914F6CDD1DULL + index * 7919 + purpose) >> 11) *
+               Mix64(description_.seed * 0x2545F4914F6CDD1DULL + index * 7919 + purpose) >> 11) *
            (1.0 / 9007199254740992.0);
   }
 
@@ -524,7 +507,7 @@ std::vector<SceneObject> ExpandObjects(const WorldDescription& description) {
   std::vector<Eigen::Vector2d> placed;
   for (std::size_t g = 0; g < description.generators.size(); ++g) {
     const ObjectGenerator& generator = description.generators[g];
-    Draw draw(Mix(description.seed * 1000003ULL + g));
+    Draw draw(Mix64(description.seed * 1000003ULL + g));
 
     // One object from the prototype at (x, y), with the generator's random size and yaw.
     auto make = [&](const Eigen::Vector2d& xy, double yaw_deg) {

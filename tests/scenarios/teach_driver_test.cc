@@ -11,18 +11,6 @@
 namespace vtrb::scenarios {
 namespace {
 
-/// Distance from `p` to the route's polyline, metres.
-double DistanceToRoute(const scenes::Route& route, const Eigen::Vector2d& p) {
-  double best = 1e18;
-  const auto& points = route.points();
-  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-    const Eigen::Vector2d d = points[i + 1] - points[i];
-    const double t = std::clamp((p - points[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (points[i] + t * d - p).norm());
-  }
-  return best;
-}
-
 struct DriveResult {
   bool finished = false;
   double sim_s = 0.0;
@@ -53,7 +41,8 @@ DriveResult DriveRoute(const std::string& name, const TeachDriver::Config& confi
     const Pose3 T = world.T_world_vehicle();
     world.SetTwist(driver.Update(T, 0.1));
     world.StepFor(100'000'000);
-    const double error = DistanceToRoute(world.route(), T.translation().head<2>());
+    const double error =
+        scenes::DistanceToPolyline(world.route().points(), T.translation().head<2>());
     sum_sq += error * error;
     ++samples;
     result.max_error_m = std::max(result.max_error_m, error);
