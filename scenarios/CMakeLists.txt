@@ -1,6 +1,7 @@
 # scenarios: jobs that wire the modules together, and the single CLI `vtrbench`.
 add_library(vtrb_scenarios
   bench.cc
+  compare.cc
   image_io.cc
   render_job.cc
   runner.cc

@@ -16,6 +16,7 @@
 
 #include "robot/input_error.h"
 #include "scenarios/bench.h"
+#include "scenarios/compare.h"
 #include "scenarios/render_job.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
@@ -151,6 +152,14 @@ int Main(int argc, char** argv) {
   run_cmd->add_flag("--oracle", oracle,
                     "Hand the controller the ground-truth pose (isolates the controller)");
 
+  // compare
+  std::string compare_file;
+  std::string compare_out;
+  CLI::App* compare_cmd = app.add_subcommand(
+      "compare", "Offline feature comparison: localize repeat conditions against teach maps");
+  compare_cmd->add_option("comparison", compare_file, "Comparison YAML file")->required();
+  compare_cmd->add_option("--out", compare_out, "Output directory")->required();
+
   // world
   vtrb::scenarios::WorldRequest world;
   std::string world_out;
@@ -208,6 +217,11 @@ int Main(int argc, char** argv) {
     const auto summary = vtrb::scenarios::RunScenario(scenario, options);
     PrintSummary(summary);
     std::cout << "wrote " << (std::filesystem::path(run_out) / "summary.json").string() << "\n";
+  } else if (compare_cmd->parsed()) {
+    const auto comparison = vtrb::scenarios::LoadComparison(compare_file);
+    const auto result = vtrb::scenarios::RunComparison(comparison, compare_out, MakeProgress());
+    std::cout << result.at("features").dump(1) << "\n"
+              << "wrote " << (std::filesystem::path(compare_out) / "compare.json").string() << "\n";
   } else if (world_cmd->parsed()) {
     world.out = world_out;
     if (world_seed >= 0) world.seed = static_cast<std::uint64_t>(world_seed);

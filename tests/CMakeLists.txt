@@ -81,3 +81,4 @@ vtrb_add_test(sim_lighting_render_test sim/lighting_render_test.cc LIBS vtrbench
 vtrb_add_test(scenarios_scenario_test scenarios/scenario_test.cc LIBS vtrbench::scenarios)
 vtrb_add_test(scenarios_runner_slow_test scenarios/runner_slow_test.cc LIBS vtrbench::scenarios
   LABELS slow GL)
+vtrb_add_test(scenarios_compare_test scenarios/compare_test.cc LIBS vtrbench::scenarios GL)

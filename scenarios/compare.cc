@@ -1,0 +1,241 @@
+#include "scenarios/compare.h"
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "localization/features/extractor_factory.h"
+#include "localization/map/pose_graph.h"
+#include "localization/navigator/localizer.h"
+#include "localization/stereo/stereo_features.h"
+#include "localization/stereo/stereo_matcher.h"
+#include "robot/atomic_file.h"
+#include "robot/check.h"
+#include "robot/input_error.h"
+#include "scenarios/render_job.h"
+#include "scenarios/teach_driver.h"
+#include "scenes/yaml_reader.h"
+#include "sim/camera_effects.h"
+#include "sim/scene_lighting.h"
+#include "sim/stereo_renderer.h"
+
+namespace vtrb::scenarios {
+namespace {
+
+/// A keyframe of one drive: its ground-truth pose and its stereo features per feature type.
+struct Keyframe {
+  Pose3 T_world_vehicle;
+  std::map<std::string, localization::StereoFeatures> features;
+};
+
+double Median(std::vector<int> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace
+
+Comparison LoadComparison(const std::filesystem::path& file) {
+  yaml::MapReader root(yaml::LoadFile(file), file.string(), "");
+  Comparison c;
+  root.Required("name", c.name);
+  root.Required("world", c.world);
+  yaml::MapReader place = root.Child("place");
+  place.Optional("latitude_deg", c.place.latitude_deg);
+  place.Check(std::abs(c.place.latitude_deg) <= 90, "latitude_deg", "in [-90, 90] degrees");
+  place.Optional("longitude_deg", c.place.longitude_deg);
+  place.Check(std::abs(c.place.longitude_deg) <= 180, "longitude_deg", "in [-180, 180] degrees");
+  place.Optional("utc_offset_h", c.place.utc_offset_h);
+  place.Check(c.place.utc_offset_h >= -12 && c.place.utc_offset_h <= 14, "utc_offset_h",
+              "in [-12, 14] hours");
+  place.Finish();
+  root.Optional("date", c.date);
+  root.Required("teach", c.teach);
+  root.Required("repeat", c.repeat);
+  root.Check(!c.teach.empty(), "teach", "a non-empty list of \"HH:MM\"");
+  root.Check(!c.repeat.empty(), "repeat", "a non-empty list of \"HH:MM\"");
+  for (const auto& [key, times] : {std::pair{"teach", &c.teach}, std::pair{"repeat", &c.repeat}}) {
+    for (const std::string& t : *times) {
+      bool ok = t.size() == 5;
+      try {
+        sim::ParseLocalDateTime(c.date + " " + t);
+      } catch (const std::invalid_argument&) {
+        ok = false;
+      }
+      root.Check(ok, key, "a list of local times \"HH:MM\" on a valid 'date'");
+    }
+  }
+  root.Optional("features", c.features);
+  root.Check(!c.features.empty() &&
+                 std::ranges::all_of(
+                     c.features, [](const std::string& f) { return f == "sift" || f == "orb"; }),
+             "features", "a non-empty list of sift and orb");
+  yaml::MapReader route = root.Child("route");
+  route.Optional("from_m", c.route_from_m);
+  route.Check(c.route_from_m >= 0, "from_m", ">= 0 m");
+  route.Optional("length_m", c.route_length_m);
+  route.Check(c.route_length_m == 0 || c.route_length_m >= 3, "length_m", "0 (all) or >= 3 m");
+  route.Finish();
+  root.Optional("keyframe_spacing_m", c.keyframe_spacing_m);
+  root.Check(c.keyframe_spacing_m >= 0.1 && c.keyframe_spacing_m <= 10, "keyframe_spacing_m",
+             "in [0.1, 10] m");
+  root.Optional("speed_mps", c.speed_mps);
+  root.Check(c.speed_mps > 0.05 && c.speed_mps <= 3, "speed_mps", "in (0.05, 3] m/s");
+  int seed = static_cast<int>(c.seed);
+  root.Optional("seed", seed);
+  root.Check(seed >= 0, "seed", ">= 0");
+  c.seed = static_cast<std::uint64_t>(seed);
+  root.Finish();
+  return c;
+}
+
+nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& out,
+                             const std::function<void(double, const std::string&)>& progress) {
+  // The world, the part of its route, the simulator, the renderer and the front ends.
+  std::filesystem::create_directories(out);
+  const scenes::GeneratedWorld generated = LoadAndGenerateWorld(c.world, out / "world");
+  const scenes::Route& full = generated.route;
+  if (c.route_from_m >= full.Length() - 3.0) {
+    throw InputError("route.from_m: beyond the world's route (" + std::to_string(full.Length()) +
+                     " m)");
+  }
+  const double end_m = c.route_length_m > 0
+                           ? std::min(full.Length(), c.route_from_m + c.route_length_m)
+                           : full.Length();
+  std::vector<Eigen::Vector2d> part = {full.PointAt(c.route_from_m)};
+  for (std::size_t i = 0; i < full.points().size(); ++i) {
+    const double s = full.cumulative()[i];
+    if (s > c.route_from_m + 1e-6 && s < end_m - 1e-6) part.push_back(full.points()[i]);
+  }
+  part.push_back(full.PointAt(end_m));
+  const scenes::Route route(part);
+  sim::World world(generated, {});
+  sim::StereoRenderer renderer(world, {});
+  const robot::StereoRig& rig = world.rig();
+  const localization::StereoMatcher stereo(rig, {});
+  std::map<std::string, std::unique_ptr<localization::FeatureExtractor>> extractors;
+  for (const std::string& f : c.features) {
+    extractors[f] = localization::MakeFeatureExtractor({.kind = f});
+  }
+  sim::SceneLighting::Config lighting_config;
+  lighting_config.where = c.place;
+  const sim::SceneLighting lighting(lighting_config);
+
+  // One drive on ground truth at a condition: keyframes every keyframe_spacing_m.
+  const std::size_t drives = c.teach.size() + c.repeat.size();
+  std::size_t drive_index = 0;
+  auto drive = [&](const std::string& time) {
+    const sim::LocalDateTime start = sim::ParseLocalDateTime(c.date + " " + time);
+    sim::CameraEffects::Config camera;
+    camera.noise.seed = c.seed + 1000 + drive_index;
+    sim::CameraEffects effects(camera);
+    const Eigen::Vector2d p0 = route.PointAt(0.0);
+    world.PlaceVehicle(p0.x(), p0.y(), route.HeadingAt(0.0));
+    TeachDriver driver(route, {.speed_mps = c.speed_mps, .seed = c.seed + drive_index});
+    std::vector<Keyframe> keyframes;
+    Eigen::Vector2d last(1e18, 1e18);
+    const double limit_s = 3.0 * route.Length() / c.speed_mps + 30.0;
+    while (!driver.finished() && world.t_ns() * 1e-9 < limit_s) {
+      const Pose3 T = world.T_world_vehicle();
+      if ((T.translation().head<2>() - last).norm() >= c.keyframe_spacing_m) {
+        // A keyframe: render, camera effects (exposure settles over the frames it sees), features.
+        const sim::Lighting light = lighting.At(start, world.t_ns());
+        robot::StereoFrame frame = renderer.Render(world, light);
+        effects.Apply(sim::LocateSunInEyes(world, light), frame);
+        const localization::DisparityMap disparity = stereo.Match(frame.left, frame.right);
+        Keyframe keyframe{.T_world_vehicle = T};
+        for (const auto& [name, extractor] : extractors) {
+          keyframe.features[name] = localization::MakeStereoFeatures(extractor->Extract(frame.left),
+                                                                     disparity, stereo, rig);
+        }
+        keyframes.push_back(std::move(keyframe));
+        last = T.translation().head<2>();
+      }
+      world.SetTwist(driver.Update(T, 0.1));
+      world.StepFor(100'000'000);
+      if (progress) {
+        progress((drive_index + driver.progress_m() / route.Length()) / drives, "drive at " + time);
+      }
+    }
+    ++drive_index;
+    return keyframes;
+  };
+
+  // Teach drives become maps, one per condition and feature type.
+  std::vector<std::map<std::string, localization::PoseGraph>> maps(c.teach.size());
+  std::vector<Pose3> T_world_map(c.teach.size());
+  for (std::size_t t = 0; t < c.teach.size(); ++t) {
+    const std::vector<Keyframe> keyframes = drive(c.teach[t]);
+    VTRB_CHECK(keyframes.size() >= 2);
+    T_world_map[t] = keyframes.front().T_world_vehicle;
+    for (const std::string& f : c.features) {
+      for (std::size_t k = 0; k < keyframes.size(); ++k) {
+        const Pose3 T_previous_new =
+            k == 0 ? Pose3::Identity()
+                   : keyframes[k - 1].T_world_vehicle.inverse() * keyframes[k].T_world_vehicle;
+        maps[t][f].AddKeyframe(localization::PoseGraph::kTeachRun, static_cast<std::int64_t>(k),
+                               keyframes[k].features.at(f), T_previous_new);
+      }
+    }
+  }
+
+  // Repeat drives: every keyframe localized against every teach map, unguided.
+  std::map<std::string, std::vector<std::vector<std::vector<int>>>> inliers;  // [f][t][r]
+  for (const std::string& f : c.features) {
+    inliers[f].assign(c.teach.size(), std::vector<std::vector<int>>(c.repeat.size()));
+  }
+  for (std::size_t r = 0; r < c.repeat.size(); ++r) {
+    const std::vector<Keyframe> keyframes = drive(c.repeat[r]);
+    for (std::size_t t = 0; t < c.teach.size(); ++t) {
+      for (const std::string& f : c.features) {
+        const localization::Localizer localizer(maps[t].at(f), rig, {});
+        for (const Keyframe& keyframe : keyframes) {
+          const Pose3 prior = T_world_map[t].inverse() * keyframe.T_world_vehicle;
+          inliers[f][t][r].push_back(
+              localizer.Localize(keyframe.features.at(f), prior, std::nullopt, false).inliers);
+        }
+      }
+    }
+  }
+
+  // compare.json.
+  nlohmann::json features = nlohmann::json::object();
+  for (const std::string& f : c.features) {
+    nlohmann::json median = nlohmann::json::array();
+    nlohmann::json success = nlohmann::json::array();
+    nlohmann::json keyframe_counts = nlohmann::json::array();
+    for (std::size_t t = 0; t < c.teach.size(); ++t) {
+      nlohmann::json median_row = nlohmann::json::array();
+      nlohmann::json success_row = nlohmann::json::array();
+      nlohmann::json count_row = nlohmann::json::array();
+      for (std::size_t r = 0; r < c.repeat.size(); ++r) {
+        const std::vector<int>& values = inliers[f][t][r];
+        median_row.push_back(Median(values));
+        const auto good = std::ranges::count_if(values, [](int n) { return n >= 6; });
+        success_row.push_back(values.empty() ? 0.0 : double(good) / values.size());
+        count_row.push_back(values.size());
+      }
+      median.push_back(median_row);
+      success.push_back(success_row);
+      keyframe_counts.push_back(count_row);
+    }
+    features[f] = {{"teach", c.teach},
+                   {"repeat", c.repeat},
+                   {"median_inliers", median},
+                   {"success_rate", success},
+                   {"keyframes", keyframe_counts}};
+  }
+  const nlohmann::json result = {{"scene", generated.name},
+                                 {"comparison", c.name},
+                                 {"date", c.date},
+                                 {"route_length_m", route.Length()},
+                                 {"features", features}};
+  WriteFileAtomically(out / "compare.json", result.dump(2) + "\n");
+  if (progress) progress(1.0, "done");
+  return result;
+}
+
+}  // namespace vtrb::scenarios

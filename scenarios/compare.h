@@ -1,0 +1,41 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/sun.h"
+
+namespace vtrb::scenarios {
+
+/// An offline feature comparison (the paper's Table I in simulation), as read from YAML.
+struct Comparison {
+  std::string name;
+  std::string world = "campus";
+  sim::GeoLocation place{43.7822, -79.4661, -4.0};
+  std::string date = "2021-08-03";
+  std::vector<std::string> teach = {"12:00"};   ///< teach conditions, local "HH:MM"
+  std::vector<std::string> repeat = {"12:00"};  ///< repeat conditions, local "HH:MM"
+  std::vector<std::string> features = {"sift", "orb"};
+  double route_from_m = 0.0;
+  double route_length_m = 0.0;      ///< 0: to the route's end
+  double keyframe_spacing_m = 0.3;  ///< a keyframe every this much of driving
+  double speed_mps = 0.8;
+  std::uint64_t seed = 1;  ///< driver variation; each drive adds its index
+};
+
+/// Reads a comparison file. Bad input throws vtrb::InputError with file:line:col and the field.
+Comparison LoadComparison(const std::filesystem::path& file);
+
+/// Drives the route on ground truth once per condition (the scripted driver, its variation seeded
+/// per drive), keeping stereo features of keyframes every keyframe_spacing_m; builds a map from
+/// each teach drive (vertices at the ground-truth keyframe poses) and localizes every keyframe of
+/// every repeat drive against it, unguided, from its ground-truth prior. Writes `out/compare.json`
+/// (DESIGN.md: per feature type the teach and repeat labels, median inliers and the share of repeat
+/// keyframes with at least 6 inliers, [teach][repeat]) and returns it.
+nlohmann::json RunComparison(const Comparison& comparison, const std::filesystem::path& out,
+                             const std::function<void(double, const std::string&)>& progress);
+
+}  // namespace vtrb::scenarios

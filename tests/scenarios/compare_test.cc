@@ -1,0 +1,71 @@
+#include "scenarios/compare.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "robot/input_error.h"
+
+namespace vtrb::scenarios {
+namespace {
+
+std::filesystem::path TestDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "vtrbench_tests" / ("compare_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {
+  // 8 m of the proving ground, ORB, taught at noon, repeated at noon and at night.
+  const auto dir = TestDir("noon_night");
+  std::ofstream(dir / "tiny.yaml")
+      << "name: tiny\nworld: proving_ground\nteach: [\"12:00\"]\nrepeat: [\"12:00\", \"03:00\"]\n"
+         "features: [orb]\nroute: {from_m: 2, length_m: 8}\nkeyframe_spacing_m: 0.5\n";
+  const Comparison comparison = LoadComparison(dir / "tiny.yaml");
+  const auto result = RunComparison(comparison, dir / "out", {});
+  std::ifstream in(dir / "out" / "compare.json");
+  EXPECT_EQ(nlohmann::json::parse(in), result);
+  EXPECT_EQ(result.at("scene"), "proving_ground");
+  const auto& orb = result.at("features").at("orb");
+  EXPECT_EQ(orb.at("teach"), nlohmann::json({"12:00"}));
+  EXPECT_EQ(orb.at("repeat"), nlohmann::json({"12:00", "03:00"}));
+  EXPECT_GE(orb.at("keyframes")[0][0].get<int>(), 14);  // 8 m every 0.5 m
+  // Same light: every keyframe localizes with many inliers. Night: far fewer.
+  EXPECT_DOUBLE_EQ(orb.at("success_rate")[0][0].get<double>(), 1.0);
+  const double noon = orb.at("median_inliers")[0][0].get<double>();
+  const double night = orb.at("median_inliers")[0][1].get<double>();
+  EXPECT_GT(noon, 50.0);
+  EXPECT_LT(night, 0.5 * noon);
+}
+
+TEST(Compare, ShippedCampusComparisonLoads) {
+  const Comparison c = LoadComparison(std::filesystem::path(VTRB_TEST_DATA_DIR) / ".." / ".." /
+                                      "scenarios" / "compare_campus.yaml");
+  EXPECT_EQ(c.world, "campus");
+  EXPECT_EQ(c.teach, std::vector<std::string>({"12:00"}));
+  EXPECT_EQ(c.repeat, std::vector<std::string>(
+                          {"03:00", "05:50", "07:16", "12:00", "16:00", "19:57", "22:00"}));
+  EXPECT_EQ(c.features, std::vector<std::string>({"sift", "orb"}));
+}
+
+TEST(Compare, BadFileNamesLineAndField) {
+  const auto dir = TestDir("bad");
+  std::ofstream(dir / "bad.yaml") << "name: bad\nworld: campus\nteach: [\"12:00\"]\n"
+                                     "repeat: [\"25:00\"]\n";
+  try {
+    LoadComparison(dir / "bad.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("bad.yaml:4:"), std::string::npos) << message;
+    EXPECT_NE(message.find("'repeat'"), std::string::npos) << message;
+  }
+  std::ofstream(dir / "bad2.yaml") << "name: bad\nworld: campus\nteach: [\"12:00\"]\n"
+                                      "repeat: [\"13:00\"]\nfeatures: [surf]\n";
+  EXPECT_THROW(LoadComparison(dir / "bad2.yaml"), InputError);
+}
+
+}  // namespace
+}  // namespace vtrb::scenarios
