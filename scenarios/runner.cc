@@ -35,24 +35,42 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-/// The perception front end of one frame: SGBM disparity, features, landmarks.
+/// The perception front end: SGBM disparity, then features and landmarks for VO on every frame
+/// and, when localization uses another feature type, for localization on keyframes.
 class FrontEnd {
  public:
-  FrontEnd(const robot::StereoRig& rig, const std::string& features)
+  FrontEnd(const robot::StereoRig& rig, const std::string& vo_features,
+           const std::string& localization_features)
       : rig_(rig),
         matcher_(rig, {}),
-        extractor_(localization::MakeFeatureExtractor({.kind = features})) {}
+        vo_extractor_(localization::MakeFeatureExtractor({.kind = vo_features})) {
+    if (localization_features != vo_features) {
+      localization_extractor_ = localization::MakeFeatureExtractor({.kind = localization_features});
+    }
+  }
 
-  localization::StereoFeatures Process(const robot::StereoFrame& frame) const {
-    const localization::DisparityMap disparity = matcher_.Match(frame.left, frame.right);
-    return localization::MakeStereoFeatures(extractor_->Extract(frame.left), disparity, matcher_,
-                                            rig_);
+  /// Disparity and VO features of a frame.
+  localization::StereoFeatures Process(const robot::StereoFrame& frame) {
+    disparity_ = matcher_.Match(frame.left, frame.right);
+    return localization::MakeStereoFeatures(vo_extractor_->Extract(frame.left), disparity_,
+                                            matcher_, rig_);
+  }
+
+  /// The localization features of the frame last processed: `vo_features` when they are of the
+  /// same type, otherwise extracted now.
+  localization::StereoFeatures ForLocalization(const robot::StereoFrame& frame,
+                                               localization::StereoFeatures vo_features) const {
+    if (!localization_extractor_) return vo_features;
+    return localization::MakeStereoFeatures(localization_extractor_->Extract(frame.left),
+                                            disparity_, matcher_, rig_);
   }
 
  private:
   robot::StereoRig rig_;
   localization::StereoMatcher matcher_;
-  std::unique_ptr<localization::FeatureExtractor> extractor_;
+  std::unique_ptr<localization::FeatureExtractor> vo_extractor_;
+  std::unique_ptr<localization::FeatureExtractor> localization_extractor_;
+  localization::DisparityMap disparity_;
 };
 
 /// The scene lighting a scenario asks for.
@@ -141,7 +159,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   sim::World world(generated, {});
   sim::StereoRenderer renderer(world, {});
   const robot::StereoRig& rig = world.rig();
-  const FrontEnd front_end(rig, scenario.features);
+  FrontEnd front_end(rig, scenario.features, scenario.localization_features);
   const auto frame_ns = static_cast<std::int64_t>(std::llround(1e9 / scenario.camera_rate_hz));
   const double dt_s = frame_ns * 1e-9;
   WriteFileAtomically(options.out / "scenario.yaml", ScenarioYaml(scenario));
@@ -248,7 +266,11 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       const Pose3 T_world_true = world.T_world_vehicle();
       const robot::StereoFrame frame =
           Capture(world, renderer, scene_lighting, repeat_start, camera);
-      const localization::VoUpdate update = vo.Track(world.t_ns(), front_end.Process(frame));
+      localization::VoUpdate update = vo.Track(world.t_ns(), front_end.Process(frame));
+      if (update.keyframe) {
+        update.keyframe->features =
+            front_end.ForLocalization(frame, std::move(update.keyframe->features));
+      }
       const localization::NavigatorUpdate nav = navigator.Update(update);
       if (nav.localization) inliers.push_back(nav.localization->inliers);
 
@@ -307,7 +329,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     repeats.push_back(
         {{"label", spec.label},
          {"datetime", spec.datetime.substr(0, 10) + "T" + spec.datetime.substr(11, 5)},
-         {"features", scenario.features},
+         {"features", scenario.localization_features},
+         {"vo_features", scenario.features},
          {"completed", completed},
          {"autonomous", completed && !left_corridor && !stalled},
          {"left_corridor", left_corridor},

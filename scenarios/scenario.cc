@@ -88,8 +88,13 @@ Scenario LoadScenario(const std::filesystem::path& file) {
   route.Optional("length_m", s.route_length_m);
   route.Check(s.route_length_m == 0 || s.route_length_m >= 3, "length_m", "0 (all) or >= 3 m");
   route.Finish();
+  // `features` sets both; `localization_features` overrides the map's and localization's.
   root.Optional("features", s.features);
   root.Check(s.features == "sift" || s.features == "orb", "features", "sift or orb");
+  s.localization_features = s.features;
+  root.Optional("localization_features", s.localization_features);
+  root.Check(s.localization_features == "sift" || s.localization_features == "orb",
+             "localization_features", "sift or orb");
   yaml::MapReader control = root.Child("controller");
   control.Optional("type", s.controller.type);
   control.Check(s.controller.type == "mpc" || s.controller.type == "geometric", "type",
@@ -162,6 +167,7 @@ std::string ScenarioYaml(const Scenario& s) {
   for (const auto& r : s.repeats) out << "    - \"" << r.datetime << "\"\n";
   out << "route: {from_m: " << MjcfNumber(s.route_from_m)
       << ", length_m: " << MjcfNumber(s.route_length_m) << "}\nfeatures: " << s.features
+      << "\nlocalization_features: " << s.localization_features
       << "\ncontroller: {type: " << s.controller.type
       << ", max_speed_mps: " << MjcfNumber(s.controller.mpc.speed.max_speed_mps)
       << ", lateral_gain: " << MjcfNumber(s.controller.geometric.lateral_gain)

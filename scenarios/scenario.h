@@ -24,9 +24,10 @@ struct Scenario {
   sim::GeoLocation place{43.7822, -79.4661, -4.0};  ///< where the sun is computed
   std::string teach_datetime = "2021-08-03 12:00";
   std::vector<RepeatSpec> repeats;
-  double route_from_m = 0.0;     ///< the part of the world's route to teach: start
-  double route_length_m = 0.0;   ///< and length (0: to the route's end)
-  std::string features = "orb";  ///< for VO and localization: sift or orb
+  double route_from_m = 0.0;                  ///< the part of the world's route to teach: start
+  double route_length_m = 0.0;                ///< and length (0: to the route's end)
+  std::string features = "orb";               ///< for VO: sift or orb
+  std::string localization_features = "orb";  ///< for the map and localization: sift or orb
   controller::TrackerConfig controller;
   double teach_speed_mps = 0.8;
   double corridor_m = 1.5;          ///< a repeat leaving this lateral error is not autonomous

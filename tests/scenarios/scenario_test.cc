@@ -67,11 +67,13 @@ TEST(Scenario, RepeatRangeExpandsToTimes) {
 
 TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   const Scenario a = LoadScenario(Write("a.yaml", std::string(kMinimal) +
-                                                      "features: sift\ncorridor_m: 1.2\n"
+                                                      "features: orb\nlocalization_features: sift\n"
+                                                      "corridor_m: 1.2\n"
                                                       "lighting: {fog_density_per_m: 0.02}\n"));
   const Scenario b = LoadScenario(Write("b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
-  EXPECT_EQ(b.features, "sift");
+  EXPECT_EQ(b.features, "orb");
+  EXPECT_EQ(b.localization_features, "sift");
   EXPECT_DOUBLE_EQ(b.corridor_m, 1.2);
   ASSERT_TRUE(b.fog_density_per_m.has_value());
   EXPECT_DOUBLE_EQ(*b.fog_density_per_m, 0.02);
