@@ -106,8 +106,14 @@ Scenario LoadScenario(const std::filesystem::path& file) {
   s.controller.geometric.speed_mps = max_speed;
   control.Optional("lateral_gain", s.controller.geometric.lateral_gain);
   control.Optional("heading_gain", s.controller.geometric.heading_gain);
+  control.Optional("max_yaw_rate_radps", s.controller.geometric.max_yaw_rate_radps);
   control.Optional("lateral_weight", s.controller.mpc.lateral_weight);
   control.Optional("heading_weight", s.controller.mpc.heading_weight);
+  control.Optional("horizon_steps", s.controller.mpc.horizon_steps);
+  control.Optional("step_s", s.controller.mpc.step_s);
+  control.Optional("max_angular_radps", s.controller.mpc.max_angular_radps);
+  control.Optional("max_linear_accel_mps2", s.controller.mpc.max_linear_accel_mps2);
+  control.Optional("max_angular_accel_radps2", s.controller.mpc.max_angular_accel_radps2);
   control.Finish();
   try {
     s.controller.Validate();
@@ -174,6 +180,12 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", heading_gain: " << MjcfNumber(s.controller.geometric.heading_gain)
       << ", lateral_weight: " << MjcfNumber(s.controller.mpc.lateral_weight)
       << ", heading_weight: " << MjcfNumber(s.controller.mpc.heading_weight)
+      << ", max_yaw_rate_radps: " << MjcfNumber(s.controller.geometric.max_yaw_rate_radps)
+      << ", horizon_steps: " << s.controller.mpc.horizon_steps
+      << ", step_s: " << MjcfNumber(s.controller.mpc.step_s)
+      << ", max_angular_radps: " << MjcfNumber(s.controller.mpc.max_angular_radps)
+      << ", max_linear_accel_mps2: " << MjcfNumber(s.controller.mpc.max_linear_accel_mps2)
+      << ", max_angular_accel_radps2: " << MjcfNumber(s.controller.mpc.max_angular_accel_radps2)
       << "}\nteach_speed_mps: " << MjcfNumber(s.teach_speed_mps)
       << "\ncorridor_m: " << MjcfNumber(s.corridor_m)
       << "\ncamera_rate_hz: " << MjcfNumber(s.camera_rate_hz)

@@ -69,12 +69,17 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   const Scenario a = LoadScenario(Write("a.yaml", std::string(kMinimal) +
                                                       "features: orb\nlocalization_features: sift\n"
                                                       "corridor_m: 1.2\n"
+                                                      "controller: {type: geometric, "
+                                                      "lateral_gain: 2, horizon_steps: 12}\n"
                                                       "lighting: {fog_density_per_m: 0.02}\n"));
   const Scenario b = LoadScenario(Write("b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.features, "orb");
   EXPECT_EQ(b.localization_features, "sift");
   EXPECT_DOUBLE_EQ(b.corridor_m, 1.2);
+  EXPECT_EQ(b.controller.type, "geometric");
+  EXPECT_DOUBLE_EQ(b.controller.geometric.lateral_gain, 2.0);
+  EXPECT_EQ(b.controller.mpc.horizon_steps, 12);
   ASSERT_TRUE(b.fog_density_per_m.has_value());
   EXPECT_DOUBLE_EQ(*b.fog_density_per_m, 0.02);
 }
@@ -90,6 +95,10 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   message = ErrorOf(std::string(kMinimal) + "controller:\n  max_speed_mps: 9\n");
   EXPECT_NE(message.find("bad_scenario.yaml:6:"), std::string::npos) << message;
   EXPECT_NE(message.find("controller.max_speed_mps"), std::string::npos) << message;
+  // A controller value the tracker's own validation rejects names the field too.
+  message = ErrorOf(std::string(kMinimal) + "controller: {horizon_steps: 0}\n");
+  EXPECT_NE(message.find("bad_scenario.yaml:"), std::string::npos) << message;
+  EXPECT_NE(message.find("horizon_steps"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "features: surf\n");
   EXPECT_NE(message.find("sift or orb"), std::string::npos) << message;
   message = ErrorOf(
