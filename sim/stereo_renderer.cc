@@ -15,8 +15,9 @@
 namespace vtrb::sim {
 namespace {
 
-/// Drops from `scene` the geoms farther than `keep_within_m` from the left camera that lie outside
-/// a cone around its view (widened for the right eye). Planes and heightfields always stay.
+/// Drops from `scene` the geoms outside a cone around the left camera's view (widened for the right
+/// eye) that are too far to shadow it: farther than `keep_within_m`, or than 5 m plus four times
+/// their size for small ones. Planes and heightfields always stay.
 void CullOutsideView(const Pose3& T_world_left, const robot::StereoRig& rig, double keep_within_m,
                      mjvScene& scene) {
   const Eigen::Vector3d eye = T_world_left.translation();
@@ -36,7 +37,10 @@ void CullOutsideView(const Pose3& T_world_left, const robot::StereoRig& rig, dou
       const Eigen::Vector3d offset = Eigen::Vector3d(geom.pos[0], geom.pos[1], geom.pos[2]) - eye;
       const double along = offset.dot(forward);
       const double across = (offset - along * forward).norm();
-      keep = offset.norm() - radius < keep_within_m ||
+      // Small geoms cast short shadows: they are kept near the camera only (within 5 m plus
+      // four times their size, at most keep_within_m).
+      const double near_m = std::min(keep_within_m, 5.0 + 4.0 * radius);
+      keep = offset.norm() - radius < near_m ||
              (along + radius > 0 && across - radius < along * tan_half_angle + margin_m);
     }
     if (keep) scene.geoms[kept++] = geom;
