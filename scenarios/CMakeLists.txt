@@ -8,6 +8,7 @@ add_library(vtrb_scenarios
   scenario.cc
   teach_driver.cc
   world_job.cc
+  yaml_fields.cc
 )
 add_library(vtrbench::scenarios ALIAS vtrb_scenarios)
 target_link_libraries(vtrb_scenarios

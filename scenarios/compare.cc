@@ -15,6 +15,7 @@
 #include "robot/input_error.h"
 #include "scenarios/render_job.h"
 #include "scenarios/teach_driver.h"
+#include "scenarios/yaml_fields.h"
 #include "scenes/yaml_reader.h"
 #include "sim/camera_effects.h"
 #include "sim/scene_lighting.h"
@@ -43,15 +44,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   Comparison c;
   root.Required("name", c.name);
   root.Required("world", c.world);
-  yaml::MapReader place = root.Child("place");
-  place.Optional("latitude_deg", c.place.latitude_deg);
-  place.Check(std::abs(c.place.latitude_deg) <= 90, "latitude_deg", "in [-90, 90] degrees");
-  place.Optional("longitude_deg", c.place.longitude_deg);
-  place.Check(std::abs(c.place.longitude_deg) <= 180, "longitude_deg", "in [-180, 180] degrees");
-  place.Optional("utc_offset_h", c.place.utc_offset_h);
-  place.Check(c.place.utc_offset_h >= -12 && c.place.utc_offset_h <= 14, "utc_offset_h",
-              "in [-12, 14] hours");
-  place.Finish();
+  ReadPlace(root, c.place);
   root.Optional("date", c.date);
   root.Required("teach", c.teach);
   root.Required("repeat", c.repeat);
@@ -59,13 +52,8 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Check(!c.repeat.empty(), "repeat", "a non-empty list of \"HH:MM\"");
   for (const auto& [key, times] : {std::pair{"teach", &c.teach}, std::pair{"repeat", &c.repeat}}) {
     for (const std::string& t : *times) {
-      bool ok = t.size() == 5;
-      try {
-        sim::ParseLocalDateTime(c.date + " " + t);
-      } catch (const std::invalid_argument&) {
-        ok = false;
-      }
-      root.Check(ok, key, "a list of local times \"HH:MM\" on a valid 'date'");
+      root.Check(t.size() == 5, key, "a list of local times \"HH:MM\"");
+      CheckLocalDateTime(root, key, c.date + " " + t);
     }
   }
   root.Optional("features", c.features);
@@ -97,21 +85,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   // The world, the part of its route, the simulator, the renderer and the front ends.
   std::filesystem::create_directories(out);
   const scenes::GeneratedWorld generated = LoadAndGenerateWorld(c.world, out / "world");
-  const scenes::Route& full = generated.route;
-  if (c.route_from_m >= full.Length() - 3.0) {
-    throw InputError("route.from_m: beyond the world's route (" + std::to_string(full.Length()) +
-                     " m)");
-  }
-  const double end_m = c.route_length_m > 0
-                           ? std::min(full.Length(), c.route_from_m + c.route_length_m)
-                           : full.Length();
-  std::vector<Eigen::Vector2d> part = {full.PointAt(c.route_from_m)};
-  for (std::size_t i = 0; i < full.points().size(); ++i) {
-    const double s = full.cumulative()[i];
-    if (s > c.route_from_m + 1e-6 && s < end_m - 1e-6) part.push_back(full.points()[i]);
-  }
-  part.push_back(full.PointAt(end_m));
-  const scenes::Route route(part);
+  const scenes::Route route = RoutePart(generated.route, c.route_from_m, c.route_length_m);
   sim::World world(generated, {});
   sim::StereoRenderer renderer(world, {});
   const robot::StereoRig& rig = world.rig();

@@ -140,22 +140,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   std::filesystem::create_directories(options.out);
   const scenes::GeneratedWorld generated =
       LoadAndGenerateWorld(scenario.world, options.out / "world");
-  const scenes::Route& full = generated.route;
-  if (scenario.route_from_m >= full.Length() - 3.0) {
-    throw InputError("route.from_m: " + std::to_string(scenario.route_from_m) +
-                     " m is beyond the world's route (" + std::to_string(full.Length()) + " m)");
-  }
-  const double end_m =
-      scenario.route_length_m > 0
-          ? std::min(full.Length(), scenario.route_from_m + scenario.route_length_m)
-          : full.Length();
-  std::vector<Eigen::Vector2d> part = {full.PointAt(scenario.route_from_m)};
-  for (std::size_t i = 0; i < full.points().size(); ++i) {
-    const double s = full.cumulative()[i];
-    if (s > scenario.route_from_m + 1e-6 && s < end_m - 1e-6) part.push_back(full.points()[i]);
-  }
-  part.push_back(full.PointAt(end_m));
-  const scenes::Route route(part);
+  const scenes::Route route =
+      RoutePart(generated.route, scenario.route_from_m, scenario.route_length_m);
   sim::World world(generated, {});
   sim::StereoRenderer renderer(world, {});
   const robot::StereoRig& rig = world.rig();

@@ -4,19 +4,11 @@
 
 #include "robot/input_error.h"
 #include "robot/mjcf_text.h"
+#include "scenarios/yaml_fields.h"
 #include "scenes/yaml_reader.h"
 
 namespace vtrb::scenarios {
 namespace {
-
-/// Checks that `text` is a local date-time the sun model accepts.
-void CheckDateTime(yaml::MapReader& map, const std::string& key, const std::string& text) {
-  try {
-    sim::ParseLocalDateTime(text);
-  } catch (const std::invalid_argument&) {
-    map.Check(false, key, "a local date-time \"YYYY-MM-DD HH:MM\"");
-  }
-}
 
 int MinutesOf(const std::string& hh_mm) {
   return std::stoi(hh_mm.substr(0, 2)) * 60 + std::stoi(hh_mm.substr(3, 2));
@@ -37,19 +29,9 @@ Scenario LoadScenario(const std::filesystem::path& file) {
   root.Required("world", s.world);
 
   // Place and times.
-  yaml::MapReader place = root.Child("place");
-  place.Optional("latitude_deg", s.place.latitude_deg);
-  place.Check(s.place.latitude_deg >= -90 && s.place.latitude_deg <= 90, "latitude_deg",
-              "in [-90, 90] degrees");
-  place.Optional("longitude_deg", s.place.longitude_deg);
-  place.Check(s.place.longitude_deg >= -180 && s.place.longitude_deg <= 180, "longitude_deg",
-              "in [-180, 180] degrees");
-  place.Optional("utc_offset_h", s.place.utc_offset_h);
-  place.Check(s.place.utc_offset_h >= -12 && s.place.utc_offset_h <= 14, "utc_offset_h",
-              "in [-12, 14] hours");
-  place.Finish();
+  ReadPlace(root, s.place);
   root.Required("teach", s.teach_datetime);
-  CheckDateTime(root, "teach", s.teach_datetime);
+  CheckLocalDateTime(root, "teach", s.teach_datetime);
 
   // Repeats: a list of date-times, or a date with start, end and step.
   yaml::MapReader repeats = root.Child("repeats", true);
@@ -58,7 +40,7 @@ Scenario LoadScenario(const std::filesystem::path& file) {
     repeats.Required("datetimes", datetimes);
     repeats.Check(!datetimes.empty(), "datetimes", "a non-empty list");
     for (const auto& d : datetimes) {
-      CheckDateTime(repeats, "datetimes", d);
+      CheckLocalDateTime(repeats, "datetimes", d);
       const bool same_date = d.substr(0, 10) == s.teach_datetime.substr(0, 10);
       s.repeats.push_back({same_date ? d.substr(11, 5) : d, d});
     }
@@ -71,8 +53,8 @@ Scenario LoadScenario(const std::filesystem::path& file) {
     repeats.Required("from", from);
     repeats.Required("to", to);
     repeats.Optional("step_min", step_min);
-    CheckDateTime(repeats, "from", date + " " + from);
-    CheckDateTime(repeats, "to", date + " " + to);
+    CheckLocalDateTime(repeats, "from", date + " " + from);
+    CheckLocalDateTime(repeats, "to", date + " " + to);
     repeats.Check(step_min >= 1 && step_min <= 1440, "step_min", "in [1, 1440] minutes");
     repeats.Check(MinutesOf(to) >= MinutesOf(from), "to", "not before 'from'");
     for (int m = MinutesOf(from); m <= MinutesOf(to); m += step_min) {

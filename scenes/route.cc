@@ -93,6 +93,17 @@ double DistanceToPolyline(const std::vector<Eigen::Vector2d>& points, const Eige
   return best;
 }
 
+std::vector<Eigen::Vector2d> Route::Section(double from_m, double to_m) const {
+  const double s0 = std::clamp(from_m, 0.0, Length());
+  const double s1 = std::clamp(to_m, s0, Length());
+  std::vector<Eigen::Vector2d> section = {PointAt(s0)};
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    if (cumulative_[i] > s0 + 1e-6 && cumulative_[i] < s1 - 1e-6) section.push_back(points_[i]);
+  }
+  section.push_back(PointAt(s1));
+  return section;
+}
+
 std::vector<Eigen::Vector2d> SmoothRoute(const std::vector<Eigen::Vector2d>& control_points,
                                          bool closed, double corner_radius_m, double spacing_m) {
   // Validate the control points and drop a repeated closing point.

@@ -25,6 +25,9 @@ class Route {
   double CurvatureAt(double distance_m) const;
   /// Largest |curvature| over the route, 1/m.
   double MaxCurvature() const;
+  /// The route between arc lengths `from_m` and `to_m` (clamped to the route): its points there,
+  /// with the two ends interpolated.
+  std::vector<Eigen::Vector2d> Section(double from_m, double to_m) const;
 
  private:
   std::size_t SegmentAt(double distance_m) const;

@@ -139,14 +139,8 @@ class Emitter {
       const double s1 = std::min(line.Length(), s1_raw);
       if (s1 - s0 < 0.05) continue;
 
-      // The interval's own polyline: its ends and the route points inside it.
-      std::vector<Eigen::Vector2d> part = {line.PointAt(s0)};
-      for (std::size_t i = 0; i < points.size(); ++i) {
-        if (line.cumulative()[i] > s0 + 1e-6 && line.cumulative()[i] < s1 - 1e-6) {
-          part.push_back(points[i]);
-        }
-      }
-      part.push_back(line.PointAt(s1));
+      // The interval's own polyline.
+      std::vector<Eigen::Vector2d> part = line.Section(s0, s1);
       if (!terrain_) part = DropStraightPoints(part);
 
       // Boxes between consecutive points, split to follow the terrain; each is lengthened by
