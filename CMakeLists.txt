@@ -12,6 +12,7 @@ find_package(mujoco REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Torch REQUIRED)
 
 # Options every vtrbench target builds with: C++20, warnings on, optional sanitizers.
 add_library(vtrb_options INTERFACE)

@@ -2,6 +2,12 @@
 # only (it must run on real camera images too); it never links sim.
 add_library(vtrb_localization
   features/extractor_factory.cc
+  learned/dataset.cc
+  learned/learned_extractor.cc
+  learned/losses.cc
+  learned/model_file.cc
+  learned/network.cc
+  learned/trainer.cc
   map/pose_graph.cc
   matching/descriptor_matcher.cc
   navigator/localizer.cc
@@ -14,4 +20,10 @@ add_library(vtrb_localization
 add_library(vtrbench::localization ALIAS vtrb_localization)
 target_link_libraries(vtrb_localization
   PUBLIC vtrbench::robot opencv_core
-  PRIVATE vtrbench::options opencv_imgproc opencv_calib3d opencv_features2d)
+  PRIVATE vtrbench::options opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_features2d
+    nlohmann_json::nlohmann_json ${TORCH_LIBRARIES})
+# The shipped learned-feature model (trained on the training worlds only; README, Learned features).
+set(VTRB_LEARNED_MODEL "${CMAKE_CURRENT_SOURCE_DIR}/learned/model/unet_m8.pt" CACHE FILEPATH
+  "Model file loaded by features: learned when no model is named")
+set_source_files_properties(learned/learned_extractor.cc PROPERTIES
+  COMPILE_DEFINITIONS "VTRB_LEARNED_MODEL_PATH=\"${VTRB_LEARNED_MODEL}\"")

@@ -41,6 +41,14 @@ vtrb_add_test(localization_stereo_matcher_test localization/stereo_matcher_test.
 vtrb_add_test(controller_path_tracker_test controller/path_tracker_test.cc LIBS vtrbench::controller)
 vtrb_add_test(localization_extractor_factory_test localization/extractor_factory_test.cc
   LIBS vtrbench::localization opencv_imgproc)
+vtrb_add_test(localization_learned_network_test localization/learned_network_test.cc
+  LIBS vtrbench::localization ${TORCH_LIBRARIES})
+vtrb_add_test(localization_learned_losses_test localization/learned_losses_test.cc
+  LIBS vtrbench::localization ${TORCH_LIBRARIES})
+vtrb_add_test(localization_learned_training_test localization/learned_training_test.cc
+  LIBS vtrbench::localization opencv_imgcodecs opencv_imgproc)
+vtrb_add_test(localization_learned_model_test localization/learned_model_test.cc
+  LIBS vtrbench::localization ${TORCH_LIBRARIES})
 vtrb_add_test(localization_stereo_features_test localization/stereo_features_test.cc
   LIBS vtrbench::localization)
 vtrb_add_test(localization_descriptor_matcher_test localization/descriptor_matcher_test.cc

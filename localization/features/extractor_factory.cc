@@ -6,6 +6,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "localization/learned/learned_extractor.h"
 #include "robot/input_error.h"
 
 namespace vtrb::localization {
@@ -157,9 +158,12 @@ std::unique_ptr<FeatureExtractor> MakeFeatureExtractor(const FeatureExtractorCon
     return std::make_unique<OrbExtractor>(config);
   }
   if (config.kind == "learned") {
-    throw InputError("features: field 'kind': 'learned' is not built into this version yet");
+    Require(!config.colour_constant, "colour_constant", "false for learned features");
+    return MakeLearnedExtractor(
+        {.model = config.learned_model, .max_features = config.max_features});
   }
-  throw InputError("features: field 'kind' must be sift or orb, not '" + config.kind + "'");
+  throw InputError("features: field 'kind' must be sift, orb or learned, not '" + config.kind +
+                   "'");
 }
 
 }  // namespace vtrb::localization

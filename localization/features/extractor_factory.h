@@ -1,5 +1,6 @@
 #pragma once
 
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -9,7 +10,7 @@ namespace vtrb::localization {
 
 /// Settings of a feature extractor; `kind` picks the implementation.
 struct FeatureExtractorConfig {
-  std::string kind = "sift";  ///< "sift" or "orb" ("learned" comes with the network)
+  std::string kind = "sift";  ///< "sift", "orb" or "learned"
   int max_features = 1000;    ///< the strongest keypoints kept, >= 1
   /// Extract from the one-channel colour-constant (illumination-invariant) image of
   /// ColourConstantImage instead of the grey image.
@@ -20,6 +21,9 @@ struct FeatureExtractorConfig {
   double colour_constant_alpha = 0.48;
   /// Grey levels per unit of the log-chromaticity value (the 8-bit image is 128 + gain * value).
   double colour_constant_gain = 128.0;
+
+  /// The learned extractor's model file (empty: the shipped model).
+  std::filesystem::path learned_model;
 
   /// SIFT settings (OpenCV's names and defaults).
   struct Sift {
@@ -40,7 +44,7 @@ struct FeatureExtractorConfig {
 };
 
 /// Makes the extractor that `config.kind` names. Throws vtrb::InputError naming the field when a
-/// value is out of range or the kind is unknown (or not built, as "learned" is for now).
+/// value is out of range or the kind is unknown, and when the learned model cannot be loaded.
 std::unique_ptr<FeatureExtractor> MakeFeatureExtractor(const FeatureExtractorConfig& config);
 
 /// The one-parameter log-chromaticity image of Maddern et al. (2014), "Illumination invariant

@@ -97,7 +97,9 @@ TEST(MakeFeatureExtractor, RejectsBadSettingsNamingTheField) {
     return std::string("no error");
   };
   EXPECT_NE(message_of({.kind = "surf"}).find("kind"), std::string::npos);
-  EXPECT_NE(message_of({.kind = "learned"}).find("learned"), std::string::npos);
+  EXPECT_NE(message_of({.kind = "learned", .learned_model = "/nonexistent/model.pt"})
+                .find("/nonexistent/model.pt"),
+            std::string::npos);
   EXPECT_NE(message_of({.max_features = 0}).find("max_features"), std::string::npos);
   EXPECT_NE(message_of({.colour_constant_alpha = 1.5}).find("colour_constant_alpha"),
             std::string::npos);

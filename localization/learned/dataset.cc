@@ -1,0 +1,102 @@
+#include "localization/learned/dataset.h"
+
+#include <Eigen/Geometry>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "robot/input_error.h"
+
+namespace vtrb::localization::learned {
+namespace {
+
+/// Reads one pair list: header "source,target,x,y,z,qw,qx,qy,qz", then one pair a line.
+std::vector<DatasetPair> ReadPairs(const std::filesystem::path& path, int frames) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot be read");
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("source,target,x,y,z,qw,qx,qy,qz", 0) != 0) {
+    throw InputError(path.string() + ":1: header is not source,target,x,y,z,qw,qx,qy,qz");
+  }
+  std::vector<DatasetPair> pairs;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    DatasetPair pair;
+    double x, y, z, qw, qx, qy, qz;
+    if (!(fields >> pair.source >> pair.target >> x >> y >> z >> qw >> qx >> qy >> qz)) {
+      throw InputError(path.string() + ":" + std::to_string(number) + ": not nine numbers");
+    }
+    if (pair.source < 0 || pair.source >= frames || pair.target < 0 || pair.target >= frames) {
+      throw InputError(path.string() + ":" + std::to_string(number) + ": frame outside [0, " +
+                       std::to_string(frames) + ")");
+    }
+    const Eigen::Quaterniond q(qw, qx, qy, qz);
+    if (std::abs(q.norm() - 1.0) > 1e-3) {
+      throw InputError(path.string() + ":" + std::to_string(number) + ": quaternion not unit");
+    }
+    pair.T_target_source.linear() = q.normalized().toRotationMatrix();
+    pair.T_target_source.translation() = Eigen::Vector3d(x, y, z);
+    pairs.push_back(pair);
+  }
+  return pairs;
+}
+
+}  // namespace
+
+std::filesystem::path Dataset::LeftImage(int frame) const {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d_left.png", frame);
+  return directory / "frames" / name;
+}
+
+std::filesystem::path Dataset::DisparityImage(int frame) const {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d_disparity.png", frame);
+  return directory / "frames" / name;
+}
+
+Dataset LoadDataset(const std::filesystem::path& directory) {
+  const std::filesystem::path meta_path = directory / "dataset.json";
+  std::ifstream meta_file(meta_path);
+  if (!meta_file) {
+    throw InputError(meta_path.string() + ": missing (not a dataset, or its generation did not finish)");
+  }
+  Dataset dataset;
+  dataset.directory = directory;
+  try {
+    const nlohmann::json meta = nlohmann::json::parse(meta_file);
+    if (meta.value("format", "") != "vtrbench-dataset" || meta.value("version", 0) != 1) {
+      throw InputError(meta_path.string() + ": not a vtrbench-dataset of version 1");
+    }
+    dataset.width = meta.at("width").get<int>();
+    dataset.height = meta.at("height").get<int>();
+    const nlohmann::json& rig = meta.at("rig");
+    dataset.fu = rig.at("fu").get<double>();
+    dataset.fv = rig.at("fv").get<double>();
+    dataset.cu = rig.at("cu").get<double>();
+    dataset.cv = rig.at("cv").get<double>();
+    dataset.baseline_m = rig.at("baseline_m").get<double>();
+    const std::vector<double> T = rig.at("T_vehicle_left").get<std::vector<double>>();
+    if (T.size() != 16) throw InputError(meta_path.string() + ": rig.T_vehicle_left is not 16 numbers");
+    Eigen::Matrix4d matrix;
+    for (int i = 0; i < 16; ++i) matrix(i / 4, i % 4) = T[i];
+    dataset.T_vehicle_left.matrix() = matrix;
+    dataset.disparity_scale = meta.at("disparity_scale").get<double>();
+    dataset.frames = meta.at("frames").get<int>();
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(meta_path.string() + ": " + error.what());
+  }
+  dataset.train = ReadPairs(directory / "pairs_train.csv", dataset.frames);
+  dataset.validation = ReadPairs(directory / "pairs_validation.csv", dataset.frames);
+  if (dataset.train.empty()) throw InputError((directory / "pairs_train.csv").string() + ": no pairs");
+  if (dataset.validation.empty()) {
+    throw InputError((directory / "pairs_validation.csv").string() + ": no pairs");
+  }
+  return dataset;
+}
+
+}  // namespace vtrb::localization::learned

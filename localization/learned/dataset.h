@@ -1,0 +1,43 @@
+#pragma once
+// Reading the training data written by `vtrbench dataset` (the format is documented in the
+// README, "Training data"). No LibTorch here.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "robot/pose.h"
+
+namespace vtrb::localization::learned {
+
+/// One training pair: two frames and the ground-truth pose of the source vehicle frame in the
+/// target's (p_target = T_target_source p_source).
+struct DatasetPair {
+  int source = 0;
+  int target = 0;
+  Pose3 T_target_source = Pose3::Identity();
+};
+
+/// A dataset on disk: the camera, the frames' files and the pairs.
+struct Dataset {
+  std::filesystem::path directory;
+  int width = 0;   ///< image size, pixels
+  int height = 0;
+  double fu = 0.0, fv = 0.0, cu = 0.0, cv = 0.0, baseline_m = 0.0;
+  Pose3 T_vehicle_left = Pose3::Identity();
+  double disparity_scale = 16.0;  ///< disparity PNG value per pixel of disparity
+  int frames = 0;
+  std::vector<DatasetPair> train;
+  std::vector<DatasetPair> validation;
+
+  /// frames/NNNNNN_left.png (8-bit RGB) and frames/NNNNNN_disparity.png (16-bit).
+  std::filesystem::path LeftImage(int frame) const;
+  std::filesystem::path DisparityImage(int frame) const;
+};
+
+/// Reads dataset.json and the pair lists of `directory`. Throws vtrb::InputError naming the file
+/// (and line) when the dataset is incomplete (no dataset.json), of another format or version, or a
+/// pair names a frame outside [0, frames).
+Dataset LoadDataset(const std::filesystem::path& directory);
+
+}  // namespace vtrb::localization::learned

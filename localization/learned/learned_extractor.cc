@@ -1,0 +1,93 @@
+#include "localization/learned/learned_extractor.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <numeric>
+
+#include "localization/learned/model_file.h"
+#include "localization/learned/network.h"
+#include "robot/input_error.h"
+
+#ifndef VTRB_LEARNED_MODEL_PATH
+#error "VTRB_LEARNED_MODEL_PATH must name the shipped model"
+#endif
+
+namespace vtrb::localization {
+
+std::filesystem::path DefaultLearnedModel() {
+  if (const char* path = std::getenv("VTRB_LEARNED_MODEL"); path && *path) return path;
+  return VTRB_LEARNED_MODEL_PATH;
+}
+
+namespace {
+
+class LearnedExtractor : public FeatureExtractor {
+ public:
+  explicit LearnedExtractor(const LearnedExtractorConfig& config)
+      : config_(config),
+        network_(learned::LoadModel(config.model.empty() ? DefaultLearnedModel() : config.model)) {
+    if (config.max_features < 1) throw InputError("features: field 'max_features' must be >= 1");
+    if (config.threads > 0) torch::set_num_threads(config.threads);
+  }
+
+  Features Extract(const robot::RgbImage& image) const override {
+    if (image.width % learned::kWindow != 0 || image.height % learned::kWindow != 0) {
+      throw InputError("learned features: image of " + std::to_string(image.width) + "x" +
+                       std::to_string(image.height) + " pixels; sides must be multiples of 16");
+    }
+    torch::InferenceMode inference;
+
+    // Network, keypoints, scores and descriptors at the keypoints only.
+    const torch::Tensor input = learned::ImageTensor(image.pixels.data(), image.width, image.height);
+    const learned::NetworkOutput out = network_->forward(input);
+    const torch::Tensor keypoints = learned::WindowKeypoints(out.keypoint_logits);  // [1, N, 2]
+    const torch::Tensor scores =
+        learned::SampleAt(out.scores, keypoints, image.width, image.height).view({-1});
+    torch::Tensor descriptors =
+        learned::DescriptorsAt(out.encoder, keypoints, image.width, image.height)[0].t();
+    descriptors = (descriptors / std::sqrt(static_cast<double>(descriptors.size(1)))).contiguous();
+
+    // The best-scored keypoints, in window order.
+    const int count = static_cast<int>(keypoints.size(1));
+    std::vector<int> order(count);
+    std::iota(order.begin(), order.end(), 0);
+    const float* score = scores.data_ptr<float>();
+    if (count > config_.max_features) {
+      std::nth_element(order.begin(), order.begin() + config_.max_features, order.end(),
+                       [&](int a, int b) { return score[a] > score[b] || (score[a] == score[b] && a < b); });
+      order.resize(config_.max_features);
+      std::sort(order.begin(), order.end());
+    }
+
+    // Copy out.
+    Features features;
+    features.kind = "learned";
+    const torch::Tensor points = keypoints[0].contiguous();
+    const float* uv = points.data_ptr<float>();
+    const int channels = static_cast<int>(descriptors.size(1));
+    const float* descriptor = descriptors.data_ptr<float>();
+    features.descriptors.create(static_cast<int>(order.size()), channels, CV_32F);
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const int k = order[i];
+      features.keypoints.emplace_back(uv[2 * k], uv[2 * k + 1]);
+      features.scores.push_back(score[k]);
+      std::copy_n(descriptor + static_cast<std::size_t>(k) * channels, channels,
+                  features.descriptors.ptr<float>(static_cast<int>(i)));
+    }
+    return features;
+  }
+
+  std::string name() const override { return "learned"; }
+
+ private:
+  LearnedExtractorConfig config_;
+  mutable learned::UNet network_;  // forward() is not const in LibTorch
+};
+
+}  // namespace
+
+std::unique_ptr<FeatureExtractor> MakeLearnedExtractor(const LearnedExtractorConfig& config) {
+  return std::make_unique<LearnedExtractor>(config);
+}
+
+}  // namespace vtrb::localization

@@ -1,0 +1,29 @@
+#pragma once
+// The learned feature extractor (no LibTorch in this header: the network sits behind a pimpl).
+
+#include <filesystem>
+#include <memory>
+
+#include "localization/features/features.h"
+
+namespace vtrb::localization {
+
+/// Settings of the learned extractor.
+struct LearnedExtractorConfig {
+  /// Model file written by `vtrbench train` (empty: the shipped model, DefaultLearnedModel()).
+  std::filesystem::path model;
+  int max_features = 1000;  ///< the best-scored keypoints kept, >= 1
+  int threads = 0;          ///< LibTorch CPU threads (0: its default)
+};
+
+/// The shipped model: $VTRB_LEARNED_MODEL when set, else the one in the source tree.
+std::filesystem::path DefaultLearnedModel();
+
+/// Keypoints, scores and descriptors from the U-Net: one keypoint per 16x16 window (768 at
+/// 512x384), its score, and its 31 m-channel descriptor sampled from the encoder at the keypoint
+/// only. Descriptors are normalised (zero mean, unit deviation) and divided by sqrt(C), so the L2
+/// distance of two is sqrt(2 - 2 ZNCC). Throws vtrb::InputError naming the model file when it
+/// cannot be loaded, and when an image's sides are not multiples of 16.
+std::unique_ptr<FeatureExtractor> MakeLearnedExtractor(const LearnedExtractorConfig& config);
+
+}  // namespace vtrb::localization

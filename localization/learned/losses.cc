@@ -1,0 +1,235 @@
+#include "localization/learned/losses.h"
+
+#include "robot/check.h"
+
+namespace vtrb::localization::learned {
+
+SoftMatches SoftMatch(const torch::Tensor& source_descriptors, const torch::Tensor& target_dense,
+                      double temperature) {
+  const int64_t batch = target_dense.size(0);
+  const int64_t channels = target_dense.size(1);
+  const int64_t height = target_dense.size(2);
+  const int64_t width = target_dense.size(3);
+  VTRB_CHECK(source_descriptors.size(1) == channels);
+
+  // ZNCC of every source descriptor with every target pixel's, [B, N, H W], without normalising
+  // the dense map: a normalised source descriptor s sums to zero, so s . (t - mean(t)) = s . t
+  // and ZNCC = s . t / (C std(t)). Only the per-pixel deviation of the target is needed.
+  const torch::Tensor target_flat = target_dense.reshape({batch, channels, height * width});
+  const torch::Tensor mean = target_flat.mean(1, /*keepdim=*/true);
+  const torch::Tensor mean_square = (target_flat * target_flat).mean(1, /*keepdim=*/true);
+  const torch::Tensor deviation = (mean_square - mean * mean).clamp_min(0.0).add(1e-8).sqrt();
+  const torch::Tensor logits = torch::bmm(source_descriptors.transpose(1, 2), target_flat) /
+                               (deviation * (static_cast<double>(channels) * temperature));
+  const torch::Tensor weights = torch::softmax(logits, -1);
+
+  // The match: softmax-weighted mean of the target's pixel coordinates.
+  const auto options = target_dense.options();
+  const torch::Tensor u = torch::arange(width, options).repeat({height});
+  const torch::Tensor v = torch::arange(height, options).repeat_interleave(width);
+  const torch::Tensor coordinates = torch::stack({u, v}, -1);  // [H W, 2]
+  SoftMatches matches;
+  matches.points = torch::matmul(weights, coordinates);
+
+  // The ZNCC with the target descriptor at the matched point.
+  const torch::Tensor matched = NormaliseDescriptors(SampleAt(
+      target_dense, matches.points, static_cast<int>(width), static_cast<int>(height)));
+  matches.zncc = (matched * source_descriptors).sum(1) / static_cast<double>(channels);
+  return matches;
+}
+
+std::pair<torch::Tensor, torch::Tensor> PointsFromDisparity(const torch::Tensor& disparity,
+                                                            const StereoIntrinsics& intrinsics) {
+  const int64_t height = disparity.size(2);
+  const int64_t width = disparity.size(3);
+  const auto options = disparity.options();
+  const torch::Tensor u = torch::arange(width, options).view({1, 1, 1, width});
+  const torch::Tensor v = torch::arange(height, options).view({1, 1, height, 1});
+
+  // Inverse stereo model where the disparity is positive; depth range check.
+  const torch::Tensor positive = disparity > 0;
+  const torch::Tensor safe = torch::where(positive, disparity, torch::ones_like(disparity));
+  const torch::Tensor scale = intrinsics.baseline_m / safe;
+  const torch::Tensor z = scale * intrinsics.fu;
+  const torch::Tensor x = scale * (u - intrinsics.cu);
+  const torch::Tensor y = scale * (intrinsics.fu / intrinsics.fv) * (v - intrinsics.cv);
+  const torch::Tensor valid =
+      (positive & (z >= intrinsics.min_depth_m) & (z <= intrinsics.max_depth_m)).to(options.dtype());
+  return {torch::cat({x, y, z}, 1) * valid, valid};
+}
+
+torch::Tensor WeightedSvdPose(const torch::Tensor& source, const torch::Tensor& target,
+                              const torch::Tensor& weights) {
+  // Weighted centroids and the centred points.
+  const torch::Tensor w = weights.unsqueeze(-1);  // [B, N, 1]
+  const torch::Tensor w_sum = w.sum(1, /*keepdim=*/true).clamp_min(1e-12);
+  const torch::Tensor c_source = (w * source).sum(1, true) / w_sum;  // [B, 1, 3]
+  const torch::Tensor c_target = (w * target).sum(1, true) / w_sum;
+  const torch::Tensor q_source = source - c_source;
+  const torch::Tensor q_target = target - c_target;
+
+  // H = sum w q_t q_s^T and its SVD; the determinant fix keeps R a proper rotation.
+  const torch::Tensor H = torch::bmm((w * q_target).transpose(1, 2), q_source);  // [B, 3, 3]
+  const auto [U, S, Vh] = torch::linalg::svd(H, /*full_matrices=*/false, c10::nullopt);
+  const torch::Tensor det = torch::linalg::det(torch::bmm(U, Vh)).detach();
+  torch::Tensor D = torch::ones({H.size(0), 3}, H.options());
+  D = torch::cat({D.narrow(1, 0, 2), det.unsqueeze(1)}, 1);
+  const torch::Tensor R = torch::bmm(U * D.unsqueeze(1), Vh);
+  const torch::Tensor t = c_target.transpose(1, 2) - torch::bmm(R, c_source.transpose(1, 2));
+
+  // Assemble [R t; 0 1].
+  const torch::Tensor top = torch::cat({R, t}, 2);  // [B, 3, 4]
+  torch::Tensor bottom = torch::zeros({H.size(0), 1, 4}, H.options());
+  bottom.select(2, 3).fill_(1.0);
+  return torch::cat({top, bottom}, 1);
+}
+
+namespace {
+
+/// [B, 3] -> [B, 3, 3] skew-symmetric matrices.
+torch::Tensor Hat(const torch::Tensor& w) {
+  const torch::Tensor zero = torch::zeros_like(w.select(1, 0));
+  const torch::Tensor wx = w.select(1, 0), wy = w.select(1, 1), wz = w.select(1, 2);
+  return torch::stack({torch::stack({zero, -wz, wy}, 1), torch::stack({wz, zero, -wx}, 1),
+                       torch::stack({-wy, wx, zero}, 1)},
+                      1);
+}
+
+}  // namespace
+
+torch::Tensor Se3Log(const torch::Tensor& T) {
+  const torch::Tensor R = T.narrow(1, 0, 3).narrow(2, 0, 3);
+  const torch::Tensor t = T.narrow(1, 0, 3).select(2, 3);  // [B, 3]
+
+  // Rotation angle from the trace and the skew part (sin(theta) times the axis).
+  const torch::Tensor vee = 0.5 * torch::stack({R.select(1, 2).select(1, 1) - R.select(1, 1).select(1, 2),
+                                                R.select(1, 0).select(1, 2) - R.select(1, 2).select(1, 0),
+                                                R.select(1, 1).select(1, 0) - R.select(1, 0).select(1, 1)},
+                                               1);
+  const torch::Tensor cos = 0.5 * (R.diagonal(0, 1, 2).sum(1) - 1.0);
+  const torch::Tensor sin = (vee.pow(2).sum(1) + 1e-20).sqrt();
+  const torch::Tensor theta = torch::atan2(sin, cos);
+
+  // phi = theta / sin(theta) vee, with the series 1 + theta^2 / 6 near zero.
+  const torch::Tensor small = theta < 1e-3;
+  const torch::Tensor safe_sin = torch::where(small, torch::ones_like(sin), sin);
+  const torch::Tensor factor = torch::where(small, 1.0 + theta.pow(2) / 6.0, theta / safe_sin);
+  const torch::Tensor phi = vee * factor.unsqueeze(1);
+
+  // rho = J^-1 t, J^-1 = I - phi^/2 + c phi^2 with c = (1 - theta sin / (2 (1 - cos))) / theta^2
+  // (1/12 + theta^2/720 near zero).
+  const torch::Tensor safe_theta = torch::where(small, torch::ones_like(theta), theta);
+  const torch::Tensor safe_one_minus_cos = torch::where(small, torch::ones_like(cos), 1.0 - cos);
+  const torch::Tensor c =
+      torch::where(small, 1.0 / 12.0 + theta.pow(2) / 720.0,
+                   (1.0 - safe_theta * sin / (2.0 * safe_one_minus_cos)) / safe_theta.pow(2));
+  const torch::Tensor Phi = Hat(phi);
+  const torch::Tensor eye = torch::eye(3, T.options()).expand_as(Phi);
+  const torch::Tensor J_inv = eye - 0.5 * Phi + c.view({-1, 1, 1}) * torch::bmm(Phi, Phi);
+  const torch::Tensor rho = torch::bmm(J_inv, t.unsqueeze(2)).squeeze(2);
+  return torch::cat({rho, phi}, 1);
+}
+
+namespace {
+
+/// Applies [4, 4] or [B, 4, 4] transforms to points [B, N, 3].
+torch::Tensor Transform(const torch::Tensor& T, const torch::Tensor& points) {
+  const torch::Tensor R = T.narrow(-2, 0, 3).narrow(-1, 0, 3);
+  const torch::Tensor t = T.narrow(-2, 0, 3).select(-1, 3);
+  return torch::matmul(points, R.transpose(-1, -2)) + t.unsqueeze(-2);
+}
+
+/// Inverse of rigid transforms [..., 4, 4].
+torch::Tensor InverseRigid(const torch::Tensor& T) {
+  const torch::Tensor R_t = T.narrow(-2, 0, 3).narrow(-1, 0, 3).transpose(-1, -2);
+  const torch::Tensor t = T.narrow(-2, 0, 3).narrow(-1, 3, 1);
+  torch::Tensor inverse = T.clone();
+  inverse.narrow(-2, 0, 3).narrow(-1, 0, 3).copy_(R_t);
+  inverse.narrow(-2, 0, 3).narrow(-1, 3, 1).copy_(-torch::matmul(R_t, t));
+  return inverse;
+}
+
+}  // namespace
+
+LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& config,
+                   bool pose_loss) {
+  const int64_t batch_size = batch.source_images.size(0);
+  const int height = static_cast<int>(batch.source_images.size(2));
+  const int width = static_cast<int>(batch.source_images.size(3));
+
+  // The network on both images of every pair at once.
+  const NetworkOutput out =
+      network->forward(torch::cat({batch.source_images, batch.target_images}, 0));
+  auto source_half = [&](const torch::Tensor& x) { return x.narrow(0, 0, batch_size); };
+  auto target_half = [&](const torch::Tensor& x) { return x.narrow(0, batch_size, batch_size); };
+  std::vector<torch::Tensor> source_encoder, target_encoder;
+  for (const torch::Tensor& map : out.encoder) {
+    source_encoder.push_back(source_half(map));
+    target_encoder.push_back(target_half(map));
+  }
+
+  // Source keypoints with their descriptors and scores; soft matches in the target.
+  const torch::Tensor keypoints = WindowKeypoints(source_half(out.keypoint_logits));
+  const torch::Tensor descriptors = DescriptorsAt(source_encoder, keypoints, width, height);
+  const torch::Tensor source_scores =
+      SampleAt(source_half(out.scores), keypoints, width, height).squeeze(1);
+  const SoftMatches matches =
+      SoftMatch(descriptors, DenseDescriptors(target_encoder, width, height), config.temperature);
+  const torch::Tensor target_scores =
+      SampleAt(target_half(out.scores), matches.points, width, height).squeeze(1);
+  const torch::Tensor weights = 0.5 * (matches.zncc + 1.0) * source_scores * target_scores;
+
+  // 3D points at the keypoints and matches (camera frame), valid where all four neighbours are.
+  const torch::Tensor source_camera =
+      SampleAt(batch.source_points, keypoints, width, height).transpose(1, 2);
+  const torch::Tensor target_camera =
+      SampleAt(batch.target_points, matches.points, width, height).transpose(1, 2);
+  const torch::Tensor valid =
+      (SampleAt(batch.source_valid, keypoints, width, height).squeeze(1) > 0.999) &
+      (SampleAt(batch.target_valid, matches.points, width, height).squeeze(1) > 0.999);
+  const torch::Tensor source_vehicle = Transform(batch.T_vehicle_camera, source_camera);
+  const torch::Tensor target_vehicle = Transform(batch.T_vehicle_camera, target_camera);
+
+  // Ground-truth outlier removal on the planar error.
+  const torch::Tensor predicted = Transform(batch.T_target_source, source_vehicle);
+  const torch::Tensor error_xy = (predicted - target_vehicle).narrow(2, 0, 2);
+  const torch::Tensor error2 = error_xy.pow(2).sum(2);
+  const torch::Tensor inlier =
+      (valid & (error2.detach() < config.outlier_tolerance_m * config.outlier_tolerance_m))
+          .to(weights.dtype());
+  const torch::Tensor inlier_count = inlier.sum(1);
+
+  // Keypoint loss: mean squared planar error over the inliers of each pair.
+  LossTerms terms;
+  terms.inliers = inlier_count.detach();
+  terms.keypoint = config.keypoint_weight *
+                   ((inlier * error2).sum(1) / inlier_count.clamp_min(1.0)).mean();
+
+  // Pose from the weighted SVD in the camera frame, mapped to the vehicle frame, for the pairs
+  // with enough inliers only (the SVD's gradient is undefined for degenerate point sets).
+  terms.pose_valid = inlier_count.detach() >= config.min_pose_inliers;
+  terms.T_estimate = torch::eye(4, weights.options()).repeat({batch_size, 1, 1});
+  terms.pose = torch::zeros({}, weights.options());
+  const torch::Tensor index = terms.pose_valid.nonzero().squeeze(1);
+  if (index.numel() > 0) {
+    auto pick = [&](const torch::Tensor& x) { return x.index_select(0, index); };
+    const torch::Tensor T_target_source_camera = WeightedSvdPose(
+        pick(source_camera), pick(target_camera), pick(weights) * pick(inlier));
+    const torch::Tensor T_estimate = torch::matmul(
+        batch.T_vehicle_camera,
+        torch::matmul(T_target_source_camera, InverseRigid(batch.T_vehicle_camera)));
+    terms.T_estimate.index_copy_(0, index, T_estimate.detach());
+
+    // Pose loss on x, y and yaw of log(T_estimate T_gt^-1).
+    const torch::Tensor xi =
+        Se3Log(torch::matmul(T_estimate, InverseRigid(pick(batch.T_target_source))));
+    const torch::Tensor per_pair = config.pose_weight_x * xi.select(1, 0).pow(2) +
+                                   config.pose_weight_y * xi.select(1, 1).pow(2) +
+                                   config.pose_weight_yaw * xi.select(1, 5).pow(2);
+    if (pose_loss) terms.pose = per_pair.mean();
+  }
+  terms.total = terms.keypoint + terms.pose;
+  return terms;
+}
+
+}  // namespace vtrb::localization::learned

@@ -1,0 +1,80 @@
+#pragma once
+// The differentiable training pipeline of the learned features: dense ZNCC softmax matching, 3D
+// points from disparity, the weighted SVD pose and the losses. Includes torch/torch.h: include it
+// only from the learned-feature sources and their tests.
+
+#include <torch/torch.h>
+
+#include "localization/learned/network.h"
+#include "localization/learned/trainer.h"
+
+namespace vtrb::localization::learned {
+
+/// Matches found by the soft matcher for each source keypoint.
+struct SoftMatches {
+  torch::Tensor points;  ///< [B, N, 2] target pixel coordinates: softmax-weighted mean over pixels
+  torch::Tensor zncc;    ///< [B, N] ZNCC of the source descriptor and the target's at the match
+};
+
+/// Dense soft matching: for each source descriptor ([B, C, N], normalised), the softmax over its
+/// ZNCC with every target pixel's descriptor ([B, C, H, W], DenseDescriptors: normalised or not,
+/// the ZNCC normalises) at `temperature`; the match is the softmax-weighted mean of the target
+/// pixel coordinates.
+SoftMatches SoftMatch(const torch::Tensor& source_descriptors, const torch::Tensor& target_dense,
+                      double temperature);
+
+/// A stereo camera's intrinsics for the inverse stereo model.
+struct StereoIntrinsics {
+  double fu = 0.0, fv = 0.0, cu = 0.0, cv = 0.0;  ///< pixels
+  double baseline_m = 0.0;
+  double min_depth_m = 0.1;
+  double max_depth_m = 400.0;
+};
+
+/// Dense 3D points of a disparity map ([B, 1, H, W], pixels, <= 0 invalid) in the left camera
+/// frame (x right, y down, z forward; metres): p = b / d [u - cu, (fu / fv)(v - cv), fu].
+/// Returns {points [B, 3, H, W], valid [B, 1, H, W] as 0 / 1} (invalid points are 0).
+std::pair<torch::Tensor, torch::Tensor> PointsFromDisparity(const torch::Tensor& disparity,
+                                                            const StereoIntrinsics& intrinsics);
+
+/// Weighted rigid alignment by SVD, batched and differentiable: the T_target_source ([B, 4, 4])
+/// that minimises sum_i w_i |target_i - T source_i|^2 for points [B, N, 3] and weights [B, N].
+/// Weighted centroids, H = sum w (target - c_t)(source - c_s)^T, R = U diag(1, 1, det(U V^T)) V^T.
+torch::Tensor WeightedSvdPose(const torch::Tensor& source, const torch::Tensor& target,
+                              const torch::Tensor& weights);
+
+/// The SE(3) logarithm of [B, 4, 4] transforms: [B, 6] = (rho, phi), translation part first.
+/// Differentiable, with series expansions near the identity.
+torch::Tensor Se3Log(const torch::Tensor& T);
+
+/// A training batch: image pairs cropped alike, their 3D points and ground-truth relative poses.
+struct PairBatch {
+  torch::Tensor source_images, target_images;  ///< [B, 3, h, w] RGB in [0, 1]
+  torch::Tensor source_points, target_points;  ///< [B, 3, h, w] left-camera frame, metres
+  torch::Tensor source_valid, target_valid;    ///< [B, 1, h, w], 0 / 1
+  torch::Tensor T_target_source;               ///< [B, 4, 4] ground truth, vehicle frames
+  torch::Tensor T_vehicle_camera;              ///< [4, 4] the left camera's mount
+};
+
+/// The losses of a batch and what they were computed from.
+struct LossTerms {
+  torch::Tensor total;       ///< scalar: keypoint term + pose term (when on)
+  torch::Tensor keypoint;    ///< scalar, weighted
+  torch::Tensor pose;        ///< scalar, weighted (0 when off)
+  /// [B, 4, 4] T_target_source from the weighted SVD, vehicle frames, detached (the identity for
+  /// pairs without enough inliers).
+  torch::Tensor T_estimate;
+  torch::Tensor pose_valid;  ///< [B] bool: pairs with enough inliers for a pose
+  torch::Tensor inliers;     ///< [B] number of ground-truth inliers per pair
+};
+
+/// The full differentiable pipeline on one batch: network on both images, keypoints, descriptors
+/// and scores of the source, soft matches in the target, 3D points, ground-truth outlier removal
+/// (planar error above the tolerance), weighted SVD pose in the camera frame mapped to the vehicle
+/// frame, the keypoint loss (squared vehicle-frame x, y error of the ground-truth-transformed
+/// source points against the matched target points) and the pose loss xi^T W xi on x, y and yaw,
+/// xi = log(T_estimate T_gt^-1).
+LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& config,
+                   bool pose_loss);
+
+}  // namespace vtrb::localization::learned

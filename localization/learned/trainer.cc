@@ -1,0 +1,471 @@
+#include "localization/learned/trainer.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <sstream>
+
+#include "localization/learned/dataset.h"
+#include "localization/learned/losses.h"
+#include "localization/learned/model_file.h"
+#include "localization/learned/network.h"
+#include "robot/atomic_file.h"
+#include "robot/input_error.h"
+
+namespace vtrb::localization::learned {
+
+void Validate(const TrainerConfig& config) {
+  auto require = [](bool ok, const std::string& field, const std::string& allowed) {
+    if (!ok) throw InputError("train: field '" + field + "' must be " + allowed);
+  };
+  require(config.width >= 1 && config.width <= 64, "width", "in [1, 64]");
+  require(config.crop_width >= 32 && config.crop_width % kWindow == 0, "crop_width",
+          "a multiple of 16, >= 32");
+  require(config.crop_height >= 32 && config.crop_height % kWindow == 0, "crop_height",
+          "a multiple of 16, >= 32");
+  require(config.batch_size >= 1, "batch_size", ">= 1");
+  require(config.learning_rate > 0.0 && config.learning_rate < 1.0, "learning_rate", "in (0, 1)");
+  require(config.gradient_clip_norm > 0.0, "gradient_clip_norm", "> 0");
+  require(config.max_epochs >= 1, "max_epochs", ">= 1");
+  require(config.pairs_per_epoch >= 0, "pairs_per_epoch", ">= 0");
+  require(config.validation_pairs >= 0, "validation_pairs", ">= 0");
+  require(config.patience_epochs >= 1, "patience_epochs", ">= 1");
+  require(config.pose_loss_from_epoch >= 1, "pose_loss_from_epoch", ">= 1");
+  require(config.time_limit_min >= 0.0, "time_limit_min", ">= 0");
+  require(config.device == "auto" || config.device == "cpu" || config.device == "cuda", "device",
+          "auto, cpu or cuda");
+  require(config.threads >= 0, "threads", ">= 0");
+  require(config.loss.temperature > 0.0, "loss.temperature", "> 0");
+  require(config.loss.keypoint_weight >= 0.0, "loss.keypoint_weight", ">= 0");
+  require(config.loss.pose_weight_x >= 0.0 && config.loss.pose_weight_y >= 0.0 &&
+              config.loss.pose_weight_yaw >= 0.0,
+          "loss.pose_weight_*", ">= 0");
+  require(config.loss.outlier_tolerance_m > 0.0, "loss.outlier_tolerance_m", "> 0");
+  require(config.loss.min_pose_inliers >= 3, "loss.min_pose_inliers", ">= 3");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Where a crop sits in the full image, pixels.
+struct Crop {
+  int x = 0;
+  int y = 0;
+};
+
+/// Loads pairs from the dataset into batches of crops on a device.
+class PairLoader {
+ public:
+  PairLoader(const Dataset& dataset, const TrainerConfig& config, torch::Device device)
+      : dataset_(dataset),
+        config_(config),
+        device_(device),
+        intrinsics_{.fu = dataset.fu,
+                    .fv = dataset.fv,
+                    .cu = dataset.cu,
+                    .cv = dataset.cv,
+                    .baseline_m = dataset.baseline_m} {
+    if (config.crop_width > dataset.width || config.crop_height > dataset.height) {
+      throw InputError("train: crop " + std::to_string(config.crop_width) + "x" +
+                       std::to_string(config.crop_height) + " is larger than the dataset's " +
+                       std::to_string(dataset.width) + "x" + std::to_string(dataset.height) +
+                       " images");
+    }
+    const Eigen::Matrix4f T = dataset.T_vehicle_left.matrix().cast<float>();
+    T_vehicle_camera_ = torch::from_blob(const_cast<float*>(T.data()), {4, 4}, torch::kFloat32)
+                            .t()  // Eigen is column-major
+                            .contiguous()
+                            .to(device);
+  }
+
+  /// A batch of `pairs`, each cropped at its window.
+  PairBatch Load(const std::vector<DatasetPair>& pairs, const std::vector<Crop>& crops) const {
+    std::vector<torch::Tensor> source_images, target_images, source_points, target_points,
+        source_valid, target_valid, poses;
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      LoadFrame(pairs[i].source, crops[i], source_images, source_points, source_valid);
+      LoadFrame(pairs[i].target, crops[i], target_images, target_points, target_valid);
+      const Eigen::Matrix4f T = pairs[i].T_target_source.matrix().cast<float>();
+      poses.push_back(
+          torch::from_blob(const_cast<float*>(T.data()), {4, 4}, torch::kFloat32).t().clone());
+    }
+    PairBatch batch;
+    batch.source_images = torch::stack(source_images).to(device_);
+    batch.target_images = torch::stack(target_images).to(device_);
+    batch.source_points = torch::stack(source_points).to(device_);
+    batch.target_points = torch::stack(target_points).to(device_);
+    batch.source_valid = torch::stack(source_valid).to(device_);
+    batch.target_valid = torch::stack(target_valid).to(device_);
+    batch.T_target_source = torch::stack(poses).to(device_);
+    batch.T_vehicle_camera = T_vehicle_camera_;
+    return batch;
+  }
+
+ private:
+  /// The image, 3D points and validity of one frame, cropped.
+  void LoadFrame(int frame, const Crop& crop, std::vector<torch::Tensor>& images,
+                 std::vector<torch::Tensor>& points, std::vector<torch::Tensor>& valid) const {
+    const std::filesystem::path left_path = dataset_.LeftImage(frame);
+    const std::filesystem::path disparity_path = dataset_.DisparityImage(frame);
+    cv::Mat bgr = cv::imread(left_path.string(), cv::IMREAD_COLOR);
+    cv::Mat disparity = cv::imread(disparity_path.string(), cv::IMREAD_UNCHANGED);
+    if (bgr.empty() || bgr.cols != dataset_.width || bgr.rows != dataset_.height) {
+      throw InputError(left_path.string() + ": missing, unreadable or not " +
+                       std::to_string(dataset_.width) + "x" + std::to_string(dataset_.height));
+    }
+    if (disparity.empty() || disparity.type() != CV_16UC1 || disparity.size() != bgr.size()) {
+      throw InputError(disparity_path.string() + ": missing or not a 16-bit one-channel image " +
+                       "of the left image's size");
+    }
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    const cv::Rect window(crop.x, crop.y, config_.crop_width, config_.crop_height);
+    const cv::Mat rgb_crop = rgb(window).clone();
+    images.push_back(ImageTensor(rgb_crop.data, rgb_crop.cols, rgb_crop.rows)[0].clone());
+
+    // Disparity in pixels, then the 3D points of the whole image, then the crop.
+    cv::Mat disparity_px;
+    disparity.convertTo(disparity_px, CV_32F, 1.0 / dataset_.disparity_scale);
+    const torch::Tensor d =
+        torch::from_blob(disparity_px.data, {1, 1, disparity_px.rows, disparity_px.cols},
+                         torch::kFloat32);
+    const auto [xyz, ok] = PointsFromDisparity(d, intrinsics_);
+    points.push_back(xyz[0]
+                         .narrow(1, crop.y, config_.crop_height)
+                         .narrow(2, crop.x, config_.crop_width)
+                         .clone());
+    valid.push_back(ok[0]
+                        .narrow(1, crop.y, config_.crop_height)
+                        .narrow(2, crop.x, config_.crop_width)
+                        .clone());
+  }
+
+  const Dataset& dataset_;
+  const TrainerConfig& config_;
+  torch::Device device_;
+  StereoIntrinsics intrinsics_;
+  torch::Tensor T_vehicle_camera_;
+};
+
+/// Median of a list (0 when empty).
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const auto middle = values.begin() + values.size() / 2;
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+/// history.csv: one line per epoch.
+std::string HistoryCsv(const std::vector<EpochRecord>& history) {
+  std::ostringstream csv;
+  csv << "epoch,train_loss,validation_loss,validation_translation_m,validation_yaw_deg,"
+         "validation_inliers,seconds\n";
+  for (const EpochRecord& r : history) {
+    csv << r.epoch << "," << r.train_loss << "," << r.validation_loss << ","
+        << r.validation_translation_m << "," << r.validation_yaw_deg << ","
+        << r.validation_inliers << "," << r.seconds << "\n";
+  }
+  return csv.str();
+}
+
+/// The loss curves (training and validation loss per epoch, log scale) as a PNG.
+std::vector<unsigned char> LossCurvePng(const std::vector<EpochRecord>& history) {
+  const int width = 720, height = 420, left = 70, right = 20, top = 30, bottom = 50;
+  cv::Mat plot(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  double low = INFINITY, high = -INFINITY;
+  for (const EpochRecord& r : history) {
+    for (double value : {r.train_loss, r.validation_loss}) {
+      if (value > 0.0 && std::isfinite(value)) {
+        low = std::min(low, value);
+        high = std::max(high, value);
+      }
+    }
+  }
+  if (!(low < high)) {
+    low = low > 0.0 && std::isfinite(low) ? low / 2.0 : 0.1;
+    high = low * 4.0;
+  }
+  const double log_low = std::floor(std::log10(low)), log_high = std::ceil(std::log10(high));
+  const int epochs = std::max(2, static_cast<int>(history.size()));
+  auto to_pixel = [&](double epoch, double value) {
+    const double x = left + (epoch - 1) / (epochs - 1) * (width - left - right);
+    const double fraction = (std::log10(value) - log_low) / std::max(1e-9, log_high - log_low);
+    return cv::Point(static_cast<int>(x), static_cast<int>(height - bottom -
+                                                          fraction * (height - top - bottom)));
+  };
+
+  // Axes, decades and labels.
+  const cv::Scalar grey(200, 200, 200), black(0, 0, 0);
+  for (double decade = log_low; decade <= log_high; decade += 1.0) {
+    const cv::Point y = to_pixel(1, std::pow(10.0, decade));
+    cv::line(plot, {left, y.y}, {width - right, y.y}, grey, 1);
+    std::ostringstream label;
+    label << "1e" << static_cast<int>(decade);
+    cv::putText(plot, label.str(), {5, y.y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1);
+  }
+  cv::rectangle(plot, {left, top}, {width - right, height - bottom}, black, 1);
+  cv::putText(plot, "epoch (1 to " + std::to_string(epochs) + ")", {width / 2 - 50, height - 15},
+              cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1);
+
+  // The two curves and the legend.
+  const cv::Scalar train_colour(200, 90, 30), validation_colour(30, 60, 220);
+  for (int curve = 0; curve < 2; ++curve) {
+    std::vector<cv::Point> points;
+    for (const EpochRecord& r : history) {
+      const double value = curve == 0 ? r.train_loss : r.validation_loss;
+      if (value > 0.0 && std::isfinite(value)) points.push_back(to_pixel(r.epoch, value));
+    }
+    const cv::Scalar colour = curve == 0 ? train_colour : validation_colour;
+    cv::polylines(plot, points, false, colour, 2, cv::LINE_AA);
+    cv::putText(plot, curve == 0 ? "training loss" : "validation loss",
+                {width - 190, top + 20 + 20 * curve}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1);
+  }
+  std::vector<unsigned char> png;
+  cv::imencode(".png", plot, png);
+  return png;
+}
+
+/// Saves an archive to `path` through a temporary name.
+void SaveArchiveAtomically(torch::serialize::OutputArchive& archive,
+                           const std::filesystem::path& path) {
+  const std::filesystem::path temporary =
+      path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  archive.save_to(temporary.string());
+  std::filesystem::rename(temporary, path);
+}
+
+/// The settings a checkpoint must share with the run that resumes it.
+torch::Tensor CheckpointTag(const TrainerConfig& config) {
+  return torch::tensor({int64_t{config.width}, int64_t{config.crop_width},
+                        int64_t{config.crop_height}, static_cast<int64_t>(config.seed)});
+}
+
+torch::Tensor HistoryTensor(const std::vector<EpochRecord>& history) {
+  torch::Tensor t = torch::zeros({static_cast<int64_t>(history.size()), 7}, torch::kFloat64);
+  for (std::size_t i = 0; i < history.size(); ++i) {
+    const EpochRecord& r = history[i];
+    const double row[7] = {double(r.epoch), r.train_loss, r.validation_loss,
+                           r.validation_translation_m, r.validation_yaw_deg,
+                           r.validation_inliers, r.seconds};
+    for (int j = 0; j < 7; ++j) t[i][j] = row[j];
+  }
+  return t;
+}
+
+std::vector<EpochRecord> HistoryFromTensor(const torch::Tensor& t) {
+  std::vector<EpochRecord> history;
+  for (int64_t i = 0; i < t.size(0); ++i) {
+    EpochRecord r;
+    r.epoch = static_cast<int>(t[i][0].item<double>());
+    r.train_loss = t[i][1].item<double>();
+    r.validation_loss = t[i][2].item<double>();
+    r.validation_translation_m = t[i][3].item<double>();
+    r.validation_yaw_deg = t[i][4].item<double>();
+    r.validation_inliers = t[i][5].item<double>();
+    r.seconds = t[i][6].item<double>();
+    history.push_back(r);
+  }
+  return history;
+}
+
+}  // namespace
+
+TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data,
+                  const std::filesystem::path& out,
+                  const std::function<void(double, const std::string&)>& progress) {
+  Validate(config);
+  const Dataset dataset = LoadDataset(data);
+  std::filesystem::create_directories(out);
+  const auto start = Clock::now();
+
+  // Device, threads, the network and the optimiser.
+  const bool cuda = config.device == "cuda" || (config.device == "auto" && torch::cuda::is_available());
+  if (config.device == "cuda" && !torch::cuda::is_available()) {
+    throw InputError("train: field 'device' is cuda, but LibTorch sees no CUDA device");
+  }
+  const torch::Device device(cuda ? torch::kCUDA : torch::kCPU);
+  if (config.threads > 0) torch::set_num_threads(config.threads);
+  torch::manual_seed(config.seed);
+  UNet network(config.width);
+  network->to(device);
+  torch::optim::Adam optimiser(network->parameters(),
+                               torch::optim::AdamOptions(config.learning_rate));
+
+  // Resume from the checkpoint when there is one.
+  TrainResult result;
+  result.device = cuda ? "cuda" : "cpu";
+  result.model = out / "model.pt";
+  std::vector<EpochRecord> history;
+  double best = INFINITY;
+  int best_epoch = 0;
+  const std::filesystem::path checkpoint_path = out / "checkpoint.pt";
+  if (std::filesystem::exists(checkpoint_path)) {
+    torch::serialize::InputArchive archive;
+    try {
+      archive.load_from(checkpoint_path.string(), device);
+    } catch (const c10::Error&) {
+      throw InputError(checkpoint_path.string() + ": not a LibTorch archive (corrupt)");
+    }
+    torch::Tensor tag, history_tensor, best_tensor;
+    if (!archive.try_read("tag", tag, true) || !archive.try_read("history", history_tensor, true) ||
+        !archive.try_read("best", best_tensor, true)) {
+      throw InputError(checkpoint_path.string() + ": not a vtrbench training checkpoint");
+    }
+    if (!torch::equal(tag.cpu(), CheckpointTag(config))) {
+      throw InputError(checkpoint_path.string() +
+                       ": written with another width, crop or seed; use a new --out");
+    }
+    torch::serialize::InputArchive model_archive, optimiser_archive;
+    archive.read("model", model_archive);
+    archive.read("optimiser", optimiser_archive);
+    ReadTensors(network, model_archive, checkpoint_path);
+    optimiser.load(optimiser_archive);
+    history = HistoryFromTensor(history_tensor.cpu());
+    best = best_tensor[0].item<double>();
+    best_epoch = static_cast<int>(best_tensor[1].item<double>());
+    result.resumed = true;
+  }
+
+  // The validation pairs and their crops are fixed: a seeded subset, centred crops.
+  PairLoader loader(dataset, config, device);
+  std::vector<DatasetPair> validation = dataset.validation;
+  std::shuffle(validation.begin(), validation.end(), std::mt19937_64(config.seed));
+  if (config.validation_pairs > 0 && static_cast<int>(validation.size()) > config.validation_pairs) {
+    validation.resize(config.validation_pairs);
+  }
+  const Crop centre{(dataset.width - config.crop_width) / 2,
+                    (dataset.height - config.crop_height) / 2};
+
+  const int first_epoch = static_cast<int>(history.size()) + 1;
+  for (int epoch = first_epoch; epoch <= config.max_epochs; ++epoch) {
+    const auto epoch_start = Clock::now();
+    const bool pose_loss = epoch >= config.pose_loss_from_epoch;
+
+    // This epoch's pairs and crops, from a generator seeded by the seed and the epoch, so that a
+    // resumed run draws what an uninterrupted one would.
+    std::mt19937_64 rng(config.seed * 1000003ULL + static_cast<std::uint64_t>(epoch));
+    std::vector<DatasetPair> pairs = dataset.train;
+    std::shuffle(pairs.begin(), pairs.end(), rng);
+    if (config.pairs_per_epoch > 0 && static_cast<int>(pairs.size()) > config.pairs_per_epoch) {
+      pairs.resize(config.pairs_per_epoch);
+    }
+    std::uniform_int_distribution<int> crop_x(0, dataset.width - config.crop_width);
+    std::uniform_int_distribution<int> crop_y(0, dataset.height - config.crop_height);
+
+    // Training steps.
+    network->train();
+    double loss_sum = 0.0;
+    int steps = 0;
+    const int batches = (static_cast<int>(pairs.size()) + config.batch_size - 1) / config.batch_size;
+    for (int b = 0; b < batches; ++b) {
+      std::vector<DatasetPair> batch_pairs;
+      std::vector<Crop> crops;
+      for (int i = b * config.batch_size;
+           i < std::min<int>(pairs.size(), (b + 1) * config.batch_size); ++i) {
+        batch_pairs.push_back(pairs[i]);
+        crops.push_back({crop_x(rng), crop_y(rng)});
+      }
+      const LossTerms terms =
+          PairLoss(network, loader.Load(batch_pairs, crops), config.loss, pose_loss);
+      const double loss = terms.total.item<double>();
+      optimiser.zero_grad();
+      if (std::isfinite(loss)) {
+        terms.total.backward();
+        const double norm =
+            torch::nn::utils::clip_grad_norm_(network->parameters(), config.gradient_clip_norm);
+        if (std::isfinite(norm)) {
+          optimiser.step();
+          loss_sum += loss;
+          ++steps;
+        }
+      }
+      if (progress) {
+        std::ostringstream status;
+        status.precision(4);
+        status << "epoch " << epoch << "/" << config.max_epochs << " loss " << loss;
+        progress((epoch - 1 + (b + 1.0) / batches) / config.max_epochs, status.str());
+      }
+    }
+
+    // Validation: the same losses with the pose term on, in evaluation mode.
+    network->eval();
+    EpochRecord record;
+    record.epoch = epoch;
+    record.train_loss = steps > 0 ? loss_sum / steps : NAN;
+    {
+      torch::NoGradGuard no_grad;
+      double validation_sum = 0.0;
+      int validation_batches = 0;
+      std::vector<double> translation, yaw, inliers;
+      for (std::size_t i = 0; i < validation.size(); i += config.batch_size) {
+        const std::vector<DatasetPair> batch_pairs(
+            validation.begin() + i,
+            validation.begin() + std::min(validation.size(), i + config.batch_size));
+        const PairBatch batch =
+            loader.Load(batch_pairs, std::vector<Crop>(batch_pairs.size(), centre));
+        const LossTerms terms = PairLoss(network, batch, config.loss, /*pose_loss=*/true);
+        const double loss = terms.total.item<double>();
+        if (std::isfinite(loss)) {
+          validation_sum += loss;
+          ++validation_batches;
+        }
+        const torch::Tensor error = torch::matmul(terms.T_estimate, batch.T_target_source.inverse()).cpu();
+        for (int64_t k = 0; k < error.size(0); ++k) {
+          translation.push_back(error[k].narrow(0, 0, 3).select(1, 3).norm().item<double>());
+          yaw.push_back(std::abs(std::atan2(error[k][1][0].item<double>(),
+                                            error[k][0][0].item<double>())) *
+                        180.0 / M_PI);
+          inliers.push_back(terms.inliers[k].item<double>());
+        }
+      }
+      record.validation_loss = validation_batches > 0 ? validation_sum / validation_batches : NAN;
+      record.validation_translation_m = Median(translation);
+      record.validation_yaw_deg = Median(yaw);
+      record.validation_inliers = Median(inliers);
+    }
+    record.seconds = std::chrono::duration<double>(Clock::now() - epoch_start).count();
+    history.push_back(record);
+
+    // The best model, the history, the plot, then the checkpoint (last: it marks the epoch done).
+    if (record.validation_loss < best) {
+      best = record.validation_loss;
+      best_epoch = epoch;
+      SaveModel(network, out / "model.pt");
+    }
+    WriteFileAtomically(out / "history.csv", HistoryCsv(history));
+    const std::vector<unsigned char> png = LossCurvePng(history);
+    WriteFileAtomically(out / "loss_curve.png",
+                        std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    torch::serialize::OutputArchive archive, model_archive, optimiser_archive;
+    WriteTensors(network, model_archive, /*half=*/false);
+    optimiser.save(optimiser_archive);
+    archive.write("tag", CheckpointTag(config), true);
+    archive.write("history", HistoryTensor(history), true);
+    archive.write("best", torch::tensor({best, double(best_epoch)}, torch::kFloat64), true);
+    archive.write("model", model_archive);
+    archive.write("optimiser", optimiser_archive);
+    SaveArchiveAtomically(archive, checkpoint_path);
+
+    // Early stopping and the time limit.
+    if (epoch - best_epoch >= config.patience_epochs) {
+      result.stopped_early = true;
+      break;
+    }
+    const double minutes = std::chrono::duration<double>(Clock::now() - start).count() / 60.0;
+    if (config.time_limit_min > 0.0 && minutes >= config.time_limit_min) break;
+  }
+
+  result.epochs_run = static_cast<int>(history.size());
+  result.best_epoch = best_epoch;
+  result.best_validation_loss = best;
+  return result;
+}
+
+}  // namespace vtrb::localization::learned

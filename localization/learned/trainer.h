@@ -1,0 +1,77 @@
+#pragma once
+// Training of the learned features on a vtrbench dataset (`vtrbench dataset`). No LibTorch in this
+// header: the trainer's tensors live in trainer.cc.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+namespace vtrb::localization::learned {
+
+/// Weights and tolerances of the training losses.
+struct LossConfig {
+  double temperature = 0.01;         ///< of the ZNCC softmax matcher
+  double keypoint_weight = 2.5;      ///< weight of the keypoint loss
+  double pose_weight_x = 1.0;        ///< weights of xi's x, y and yaw in the pose loss
+  double pose_weight_y = 50.0;
+  double pose_weight_yaw = 10.0;
+  double outlier_tolerance_m = 3.0;  ///< ground-truth planar error beyond which a match is dropped
+  int min_pose_inliers = 6;          ///< pairs with fewer inliers get no pose loss
+};
+
+/// Settings of a training run.
+struct TrainerConfig {
+  int width = 16;           ///< U-Net width m (descriptors of 31 m channels)
+  int crop_width = 256;     ///< training crops, pixels (multiples of 16; the same window in both
+  int crop_height = 192;    ///< images of a pair, at the images' own scale)
+  int batch_size = 3;       ///< pairs per step
+  double learning_rate = 1e-4;  ///< Adam
+  double gradient_clip_norm = 2.0;
+  int max_epochs = 100;
+  int pairs_per_epoch = 0;     ///< training pairs drawn per epoch (0: all, in a seeded order)
+  int validation_pairs = 0;    ///< validation pairs used (0: all)
+  int patience_epochs = 50;    ///< stop after this many epochs without a better validation loss
+  int pose_loss_from_epoch = 4;  ///< the pose loss is on from this epoch (1-based)
+  double time_limit_min = 0.0;   ///< stop after the epoch that passes this (0: no limit)
+  std::uint64_t seed = 1;        ///< crops and pair order
+  std::string device = "auto";   ///< "auto" (CUDA when LibTorch has it), "cpu" or "cuda"
+  int threads = 0;               ///< CPU threads (0: LibTorch's default)
+  LossConfig loss;
+};
+
+/// Checks the ranges; throws vtrb::InputError naming the field.
+void Validate(const TrainerConfig& config);
+
+/// One epoch's figures.
+struct EpochRecord {
+  int epoch = 0;
+  double train_loss = 0.0;
+  double validation_loss = 0.0;
+  double validation_translation_m = 0.0;  ///< median |t| of T_estimate T_gt^-1 over validation
+  double validation_yaw_deg = 0.0;        ///< median |yaw| of the same
+  double validation_inliers = 0.0;        ///< median ground-truth inliers per pair
+  double seconds = 0.0;                   ///< wall time of the epoch
+};
+
+/// What a training run did.
+struct TrainResult {
+  int epochs_run = 0;  ///< epochs completed, including those of earlier runs resumed
+  int best_epoch = 0;
+  double best_validation_loss = 0.0;
+  bool resumed = false;        ///< continued from out/checkpoint.pt
+  bool stopped_early = false;  ///< patience ran out
+  std::string device;          ///< "cpu" or "cuda"
+  std::filesystem::path model;  ///< out/model.pt, the best model
+};
+
+/// Trains on the dataset in `data` and writes into `out`: checkpoint.pt after every epoch
+/// (model, optimiser, history; resumed from when present), model.pt (the best by validation loss,
+/// in the format of LoadModel), history.csv and loss_curve.png. Every file is written atomically.
+/// `progress` gets the fraction done and a status line. Throws vtrb::InputError on a bad dataset
+/// or a checkpoint of another configuration.
+TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data,
+                  const std::filesystem::path& out,
+                  const std::function<void(double, const std::string&)>& progress = {});
+
+}  // namespace vtrb::localization::learned

@@ -1,0 +1,153 @@
+#include "localization/learned/losses.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+namespace vtrb::localization::learned {
+namespace {
+
+torch::Tensor ToTensor(const Eigen::Matrix4d& T) {
+  torch::Tensor t = torch::zeros({4, 4}, torch::kFloat64);
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) t[r][c] = T(r, c);
+  }
+  return t;
+}
+
+Eigen::Matrix4d KnownPose() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.8, -0.4, 0.15);
+  return T.matrix();
+}
+
+TEST(SoftMatch, FindsAKnownShiftToSubPixel) {
+  // A random descriptor map; the source descriptors are read at pixels 3 columns left and 2 rows
+  // above where the target has them, so each match should land 3 right and 2 down.
+  torch::manual_seed(7);
+  const torch::Tensor target = NormaliseDescriptors(torch::randn({1, 64, 24, 32}));
+  const torch::Tensor source_points = torch::tensor({{{5.0f, 4.0f}, {20.0f, 10.0f}, {12.0f, 17.0f}}});
+  const torch::Tensor shifted = source_points + torch::tensor({3.0f, 2.0f});
+  const torch::Tensor source = SampleAt(target, shifted, 32, 24);
+  const SoftMatches matches = SoftMatch(source, target, 0.01);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(matches.points[0][i][0].item<float>(), shifted[0][i][0].item<float>(), 0.05);
+    EXPECT_NEAR(matches.points[0][i][1].item<float>(), shifted[0][i][1].item<float>(), 0.05);
+    EXPECT_NEAR(matches.zncc[0][i].item<float>(), 1.0, 1e-3);
+  }
+}
+
+TEST(PointsFromDisparity, InverseStereoModelAndValidity) {
+  const StereoIntrinsics intrinsics{.fu = 400, .fv = 400, .cu = 1.5, .cv = 0.5, .baseline_m = 0.2};
+  torch::Tensor disparity = torch::full({1, 1, 2, 4}, 8.0);
+  disparity[0][0][1][3] = 0.0;      // invalid
+  disparity[0][0][0][0] = 1e-4;     // beyond 400 m
+  const auto [points, valid] = PointsFromDisparity(disparity, intrinsics);
+  // Pixel (u 2, v 1): z = 0.2 * 400 / 8 = 10, x = 0.2 / 8 * 0.5, y = 0.2 / 8 * 0.5.
+  EXPECT_NEAR(points[0][2][1][2].item<float>(), 10.0, 1e-5);
+  EXPECT_NEAR(points[0][0][1][2].item<float>(), 0.0125, 1e-6);
+  EXPECT_NEAR(points[0][1][1][2].item<float>(), 0.0125, 1e-6);
+  EXPECT_EQ(valid[0][0][1][2].item<float>(), 1.0f);
+  EXPECT_EQ(valid[0][0][1][3].item<float>(), 0.0f);
+  EXPECT_EQ(valid[0][0][0][0].item<float>(), 0.0f);
+}
+
+TEST(WeightedSvdPose, RecoversAKnownPoseAndIgnoresZeroWeights) {
+  torch::manual_seed(1);
+  const torch::Tensor source = torch::randn({1, 20, 3}, torch::kFloat64) * 5.0;
+  const torch::Tensor T = ToTensor(KnownPose());
+  torch::Tensor target =
+      torch::matmul(source, T.narrow(0, 0, 3).narrow(1, 0, 3).t()) + T.narrow(0, 0, 3).select(1, 3);
+  torch::Tensor weights = torch::rand({1, 20}, torch::kFloat64) + 0.1;
+  // Two gross outliers with zero weight.
+  target[0][3] += 10.0;
+  target[0][11] -= 7.0;
+  weights[0][3] = 0.0;
+  weights[0][11] = 0.0;
+  const torch::Tensor estimate = WeightedSvdPose(source, target, weights);
+  EXPECT_LT((estimate[0] - T).abs().max().item<double>(), 1e-9);
+}
+
+TEST(WeightedSvdPose, GradientsMatchNumericJacobians) {
+  // f(source, target, weights) = sum(C .* T_estimate) for a fixed random C; analytic gradients
+  // by autograd against central differences, in double precision.
+  torch::manual_seed(2);
+  const torch::Tensor C = torch::randn({1, 4, 4}, torch::kFloat64);
+  const torch::Tensor source0 = torch::randn({1, 8, 3}, torch::kFloat64) * 3.0;
+  const torch::Tensor T = ToTensor(KnownPose());
+  const torch::Tensor target0 =
+      torch::matmul(source0, T.narrow(0, 0, 3).narrow(1, 0, 3).t()) + T.narrow(0, 0, 3).select(1, 3) +
+      0.05 * torch::randn({1, 8, 3}, torch::kFloat64);
+  const torch::Tensor weights0 = torch::rand({1, 8}, torch::kFloat64) + 0.2;
+  auto f = [&](const torch::Tensor& s, const torch::Tensor& t, const torch::Tensor& w) {
+    return (C * WeightedSvdPose(s, t, w)).sum();
+  };
+  std::vector<torch::Tensor> inputs = {source0.clone().requires_grad_(true),
+                                       target0.clone().requires_grad_(true),
+                                       weights0.clone().requires_grad_(true)};
+  const std::vector<torch::Tensor> analytic =
+      torch::autograd::grad({f(inputs[0], inputs[1], inputs[2])}, inputs);
+  const double h = 1e-6;
+  for (int which = 0; which < 3; ++which) {
+    const torch::Tensor flat = inputs[which].detach().reshape(-1);
+    for (int64_t k = 0; k < flat.numel(); ++k) {
+      std::vector<torch::Tensor> plus = {source0.clone(), target0.clone(), weights0.clone()};
+      std::vector<torch::Tensor> minus = {source0.clone(), target0.clone(), weights0.clone()};
+      plus[which].view(-1)[k] += h;
+      minus[which].view(-1)[k] -= h;
+      const double numeric = (f(plus[0], plus[1], plus[2]) - f(minus[0], minus[1], minus[2])).item<double>() / (2 * h);
+      EXPECT_NEAR(analytic[which].reshape(-1)[k].item<double>(), numeric, 1e-5)
+          << "input " << which << " element " << k;
+    }
+  }
+}
+
+TEST(Se3Log, MatchesTheClosedFormAndIsZeroAtIdentity) {
+  // A pure rotation about z by 0.7 rad with translation along x: phi = (0, 0, 0.7), and
+  // rho = J^-1 t, checked through exp: t = J rho with J of a rotation about z.
+  const double angle = 0.7;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(1.2, 0.0, 0.3);
+  const torch::Tensor xi = Se3Log(ToTensor(T.matrix()).unsqueeze(0))[0];
+  EXPECT_NEAR(xi[5].item<double>(), angle, 1e-9);
+  EXPECT_NEAR(xi[3].item<double>(), 0.0, 1e-9);
+  // J for a rotation about z: [[s/a, -(1-c)/a, 0], [(1-c)/a, s/a, 0], [0, 0, 1]].
+  Eigen::Matrix3d J;
+  const double s = std::sin(angle), c = std::cos(angle);
+  J << s / angle, -(1 - c) / angle, 0, (1 - c) / angle, s / angle, 0, 0, 0, 1;
+  const Eigen::Vector3d rho(xi[0].item<double>(), xi[1].item<double>(), xi[2].item<double>());
+  EXPECT_LT((J * rho - T.translation()).norm(), 1e-9);
+
+  const torch::Tensor zero = Se3Log(torch::eye(4, torch::kFloat64).unsqueeze(0));
+  EXPECT_LT(zero.abs().max().item<double>(), 1e-12);
+}
+
+TEST(Se3Log, GradientsAreFiniteAndMatchNumericNearIdentity) {
+  // Near the identity (the series branch) and away from it (the closed form).
+  for (const double angle : {1e-5, 0.4}) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d(0.2, 0.3, 1.0).normalized()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(0.3, -0.2, 0.1);
+    const torch::Tensor T0 = ToTensor(T.matrix()).unsqueeze(0);
+    const torch::Tensor weights = torch::tensor({1.0, 2.0, 3.0, 4.0, 5.0, 6.0}, torch::kFloat64);
+    auto f = [&](const torch::Tensor& x) { return (Se3Log(x)[0] * weights).sum(); };
+    torch::Tensor input = T0.clone().requires_grad_(true);
+    const torch::Tensor analytic = torch::autograd::grad({f(input)}, {input})[0];
+    EXPECT_TRUE(torch::isfinite(analytic).all().item<bool>());
+    const double h = 1e-7;
+    for (int k = 0; k < 12; ++k) {
+      torch::Tensor plus = T0.clone(), minus = T0.clone();
+      plus.view(-1)[k] += h;
+      minus.view(-1)[k] -= h;
+      const double numeric = (f(plus) - f(minus)).item<double>() / (2 * h);
+      EXPECT_NEAR(analytic.view(-1)[k].item<double>(), numeric, 1e-4) << "angle " << angle << " element " << k;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vtrb::localization::learned

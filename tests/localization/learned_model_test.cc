@@ -1,0 +1,127 @@
+#include "localization/learned/model_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "localization/features/extractor_factory.h"
+#include "localization/learned/learned_extractor.h"
+#include "robot/input_error.h"
+
+namespace vtrb::localization::learned {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ErrorOf(const fs::path& path) {
+  try {
+    LoadModel(path);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+/// A network with non-trivial batch-norm statistics, as after training.
+UNet TrainedLookingNetwork(int width) {
+  torch::manual_seed(11);
+  UNet network(width);
+  network->train();
+  torch::NoGradGuard no_grad;
+  for (int i = 0; i < 3; ++i) network->forward(torch::rand({2, 3, 32, 32}));
+  network->eval();
+  return network;
+}
+
+TEST(ModelFile, SaveThenLoadGivesTheSameOutputs) {
+  const fs::path path = fs::temp_directory_path() / "vtrb_model_roundtrip.pt";
+  UNet network = TrainedLookingNetwork(4);
+  // Stored as float16: compare against the network rounded the same way.
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : network->parameters()) p.copy_(p.to(torch::kHalf).to(torch::kFloat32));
+    for (auto& b : network->buffers()) {
+      if (b.is_floating_point()) b.copy_(b.to(torch::kHalf).to(torch::kFloat32));
+    }
+  }
+  SaveModel(network, path);
+  UNet loaded = LoadModel(path);
+  EXPECT_EQ(loaded->width(), 4);
+  torch::NoGradGuard no_grad;
+  const torch::Tensor image = torch::rand({1, 3, 64, 80});
+  const NetworkOutput a = network->forward(image);
+  const NetworkOutput b = loaded->forward(image);
+  EXPECT_TRUE(torch::equal(a.keypoint_logits, b.keypoint_logits));
+  EXPECT_TRUE(torch::equal(a.scores, b.scores));
+  EXPECT_TRUE(torch::equal(a.encoder[2], b.encoder[2]));
+}
+
+TEST(ModelFile, CorruptTruncatedOrForeignFilesGiveAnErrorNamingThem) {
+  const fs::path good = fs::temp_directory_path() / "vtrb_model_good.pt";
+  UNet network(2);
+  SaveModel(network, good);
+
+  EXPECT_NE(ErrorOf("/nonexistent/model.pt").find("/nonexistent/model.pt"), std::string::npos);
+
+  const fs::path text = fs::temp_directory_path() / "vtrb_model_text.pt";
+  std::ofstream(text) << "not a model";
+  EXPECT_NE(ErrorOf(text).find(text.string()), std::string::npos);
+
+  // The first half of a good file.
+  const fs::path truncated = fs::temp_directory_path() / "vtrb_model_truncated.pt";
+  {
+    std::ifstream in(good, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  EXPECT_NE(ErrorOf(truncated).find(truncated.string()), std::string::npos);
+
+  // A LibTorch archive that is not a vtrbench model.
+  const fs::path foreign = fs::temp_directory_path() / "vtrb_model_foreign.pt";
+  {
+    torch::serialize::OutputArchive archive;
+    archive.write("weights", torch::ones({3}), true);
+    archive.save_to(foreign.string());
+  }
+  const std::string foreign_error = ErrorOf(foreign);
+  EXPECT_NE(foreign_error.find(foreign.string()), std::string::npos);
+  EXPECT_NE(foreign_error.find("not a vtrbench model"), std::string::npos);
+}
+
+TEST(LearnedExtractor, OneKeypointPerWindowWithNormalisedDescriptors) {
+  const fs::path path = fs::temp_directory_path() / "vtrb_model_extractor.pt";
+  UNet network = TrainedLookingNetwork(4);
+  SaveModel(network, path);
+  const auto extractor = MakeFeatureExtractor({.kind = "learned", .learned_model = path});
+  EXPECT_EQ(extractor->name(), "learned");
+  robot::RgbImage image(128, 96);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = (i * 37) % 251;
+  const Features features = extractor->Extract(image);
+  ASSERT_EQ(features.size(), 8u * 6u);
+  EXPECT_EQ(features.descriptors.cols, 124);
+  EXPECT_EQ(features.descriptors.type(), CV_32F);
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    // Inside its own window.
+    const int window_u = static_cast<int>(i % 8) * 16, window_v = static_cast<int>(i / 8) * 16;
+    EXPECT_GE(features.keypoints[i].x(), window_u - 0.5f);
+    EXPECT_LE(features.keypoints[i].x(), window_u + 15.5f);
+    EXPECT_GE(features.keypoints[i].y(), window_v - 0.5f);
+    EXPECT_LE(features.keypoints[i].y(), window_v + 15.5f);
+    EXPECT_NEAR(cv::norm(features.descriptors.row(static_cast<int>(i))), 1.0, 1e-3);
+  }
+  // Fewer features asked for: the best-scored ones.
+  const auto few = MakeFeatureExtractor({.kind = "learned", .max_features = 10, .learned_model = path});
+  const Features best = few->Extract(image);
+  ASSERT_EQ(best.size(), 10u);
+  float lowest_kept = 1.0f;
+  for (float s : best.scores) lowest_kept = std::min(lowest_kept, s);
+  int above = 0;
+  for (float s : features.scores) above += s > lowest_kept;
+  EXPECT_LE(above, 9);
+
+  robot::RgbImage odd(100, 96);
+  EXPECT_THROW(extractor->Extract(odd), InputError);
+}
+
+}  // namespace
+}  // namespace vtrb::localization::learned

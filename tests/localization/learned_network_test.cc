@@ -1,0 +1,85 @@
+#include "localization/learned/network.h"
+
+#include <gtest/gtest.h>
+
+namespace vtrb::localization::learned {
+namespace {
+
+namespace F = torch::nn::functional;
+
+TEST(WindowKeypoints, PeakedWindowGivesThePeakPixel) {
+  // A 32x48 logit map: 2 x 3 windows, each with one dominant pixel at a known place.
+  torch::Tensor logits = torch::zeros({1, 1, 32, 48});
+  const int peaks[6][2] = {{3, 5}, {20, 0}, {47, 15}, {5, 20}, {30, 31}, {40, 22}};  // u, v
+  for (const auto& peak : peaks) logits[0][0][peak[1]][peak[0]] = 50.0;
+  const torch::Tensor keypoints = WindowKeypoints(logits);
+  ASSERT_EQ(keypoints.sizes(), (std::vector<int64_t>{1, 6, 2}));
+  // Windows are row-major: (0,0) (0,1) (0,2) (1,0) (1,1) (1,2).
+  const int order[6][2] = {{3, 5}, {20, 0}, {47, 15}, {5, 20}, {30, 31}, {40, 22}};
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(keypoints[0][i][0].item<float>(), order[i][0], 1e-3) << "window " << i;
+    EXPECT_NEAR(keypoints[0][i][1].item<float>(), order[i][1], 1e-3) << "window " << i;
+  }
+}
+
+TEST(WindowKeypoints, FlatWindowGivesItsCentreAndTwoPeaksTheirMidpoint) {
+  torch::Tensor logits = torch::zeros({1, 1, 16, 32});
+  // Window 1 (u from 16): two equal peaks at (18, 2) and (24, 10).
+  logits[0][0][2][18] = 40.0;
+  logits[0][0][10][24] = 40.0;
+  const torch::Tensor keypoints = WindowKeypoints(logits);
+  EXPECT_NEAR(keypoints[0][0][0].item<float>(), 7.5, 1e-4);
+  EXPECT_NEAR(keypoints[0][0][1].item<float>(), 7.5, 1e-4);
+  EXPECT_NEAR(keypoints[0][1][0].item<float>(), 21.0, 1e-3);
+  EXPECT_NEAR(keypoints[0][1][1].item<float>(), 6.0, 1e-3);
+}
+
+TEST(WindowKeypoints, IsDifferentiableInTheLogits) {
+  torch::Tensor logits = torch::randn({1, 1, 16, 16}, torch::requires_grad());
+  WindowKeypoints(logits).sum().backward();
+  EXPECT_GT(logits.grad().abs().sum().item<float>(), 0.0f);
+}
+
+TEST(SampleAt, EqualsResizingTheCoarseMapThenReadingThePixel) {
+  torch::manual_seed(3);
+  const torch::Tensor coarse = torch::randn({1, 4, 6, 8});
+  const torch::Tensor full = F::interpolate(
+      coarse, F::InterpolateFuncOptions().size(std::vector<int64_t>{48, 64}).mode(torch::kBilinear).align_corners(false));
+  const torch::Tensor points = torch::tensor({{{0.0f, 0.0f}, {13.0f, 29.0f}, {63.0f, 47.0f}, {30.0f, 5.0f}}});
+  const torch::Tensor sampled = SampleAt(coarse, points, 64, 48);
+  for (int i = 0; i < 4; ++i) {
+    const int u = static_cast<int>(points[0][i][0].item<float>());
+    const int v = static_cast<int>(points[0][i][1].item<float>());
+    for (int c = 0; c < 4; ++c) {
+      EXPECT_NEAR(sampled[0][c][i].item<float>(), full[0][c][v][u].item<float>(), 1e-5);
+    }
+  }
+}
+
+TEST(NormaliseDescriptors, ZeroMeanUnitDeviationSoSelfZnccIsOne) {
+  const torch::Tensor d = NormaliseDescriptors(torch::rand({2, 31, 5}) * 7.0 + 3.0);
+  EXPECT_LT(d.mean(1).abs().max().item<float>(), 1e-5);
+  const torch::Tensor self_zncc = (d * d).sum(1) / 31.0;
+  EXPECT_NEAR(self_zncc.min().item<float>(), 1.0, 1e-4);
+  EXPECT_NEAR(self_zncc.max().item<float>(), 1.0, 1e-4);
+}
+
+TEST(UNet, OutputShapesAndDescriptorLength) {
+  UNet network(4);
+  network->eval();
+  torch::NoGradGuard no_grad;
+  const NetworkOutput out = network->forward(torch::rand({2, 3, 64, 96}));
+  EXPECT_EQ(out.keypoint_logits.sizes(), (std::vector<int64_t>{2, 1, 64, 96}));
+  EXPECT_EQ(out.scores.sizes(), (std::vector<int64_t>{2, 1, 64, 96}));
+  EXPECT_GT(out.scores.min().item<float>(), 0.0f);
+  EXPECT_LT(out.scores.max().item<float>(), 1.0f);
+  ASSERT_EQ(out.encoder.size(), 5u);
+  EXPECT_EQ(out.encoder[4].sizes(), (std::vector<int64_t>{2, 64, 4, 6}));
+  const torch::Tensor keypoints = WindowKeypoints(out.keypoint_logits);
+  EXPECT_EQ(keypoints.size(1), 4 * 6);
+  EXPECT_EQ(DescriptorsAt(out.encoder, keypoints, 96, 64).size(1), network->descriptor_size());
+  EXPECT_EQ(network->descriptor_size(), 124);
+}
+
+}  // namespace
+}  // namespace vtrb::localization::learned

@@ -1,0 +1,167 @@
+#include "localization/learned/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "localization/learned/dataset.h"
+#include "robot/input_error.h"
+#include "robot/stereo_rig.h"
+
+namespace vtrb::localization::learned {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A tiny dataset in the `vtrbench dataset` format: textured frontal planes at a constant
+/// disparity; each target is its source shifted sideways by a few pixels, which is the camera
+/// moving along its x axis by shift * depth / f.
+fs::path WriteTinyDataset(const fs::path& dir, int pairs) {
+  fs::remove_all(dir);
+  fs::create_directories(dir / "frames");
+  const int width = 96, height = 64;
+  const double focal = 100.0, disparity = 10.0, baseline = 0.24;
+  const double depth = baseline * focal / disparity;  // 2.4 m
+  const robot::StereoRig rig({.width = width, .height = height, .focal_px = focal});
+  std::mt19937 rng(5);
+  std::ofstream train(dir / "pairs_train.csv"), validation(dir / "pairs_validation.csv");
+  train << "source,target,x,y,z,qw,qx,qy,qz\n";
+  validation << "source,target,x,y,z,qw,qx,qy,qz\n";
+  int frame = 0;
+  for (int p = 0; p < pairs; ++p) {
+    // A random blob texture wider than the image, cut at two offsets.
+    cv::Mat noise(height, width + 16, CV_8UC3);
+    cv::randu(noise, 0, 255);
+    cv::GaussianBlur(noise, noise, {0, 0}, 1.5);
+    cv::normalize(noise, noise, 0, 255, cv::NORM_MINMAX);
+    const int shift = 2 + static_cast<int>(rng() % 5);
+    const cv::Mat source = noise(cv::Rect(8, 0, width, height));
+    const cv::Mat target = noise(cv::Rect(8 - shift, 0, width, height));  // content moves right
+    const cv::Mat disparity_png(height, width, CV_16UC1, cv::Scalar(disparity * 16));
+    for (const cv::Mat& image : {source, target}) {
+      char name[64];
+      std::snprintf(name, sizeof(name), "%06d_left.png", frame);
+      cv::Mat bgr;
+      cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
+      cv::imwrite((dir / "frames" / name).string(), bgr);
+      std::snprintf(name, sizeof(name), "%06d_disparity.png", frame);
+      cv::imwrite((dir / "frames" / name).string(), disparity_png);
+      ++frame;
+    }
+    // Content moving right by `shift` px: the target camera sits shift * depth / f to the left,
+    // so source points are that much further right (+x) in the target camera.
+    Pose3 T_camera = Pose3::Identity();
+    T_camera.translation() = Eigen::Vector3d(shift * depth / focal, 0, 0);
+    const Pose3 T = rig.T_vehicle_left() * T_camera * rig.T_vehicle_left().inverse();
+    const Eigen::Quaterniond q(T.linear());
+    std::ofstream& out = p % 4 == 3 ? validation : train;
+    out << frame - 2 << "," << frame - 1 << "," << T.translation().x() << "," << T.translation().y()
+        << "," << T.translation().z() << "," << q.w() << "," << q.x() << "," << q.y() << ","
+        << q.z() << "\n";
+  }
+  const Eigen::Matrix4d M = rig.T_vehicle_left().matrix();
+  std::ofstream meta(dir / "dataset.json");
+  meta << "{\"format\": \"vtrbench-dataset\", \"version\": 1, \"width\": " << width
+       << ", \"height\": " << height << ", \"rig\": {\"fu\": " << focal << ", \"fv\": " << focal
+       << ", \"cu\": " << rig.cu() << ", \"cv\": " << rig.cv() << ", \"baseline_m\": " << baseline
+       << ", \"T_vehicle_left\": [";
+  for (int i = 0; i < 16; ++i) meta << (i ? "," : "") << M(i / 4, i % 4);
+  meta << "]}, \"disparity_scale\": 16, \"frames\": " << frame << "}";
+  return dir;
+}
+
+TrainerConfig TinyConfig() {
+  TrainerConfig config;
+  config.width = 4;
+  config.crop_width = 64;
+  config.crop_height = 48;
+  config.batch_size = 2;
+  config.learning_rate = 3e-3;
+  config.max_epochs = 6;
+  config.pose_loss_from_epoch = 3;
+  config.threads = 2;
+  config.device = "cpu";
+  return config;
+}
+
+TEST(LoadDataset, ReadsTheFormatAndRejectsAnIncompleteOne) {
+  const fs::path dir = WriteTinyDataset(fs::temp_directory_path() / "vtrb_learned_load", 8);
+  const Dataset dataset = LoadDataset(dir);
+  EXPECT_EQ(dataset.frames, 16);
+  EXPECT_EQ(dataset.train.size(), 6u);
+  EXPECT_EQ(dataset.validation.size(), 2u);
+  EXPECT_EQ(dataset.width, 96);
+  EXPECT_TRUE(fs::exists(dataset.LeftImage(15)));
+  fs::remove(dir / "dataset.json");
+  try {
+    LoadDataset(dir);
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("dataset.json"), std::string::npos);
+  }
+}
+
+TEST(Train, AFewEpochsLowerTheLossAndResumeContinues) {
+  const fs::path data = WriteTinyDataset(fs::temp_directory_path() / "vtrb_learned_data", 16);
+  const fs::path out = fs::temp_directory_path() / "vtrb_learned_train";
+  fs::remove_all(out);
+  TrainerConfig config = TinyConfig();
+  config.max_epochs = 2;  // keypoint loss only: epochs 1 and 2
+  const TrainResult first = Train(config, data, out);
+  EXPECT_EQ(first.epochs_run, 2);
+  EXPECT_FALSE(first.resumed);
+  EXPECT_TRUE(fs::exists(out / "model.pt"));
+  EXPECT_TRUE(fs::exists(out / "checkpoint.pt"));
+  EXPECT_TRUE(fs::exists(out / "loss_curve.png"));
+
+  // Resume to epoch 6 from the checkpoint; the history keeps the first two epochs.
+  config.max_epochs = 6;
+  const TrainResult second = Train(config, data, out);
+  EXPECT_TRUE(second.resumed);
+  EXPECT_EQ(second.epochs_run, 6);
+  std::ifstream history(out / "history.csv");
+  std::string line;
+  std::vector<std::vector<double>> rows;
+  std::getline(history, line);
+  while (std::getline(history, line)) {
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    std::vector<double> row(7);
+    for (double& value : row) fields >> value;
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 6u);
+  // Training loss falls over the keypoint-only epochs, and again over the epochs with the pose
+  // loss (epochs 3 to 6 share one loss definition).
+  EXPECT_LT(rows[1][1], rows[0][1]);
+  EXPECT_LT(rows[5][1], rows[2][1]);
+  // The validation pose error is below the pairs' motion (0.05 to 0.14 m) at the end.
+  EXPECT_LT(rows[5][3], 0.05);
+
+  // A checkpoint of another width is refused, naming the file.
+  config.width = 8;
+  try {
+    Train(config, data, out);
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("checkpoint.pt"), std::string::npos);
+  }
+}
+
+TEST(Validate, NamesTheField) {
+  TrainerConfig config = TinyConfig();
+  config.crop_width = 50;
+  try {
+    Validate(config);
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("crop_width"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace vtrb::localization::learned
