@@ -1,7 +1,9 @@
 # scenarios: jobs that wire the modules together, and the single CLI `vtrbench`.
 add_library(vtrb_scenarios
   bench.cc
+  capture.cc
   compare.cc
+  dataset.cc
   image_io.cc
   render_job.cc
   runner.cc

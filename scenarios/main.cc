@@ -17,6 +17,7 @@
 #include "robot/input_error.h"
 #include "scenarios/bench.h"
 #include "scenarios/compare.h"
+#include "scenarios/dataset.h"
 #include "scenarios/render_job.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
@@ -160,6 +161,14 @@ int Main(int argc, char** argv) {
   compare_cmd->add_option("comparison", compare_file, "Comparison YAML file")->required();
   compare_cmd->add_option("--out", compare_out, "Output directory")->required();
 
+  // dataset
+  std::string dataset_file;
+  std::string dataset_out;
+  CLI::App* dataset_cmd = app.add_subcommand(
+      "dataset", "Training pairs from the simulator across lighting, with ground-truth poses");
+  dataset_cmd->add_option("dataset", dataset_file, "Dataset YAML file")->required();
+  dataset_cmd->add_option("--out", dataset_out, "Output directory")->required();
+
   // world
   vtrb::scenarios::WorldRequest world;
   std::string world_out;
@@ -222,6 +231,18 @@ int Main(int argc, char** argv) {
     const auto result = vtrb::scenarios::RunComparison(comparison, compare_out, MakeProgress());
     std::cout << result.at("features").dump(1) << "\n"
               << "wrote " << (std::filesystem::path(compare_out) / "compare.json").string() << "\n";
+  } else if (dataset_cmd->parsed()) {
+    const auto dataset = vtrb::scenarios::LoadDataset(dataset_file);
+    const auto result = vtrb::scenarios::GenerateDataset(dataset, dataset_out, MakeProgress());
+    std::cout << nlohmann::json{{"frames", result.frames},
+                                {"train_pairs", result.train_pairs},
+                                {"validation_pairs", result.validation_pairs},
+                                {"wall_s", result.wall_s},
+                                {"mean_frame_ms", result.mean_frame_ms},
+                                {"bytes", result.bytes}}
+                     .dump()
+              << "\n"
+              << "wrote " << (std::filesystem::path(dataset_out) / "dataset.json").string() << "\n";
   } else if (world_cmd->parsed()) {
     world.out = world_out;
     if (world_seed >= 0) world.seed = static_cast<std::uint64_t>(world_seed);

@@ -19,6 +19,7 @@
 #include "localization/vo/visual_odometry.h"
 #include "robot/atomic_file.h"
 #include "robot/input_error.h"
+#include "scenarios/capture.h"
 #include "scenarios/image_io.h"
 #include "scenarios/render_job.h"
 #include "scenarios/teach_driver.h"
@@ -72,34 +73,6 @@ class FrontEnd {
   std::unique_ptr<localization::FeatureExtractor> localization_extractor_;
   localization::DisparityMap disparity_;
 };
-
-/// The scene lighting a scenario asks for.
-sim::SceneLighting MakeSceneLighting(const Scenario& scenario) {
-  sim::SceneLighting::Config config;
-  config.where = scenario.place;
-  config.headlights = sim::ParseHeadlightMode(scenario.headlights, "lighting.headlights");
-  config.fog_density_per_m = scenario.fog_density_per_m;
-  return sim::SceneLighting(config);
-}
-
-/// Camera effects for one run (teach or a repeat), seeded for it.
-sim::CameraEffects MakeCameraEffects(const Scenario& scenario, std::uint64_t run) {
-  sim::CameraEffects::Config config;
-  config.noise.seed = scenario.noise_seed + run;
-  config.flare.enabled = config.exposure.enabled = config.noise.enabled = scenario.camera_effects;
-  return sim::CameraEffects(config);
-}
-
-/// The camera's stereo pair at the world's state: rendered under the lighting of the local time
-/// `start` + simulated time, then through the camera effects.
-robot::StereoFrame Capture(const sim::World& world, sim::StereoRenderer& renderer,
-                           const sim::SceneLighting& lighting, const sim::LocalDateTime& start,
-                           sim::CameraEffects& effects) {
-  const sim::Lighting light = lighting.At(start, world.t_ns());
-  robot::StereoFrame frame = renderer.Render(world, light);
-  effects.Apply(sim::LocateSunInEyes(world, light), frame);
-  return frame;
-}
 
 /// One TUM trajectory line: t x y z qx qy qz qw.
 std::string TumLine(double t_s, const Pose3& T) {
@@ -162,15 +135,16 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   std::vector<Eigen::Vector2d> taught_gt;  // ground-truth teach path, world x, y
   Pose3 T_world_map = Pose3::Identity();
   int teach_keyframes = 0;
-  const sim::SceneLighting scene_lighting = MakeSceneLighting(scenario);
+  const sim::SceneLighting scene_lighting =
+      MakeSceneLighting(scenario.place, scenario.headlights, scenario.fog_density_per_m);
   const sim::LocalDateTime teach_start = sim::ParseLocalDateTime(scenario.teach_datetime);
-  sim::CameraEffects teach_camera = MakeCameraEffects(scenario, 0);
+  sim::CameraEffects teach_camera = MakeCameraEffects(scenario.noise_seed, scenario.camera_effects);
   const double teach_limit_s = 3.0 * route.Length() / scenario.teach_speed_mps + 30.0;
   while (!driver.finished() && world.t_ns() * 1e-9 < teach_limit_s) {
     const Pose3 T_world_vehicle = world.T_world_vehicle();
     const localization::VoUpdate vo = teach_vo.Track(
-        world.t_ns(),
-        front_end.Process(Capture(world, renderer, scene_lighting, teach_start, teach_camera)));
+        world.t_ns(), front_end.Process(Capture(world, renderer, scene_lighting, teach_start,
+                                                world.t_ns(), teach_camera)));
     if (vo.keyframe) {
       if (teach_keyframes == 0) T_world_map = T_world_vehicle;
       map.AddKeyframe(localization::PoseGraph::kTeachRun, vo.keyframe->t_ns, vo.keyframe->features,
@@ -213,7 +187,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     const std::filesystem::path dir = options.out / ("repeat_" + std::to_string(r));
     std::filesystem::create_directories(dir);
     const sim::LocalDateTime repeat_start = sim::ParseLocalDateTime(spec.datetime);
-    sim::CameraEffects camera = MakeCameraEffects(scenario, r + 1);
+    sim::CameraEffects camera =
+        MakeCameraEffects(scenario.noise_seed + r + 1, scenario.camera_effects);
 
     // Start at the route's start, offset sideways by a seeded amount.
     const double offset =
@@ -251,7 +226,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       const double t_s = world.t_ns() * 1e-9;
       const Pose3 T_world_true = world.T_world_vehicle();
       const robot::StereoFrame frame =
-          Capture(world, renderer, scene_lighting, repeat_start, camera);
+          Capture(world, renderer, scene_lighting, repeat_start, world.t_ns(), camera);
       localization::VoUpdate update = vo.Track(world.t_ns(), front_end.Process(frame));
       if (update.keyframe) {
         update.keyframe->features =

@@ -82,3 +82,6 @@ vtrb_add_test(scenarios_scenario_test scenarios/scenario_test.cc LIBS vtrbench::
 vtrb_add_test(scenarios_runner_slow_test scenarios/runner_slow_test.cc LIBS vtrbench::scenarios
   LABELS slow GL)
 vtrb_add_test(scenarios_compare_test scenarios/compare_test.cc LIBS vtrbench::scenarios GL)
+vtrb_add_test(scenarios_dataset_test scenarios/dataset_test.cc
+  LIBS vtrbench::scenarios vtrbench::localization opencv_imgcodecs GL)
+add_dependencies(scenarios_dataset_test vtrbench)

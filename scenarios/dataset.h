@@ -1,0 +1,123 @@
+#pragma once
+// `vtrbench dataset`: training data for learned features from the simulator.
+//
+// Each run is one world at one condition (local date-time, headlights, fog). A run walks the
+// world's route (or the part of it the config names) at vertex spacing; at each vertex the
+// vehicle is placed kinematically (World::PlaceVehicle, which lets it settle on the ground) at a
+// smooth, seeded lateral offset from the route and a small heading jitter, its ground-truth pose
+// is read, and the stereo pair is rendered under the run's lighting, whose clock advances with the
+// distance at `speed_mps` as a drive's would, then put through the camera effects (flare,
+// exposure, noise seeded per run); SGBM gives the disparity. Pairs join frames of different runs
+// of the same world within `max_vertex_offset` vertices, as VT&R's pose graph pairs did.
+//
+// On-disk format, version 1 (the trainer reads exactly this):
+//
+//   DIR/dataset.json   {"format": "vtrbench-dataset", "version": 1, "name": .., "width": 512,
+//                       "height": 384,
+//                       "rig": {"fu", "fv", "cu", "cv", "baseline_m",
+//                               "T_vehicle_left": [16 numbers, row-major 4x4]},
+//                       "disparity_scale": 16, "vertex_spacing_m": ..,
+//                       "frames": N, "train_pairs": n, "validation_pairs": m,
+//                       "runs": [{"run", "world", "datetime": "YYYY-MM-DDTHH:MM",
+//                                 "fog_density_per_m", "headlights", "sun_elevation_deg",
+//                                 "frames", "first_frame"}, ...],
+//                       "config": the dataset YAML file's text}
+//                      (fog, headlights and sun elevation as in effect at the run's start)
+//   DIR/frames.csv     frame,run,world,datetime,vertex,route_m,x,y,z,qw,qx,qy,qz
+//                      T_world_vehicle (ground truth) of frames 0..N-1; datetime is the frame's
+//                      local time "YYYY-MM-DDTHH:MM:SS"; route_m is the distance along the world's
+//                      whole route; vertex is the index along the run's route part (the same
+//                      index is the same place in every run of a world)
+//   DIR/frames/NNNNNN_left.png       8-bit RGB left image after the camera effects
+//   DIR/frames/NNNNNN_disparity.png  16-bit grey: round(disparity_px * 16), 0 = invalid (SGBM)
+//   DIR/pairs_train.csv, DIR/pairs_validation.csv
+//                      source,target,x,y,z,qw,qx,qy,qz = T_target_source, the pose of the source
+//                      vehicle frame in the target vehicle frame (p_target = T_target_source *
+//                      p_source; metres)
+//
+// Every file is written to a temporary name and renamed; dataset.json is written last, so its
+// presence means the dataset is complete. A run into an existing DIR first removes dataset.json,
+// then regenerates everything (no resume). Same config = byte-identical CSVs and PNGs.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/sun.h"
+
+namespace cv {
+class Mat;
+}
+
+namespace vtrb::scenarios {
+
+/// One lighting condition a dataset drives every world at.
+struct DatasetCondition {
+  std::string datetime;                     ///< local "YYYY-MM-DD HH:MM"
+  std::string headlights = "auto";          ///< auto (below -6 deg sun elevation), on or off
+  std::optional<double> fog_density_per_m;  ///< fixed fog; unset: the pre-dawn fog rule
+};
+
+/// A world of a dataset and the part of its route driven.
+struct DatasetWorld {
+  std::string world;            ///< shipped world name or world YAML file
+  double route_from_m = 0.0;    ///< metres along the world's route
+  double route_length_m = 0.0;  ///< 0: to the route's end
+};
+
+/// A dataset description, as read from YAML.
+struct Dataset {
+  std::string name;
+  sim::GeoLocation place{43.7822, -79.4661, -4.0};
+  std::vector<DatasetWorld> worlds;
+  std::vector<DatasetCondition> conditions;  ///< each world is driven once per condition
+  bool allow_test_worlds = false;            ///< the test worlds are refused unless true
+  double vertex_spacing_m = 0.5;
+  double speed_mps = 1.0;               ///< how fast the lighting clock runs along the route, m/s
+  double max_lateral_offset_m = 0.4;    ///< amplitude of the smooth lateral offset from the route
+  double max_heading_jitter_deg = 3.0;  ///< amplitude of the smooth heading jitter
+  double settle_s = 0.5;                ///< physics time the vehicle settles at each vertex
+  bool camera_effects = true;           ///< flare, auto-exposure and sensor noise
+  int train_pairs = 10000;
+  int validation_pairs = 2000;
+  int max_vertex_offset = 3;  ///< target vertex within +-this of the source's
+  /// Spatial split: route blocks of `validation_block_m`; every `validation_every`-th block (the
+  /// last of each group) is validation; frames within `validation_guard_m` of a border between
+  /// train and validation blocks are in no pair.
+  double validation_block_m = 20.0;
+  int validation_every = 5;
+  double validation_guard_m = 2.0;
+  std::uint64_t seed = 1;  ///< offsets, jitter, camera noise and pair sampling
+  std::string yaml_text;   ///< the file as read (echoed into dataset.json)
+};
+
+/// Reads a dataset file. Bad input throws vtrb::InputError with file:line:col and the field.
+Dataset LoadDataset(const std::filesystem::path& file);
+
+/// What a generation did.
+struct DatasetResult {
+  int frames = 0;
+  int train_pairs = 0;
+  int validation_pairs = 0;
+  double wall_s = 0.0;
+  double mean_frame_ms = 0.0;  ///< per frame: placement, render, effects, SGBM, PNG writing
+  std::uintmax_t bytes = 0;    ///< on disk under out/ when done
+};
+
+/// Generates the dataset into `out` (format above). `progress` (may be empty) gets the fraction
+/// done and a status line.
+DatasetResult GenerateDataset(const Dataset& dataset, const std::filesystem::path& out,
+                              const std::function<void(double, const std::string&)>& progress);
+
+/// Writes a disparity map (CV_32F, pixels, <= 0 invalid) as the dataset's 16-bit one-channel PNG
+/// of round(16 d), 0 where invalid; atomically. Throws std::runtime_error naming the path.
+void WriteDisparityPng(const std::filesystem::path& path, const cv::Mat& disparity);
+
+/// Reads a dataset disparity PNG back into CV_32F pixels (0 where invalid). Throws
+/// std::runtime_error naming the path when it is not a 16-bit one-channel PNG.
+cv::Mat ReadDisparityPng(const std::filesystem::path& path);
+
+}  // namespace vtrb::scenarios

@@ -1,0 +1,265 @@
+#include "scenarios/dataset.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "localization/stereo/stereo_matcher.h"
+#include "robot/input_error.h"
+#include "robot/pose.h"
+#include "robot/stereo_rig.h"
+
+namespace vtrb::scenarios {
+namespace {
+
+std::filesystem::path TestDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "vtrbench_tests" / ("dataset_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::filesystem::path TinyConfig() {
+  return std::filesystem::path(VTRB_TEST_DATA_DIR) / "dataset_tiny.yaml";
+}
+
+std::string ReadText(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// A CSV file as rows of fields (header dropped after checking it).
+std::vector<std::vector<std::string>> ReadCsv(const std::filesystem::path& file,
+                                              const std::string& header) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, header) << file;
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+/// The pose in fields [first, first + 7) of a row: x, y, z, qw, qx, qy, qz.
+Pose3 PoseAt(const std::vector<std::string>& row, std::size_t first) {
+  const auto v = [&](std::size_t i) { return std::stod(row.at(first + i)); };
+  Pose3 T = Pose3::Identity();
+  T.translation() = Eigen::Vector3d(v(0), v(1), v(2));
+  T.linear() = Eigen::Quaterniond(v(3), v(4), v(5), v(6)).normalized().toRotationMatrix();
+  return T;
+}
+
+/// The tiny dataset, generated once for the suite (it renders).
+class TinyDataset : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::filesystem::path(TestDir("tiny"));
+    result_ = new DatasetResult(GenerateDataset(LoadDataset(TinyConfig()), *dir_ / "out", {}));
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    delete result_;
+  }
+  static std::filesystem::path out() { return *dir_ / "out"; }
+  static std::filesystem::path* dir_;
+  static DatasetResult* result_;
+};
+std::filesystem::path* TinyDataset::dir_ = nullptr;
+DatasetResult* TinyDataset::result_ = nullptr;
+
+constexpr const char* kFramesHeader = "frame,run,world,datetime,vertex,route_m,x,y,z,qw,qx,qy,qz";
+constexpr const char* kPairsHeader = "source,target,x,y,z,qw,qx,qy,qz";
+
+TEST_F(TinyDataset, HasTheDocumentedFiles) {
+  // 5 vertices (4 m every 1 m) x 2 conditions.
+  EXPECT_EQ(result_->frames, 10);
+  std::ifstream in(out() / "dataset.json");
+  const nlohmann::json manifest = nlohmann::json::parse(in);
+  EXPECT_EQ(manifest.at("format"), "vtrbench-dataset");
+  EXPECT_EQ(manifest.at("version"), 1);
+  EXPECT_EQ(manifest.at("width"), 512);
+  EXPECT_EQ(manifest.at("height"), 384);
+  EXPECT_EQ(manifest.at("disparity_scale"), 16);
+  EXPECT_EQ(manifest.at("frames"), 10);
+  EXPECT_EQ(manifest.at("train_pairs"), 40);
+  EXPECT_EQ(manifest.at("validation_pairs"), 10);
+  EXPECT_EQ(manifest.at("rig").at("T_vehicle_left").size(), 16u);
+  EXPECT_NEAR(manifest.at("rig").at("fu").get<double>(), 388.4, 1e-9);
+  EXPECT_NEAR(manifest.at("rig").at("baseline_m").get<double>(), 0.24, 1e-9);
+  EXPECT_EQ(manifest.at("config").get<std::string>(), ReadText(TinyConfig()));
+  const nlohmann::json& runs = manifest.at("runs");
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].at("world"), "train_yard");
+  EXPECT_EQ(runs[0].at("datetime"), "2021-08-03T12:00");
+  EXPECT_EQ(runs[0].at("headlights"), false);
+  EXPECT_EQ(runs[1].at("datetime"), "2021-08-03T23:00");
+  EXPECT_EQ(runs[1].at("headlights"), true);
+  EXPECT_EQ(runs[1].at("frames"), 5);
+
+  const auto frames = ReadCsv(out() / "frames.csv", kFramesHeader);
+  ASSERT_EQ(frames.size(), 10u);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    EXPECT_EQ(frames[f].size(), 13u);
+    EXPECT_EQ(std::stoi(frames[f][0]), static_cast<int>(f));
+    char stem[32];
+    std::snprintf(stem, sizeof stem, "%06zu", f);
+    const cv::Mat left = cv::imread((out() / "frames" / (std::string(stem) + "_left.png")).string(),
+                                    cv::IMREAD_UNCHANGED);
+    EXPECT_EQ(left.type(), CV_8UC3);
+    EXPECT_EQ(left.cols, 512);
+    EXPECT_EQ(left.rows, 384);
+    const cv::Mat disparity =
+        ReadDisparityPng(out() / "frames" / (std::string(stem) + "_disparity.png"));
+    EXPECT_EQ(disparity.cols, 512);
+    EXPECT_GT(cv::countNonZero(disparity), 512 * 384 / 10) << "frame " << f;
+  }
+  // The vehicle is near the route: the frames of one vertex in both runs are close.
+  for (int v = 0; v < 5; ++v) {
+    EXPECT_LT((PoseAt(frames[v], 6).translation() - PoseAt(frames[5 + v], 6).translation()).norm(),
+              1.0);
+  }
+  EXPECT_EQ(frames[5][3], "2021-08-03T23:00:00");
+  EXPECT_EQ(frames[9][3], "2021-08-03T23:00:04");  // 4 m at 1 m/s
+  EXPECT_FALSE(std::filesystem::exists(out() / "worlds.tmp"));
+}
+
+TEST_F(TinyDataset, PairsAreCrossRunNearbyAndCarryTheRelativePose) {
+  const auto frames = ReadCsv(out() / "frames.csv", kFramesHeader);
+  std::map<std::string, std::set<int>> used;
+  for (const std::string split : {"train", "validation"}) {
+    const auto pairs = ReadCsv(out() / ("pairs_" + split + ".csv"), kPairsHeader);
+    EXPECT_EQ(pairs.size(), split == "train" ? 40u : 10u);
+    for (const auto& pair : pairs) {
+      const int source = std::stoi(pair.at(0));
+      const int target = std::stoi(pair.at(1));
+      const auto& s = frames.at(source);
+      const auto& t = frames.at(target);
+      EXPECT_NE(s[1], t[1]) << "same run";
+      EXPECT_EQ(s[2], t[2]) << "same world";
+      EXPECT_LE(std::abs(std::stoi(s[4]) - std::stoi(t[4])), 1);
+      // T_target_source = T_world_target^-1 T_world_source.
+      const Pose3 expected = PoseAt(t, 6).inverse() * PoseAt(s, 6);
+      const Pose3 stored = PoseAt(pair, 2);
+      EXPECT_LT((expected.translation() - stored.translation()).norm(), 1e-5);
+      EXPECT_LT((expected.linear() - stored.linear()).norm(), 1e-5);
+      used[split].insert(source);
+      used[split].insert(target);
+    }
+  }
+  // The spatial split: no frame is in both, and validation frames are those of the second block.
+  for (int f : used["validation"]) EXPECT_EQ(used["train"].count(f), 0u) << f;
+  for (int f : used["validation"]) EXPECT_GE(std::stoi(frames[f][4]), 3);
+  for (int f : used["train"]) EXPECT_LE(std::stoi(frames[f][4]), 2);
+}
+
+TEST_F(TinyDataset, SameConfigGivesTheSameBytesThroughTheCli) {
+  const auto again = *dir_ / "again";
+  const std::string command = std::string(VTRB_CLI_PATH) + " dataset " + TinyConfig().string() +
+                              " --out " + again.string() + " > " + (*dir_ / "cli.log").string() +
+                              " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << ReadText(*dir_ / "cli.log");
+  for (const std::string file :
+       {"frames.csv", "pairs_train.csv", "pairs_validation.csv", "dataset.json",
+        "frames/000000_left.png", "frames/000007_left.png", "frames/000007_disparity.png"}) {
+    EXPECT_EQ(ReadText(out() / file), ReadText(again / file)) << file;
+  }
+}
+
+TEST(Dataset, DisparityPngKeepsSgbmDisparityToASixteenthOfAPixel) {
+  // A random texture seen 6 px apart by the two eyes; SGBM; the PNG round trip.
+  const robot::StereoRig rig({});
+  robot::RgbImage left(rig.width(), rig.height());
+  robot::RgbImage right(rig.width(), rig.height());
+  std::mt19937 rng(3);
+  std::vector<std::uint8_t> texture(static_cast<std::size_t>(rig.width() + 8) * rig.height());
+  for (auto& t : texture) t = static_cast<std::uint8_t>(rng() % 256);
+  for (int v = 0; v < rig.height(); ++v) {
+    for (int u = 0; u < rig.width(); ++u) {
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t i = (static_cast<std::size_t>(v) * rig.width() + u) * 3 + c;
+        left.pixels[i] = texture[static_cast<std::size_t>(v) * (rig.width() + 8) + u];
+        right.pixels[i] = texture[static_cast<std::size_t>(v) * (rig.width() + 8) + u + 6];
+      }
+    }
+  }
+  const localization::StereoMatcher matcher(rig, {});
+  const cv::Mat disparity = matcher.Match(left, right).disparity;
+  const auto file = TestDir("png") / "d.png";
+  WriteDisparityPng(file, disparity);
+  const cv::Mat back = ReadDisparityPng(file);
+  ASSERT_EQ(back.size(), disparity.size());
+  int valid = 0;
+  for (int v = 0; v < disparity.rows; ++v) {
+    for (int u = 0; u < disparity.cols; ++u) {
+      const float d = disparity.at<float>(v, u);
+      if (d <= 0) {
+        EXPECT_EQ(back.at<float>(v, u), 0.0f);
+      } else {
+        EXPECT_NEAR(back.at<float>(v, u), d, 1.0 / 32.0 + 1e-6);
+        ++valid;
+      }
+    }
+  }
+  EXPECT_GT(valid, disparity.rows * disparity.cols / 2);
+}
+
+/// Writes `text` as a dataset file and expects LoadDataset to fail naming `line` and `field`.
+void ExpectInputError(const std::string& text, const std::string& line, const std::string& field) {
+  const auto file = TestDir("bad") / "bad.yaml";
+  std::ofstream(file) << text;
+  try {
+    LoadDataset(file);
+    FAIL() << "no error for\n" << text;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("bad.yaml:" + line + ":"), std::string::npos) << message;
+    EXPECT_NE(message.find(field), std::string::npos) << message;
+  }
+}
+
+TEST(Dataset, BadFilesNameLineAndField) {
+  const std::string head = "name: bad\n";
+  const std::string conditions =
+      "conditions:\n  - {datetime: \"2021-08-03 12:00\"}\n  - {datetime: \"2021-08-03 03:00\"}\n";
+  ExpectInputError(head + "worlds:\n  - {world: train_yard}\n" + conditions + "sed: 3\n", "7",
+                   "'sed'");
+  ExpectInputError(head + "worlds:\n  - {world: train_yrad}\n" + conditions, "3",
+                   "'worlds[0].world'");
+  ExpectInputError(head + "worlds:\n  - {world: campus}\n" + conditions, "3", "'worlds[0].world'");
+  ExpectInputError(head + "worlds:\n  - {world: train_yard}\n" +
+                       "conditions:\n  - {datetime: \"2021-08-03 25:00\"}\n"
+                       "  - {datetime: \"2021-08-03 03:00\"}\n",
+                   "5", "'conditions[0].datetime'");
+  ExpectInputError(
+      head + "worlds:\n  - {world: train_yard}\n" + conditions + "pairs: {max_vertex_offset: -1}\n",
+      "7", "'pairs.max_vertex_offset'");
+}
+
+TEST(Dataset, ShippedConfigUsesOnlyTrainingWorlds) {
+  const Dataset d = LoadDataset(std::filesystem::path(VTRB_TEST_DATA_DIR) / ".." / ".." /
+                                "scenarios" / "dataset_train.yaml");
+  ASSERT_FALSE(d.worlds.empty());
+  EXPECT_FALSE(d.allow_test_worlds);
+  for (const DatasetWorld& w : d.worlds) {
+    EXPECT_TRUE(w.world == "train_meadow" || w.world == "train_yard") << w.world;
+  }
+  EXPECT_GE(d.conditions.size(), 8u);
+}
+
+}  // namespace
+}  // namespace vtrb::scenarios
