@@ -59,8 +59,9 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Optional("features", c.features);
   root.Check(!c.features.empty() &&
                  std::ranges::all_of(
-                     c.features, [](const std::string& f) { return f == "sift" || f == "orb"; }),
-             "features", "a non-empty list of sift and orb");
+                     c.features,
+                     [](const std::string& f) { return f == "sift" || f == "orb" || f == "learned"; }),
+             "features", "a non-empty list of sift, orb and learned");
   yaml::MapReader route = root.Child("route");
   route.Optional("from_m", c.route_from_m);
   route.Check(c.route_from_m >= 0, "from_m", ">= 0 m");

@@ -6,6 +6,6 @@ place: {latitude_deg: 43.7822, longitude_deg: -79.4661, utc_offset_h: -4}
 date: "2021-08-03"
 teach: ["12:00"]
 repeat: ["03:00", "05:50", "07:16", "12:00", "16:00", "19:57", "22:00"]
-features: [sift, orb]
+features: [sift, orb, learned]
 route: {from_m: 0, length_m: 40}
 keyframe_spacing_m: 0.5

@@ -18,6 +18,8 @@
 #include "scenarios/bench.h"
 #include "scenarios/compare.h"
 #include "scenarios/dataset.h"
+#include "scenarios/train_job.h"
+#include "robot/atomic_file.h"
 #include "scenarios/render_job.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
@@ -161,6 +163,16 @@ int Main(int argc, char** argv) {
   compare_cmd->add_option("comparison", compare_file, "Comparison YAML file")->required();
   compare_cmd->add_option("--out", compare_out, "Output directory")->required();
 
+  // train
+  std::string train_file;
+  std::string train_data;
+  std::string train_out;
+  CLI::App* train_cmd = app.add_subcommand(
+      "train", "Train the learned features on a dataset (resumes from DIR/checkpoint.pt)");
+  train_cmd->add_option("train", train_file, "Training YAML file")->required();
+  train_cmd->add_option("--data", train_data, "Dataset directory (vtrbench dataset)")->required();
+  train_cmd->add_option("--out", train_out, "Output directory")->required();
+
   // dataset
   std::string dataset_file;
   std::string dataset_out;
@@ -243,6 +255,22 @@ int Main(int argc, char** argv) {
                      .dump()
               << "\n"
               << "wrote " << (std::filesystem::path(dataset_out) / "dataset.json").string() << "\n";
+  } else if (train_cmd->parsed()) {
+    const auto config = vtrb::scenarios::LoadTrainConfig(train_file);
+    std::filesystem::create_directories(train_out);
+    vtrb::WriteFileAtomically(std::filesystem::path(train_out) / "train.yaml",
+                              vtrb::scenarios::TrainConfigYaml(config));
+    const auto result =
+        vtrb::localization::learned::Train(config, train_data, train_out, MakeProgress());
+    std::cout << nlohmann::json{{"epochs", result.epochs_run},
+                                {"best_epoch", result.best_epoch},
+                                {"best_validation_loss", result.best_validation_loss},
+                                {"resumed", result.resumed},
+                                {"stopped_early", result.stopped_early},
+                                {"device", result.device}}
+                     .dump()
+              << "\n"
+              << "wrote " << result.model.string() << "\n";
   } else if (world_cmd->parsed()) {
     world.out = world_out;
     if (world_seed >= 0) world.seed = static_cast<std::uint64_t>(world_seed);

@@ -72,11 +72,13 @@ Scenario LoadScenario(const std::filesystem::path& file) {
   route.Finish();
   // `features` sets both; `localization_features` overrides the map's and localization's.
   root.Optional("features", s.features);
-  root.Check(s.features == "sift" || s.features == "orb", "features", "sift or orb");
+  root.Check(s.features == "sift" || s.features == "orb" || s.features == "learned", "features",
+             "sift, orb or learned");
   s.localization_features = s.features;
   root.Optional("localization_features", s.localization_features);
-  root.Check(s.localization_features == "sift" || s.localization_features == "orb",
-             "localization_features", "sift or orb");
+  root.Check(s.localization_features == "sift" || s.localization_features == "orb" ||
+                 s.localization_features == "learned",
+             "localization_features", "sift, orb or learned");
   yaml::MapReader control = root.Child("controller");
   control.Optional("type", s.controller.type);
   control.Check(s.controller.type == "mpc" || s.controller.type == "geometric", "type",

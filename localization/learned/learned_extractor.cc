@@ -31,20 +31,30 @@ class LearnedExtractor : public FeatureExtractor {
   }
 
   Features Extract(const robot::RgbImage& image) const override {
-    if (image.width % learned::kWindow != 0 || image.height % learned::kWindow != 0) {
+    const int divisor = network_->input_divisor();
+    if ((image.width / divisor) % learned::kWindow != 0 ||
+        (image.height / divisor) % learned::kWindow != 0 || image.width % divisor != 0 ||
+        image.height % divisor != 0) {
       throw InputError("learned features: image of " + std::to_string(image.width) + "x" +
-                       std::to_string(image.height) + " pixels; sides must be multiples of 16");
+                       std::to_string(image.height) + " pixels; this model needs sides that are " +
+                       "multiples of " + std::to_string(learned::kWindow * divisor));
     }
     torch::InferenceMode inference;
 
+    // The image at the network's scale (area average when shrunk).
+    const int width = image.width / divisor;
+    const int height = image.height / divisor;
+    torch::Tensor input = learned::ImageTensor(image.pixels.data(), image.width, image.height);
+    if (divisor > 1) {
+      input = torch::nn::functional::avg_pool2d(
+          input, torch::nn::functional::AvgPool2dFuncOptions(divisor));
+    }
+
     // Network, keypoints, scores and descriptors at the keypoints only.
-    const torch::Tensor input = learned::ImageTensor(image.pixels.data(), image.width, image.height);
     const learned::NetworkOutput out = network_->forward(input);
     const torch::Tensor keypoints = learned::WindowKeypoints(out.keypoint_logits);  // [1, N, 2]
-    const torch::Tensor scores =
-        learned::SampleAt(out.scores, keypoints, image.width, image.height).view({-1});
-    torch::Tensor descriptors =
-        learned::DescriptorsAt(out.encoder, keypoints, image.width, image.height)[0].t();
+    const torch::Tensor scores = learned::SampleAt(out.scores, keypoints, width, height).view({-1});
+    torch::Tensor descriptors = learned::DescriptorsAt(out.encoder, keypoints, width, height)[0].t();
     descriptors = (descriptors / std::sqrt(static_cast<double>(descriptors.size(1)))).contiguous();
 
     // The best-scored keypoints, in window order.
@@ -62,7 +72,8 @@ class LearnedExtractor : public FeatureExtractor {
     // Copy out.
     Features features;
     features.kind = "learned";
-    const torch::Tensor points = keypoints[0].contiguous();
+    // Keypoints in the full image's pixels: centre of shrunk pixel u is full pixel d u + (d - 1) / 2.
+    const torch::Tensor points = (keypoints[0] * divisor + 0.5 * (divisor - 1)).contiguous();
     const float* uv = points.data_ptr<float>();
     const int channels = static_cast<int>(descriptors.size(1));
     const float* descriptor = descriptors.data_ptr<float>();

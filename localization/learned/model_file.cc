@@ -50,7 +50,8 @@ void ReadTensors(UNet& network, torch::serialize::InputArchive& archive,
 
 void SaveModel(UNet& network, const std::filesystem::path& path) {
   torch::serialize::OutputArchive archive;
-  archive.write(kTag, torch::tensor({kMagic, kFormatVersion, int64_t{network->width()}}),
+  archive.write(kTag, torch::tensor({kMagic, kFormatVersion, int64_t{network->width()},
+                                      int64_t{network->input_divisor()}}),
                 /*is_buffer=*/true);
   WriteTensors(network, archive, /*half=*/true);
   const std::filesystem::path temporary =
@@ -71,7 +72,7 @@ UNet LoadModel(const std::filesystem::path& path) {
     throw InputError(name + ": not a LibTorch archive (corrupt or truncated)");
   }
   torch::Tensor tag;
-  if (!archive.try_read(kTag, tag, /*is_buffer=*/true) || tag.numel() != 3 ||
+  if (!archive.try_read(kTag, tag, /*is_buffer=*/true) || tag.numel() != 4 ||
       tag.scalar_type() != torch::kInt64 || tag[0].item<int64_t>() != kMagic) {
     throw InputError(name + ": not a vtrbench model (no '" + kTag + "' tag)");
   }
@@ -84,8 +85,13 @@ UNet LoadModel(const std::filesystem::path& path) {
     throw InputError(name + ": width " + std::to_string(width) + " is outside [1, 256]");
   }
 
+  const int64_t divisor = tag[3].item<int64_t>();
+  if (divisor != 1 && divisor != 2) {
+    throw InputError(name + ": input divisor " + std::to_string(divisor) + " is not 1 or 2");
+  }
+
   // The network of that width with the stored tensors.
-  UNet network(static_cast<int>(width));
+  UNet network(static_cast<int>(width), static_cast<int>(divisor));
   try {
     ReadTensors(network, archive, path);
   } catch (const c10::Error& error) {

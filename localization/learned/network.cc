@@ -44,8 +44,9 @@ torch::Tensor DecoderImpl::forward(const std::vector<torch::Tensor>& encoder) {
   return head_->forward(x);
 }
 
-UNetImpl::UNetImpl(int width) : width_(width) {
+UNetImpl::UNetImpl(int width, int input_divisor) : width_(width), input_divisor_(input_divisor) {
   VTRB_CHECK(width >= 1);
+  VTRB_CHECK(input_divisor == 1 || input_divisor == 2);
   for (int i = 0; i < 5; ++i) {
     const int in = i == 0 ? 3 : width << (i - 1);
     encoder_.push_back(register_module("encoder" + std::to_string(i), DoubleConv(in, width << i)));

@@ -51,16 +51,20 @@ struct NetworkOutput {
 /// (31 m channels: 496 for m = 16). Image sides must be multiples of 16.
 class UNetImpl : public torch::nn::Module {
  public:
-  explicit UNetImpl(int width = 16);
+  /// `input_divisor`: the network sees images shrunk by this factor (1 or 2; recorded with the
+  /// model, applied by the extractor and the trainer).
+  explicit UNetImpl(int width = 16, int input_divisor = 1);
   /// `images`: [B, 3, H, W] RGB in [0, 1].
   NetworkOutput forward(const torch::Tensor& images);
 
   int width() const { return width_; }
+  int input_divisor() const { return input_divisor_; }
   /// Length of a descriptor: m + 2m + 4m + 8m + 16m.
   int descriptor_size() const { return 31 * width_; }
 
  private:
   int width_;
+  int input_divisor_;
   std::vector<DoubleConv> encoder_;
   Decoder keypoint_decoder_{nullptr};
   Decoder score_decoder_{nullptr};

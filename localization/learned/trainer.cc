@@ -25,6 +25,7 @@ void Validate(const TrainerConfig& config) {
     if (!ok) throw InputError("train: field '" + field + "' must be " + allowed);
   };
   require(config.width >= 1 && config.width <= 64, "width", "in [1, 64]");
+  require(config.input_divisor == 1 || config.input_divisor == 2, "input_divisor", "1 or 2");
   require(config.crop_width >= 32 && config.crop_width % kWindow == 0, "crop_width",
           "a multiple of 16, >= 32");
   require(config.crop_height >= 32 && config.crop_height % kWindow == 0, "crop_height",
@@ -72,11 +73,11 @@ class PairLoader {
                     .cu = dataset.cu,
                     .cv = dataset.cv,
                     .baseline_m = dataset.baseline_m} {
-    if (config.crop_width > dataset.width || config.crop_height > dataset.height) {
+    if (config.crop_width > input_width() || config.crop_height > input_height()) {
       throw InputError("train: crop " + std::to_string(config.crop_width) + "x" +
-                       std::to_string(config.crop_height) + " is larger than the dataset's " +
-                       std::to_string(dataset.width) + "x" + std::to_string(dataset.height) +
-                       " images");
+                       std::to_string(config.crop_height) + " is larger than the network's " +
+                       std::to_string(input_width()) + "x" + std::to_string(input_height()) +
+                       " input (the dataset's images divided by input_divisor)");
     }
     const Eigen::Matrix4f T = dataset.T_vehicle_left.matrix().cast<float>();
     T_vehicle_camera_ = torch::from_blob(const_cast<float*>(T.data()), {4, 4}, torch::kFloat32)
@@ -84,6 +85,10 @@ class PairLoader {
                             .contiguous()
                             .to(device);
   }
+
+  /// The network's input size: the dataset's images divided by the input divisor.
+  int input_width() const { return dataset_.width / config_.input_divisor; }
+  int input_height() const { return dataset_.height / config_.input_divisor; }
 
   /// A batch of `pairs`, each cropped at its window.
   PairBatch Load(const std::vector<DatasetPair>& pairs, const std::vector<Crop>& crops) const {
@@ -126,6 +131,9 @@ class PairLoader {
     }
     cv::Mat rgb;
     cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    if (config_.input_divisor > 1) {
+      cv::resize(rgb, rgb, {input_width(), input_height()}, 0, 0, cv::INTER_AREA);
+    }
     const cv::Rect window(crop.x, crop.y, config_.crop_width, config_.crop_height);
     const cv::Mat rgb_crop = rgb(window).clone();
     images.push_back(ImageTensor(rgb_crop.data, rgb_crop.cols, rgb_crop.rows)[0].clone());
@@ -136,7 +144,15 @@ class PairLoader {
     const torch::Tensor d =
         torch::from_blob(disparity_px.data, {1, 1, disparity_px.rows, disparity_px.cols},
                          torch::kFloat32);
-    const auto [xyz, ok] = PointsFromDisparity(d, intrinsics_);
+    auto [xyz, ok] = PointsFromDisparity(d, intrinsics_);
+    if (config_.input_divisor > 1) {
+      // Block means of the points; a shrunk pixel is valid when its whole block is.
+      namespace F = torch::nn::functional;
+      const auto pool = F::AvgPool2dFuncOptions(config_.input_divisor);
+      xyz = F::avg_pool2d(xyz, pool);
+      ok = (F::avg_pool2d(ok, pool) > 0.999).to(torch::kFloat32);
+      xyz = xyz * ok;
+    }
     points.push_back(xyz[0]
                          .narrow(1, crop.y, config_.crop_height)
                          .narrow(2, crop.x, config_.crop_width)
@@ -243,7 +259,7 @@ void SaveArchiveAtomically(torch::serialize::OutputArchive& archive,
 
 /// The settings a checkpoint must share with the run that resumes it.
 torch::Tensor CheckpointTag(const TrainerConfig& config) {
-  return torch::tensor({int64_t{config.width}, int64_t{config.crop_width},
+  return torch::tensor({int64_t{config.width}, int64_t{config.input_divisor}, int64_t{config.crop_width},
                         int64_t{config.crop_height}, static_cast<int64_t>(config.seed)});
 }
 
@@ -293,7 +309,7 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
   const torch::Device device(cuda ? torch::kCUDA : torch::kCPU);
   if (config.threads > 0) torch::set_num_threads(config.threads);
   torch::manual_seed(config.seed);
-  UNet network(config.width);
+  UNet network(config.width, config.input_divisor);
   network->to(device);
   torch::optim::Adam optimiser(network->parameters(),
                                torch::optim::AdamOptions(config.learning_rate));
@@ -320,7 +336,8 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
     }
     if (!torch::equal(tag.cpu(), CheckpointTag(config))) {
       throw InputError(checkpoint_path.string() +
-                       ": written with another width, crop or seed; use a new --out");
+                       ": written with another width, input divisor, crop or seed; use a new "
+                       "--out");
     }
     torch::serialize::InputArchive model_archive, optimiser_archive;
     archive.read("model", model_archive);
@@ -340,8 +357,8 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
   if (config.validation_pairs > 0 && static_cast<int>(validation.size()) > config.validation_pairs) {
     validation.resize(config.validation_pairs);
   }
-  const Crop centre{(dataset.width - config.crop_width) / 2,
-                    (dataset.height - config.crop_height) / 2};
+  const Crop centre{(loader.input_width() - config.crop_width) / 2,
+                    (loader.input_height() - config.crop_height) / 2};
 
   const int first_epoch = static_cast<int>(history.size()) + 1;
   for (int epoch = first_epoch; epoch <= config.max_epochs; ++epoch) {
@@ -356,8 +373,8 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
     if (config.pairs_per_epoch > 0 && static_cast<int>(pairs.size()) > config.pairs_per_epoch) {
       pairs.resize(config.pairs_per_epoch);
     }
-    std::uniform_int_distribution<int> crop_x(0, dataset.width - config.crop_width);
-    std::uniform_int_distribution<int> crop_y(0, dataset.height - config.crop_height);
+    std::uniform_int_distribution<int> crop_x(0, loader.input_width() - config.crop_width);
+    std::uniform_int_distribution<int> crop_y(0, loader.input_height() - config.crop_height);
 
     // Training steps.
     network->train();

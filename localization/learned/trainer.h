@@ -23,8 +23,11 @@ struct LossConfig {
 /// Settings of a training run.
 struct TrainerConfig {
   int width = 16;           ///< U-Net width m (descriptors of 31 m channels)
-  int crop_width = 256;     ///< training crops, pixels (multiples of 16; the same window in both
-  int crop_height = 192;    ///< images of a pair, at the images' own scale)
+  /// 1: the network sees the images as they are; 2: shrunk to half size (4x less arithmetic in
+  /// training and at inference; one keypoint per 32x32 window of the full image).
+  int input_divisor = 1;
+  int crop_width = 256;     ///< training crops, pixels of the network's input (multiples of 16;
+  int crop_height = 192;    ///< the same window in both images of a pair)
   int batch_size = 3;       ///< pairs per step
   double learning_rate = 1e-4;  ///< Adam
   double gradient_clip_norm = 2.0;

@@ -100,7 +100,7 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   EXPECT_NE(message.find("bad_scenario.yaml:"), std::string::npos) << message;
   EXPECT_NE(message.find("horizon_steps"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "features: surf\n");
-  EXPECT_NE(message.find("sift or orb"), std::string::npos) << message;
+  EXPECT_NE(message.find("sift, orb or learned"), std::string::npos) << message;
   message = ErrorOf(
       "name: x\nworld: campus\nteach: \"2021-13-03 12:00\"\n"
       "repeats: {datetimes: [\"2021-08-03 03:00\"]}\n");
