@@ -79,6 +79,9 @@ vtrb_add_test(controller_closed_loop_test controller/closed_loop_test.cc LIBS vt
 # Benchmarks (timings, not tests): run by hand, figures go into the README's performance table.
 if(VTRB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
+  add_executable(localization_learned_benchmark localization/learned_benchmark.cc)
+  target_link_libraries(localization_learned_benchmark PRIVATE vtrbench::localization
+    vtrbench::options benchmark::benchmark ${TORCH_LIBRARIES})
   add_executable(controller_tracker_benchmark controller/tracker_benchmark.cc)
   target_link_libraries(controller_tracker_benchmark PRIVATE vtrbench::controller vtrbench::options
     benchmark::benchmark)
