@@ -4,13 +4,22 @@ add_library(vtrb_scenarios
   compare.cc
   image_io.cc
   render_job.cc
+  report_job.cc
   runner.cc
   scenario.cc
+  sweep.cc
   teach_driver.cc
   world_job.cc
   yaml_fields.cc
 )
 add_library(vtrbench::scenarios ALIAS vtrb_scenarios)
+# The report script travels inside the binary (`vtrbench report` writes it to a temporary file and
+# runs it with Debian's python3 + matplotlib), so an installed vtrbench needs no source tree.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/report.py VTRB_REPORT_PY)
+configure_file(report_script.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/scenarios/report_script.h
+  @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS report.py)
+target_include_directories(vtrb_scenarios PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(vtrb_scenarios
   PUBLIC vtrbench::robot vtrbench::scenes vtrbench::sim nlohmann_json::nlohmann_json
   PRIVATE vtrbench::localization vtrbench::controller vtrbench::options opencv_core opencv_imgproc opencv_imgcodecs)

@@ -18,8 +18,10 @@
 #include "scenarios/bench.h"
 #include "scenarios/compare.h"
 #include "scenarios/render_job.h"
+#include "scenarios/report_job.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
+#include "scenarios/sweep.h"
 #include "scenarios/world_job.h"
 #include "sim/scene_lighting.h"
 #include "sim/sun.h"
@@ -171,6 +173,32 @@ int Main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   world_cmd->add_option("--out", world_out, "Output directory")->required();
 
+  // sweep
+  std::string sweep_file;
+  std::string sweep_out;
+  int sweep_jobs = 1;
+  std::string sweep_shard = "0/1";
+  bool sweep_merge = false;
+  CLI::App* sweep_cmd = app.add_subcommand(
+      "sweep", "Run a scenario over grids of its fields, in parallel processes and shards");
+  sweep_cmd->add_option("sweep", sweep_file, "Sweep YAML file")->required();
+  sweep_cmd->add_option("--out", sweep_out, "Output directory")->required();
+  sweep_cmd->add_option("--jobs", sweep_jobs, "Runs at a time, one process each")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  sweep_cmd->add_option("--shard", sweep_shard, "Run only shard I of N (0-based: runs i % N == I)")
+      ->capture_default_str();
+  sweep_cmd->add_flag("--merge", sweep_merge,
+                      "Only merge the finished runs into DIR/sweep.json (runs nothing)");
+
+  // report
+  vtrb::scenarios::ReportRequest report;
+  CLI::App* report_cmd = app.add_subcommand(
+      "report", "Self-contained HTML report (and PNG plots) of a run, a sweep or a comparison");
+  report_cmd->add_option("results", report.results, "Output directory of run, sweep or compare")
+      ->required();
+  report_cmd->add_option("--out", report.out_html, "HTML file (default RESULTS/report.html)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -226,6 +254,38 @@ int Main(int argc, char** argv) {
     world.out = world_out;
     if (world_seed >= 0) world.seed = static_cast<std::uint64_t>(world_seed);
     std::cout << vtrb::scenarios::RunWorld(world).dump(2) << "\n";
+  } else if (sweep_cmd->parsed()) {
+    const vtrb::scenarios::Sweep sweep = vtrb::scenarios::LoadSweep(sweep_file);
+    if (sweep_merge) {
+      const nlohmann::json merged = vtrb::scenarios::MergeSweep(sweep, sweep_out);
+      std::cout << "merged " << sweep.runs.size() - merged.at("missing").size() << " of "
+                << sweep.runs.size() << " runs"
+                << (merged.at("complete").get<bool>() ? "" : " (incomplete)") << "\nwrote "
+                << (std::filesystem::path(sweep_out) / "sweep.json").string() << "\n";
+      return 0;
+    }
+    vtrb::scenarios::SweepOptions options{
+        .out = sweep_out,
+        .jobs = sweep_jobs,
+        .shard = vtrb::scenarios::ParseShard(sweep_shard),
+        .executable = std::filesystem::read_symlink("/proc/self/exe"),
+        .log = [](const std::string& line) { std::cerr << line << std::endl; }};
+    const auto result = vtrb::scenarios::RunSweep(sweep, options);
+    std::cout << "ran " << result.ran << ", skipped " << result.already_finished
+              << " finished, failed " << result.failed.size() << " (this shard: " << result.in_shard
+              << " of " << result.runs << " runs)\n";
+    if (result.merged) {
+      std::cout << "wrote " << (std::filesystem::path(sweep_out) / "sweep.json").string() << "\n";
+    }
+    if (!result.failed.empty()) {
+      std::cerr << "error: " << result.failed.size() << " runs failed, first "
+                << result.failed.front() << " (see its log.txt)\n";
+      return 1;
+    }
+  } else if (report_cmd->parsed()) {
+    const auto result = vtrb::scenarios::RunReport(report);
+    for (const auto& png : result.figures) std::cout << "wrote " << png.string() << "\n";
+    std::cout << "wrote " << result.html.string() << "\n";
   } else if (bench_cmd->parsed()) {
     std::tie(bench.width, bench.height) = ParseSize(size);
     bench.work_dir =

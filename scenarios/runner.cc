@@ -193,6 +193,11 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   for (std::size_t i = 1; i < taught_gt.size(); ++i) {
     teach_distance += (taught_gt[i] - taught_gt[i - 1]).norm();
   }
+  // The ground-truth taught path, for maps in reports: world x, y every 5 cm.
+  std::ostringstream teach_path;
+  teach_path << "x_m,y_m\n";
+  for (const Eigen::Vector2d& p : taught_gt) teach_path << p.x() << "," << p.y() << "\n";
+  WriteFileAtomically(options.out / "teach_path.csv", teach_path.str());
 
   // The taught path for the controller, from the map (estimated, map frame).
   std::vector<Eigen::Vector2d> taught_map;

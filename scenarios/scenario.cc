@@ -23,7 +23,11 @@ std::string HhMm(int minutes) {
 }  // namespace
 
 Scenario LoadScenario(const std::filesystem::path& file) {
-  yaml::MapReader root(yaml::LoadFile(file), file.string(), "");
+  return ParseScenario(yaml::LoadFile(file), file.string());
+}
+
+Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
+  yaml::MapReader root(document, file, "");
   Scenario s;
   root.Required("name", s.name);
   root.Required("world", s.world);

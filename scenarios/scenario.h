@@ -9,6 +9,10 @@
 #include "controller/tracker_factory.h"
 #include "sim/sun.h"
 
+namespace YAML {
+class Node;
+}  // namespace YAML
+
 namespace vtrb::scenarios {
 
 /// One repeat of a scenario: when it is driven.
@@ -45,6 +49,9 @@ struct Scenario {
 /// Reads a scenario. Unknown keys, wrong types and out-of-range values throw vtrb::InputError with
 /// file:line:col and the field.
 Scenario LoadScenario(const std::filesystem::path& file);
+
+/// Reads a scenario from a YAML document that came from `file` (named in error messages).
+Scenario ParseScenario(const YAML::Node& document, const std::string& file);
 
 /// The scenario as YAML, every field with its effective value (written into the output folder).
 std::string ScenarioYaml(const Scenario& scenario);

@@ -82,3 +82,12 @@ vtrb_add_test(scenarios_scenario_test scenarios/scenario_test.cc LIBS vtrbench::
 vtrb_add_test(scenarios_runner_slow_test scenarios/runner_slow_test.cc LIBS vtrbench::scenarios
   LABELS slow GL)
 vtrb_add_test(scenarios_compare_test scenarios/compare_test.cc LIBS vtrbench::scenarios GL)
+vtrb_add_test(scenarios_sweep_test scenarios/sweep_test.cc LIBS vtrbench::scenarios)
+vtrb_add_test(scenarios_sweep_cli_test scenarios/sweep_cli_test.cc
+  LIBS nlohmann_json::nlohmann_json GL)
+add_dependencies(scenarios_sweep_cli_test vtrbench)
+vtrb_add_test(scenarios_report_test scenarios/report_test.cc GL)
+add_dependencies(scenarios_report_test vtrbench)
+vtrb_add_test(scenarios_slurm_test scenarios/slurm_test.cc LIBS nlohmann_json::nlohmann_json
+  LABELS slurm GL)
+add_dependencies(scenarios_slurm_test vtrbench)

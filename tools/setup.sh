@@ -13,7 +13,13 @@ packages=(
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev
+  python3-matplotlib                 # vtrbench report (plots with Debian's /usr/bin/python3)
+  chromium                           # the report test opens the HTML in headless Chromium
 )
+# The `slurm` test (tools/slurm/local_cluster.sh) needs a local Slurm: VTRB_SETUP_SLURM=1 adds it.
+if [ "${VTRB_SETUP_SLURM:-0}" = 1 ]; then
+  packages+=(slurm-wlm munge)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,526 @@
+#include "scenarios/sweep.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <deque>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "robot/atomic_file.h"
+#include "robot/input_error.h"
+#include "scenarios/scenario.h"
+#include "scenes/yaml_reader.h"
+
+namespace vtrb::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+/// FNV-1a, 64 bits.
+std::uint64_t Fnv1a(const std::string& text) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (const unsigned char c : text) {
+    hash ^= c;
+    hash *= 0x100000001b3ull;
+  }
+  return hash;
+}
+
+/// A YAML value as JSON: scalars become booleans, integers, numbers or strings.
+nlohmann::json YamlToJson(const YAML::Node& node) {
+  if (node.IsSequence()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& element : node) out.push_back(YamlToJson(element));
+    return out;
+  }
+  if (node.IsMap()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& item : node) out[item.first.Scalar()] = YamlToJson(item.second);
+    return out;
+  }
+  if (!node.IsScalar()) return nullptr;
+  const std::string& text = node.Scalar();
+  if (text == "true") return true;
+  if (text == "false") return false;
+  char* end = nullptr;
+  const long long integer = std::strtoll(text.c_str(), &end, 10);
+  if (!text.empty() && *end == '\0') return integer;
+  const double number = std::strtod(text.c_str(), &end);
+  if (!text.empty() && *end == '\0') return number;
+  return text;
+}
+
+/// A value as it appears in a run id: scalars as written, lists joined by '+'.
+std::string SlugOf(const YAML::Node& node) {
+  if (node.IsScalar()) return node.Scalar();
+  std::string out;
+  if (node.IsSequence()) {
+    for (const auto& element : node) out += (out.empty() ? "" : "+") + SlugOf(element);
+  }
+  return out;
+}
+
+/// Keeps [A-Za-z0-9._-], maps the rest to '-' (no two in a row).
+std::string Sanitize(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_';
+    if (keep) {
+      out += c;
+    } else if (!out.empty() && out.back() != '-') {
+      out += '-';
+    }
+  }
+  while (!out.empty() && out.back() == '-') out.pop_back();
+  return out;
+}
+
+std::vector<std::string> SplitDots(const std::string& key) {
+  std::vector<std::string> parts;
+  std::stringstream in(key);
+  for (std::string part; std::getline(in, part, '.');) parts.push_back(part);
+  return parts;
+}
+
+/// Sets the dotted field `parts[i..]` of mapping `node` to a copy of `value`, creating mappings.
+void SetField(YAML::Node node, const std::vector<std::string>& parts, std::size_t i,
+              const YAML::Node& value) {
+  if (i + 1 == parts.size()) {
+    node[parts[i]] = YAML::Clone(value);
+    return;
+  }
+  if (!node[parts[i]].IsMap()) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+  SetField(node[parts[i]], parts, i + 1, value);
+}
+
+/// A world given as a relative file is made absolute, so that runs/<id>/run.yaml finds it.
+void AbsoluteWorldFile(YAML::Node scenario) {
+  const YAML::Node world = scenario["world"];
+  if (!world.IsScalar()) return;
+  const std::string text = world.Scalar();
+  if (text.size() > 5 && text.ends_with(".yaml") && fs::path(text).is_relative()) {
+    scenario["world"] = fs::absolute(text).lexically_normal().string();
+  }
+}
+
+std::string Emit(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << node;
+  return std::string(out.c_str()) + "\n";
+}
+
+/// One point of the grid: the chosen value index per grid key.
+struct GridPoint {
+  std::vector<std::size_t> index;
+};
+
+/// Local date-time now, for attempt records.
+std::string NowUtc() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  ::gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+void AppendLine(const fs::path& file, const std::string& line) {
+  std::ofstream out(file, std::ios::app);
+  out << line << "\n";
+}
+
+bool Finished(const fs::path& run_dir) { return fs::exists(run_dir / "summary.json"); }
+
+/// A line about a finished run's summary: autonomous repeats and the worst RMSE.
+std::string Outcome(const fs::path& run_dir) {
+  try {
+    std::ifstream in(run_dir / "summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    int autonomous = 0;
+    double worst_rmse = 0.0;
+    for (const auto& r : summary.at("repeats")) {
+      autonomous += r.at("autonomous").get<bool>() ? 1 : 0;
+      worst_rmse = std::max(worst_rmse, r.at("rmse_m").get<double>());
+    }
+    char text[96];
+    std::snprintf(text, sizeof(text), "autonomous %d/%zu, worst RMSE %.3f m", autonomous,
+                  summary.at("repeats").size(), worst_rmse);
+    return text;
+  } catch (const std::exception& e) {
+    return std::string("unreadable summary: ") + e.what();
+  }
+}
+
+}  // namespace
+
+Sweep LoadSweep(const fs::path& file) {
+  const YAML::Node document = yaml::LoadFile(file);
+  yaml::MapReader root(document, file.string(), "");
+  Sweep sweep;
+  sweep.file = file.string();
+  root.Required("name", sweep.name);
+  root.Check(!sweep.name.empty() && Sanitize(sweep.name) == sweep.name, "name",
+             "a non-empty name of letters, digits, '.', '_' and '-'");
+
+  // The base scenario: a file (relative to the sweep file) or an inline mapping.
+  YAML::Node base;
+  std::string base_file = file.string();
+  if (!document.IsMap() || !document["scenario"].IsDefined()) root.Fail("scenario", "is required");
+  if (document["scenario"].IsScalar()) {
+    std::string path;
+    root.Required("scenario", path);
+    fs::path resolved = fs::path(path).is_absolute() ? fs::path(path) : file.parent_path() / path;
+    base_file = resolved.string();
+    if (!fs::exists(resolved)) root.Fail("scenario", "names a missing file '" + base_file + "'");
+    base = yaml::LoadFile(resolved);
+  } else {
+    root.Child("scenario", true);  // checks that it is a mapping
+    base = YAML::Clone(document["scenario"]);
+  }
+  if (!base.IsMap()) root.Fail("scenario", "must be a scenario file or a mapping");
+
+  // Overrides of the base's repeats, and how repeats make runs.
+  if (document["repeats"].IsDefined()) {
+    root.Child("repeats");  // checks that it is a mapping; the scenario reader checks its fields
+    base["repeats"] = YAML::Clone(document["repeats"]);
+  }
+  root.Optional("split_repeats", sweep.split_repeats);
+
+  // The grid: dotted scenario fields, each with a non-empty list of values.
+  std::vector<std::vector<std::string>> grid_parts;
+  std::vector<YAML::Node> grid_values;
+  std::vector<YAML::Node> grid_key_nodes;
+  if (document["grid"].IsDefined() && !document["grid"].IsNull()) {
+    root.Child("grid");  // checks that it is a mapping
+    for (const auto& item : document["grid"]) {
+      const std::string key = item.first.Scalar();
+      const std::string where = yaml::Where(file.string(), item.first);
+      const std::vector<std::string> parts = SplitDots(key);
+      bool valid = !parts.empty();
+      for (const auto& part : parts) valid = valid && !part.empty() && Sanitize(part) == part;
+      if (!valid || key == "name") {
+        throw InputError(where + ": field 'grid." + key +
+                         "': not a dotted scenario field (name is set by the sweep)");
+      }
+      if (!item.second.IsSequence() || item.second.size() == 0) {
+        throw InputError(where + ": field 'grid." + key + "' must be a non-empty list of values");
+      }
+      sweep.grid_keys.push_back(key);
+      grid_parts.push_back(parts);
+      grid_values.push_back(item.second);
+      grid_key_nodes.push_back(item.first);
+    }
+  }
+  root.Finish();
+
+  // Expand the grid's product, first key outermost.
+  std::vector<std::size_t> index(sweep.grid_keys.size(), 0);
+  for (bool more = true; more;) {
+    YAML::Node scenario = YAML::Clone(base);
+    nlohmann::json params = nlohmann::json::object();
+    std::string slug;
+    for (std::size_t k = 0; k < index.size(); ++k) {
+      const YAML::Node value = grid_values[k][index[k]];
+      SetField(scenario, grid_parts[k], 0, value);
+      params[sweep.grid_keys[k]] = YamlToJson(value);
+      slug += (slug.empty() ? "" : "_") + grid_parts[k].back() + "-" + SlugOf(value);
+    }
+    AbsoluteWorldFile(scenario);
+
+    // Validate the point's scenario; errors name the sweep file and the point.
+    auto validate = [&](const YAML::Node& node, const std::string& point) {
+      try {
+        return ParseScenario(node, base_file);
+      } catch (const InputError& e) {
+        // A grid field's fault: name its line in the sweep file (the value came from there).
+        const std::string inner = e.what();
+        std::string what = inner;  // the message without its "file[:line:col]: " prefix
+        if (what.rfind(base_file, 0) == 0) {
+          const std::size_t colon = what.find(": ", base_file.size());
+          if (colon != std::string::npos) what = what.substr(colon + 2);
+        }
+        for (std::size_t k = 0; k < grid_parts.size(); ++k) {
+          const std::string& top = grid_parts[k].front();
+          if (what.find("'" + sweep.grid_keys[k] + "'") != std::string::npos ||
+              what.find("'" + top + "'") != std::string::npos ||
+              what.find("'" + top + ".") != std::string::npos) {
+            throw InputError(yaml::Where(file.string(), grid_key_nodes[k]) + ": field 'grid." +
+                             sweep.grid_keys[k] + "', run '" + point + "': " + what);
+          }
+        }
+        // Otherwise the base scenario's (its message names its file and line).
+        throw InputError(yaml::Where(file.string(), document["scenario"]) + ": field 'scenario'" +
+                         ", run '" + point + "': " + inner);
+      }
+    };
+    scenario["name"] = sweep.name + (slug.empty() ? "" : "_" + Sanitize(slug));
+    const Scenario parsed = validate(scenario, slug.empty() ? sweep.name : slug);
+
+    // One run per point, or one per repeat time.
+    auto add_run = [&](YAML::Node node, nlohmann::json run_params, const std::string& run_slug) {
+      SweepRun run;
+      run.params = std::move(run_params);
+      run.scenario_yaml = "# generated by vtrbench sweep from " + sweep.file + "\n" + Emit(node);
+      char hash[16];
+      std::snprintf(hash, sizeof(hash), "%08llx",
+                    static_cast<unsigned long long>(Fnv1a(Emit(node)) & 0xffffffffull));
+      const std::string readable = Sanitize(run_slug).substr(0, 80);
+      run.id = (readable.empty() ? "run" : readable) + "-" + hash;
+      sweep.runs.push_back(std::move(run));
+    };
+    if (sweep.split_repeats) {
+      for (const RepeatSpec& repeat : parsed.repeats) {
+        YAML::Node node = YAML::Clone(scenario);
+        YAML::Node repeats(YAML::NodeType::Map);
+        repeats["datetimes"].push_back(repeat.datetime);
+        node["repeats"] = repeats;
+        const std::string run_slug = slug + (slug.empty() ? "" : "_") + "at-" + repeat.datetime;
+        node["name"] = sweep.name + "_" + Sanitize(run_slug);
+        validate(node, run_slug);
+        nlohmann::json run_params = params;
+        run_params["repeat"] = repeat.datetime;
+        add_run(node, run_params, run_slug);
+      }
+    } else {
+      add_run(scenario, params, slug);
+    }
+
+    // Next point (odometer order, last key fastest).
+    more = false;
+    for (std::size_t k = index.size(); k-- > 0;) {
+      if (++index[k] < grid_values[k].size()) {
+        more = true;
+        break;
+      }
+      index[k] = 0;
+    }
+  }
+
+  // Ids must be unique (two points that generate the same scenario are one run).
+  std::map<std::string, std::size_t> seen;
+  for (const SweepRun& run : sweep.runs) {
+    if (!seen.emplace(run.id, 0).second) {
+      throw InputError(sweep.file + ": field 'grid': two points generate the same run '" + run.id +
+                       "' (a repeated value?)");
+    }
+  }
+  return sweep;
+}
+
+Shard ParseShard(const std::string& text, const std::string& option) {
+  Shard shard;
+  char slash = 0;
+  std::stringstream in(text);
+  if (!(in >> shard.index >> slash >> shard.count) || slash != '/' || !in.eof() ||
+      shard.count < 1 || shard.index < 0 || shard.index >= shard.count) {
+    throw InputError(option + ": '" + text + "' is not I/N with 0 <= I < N (0-based)");
+  }
+  return shard;
+}
+
+bool InShard(std::size_t run_index, const Shard& shard) {
+  return static_cast<int>(run_index % static_cast<std::size_t>(shard.count)) == shard.index;
+}
+
+nlohmann::json MergeSweep(const Sweep& sweep, const fs::path& out) {
+  nlohmann::json merged = {{"name", sweep.name},
+                           {"sweep_file", sweep.file},
+                           {"grid_keys", sweep.grid_keys},
+                           {"split_repeats", sweep.split_repeats}};
+  nlohmann::json runs = nlohmann::json::array();
+  nlohmann::json missing = nlohmann::json::array();
+  for (const SweepRun& run : sweep.runs) {
+    const fs::path dir = out / "runs" / run.id;
+    nlohmann::json summary = nullptr;
+    if (Finished(dir)) {
+      std::ifstream in(dir / "summary.json");
+      summary = nlohmann::json::parse(in, nullptr, false);
+      if (summary.is_discarded()) {
+        throw std::runtime_error((dir / "summary.json").string() + ": not valid JSON");
+      }
+    } else {
+      missing.push_back(run.id);
+    }
+    runs.push_back({{"id", run.id}, {"params", run.params}, {"summary", summary}});
+  }
+  merged["complete"] = missing.empty();
+  merged["missing"] = missing;
+  merged["runs"] = runs;
+  WriteFileAtomically(out / "sweep.json", merged.dump(1) + "\n");
+  return merged;
+}
+
+SweepResult RunSweep(const Sweep& sweep, const SweepOptions& given) {
+  // Children get absolute paths (the runner's world files resolve relative to them).
+  SweepOptions options = given;
+  options.out = fs::absolute(given.out).lexically_normal();
+  auto log = [&](const std::string& line) {
+    if (options.log) options.log(line);
+  };
+  SweepResult result;
+  result.runs = static_cast<int>(sweep.runs.size());
+
+  // The plan and every run's scenario (the same bytes on every call).
+  fs::create_directories(options.out / "runs");
+  nlohmann::json plan = {{"name", sweep.name}, {"grid_keys", sweep.grid_keys}};
+  for (const SweepRun& run : sweep.runs) {
+    plan["runs"].push_back({{"id", run.id}, {"params", run.params}});
+  }
+  WriteFileAtomically(options.out / "plan.json", plan.dump(1) + "\n");
+
+  // This shard's unfinished runs.
+  std::deque<std::size_t> queue;
+  for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
+    if (!InShard(i, options.shard)) continue;
+    ++result.in_shard;
+    const fs::path dir = options.out / "runs" / sweep.runs[i].id;
+    fs::create_directories(dir);
+    if (!fs::exists(dir / "run.yaml")) {
+      WriteFileAtomically(dir / "run.yaml", sweep.runs[i].scenario_yaml);
+    }
+    if (Finished(dir)) {
+      ++result.already_finished;
+    } else {
+      queue.push_back(i);
+    }
+  }
+  log("sweep " + sweep.name + ": " + std::to_string(result.runs) + " runs; shard " +
+      std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count) + ": " +
+      std::to_string(result.in_shard) + " runs, " + std::to_string(result.already_finished) +
+      " finished, " + std::to_string(queue.size()) + " to run, " + std::to_string(options.jobs) +
+      " at a time");
+
+  // Start runs while slots are free; wait for any child to end.
+  struct Active {
+    std::size_t run;
+    int lock_fd;
+    Clock::time_point start;
+  };
+  std::map<pid_t, Active> active;
+  std::vector<std::size_t> busy_runs;
+  const std::string executable = options.executable.string();
+  const pid_t parent = ::getpid();
+  char host[256] = "?";
+  ::gethostname(host, sizeof(host) - 1);
+  int done = result.already_finished;
+  while (!queue.empty() || !active.empty()) {
+    while (!queue.empty() && static_cast<int>(active.size()) < options.jobs) {
+      const std::size_t i = queue.front();
+      queue.pop_front();
+      const SweepRun& run = sweep.runs[i];
+      const fs::path dir = options.out / "runs" / run.id;
+
+      // Lock the run; a live process elsewhere holds it: come back to it later.
+      const int lock_fd = ::open((dir / "lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+      if (lock_fd < 0) throw std::runtime_error((dir / "lock").string() + ": cannot open");
+      if (::flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
+        ::close(lock_fd);
+        busy_runs.push_back(i);
+        continue;
+      }
+      if (Finished(dir)) {  // finished by another process meanwhile
+        ::close(lock_fd);
+        ++result.already_finished;
+        ++done;
+        continue;
+      }
+
+      // The child: dies with the sweep, keeps the lock, writes its output to log.txt.
+      const std::string yaml_path = (dir / "run.yaml").string();
+      const std::string out_path = dir.string();
+      const std::string log_path = (dir / "log.txt").string();
+      std::vector<char*> argv = {const_cast<char*>(executable.c_str()), const_cast<char*>("run"),
+                                 const_cast<char*>(yaml_path.c_str()),  const_cast<char*>("--out"),
+                                 const_cast<char*>(out_path.c_str()),   nullptr};
+      std::fflush(nullptr);
+      const pid_t pid = ::fork();
+      if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+      if (pid == 0) {
+        ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (::getppid() != parent) ::_exit(127);
+        const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+        if (log_fd >= 0) {
+          ::dup2(log_fd, STDOUT_FILENO);
+          ::dup2(log_fd, STDERR_FILENO);
+        }
+        ::fcntl(lock_fd, F_SETFD, 0);
+        ::execv(argv[0], argv.data());
+        ::_exit(127);
+      }
+      AppendLine(dir / "attempts.log", "start " + NowUtc() + " host " + host + " pid " +
+                                           std::to_string(pid) + " shard " +
+                                           std::to_string(options.shard.index) + "/" +
+                                           std::to_string(options.shard.count));
+      active[pid] = {i, lock_fd, Clock::now()};
+      log("started " + run.id + " (pid " + std::to_string(pid) + ")");
+    }
+
+    // Runs that another process holds: wait for it, then look again.
+    if (active.empty()) {
+      if (busy_runs.empty()) break;
+      ++result.busy;
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      for (const std::size_t i : busy_runs) queue.push_back(i);
+      busy_runs.clear();
+      continue;
+    }
+
+    // Wait for a child to end.
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    }
+    const auto it = active.find(pid);
+    if (it == active.end()) continue;
+    const Active ended = it->second;
+    active.erase(it);
+    ::close(ended.lock_fd);
+    const SweepRun& run = sweep.runs[ended.run];
+    const fs::path dir = options.out / "runs" / run.id;
+    const double wall_s = std::chrono::duration<double>(Clock::now() - ended.start).count();
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    AppendLine(dir / "attempts.log", "end " + NowUtc() + " exit " + std::to_string(code));
+    char seconds[32];
+    std::snprintf(seconds, sizeof(seconds), "%.0f s", wall_s);
+    if (code == 0 && Finished(dir)) {
+      ++result.ran;
+      ++done;
+      log("[" + std::to_string(done) + "/" + std::to_string(result.in_shard) + "] finished " +
+          run.id + " in " + seconds + ": " + Outcome(dir));
+    } else {
+      result.failed.push_back(run.id);
+      log("FAILED " + run.id + " (exit " + std::to_string(code) + ", see " +
+          (dir / "log.txt").string() + ")");
+    }
+    for (const std::size_t i : busy_runs) queue.push_back(i);
+    busy_runs.clear();
+  }
+
+  // Merge when the whole sweep (every shard) is finished.
+  bool all = true;
+  for (const SweepRun& run : sweep.runs) all = all && Finished(options.out / "runs" / run.id);
+  if (all) {
+    MergeSweep(sweep, options.out);
+    result.merged = true;
+  }
+  return result;
+}
+
+}  // namespace vtrb::scenarios

@@ -1,0 +1,87 @@
+#pragma once
+// Sweeps: a base scenario expanded over grids of its fields into runs; the runs go in parallel
+// child processes and in shards, finished runs are skipped, and all runs merge into one sweep.json.
+//
+// A run is one teach plus its repeats (one `vtrbench run`). With `split_repeats`, every repeat
+// time becomes a run of its own that re-teaches (deterministic: the same teach each time), so that
+// the repeats of one study spread over jobs and shards.
+
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace vtrb::scenarios {
+
+/// One run of a sweep: a generated scenario, named by its parameters.
+struct SweepRun {
+  /// Readable parameter values plus 8 hex digits of a hash of the generated scenario text: the
+  /// same sweep file gives the same ids on every load, shard count and machine.
+  std::string id;
+  nlohmann::json params;      ///< grid field -> value, plus "repeat" -> date-time when split
+  std::string scenario_yaml;  ///< the generated scenario (runs/<id>/run.yaml)
+};
+
+/// A sweep file, expanded (scenarios/sweep_*.yaml, tune_controller.yaml).
+struct Sweep {
+  std::string name;
+  std::string file;                    ///< the sweep file, for messages
+  std::vector<std::string> grid_keys;  ///< dotted scenario fields, in file order
+  bool split_repeats = false;
+  std::vector<SweepRun> runs;  ///< the grid's product in file order (first key outermost)
+};
+
+/// Reads and expands a sweep. Every generated scenario is validated; unknown keys, wrong types and
+/// out-of-range values throw vtrb::InputError with file:line:col and the field.
+Sweep LoadSweep(const std::filesystem::path& file);
+
+/// Shard `index` of `count` (0-based: index in [0, count)) takes the runs i with i % count ==
+/// index.
+struct Shard {
+  int index = 0;
+  int count = 1;
+};
+
+/// Parses "I/N" (0 <= I < N). Throws vtrb::InputError naming `option`.
+Shard ParseShard(const std::string& text, const std::string& option = "--shard");
+
+/// Whether run `run_index` belongs to `shard`.
+bool InShard(std::size_t run_index, const Shard& shard);
+
+/// How to run a sweep.
+struct SweepOptions {
+  std::filesystem::path out;
+  int jobs = 1;  ///< runs at a time, each in its own process
+  Shard shard;
+  /// The vtrbench executable whose `run` subcommand runs one run (usually /proc/self/exe).
+  std::filesystem::path executable;
+  /// One line per event (run started, finished, failed); may be empty.
+  std::function<void(const std::string&)> log;
+};
+
+/// What a sweep call did.
+struct SweepResult {
+  int runs = 0;                     ///< in the whole sweep
+  int in_shard = 0;                 ///< in this shard
+  int already_finished = 0;         ///< in this shard, finished before this call (skipped)
+  int ran = 0;                      ///< finished by this call
+  int busy = 0;                     ///< locked by another live process (skipped)
+  std::vector<std::string> failed;  ///< ids whose process failed (see runs/<id>/log.txt)
+  bool merged = false;              ///< every run of the sweep was finished: sweep.json written
+};
+
+/// Runs the shard's unfinished runs, `jobs` at a time, each as `executable run run.yaml --out
+/// runs/<id>` with its output in runs/<id>/log.txt. A run is finished when runs/<id>/summary.json
+/// exists (the runner writes it atomically, last); a run directory is locked (flock) while its
+/// process lives, so a restarted or overlapping sweep never runs a run twice at once, and each
+/// start appends a line to runs/<id>/attempts.log. Children die with the sweep (PDEATHSIG). Writes
+/// out/plan.json (every run's id and parameters) and, when all runs are finished, out/sweep.json.
+SweepResult RunSweep(const Sweep& sweep, const SweepOptions& options);
+
+/// Writes out/sweep.json: the sweep's name, grid keys, `complete`, the ids of `missing` runs and
+/// per run its id, parameters and summary (null while missing). Returns it.
+nlohmann::json MergeSweep(const Sweep& sweep, const std::filesystem::path& out);
+
+}  // namespace vtrb::scenarios

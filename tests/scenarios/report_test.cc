@@ -1,0 +1,124 @@
+// `vtrbench report` on a real (tiny) run plus an offline comparison: the HTML holds every section
+// with its figures embedded and nothing fetched from elsewhere; headless Chromium loads it without
+// errors and shows every image.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  ///< stdout and stderr together (stderr dropped when `quiet`)
+};
+
+Result Run(const std::string& command) {
+  Result result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string ReadFile(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+/// A tiny run (3 m of the proving ground, two repeats) and a comparison beside it, made once.
+class ReportTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / "vtrbench_tests" / "report";
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "tiny.yaml") << R"(name: tiny_report
+world: proving_ground
+teach: "2021-08-03 12:00"
+repeats: {datetimes: ["2021-08-03 12:00", "2021-08-03 18:00"]}
+route: {from_m: 0, length_m: 3}
+camera_rate_hz: 5
+images_per_repeat: 2
+)";
+    const Result run =
+        Run(std::string("env -u DISPLAY ") + VTRB_CLI_PATH + " run " +
+            (dir_ / "tiny.yaml").string() + " --out " + (dir_ / "out").string() + " 2>&1");
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    std::ofstream(dir_ / "out" / "compare.json") << R"({"scene": "proving_ground", "features": {
+      "orb": {"teach": ["12:00"], "repeat": ["03:00", "12:00"], "median_inliers": [[0, 140]],
+              "success_rate": [[0.05, 1.0]]}}})";
+  }
+  static fs::path dir_;
+};
+fs::path ReportTest::dir_;
+
+TEST_F(ReportTest, HtmlHoldsEverySectionWithEmbeddedFiguresAndThePngs) {
+  const fs::path out = dir_ / "out";
+  const Result r = Run(std::string(VTRB_CLI_PATH) + " report " + out.string() + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string html = ReadFile(out / "report.html");
+  for (const char* section :
+       {"Localization inliers per repeat time", "Path-tracking error", "<h2>Map</h2>",
+        "Localization failures", "id='failure-table'", "Camera images per repeat time",
+        "Offline feature comparison", "Every repeat"}) {
+    EXPECT_NE(html.find(section), std::string::npos) << section;
+  }
+  // Figures: inliers, error, map, conditions; thumbnails: 2 per repeat.
+  EXPECT_EQ(Count(html, "src='data:image/png;base64,"), 4);
+  EXPECT_EQ(Count(html, "src='data:image/jpeg;base64,"), 4);
+  EXPECT_EQ(Count(html, "http://") + Count(html, "https://"), 0);
+  // The comparison's cells are coloured: red for 5%, green for 100%.
+  EXPECT_TRUE(std::regex_search(html, std::regex("background:#(a|b|c|d)[0-9a-f]{5}'>0<br>")))
+      << "low success rate not red";
+  EXPECT_TRUE(std::regex_search(html, std::regex("background:#[0-4][0-9a-f]{5}'>140<br>")))
+      << "full success rate not green";
+  for (const char* png : {"inliers_0.png", "error_0.png", "map.png", "conditions_0.png"}) {
+    EXPECT_GT(fs::file_size(out / "report" / png), 5000u) << png;
+  }
+  // No temporary files left behind.
+  for (const auto& entry : fs::directory_iterator(out / "report")) {
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+  }
+}
+
+TEST_F(ReportTest, HeadlessChromiumLoadsItWithoutErrorsAndShowsEveryImage) {
+  const fs::path chromium = "/usr/bin/chromium";
+  if (!fs::exists(chromium)) GTEST_SKIP() << "chromium is not installed (tools/setup.sh)";
+  const fs::path out = dir_ / "out";
+  fs::path html = out / "report.html";
+  if (!fs::exists(html)) {
+    ASSERT_EQ(Run(std::string(VTRB_CLI_PATH) + " report " + out.string() + " 2>&1").exit_code, 0);
+  }
+  const Result dom = Run(chromium.string() +
+                         " --headless --no-sandbox --disable-gpu --no-first-run "
+                         "--virtual-time-budget=10000 --user-data-dir=" +
+                         (dir_ / "chromium").string() + " --dump-dom file://" +
+                         fs::absolute(html).string() + " 2>/dev/null");
+  ASSERT_EQ(dom.exit_code, 0);
+  EXPECT_NE(dom.output.find("data-report-loaded=\"yes\""), std::string::npos)
+      << dom.output.substr(0, 500);
+  EXPECT_NE(dom.output.find("data-images-broken=\"0\""), std::string::npos);
+  EXPECT_NE(dom.output.find("data-images-shown=\"8\""), std::string::npos);
+  EXPECT_EQ(dom.output.find("data-errors="), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,235 @@
+// Runs `vtrbench sweep` as a user would, on tiny closed-loop runs (3 m of the proving ground):
+// parallel jobs, skipping finished runs, shards and their merge, a kill and a restart, bad input.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+Result RunCli(const std::string& arguments) {
+  const std::string command =
+      std::string("env -u DISPLAY ") + VTRB_CLI_PATH + " " + arguments + " 2>&1";
+  Result result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string ReadFile(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Lines of runs/<id>/attempts.log that record a start.
+int Starts(const fs::path& run_dir) {
+  std::ifstream in(run_dir / "attempts.log");
+  int starts = 0;
+  for (std::string line; std::getline(in, line);) starts += line.rfind("start ", 0) == 0 ? 1 : 0;
+  return starts;
+}
+
+/// The run directories of a sweep's output, by id.
+std::map<std::string, fs::path> RunDirs(const fs::path& out) {
+  std::map<std::string, fs::path> dirs;
+  if (!fs::exists(out / "runs")) return dirs;
+  for (const auto& entry : fs::directory_iterator(out / "runs")) {
+    dirs[entry.path().filename().string()] = entry.path();
+  }
+  return dirs;
+}
+
+/// A fresh directory with a tiny base scenario and a sweep over `grid` (YAML lines).
+fs::path WriteSweep(const std::string& name, const std::string& grid) {
+  const fs::path dir = fs::temp_directory_path() / "vtrbench_tests" / ("sweep_cli_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "tiny.yaml") << R"(name: tiny
+world: proving_ground
+teach: "2021-08-03 12:00"
+repeats: {datetimes: ["2021-08-03 12:00"]}
+route: {from_m: 0, length_m: 3}
+features: orb
+camera_rate_hz: 5
+images_per_repeat: 1
+)";
+  std::ofstream(dir / "sweep.yaml") << "name: " << name << "\nscenario: tiny.yaml\ngrid:\n" << grid;
+  return dir / "sweep.yaml";
+}
+
+TEST(SweepCli, ParallelJobsFinishEveryRunThenARerunSkipsThemAndTheReportShowsTheBest) {
+  const fs::path file = WriteSweep("parallel", "  controller.max_speed_mps: [0.6, 0.8]\n");
+  const fs::path out = file.parent_path() / "out";
+  const Result r = RunCli("sweep " + file.string() + " --out " + out.string() + " --jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("ran 2, skipped 0"), std::string::npos) << r.output;
+
+  // Merged: both runs with their parameters and summaries.
+  const nlohmann::json merged = nlohmann::json::parse(ReadFile(out / "sweep.json"));
+  EXPECT_TRUE(merged.at("complete").get<bool>());
+  ASSERT_EQ(merged.at("runs").size(), 2u);
+  EXPECT_DOUBLE_EQ(merged["runs"][1]["params"]["controller.max_speed_mps"].get<double>(), 0.8);
+  EXPECT_EQ(merged["runs"][0]["summary"]["repeats"].size(), 1u);
+  for (const auto& [id, dir] : RunDirs(out)) {
+    EXPECT_EQ(Starts(dir), 1) << id;
+    EXPECT_TRUE(fs::exists(dir / "repeat_0" / "frames.csv")) << id;
+  }
+
+  // A rerun finds every run finished and starts none.
+  const Result again = RunCli("sweep " + file.string() + " --out " + out.string() + " --jobs 2");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("ran 0, skipped 2"), std::string::npos) << again.output;
+  for (const auto& [id, dir] : RunDirs(out)) EXPECT_EQ(Starts(dir), 1) << id;
+
+  // The report: tuning table and plot, the best setting named, the figures as PNG files.
+  const Result report = RunCli("report " + out.string());
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  const std::string html = ReadFile(out / "report.html");
+  EXPECT_NE(html.find("id='tuning-table'"), std::string::npos);
+  EXPECT_NE(html.find("id='best-setting'"), std::string::npos);
+  EXPECT_NE(html.find("controller.max_speed_mps=0."), std::string::npos);
+  for (const char* png : {"tuning.png", "inliers_0.png", "error_0.png", "map.png"}) {
+    EXPECT_GT(fs::file_size(out / "report" / png), 5000u) << png;
+  }
+  const nlohmann::json tuning = nlohmann::json::parse(ReadFile(out / "report" / "tuning.json"));
+  EXPECT_EQ(tuning.at("settings").size(), 2u);
+  EXPECT_TRUE(tuning.at("best").contains("controller.max_speed_mps"));
+}
+
+TEST(SweepCli, ShardsRunDisjointRunsAndTheLastOneMerges) {
+  const fs::path file = WriteSweep("shards", "  seeds.repeats: [1, 2]\n");
+  const fs::path out = file.parent_path() / "out";
+  const Result first = RunCli("sweep " + file.string() + " --out " + out.string() + " --shard 0/2");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("ran 1, skipped 0"), std::string::npos) << first.output;
+  EXPECT_FALSE(fs::exists(out / "sweep.json"));  // one run is still missing
+
+  // --merge of an incomplete sweep lists what is missing.
+  const Result partial = RunCli("sweep " + file.string() + " --out " + out.string() + " --merge");
+  ASSERT_EQ(partial.exit_code, 0) << partial.output;
+  EXPECT_NE(partial.output.find("merged 1 of 2 runs (incomplete)"), std::string::npos)
+      << partial.output;
+  EXPECT_EQ(nlohmann::json::parse(ReadFile(out / "sweep.json")).at("missing").size(), 1u);
+
+  const Result second =
+      RunCli("sweep " + file.string() + " --out " + out.string() + " --shard 1/2");
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_NE(second.output.find("ran 1, skipped 0"), std::string::npos) << second.output;
+  const nlohmann::json merged = nlohmann::json::parse(ReadFile(out / "sweep.json"));
+  EXPECT_TRUE(merged.at("complete").get<bool>());
+  EXPECT_EQ(merged.at("runs").size(), 2u);
+  for (const auto& [id, dir] : RunDirs(out)) {
+    EXPECT_EQ(Starts(dir), 1) << id;
+    EXPECT_NE(ReadFile(dir / "attempts.log").find("shard "), std::string::npos);
+  }
+}
+
+TEST(SweepCli, BadSweepIsExitTwoWithOneLineNamingFileLineAndField) {
+  const fs::path file = WriteSweep("bad", "  controller.max_speed_mps: [0.5, 7]\n");
+  const Result r =
+      RunCli("sweep " + file.string() + " --out " + (file.parent_path() / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_EQ(r.output.rfind("error: " + file.string() + ":4:", 0), 0u) << r.output;
+  EXPECT_NE(r.output.find("max_speed_mps"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(file.parent_path() / "out"));  // nothing written
+  const fs::path good = WriteSweep("bad_shard", "  seeds.repeats: [1]\n");
+  const Result shard = RunCli("sweep " + good.string() + " --out " +
+                              (good.parent_path() / "out").string() + " --shard 2/2");
+  EXPECT_EQ(shard.exit_code, 2) << shard.output;
+  EXPECT_NE(shard.output.find("--shard: '2/2'"), std::string::npos) << shard.output;
+}
+
+TEST(SweepCli, ReportOfADirectoryWithoutResultsIsExitTwo) {
+  const fs::path dir = fs::temp_directory_path() / "vtrbench_tests" / "sweep_cli_empty";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const Result r = RunCli("report " + dir.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_NE(r.output.find(dir.string()), std::string::npos) << r.output;
+}
+
+// Kills a sweep (SIGKILL) once its first run has finished, while the next is running, then
+// restarts it: every run finishes, the runs finished before the kill are kept byte for byte and
+// started once, and only the run cut off by the kill starts twice.
+TEST(SweepCli, KilledSweepRestartsKeepingFinishedRunsAndRunningNoneTwice) {
+  const fs::path file = WriteSweep("kill", "  seeds.repeats: [1, 2, 3]\n");
+  const fs::path out = file.parent_path() / "out";
+
+  // Start the sweep in the background.
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string log = (file.parent_path() / "first.log").string();
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    ::execl(VTRB_CLI_PATH, VTRB_CLI_PATH, "sweep", file.c_str(), "--out", out.c_str(), "--jobs",
+            "1", nullptr);
+    ::_exit(127);
+  }
+
+  // Wait for the first finished run, then kill the sweep.
+  std::map<std::string, std::string> finished;  // id -> summary.json bytes
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (finished.empty() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (const auto& [id, dir] : RunDirs(out)) {
+      if (fs::exists(dir / "summary.json")) finished[id] = ReadFile(dir / "summary.json");
+    }
+  }
+  ASSERT_FALSE(finished.empty()) << ReadFile(file.parent_path() / "first.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the next run start
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  for (const auto& [id, dir] : RunDirs(out)) {
+    if (fs::exists(dir / "summary.json")) finished[id] = ReadFile(dir / "summary.json");
+  }
+  ASSERT_LT(finished.size(), 3u) << "the sweep ended before the kill";
+
+  // Restart it: the rest runs, the finished runs are skipped.
+  const Result r = RunCli("sweep " + file.string() + " --out " + out.string() + " --jobs 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("skipped " + std::to_string(finished.size()) + " finished"),
+            std::string::npos)
+      << r.output;
+  int starts = 0;
+  for (const auto& [id, dir] : RunDirs(out)) {
+    ASSERT_TRUE(fs::exists(dir / "summary.json")) << id;
+    starts += Starts(dir);
+    if (finished.contains(id)) {
+      EXPECT_EQ(Starts(dir), 1) << id;
+      EXPECT_EQ(ReadFile(dir / "summary.json"), finished[id]) << id;
+    } else {
+      EXPECT_LE(Starts(dir), 2) << id;
+    }
+  }
+  EXPECT_LE(starts, 4);  // 3 runs, at most one cut off by the kill
+  EXPECT_TRUE(nlohmann::json::parse(ReadFile(out / "sweep.json")).at("complete").get<bool>());
+}
+
+}  // namespace

@@ -1,0 +1,205 @@
+#include "scenarios/sweep.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "robot/input_error.h"
+#include "scenarios/scenario.h"
+
+namespace vtrb::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kBase = R"(name: base
+world: proving_ground
+teach: "2021-08-03 12:00"
+repeats:
+  datetimes: ["2021-08-03 12:00", "2021-08-03 16:00"]
+route: {from_m: 0, length_m: 4}
+controller: {type: mpc, max_speed_mps: 0.8}
+images_per_repeat: 1
+)";
+
+/// A fresh directory with the base scenario and a sweep file of the given text.
+fs::path WriteSweep(const std::string& name, const std::string& sweep) {
+  const fs::path dir = fs::temp_directory_path() / "vtrbench_tests" / ("sweep_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "base.yaml") << kBase;
+  std::ofstream(dir / "sweep.yaml") << sweep;
+  return dir / "sweep.yaml";
+}
+
+std::string ErrorOf(const fs::path& file) {
+  try {
+    LoadSweep(file);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Sweep, GridExpandsToItsProductInFileOrder) {
+  const Sweep sweep = LoadSweep(WriteSweep("grid", R"(name: grid
+scenario: base.yaml
+grid:
+  controller.max_speed_mps: [0.5, 0.8]
+  seeds.repeats: [1, 2, 3]
+)"));
+  ASSERT_EQ(sweep.runs.size(), 6u);
+  EXPECT_EQ(sweep.grid_keys,
+            (std::vector<std::string>{"controller.max_speed_mps", "seeds.repeats"}));
+  EXPECT_DOUBLE_EQ(sweep.runs[0].params.at("controller.max_speed_mps").get<double>(), 0.5);
+  EXPECT_EQ(sweep.runs[0].params.at("seeds.repeats").get<int>(), 1);
+  EXPECT_EQ(sweep.runs[2].params.at("seeds.repeats").get<int>(), 3);
+  EXPECT_DOUBLE_EQ(sweep.runs[5].params.at("controller.max_speed_mps").get<double>(), 0.8);
+  std::set<std::string> ids;
+  for (const SweepRun& run : sweep.runs) ids.insert(run.id);
+  EXPECT_EQ(ids.size(), 6u);
+  EXPECT_EQ(sweep.runs[0].id.rfind("max_speed_mps-0.5_repeats-1-", 0), 0u) << sweep.runs[0].id;
+}
+
+TEST(Sweep, GeneratedScenariosCarryTheGridValues) {
+  const fs::path file = WriteSweep("values", R"(name: values
+scenario: base.yaml
+grid:
+  controller.max_speed_mps: [0.5]
+  controller.lateral_weight: [20]
+  features: [sift]
+)");
+  const Sweep sweep = LoadSweep(file);
+  ASSERT_EQ(sweep.runs.size(), 1u);
+  const fs::path yaml = file.parent_path() / "run.yaml";
+  std::ofstream(yaml) << sweep.runs[0].scenario_yaml;
+  const Scenario s = LoadScenario(yaml);
+  EXPECT_DOUBLE_EQ(s.controller.mpc.speed.max_speed_mps, 0.5);
+  EXPECT_DOUBLE_EQ(s.controller.mpc.lateral_weight, 20.0);
+  EXPECT_EQ(s.features, "sift");
+  EXPECT_EQ(s.world, "proving_ground");
+  EXPECT_EQ(s.repeats.size(), 2u);
+  EXPECT_EQ(s.name, "values_max_speed_mps-0.5_lateral_weight-20_features-sift");
+}
+
+TEST(Sweep, IdsAreStableAcrossLoadsAndGridEdits) {
+  const std::string text = "name: stable\nscenario: base.yaml\ngrid:\n  seeds.repeats: [1, 2]\n";
+  const Sweep first = LoadSweep(WriteSweep("stable", text));
+  const Sweep again = LoadSweep(WriteSweep("stable", text));
+  ASSERT_EQ(first.runs.size(), again.runs.size());
+  for (std::size_t i = 0; i < first.runs.size(); ++i) EXPECT_EQ(first.runs[i].id, again.runs[i].id);
+  // Adding a value keeps the ids of the points that were there (an id names its scenario).
+  const Sweep grown = LoadSweep(WriteSweep(
+      "stable", "name: stable\nscenario: base.yaml\ngrid:\n  seeds.repeats: [0, 1, 2]\n"));
+  ASSERT_EQ(grown.runs.size(), 3u);
+  EXPECT_EQ(grown.runs[1].id, first.runs[0].id);
+  EXPECT_EQ(grown.runs[2].id, first.runs[1].id);
+  // Another base gives other ids.
+  const Sweep other =
+      LoadSweep(WriteSweep("stable_other",
+                           "name: stable\nscenario: base.yaml\nrepeats: {datetimes: [\"2021-08-03 "
+                           "09:00\"]}\ngrid:\n  seeds.repeats: [1, 2]\n"));
+  EXPECT_NE(other.runs[0].id, first.runs[0].id);
+}
+
+TEST(Sweep, SplitRepeatsMakesOneRunPerRepeatTime) {
+  const Sweep sweep = LoadSweep(WriteSweep("split", R"(name: split
+scenario: base.yaml
+repeats: {from: "03:00", to: "05:00", step_min: 60}
+split_repeats: true
+grid:
+  features: [sift, orb]
+)"));
+  ASSERT_EQ(sweep.runs.size(), 6u);
+  EXPECT_EQ(sweep.runs[0].params.at("repeat"), "2021-08-03 03:00");
+  EXPECT_EQ(sweep.runs[2].params.at("repeat"), "2021-08-03 05:00");
+  EXPECT_EQ(sweep.runs[3].params.at("features"), "orb");
+  EXPECT_NE(sweep.runs[0].scenario_yaml.find("2021-08-03 03:00"), std::string::npos);
+  EXPECT_EQ(sweep.runs[0].scenario_yaml.find("2021-08-03 04:00"), std::string::npos);
+}
+
+TEST(Sweep, InlineScenarioWithoutGridIsOneRun) {
+  const Sweep sweep = LoadSweep(WriteSweep("inline", R"(name: inline
+scenario:
+  world: proving_ground
+  teach: "2021-08-03 12:00"
+  repeats: {datetimes: ["2021-08-03 12:00"]}
+  route: {length_m: 4}
+)"));
+  ASSERT_EQ(sweep.runs.size(), 1u);
+  EXPECT_EQ(sweep.runs[0].id.rfind("run-", 0), 0u) << sweep.runs[0].id;
+  EXPECT_TRUE(sweep.runs[0].params.empty());
+}
+
+TEST(Sweep, ShardsPartitionTheRuns) {
+  for (int count = 1; count <= 5; ++count) {
+    std::vector<int> owners(13, 0);
+    for (int index = 0; index < count; ++index) {
+      for (std::size_t i = 0; i < owners.size(); ++i) {
+        owners[i] += InShard(i, {.index = index, .count = count}) ? 1 : 0;
+      }
+    }
+    for (std::size_t i = 0; i < owners.size(); ++i) EXPECT_EQ(owners[i], 1) << i << " of " << count;
+  }
+  const Shard shard = ParseShard("2/4");
+  EXPECT_EQ(shard.index, 2);
+  EXPECT_EQ(shard.count, 4);
+  for (const char* bad : {"4/4", "-1/2", "1", "1/0", "a/b", "1/2x"}) {
+    EXPECT_THROW(ParseShard(bad), InputError) << bad;
+  }
+}
+
+TEST(Sweep, UnknownKeyNamesFileLineAndField) {
+  const fs::path file =
+      WriteSweep("unknown", "name: u\nscenario: base.yaml\njobs: 3\ngrid: {seeds.teach: [1]}\n");
+  const std::string error = ErrorOf(file);
+  EXPECT_NE(error.find(file.string() + ":3:"), std::string::npos) << error;
+  EXPECT_NE(error.find("'jobs'"), std::string::npos) << error;
+}
+
+TEST(Sweep, BadGridValueNamesTheSweepAndTheField) {
+  const fs::path file = WriteSweep(
+      "bad_value", "name: b\nscenario: base.yaml\ngrid:\n  controller.max_speed_mps: [0.5, 9]\n");
+  const std::string error = ErrorOf(file);
+  EXPECT_NE(error.find(file.string() + ":4:"), std::string::npos) << error;
+  EXPECT_NE(error.find("max_speed_mps"), std::string::npos) << error;
+  EXPECT_NE(error.find("(0.05, 3]"), std::string::npos) << error;
+}
+
+TEST(Sweep, MisspelledGridFieldIsAnError) {
+  const fs::path file =
+      WriteSweep("misspelled", "name: m\nscenario: base.yaml\ngrid:\n  controler.gain: [1]\n");
+  const std::string error = ErrorOf(file);
+  EXPECT_NE(error.find(file.string() + ":4:"), std::string::npos) << error;
+  EXPECT_NE(error.find("controler"), std::string::npos) << error;
+}
+
+TEST(Sweep, GridValuesMustBeNonEmptyLists) {
+  const fs::path file =
+      WriteSweep("not_list", "name: n\nscenario: base.yaml\ngrid:\n  seeds.teach: 3\n");
+  const std::string error = ErrorOf(file);
+  EXPECT_NE(error.find(file.string() + ":4:"), std::string::npos) << error;
+  EXPECT_NE(error.find("non-empty list"), std::string::npos) << error;
+  const fs::path missing = WriteSweep("missing_base", "name: n\nscenario: nowhere.yaml\n");
+  EXPECT_NE(ErrorOf(missing).find("nowhere.yaml"), std::string::npos) << ErrorOf(missing);
+  const fs::path twice =
+      WriteSweep("twice", "name: n\nscenario: base.yaml\ngrid:\n  seeds.teach: [1, 1]\n");
+  EXPECT_NE(ErrorOf(twice).find("same run"), std::string::npos) << ErrorOf(twice);
+}
+
+TEST(Sweep, ShippedSweepsLoad) {
+  const fs::path dir = fs::path(VTRB_TEST_DATA_DIR) / ".." / ".." / "scenarios";
+  EXPECT_EQ(LoadSweep(dir / "tune_controller.yaml").runs.size(), 9u);
+  EXPECT_EQ(LoadSweep(dir / "tune_controller_quick.yaml").runs.size(), 4u);
+  const Sweep paper = LoadSweep(dir / "sweep_paper_lighting_change.yaml");
+  ASSERT_EQ(paper.runs.size(), 40u);  // one per repeat time of the paper
+  EXPECT_EQ(paper.runs.front().params.at("repeat"), "2021-08-09 03:08");
+  EXPECT_EQ(paper.runs.back().params.at("repeat"), "2021-08-03 22:18");
+  EXPECT_EQ(LoadSweep(dir / "sweep_paper_quick.yaml").runs.size(), 6u);
+}
+
+}  // namespace
+}  // namespace vtrb::scenarios
