@@ -21,7 +21,7 @@ struct Result {
   std::string output;  ///< stdout and stderr together (stderr dropped when `quiet`)
 };
 
-Result Run(const std::string& command) {
+Result Shell(const std::string& command) {
   Result result;
   FILE* pipe = ::popen(command.c_str(), "r");
   std::array<char, 4096> buffer{};
@@ -36,6 +36,16 @@ std::string ReadFile(const fs::path& file) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+/// The left camera images the run saved (each repeat_N/left_M.png).
+int SavedImages(const fs::path& run) {
+  int n = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(run)) {
+    const std::string name = entry.path().filename().string();
+    n += name.rfind("left_", 0) == 0 && entry.path().extension() == ".png" ? 1 : 0;
+  }
+  return n;
 }
 
 int Count(const std::string& text, const std::string& what) {
@@ -60,8 +70,8 @@ camera_rate_hz: 5
 images_per_repeat: 2
 )";
     const Result run =
-        Run(std::string("env -u DISPLAY ") + VTRB_CLI_PATH + " run " +
-            (dir_ / "tiny.yaml").string() + " --out " + (dir_ / "out").string() + " 2>&1");
+        Shell(std::string("env -u DISPLAY ") + VTRB_CLI_PATH + " run " +
+              (dir_ / "tiny.yaml").string() + " --out " + (dir_ / "out").string() + " 2>&1");
     ASSERT_EQ(run.exit_code, 0) << run.output;
     std::ofstream(dir_ / "out" / "compare.json") << R"({"scene": "proving_ground", "features": {
       "orb": {"teach": ["12:00"], "repeat": ["03:00", "12:00"], "median_inliers": [[0, 140]],
@@ -73,7 +83,7 @@ fs::path ReportTest::dir_;
 
 TEST_F(ReportTest, HtmlHoldsEverySectionWithEmbeddedFiguresAndThePngs) {
   const fs::path out = dir_ / "out";
-  const Result r = Run(std::string(VTRB_CLI_PATH) + " report " + out.string() + " 2>&1");
+  const Result r = Shell(std::string(VTRB_CLI_PATH) + " report " + out.string() + " 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string html = ReadFile(out / "report.html");
   for (const char* section :
@@ -82,9 +92,10 @@ TEST_F(ReportTest, HtmlHoldsEverySectionWithEmbeddedFiguresAndThePngs) {
         "Offline feature comparison", "Every repeat"}) {
     EXPECT_NE(html.find(section), std::string::npos) << section;
   }
-  // Figures: inliers, error, map, conditions; thumbnails: 2 per repeat.
+  // Figures: inliers, error, map, conditions; a thumbnail per saved image.
   EXPECT_EQ(Count(html, "src='data:image/png;base64,"), 4);
-  EXPECT_EQ(Count(html, "src='data:image/jpeg;base64,"), 4);
+  EXPECT_GE(SavedImages(out), 4);
+  EXPECT_EQ(Count(html, "src='data:image/jpeg;base64,"), SavedImages(out));
   EXPECT_EQ(Count(html, "http://") + Count(html, "https://"), 0);
   // The comparison's cells are coloured: red for 5%, green for 100%.
   EXPECT_TRUE(std::regex_search(html, std::regex("background:#(a|b|c|d)[0-9a-f]{5}'>0<br>")))
@@ -106,18 +117,19 @@ TEST_F(ReportTest, HeadlessChromiumLoadsItWithoutErrorsAndShowsEveryImage) {
   const fs::path out = dir_ / "out";
   fs::path html = out / "report.html";
   if (!fs::exists(html)) {
-    ASSERT_EQ(Run(std::string(VTRB_CLI_PATH) + " report " + out.string() + " 2>&1").exit_code, 0);
+    ASSERT_EQ(Shell(std::string(VTRB_CLI_PATH) + " report " + out.string() + " 2>&1").exit_code, 0);
   }
-  const Result dom = Run(chromium.string() +
-                         " --headless --no-sandbox --disable-gpu --no-first-run "
-                         "--virtual-time-budget=10000 --user-data-dir=" +
-                         (dir_ / "chromium").string() + " --dump-dom file://" +
-                         fs::absolute(html).string() + " 2>/dev/null");
+  const Result dom = Shell(chromium.string() +
+                           " --headless --no-sandbox --disable-gpu --no-first-run "
+                           "--virtual-time-budget=10000 --user-data-dir=" +
+                           (dir_ / "chromium").string() + " --dump-dom file://" +
+                           fs::absolute(html).string() + " 2>/dev/null");
   ASSERT_EQ(dom.exit_code, 0);
   EXPECT_NE(dom.output.find("data-report-loaded=\"yes\""), std::string::npos)
       << dom.output.substr(0, 500);
   EXPECT_NE(dom.output.find("data-images-broken=\"0\""), std::string::npos);
-  EXPECT_NE(dom.output.find("data-images-shown=\"8\""), std::string::npos);
+  const std::string shown = "data-images-shown=\"" + std::to_string(4 + SavedImages(out)) + "\"";
+  EXPECT_NE(dom.output.find(shown), std::string::npos) << shown;
   EXPECT_EQ(dom.output.find("data-errors="), std::string::npos);
 }
 

@@ -26,7 +26,7 @@ struct Result {
   std::string output;
 };
 
-Result Run(const std::string& command) {
+Result Shell(const std::string& command) {
   Result result;
   FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
   std::array<char, 4096> buffer{};
@@ -45,7 +45,7 @@ std::string ReadFile(const fs::path& file) {
 
 /// The job's state from `scontrol show job` ("COMPLETED", "PENDING", ...), or "" when unknown.
 std::string JobState(const std::string& id) {
-  const Result r = Run("scontrol show job " + id);
+  const Result r = Shell("scontrol show job " + id);
   const auto at = r.output.find("JobState=");
   if (at == std::string::npos) return "";
   return r.output.substr(at + 9, r.output.find(' ', at) - at - 9);
@@ -58,7 +58,7 @@ TEST(Slurm, JobArrayRunsTheShardsAndTheDependentJobMergesThem) {
     GTEST_SKIP() << "slurm-wlm and munge are not installed (apt-get install slurm-wlm munge)";
   }
   const fs::path tools = fs::path(VTRB_TEST_DATA_DIR) / ".." / ".." / "tools" / "slurm";
-  const Result cluster = Run("bash " + (tools / "local_cluster.sh").string() + " start");
+  const Result cluster = Shell("bash " + (tools / "local_cluster.sh").string() + " start");
   ASSERT_EQ(cluster.exit_code, 0) << cluster.output;
 
   // A sweep of two tiny runs, one per shard.
@@ -76,9 +76,9 @@ images_per_repeat: 1
   std::ofstream(dir / "sweep.yaml")
       << "name: slurm_tiny\nscenario: tiny.yaml\ngrid:\n  seeds.repeats: [1, 2]\n";
   const fs::path out = dir / "out";
-  const Result submit = Run(std::string("env VTRB_CLI=") + VTRB_CLI_PATH + " bash " +
-                            (tools / "submit_sweep.sh").string() + " " +
-                            (dir / "sweep.yaml").string() + " " + out.string() + " 2 1");
+  const Result submit = Shell(std::string("env VTRB_CLI=") + VTRB_CLI_PATH + " bash " +
+                              (tools / "submit_sweep.sh").string() + " " +
+                              (dir / "sweep.yaml").string() + " " + out.string() + " 2 1");
   ASSERT_EQ(submit.exit_code, 0) << submit.output;
   std::istringstream ids(submit.output);
   std::string array_id;
