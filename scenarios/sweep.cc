@@ -361,6 +361,7 @@ nlohmann::json MergeSweep(const Sweep& sweep, const fs::path& out) {
   merged["complete"] = missing.empty();
   merged["missing"] = missing;
   merged["runs"] = runs;
+  fs::create_directories(out);
   WriteFileAtomically(out / "sweep.json", merged.dump(1) + "\n");
   return merged;
 }

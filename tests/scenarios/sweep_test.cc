@@ -71,6 +71,7 @@ grid:
   controller.max_speed_mps: [0.5]
   controller.lateral_weight: [20]
   features: [sift]
+  world: [campus]
 )");
   const Sweep sweep = LoadSweep(file);
   ASSERT_EQ(sweep.runs.size(), 1u);
@@ -80,9 +81,9 @@ grid:
   EXPECT_DOUBLE_EQ(s.controller.mpc.speed.max_speed_mps, 0.5);
   EXPECT_DOUBLE_EQ(s.controller.mpc.lateral_weight, 20.0);
   EXPECT_EQ(s.features, "sift");
-  EXPECT_EQ(s.world, "proving_ground");
+  EXPECT_EQ(s.world, "campus");
   EXPECT_EQ(s.repeats.size(), 2u);
-  EXPECT_EQ(s.name, "values_max_speed_mps-0.5_lateral_weight-20_features-sift");
+  EXPECT_EQ(s.name, "values_max_speed_mps-0.5_lateral_weight-20_features-sift_world-campus");
 }
 
 TEST(Sweep, IdsAreStableAcrossLoadsAndGridEdits) {
