@@ -38,7 +38,9 @@ scenes::Route RoutePart(const scenes::Route& world_route, double from_m, double 
 scenes::GeneratedWorld LoadAndGenerateWorld(const std::string& scene,
                                             const std::filesystem::path& directory) {
   const std::filesystem::path file = scenes::ResolveWorldFile(scene);
-  return scenes::GenerateWorld(scenes::LoadWorldDescription(file), directory);
+  // Absolute: MuJoCo resolves the MJCF's texture files against a relative directory wrongly.
+  return scenes::GenerateWorld(scenes::LoadWorldDescription(file),
+                               std::filesystem::absolute(directory));
 }
 
 double DefaultViewPoint(const scenes::Route& route) {
@@ -89,7 +91,7 @@ RenderResult RunRender(const RenderRequest& request) {
   // Build the world and put the vehicle on its route.
   std::filesystem::create_directories(request.out);
   const scenes::GeneratedWorld generated =
-      scenes::GenerateWorld(description, request.out / "world");
+      scenes::GenerateWorld(description, std::filesystem::absolute(request.out / "world"));
   const double at_m = request.at_m ? *request.at_m : DefaultViewPoint(generated.route);
   if (at_m > generated.route.Length()) {
     throw InputError("--at: " + std::to_string(at_m) + " m is beyond the route's end (" +

@@ -124,12 +124,7 @@ std::string Emit(const YAML::Node& node) {
   return std::string(out.c_str()) + "\n";
 }
 
-/// One point of the grid: the chosen value index per grid key.
-struct GridPoint {
-  std::vector<std::size_t> index;
-};
-
-/// Local date-time now, for attempt records.
+/// UTC date-time now, for attempt records.
 std::string NowUtc() {
   const std::time_t now = std::time(nullptr);
   std::tm tm{};

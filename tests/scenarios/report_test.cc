@@ -3,6 +3,7 @@
 // errors and shows every image.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -58,7 +59,8 @@ int Count(const std::string& text, const std::string& what) {
 class ReportTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / "vtrbench_tests" / "report";
+    // Per process: ctest runs each test in its own process, possibly two at a time.
+    dir_ = fs::temp_directory_path() / "vtrbench_tests" / ("report_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     std::ofstream(dir_ / "tiny.yaml") << R"(name: tiny_report
@@ -77,6 +79,7 @@ images_per_repeat: 2
       "orb": {"teach": ["12:00"], "repeat": ["03:00", "12:00"], "median_inliers": [[0, 140]],
               "success_rate": [[0.05, 1.0]]}}})";
   }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
   static fs::path dir_;
 };
 fs::path ReportTest::dir_;

@@ -174,6 +174,19 @@ TEST(SweepCli, ReportOfADirectoryWithoutResultsIsExitTwo) {
   EXPECT_NE(r.output.find(dir.string()), std::string::npos) << r.output;
 }
 
+// A relative --out (the runs of a sweep given one, and `run` itself): the generated world's
+// texture files must still be found (they were not, before the world directory was made absolute).
+TEST(SweepCli, RelativeOutputDirectoriesWork) {
+  const fs::path file = WriteSweep("relative", "  seeds.repeats: [1]\n");
+  const Result run = RunCli("run " + (file.parent_path() / "tiny.yaml").string() + " --out " +
+                            fs::relative(file.parent_path() / "run_out").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_TRUE(fs::exists(file.parent_path() / "run_out" / "summary.json"));
+  const Result render = RunCli("render --scene proving_ground --time 12:00 --at 2 --out " +
+                               fs::relative(file.parent_path() / "render_out").string());
+  ASSERT_EQ(render.exit_code, 0) << render.output;
+}
+
 // Kills a sweep (SIGKILL) once its first run has finished, while the next is running, then
 // restarts it: every run finishes, the runs finished before the kill are kept byte for byte and
 // started once, and only the run cut off by the kill starts twice.
@@ -210,6 +223,20 @@ TEST(SweepCli, KilledSweepRestartsKeepingFinishedRunsAndRunningNoneTwice) {
     if (fs::exists(dir / "summary.json")) finished[id] = ReadFile(dir / "summary.json");
   }
   ASSERT_LT(finished.size(), 3u) << "the sweep ended before the kill";
+
+  // The run the kill cut off died with the sweep (its process is gone or a zombie).
+  for (const auto& [id, dir] : RunDirs(out)) {
+    if (finished.contains(id) || !fs::exists(dir / "attempts.log")) continue;
+    const std::string attempts = ReadFile(dir / "attempts.log");
+    const int child = std::stoi(attempts.substr(attempts.rfind(" pid ") + 5));
+    bool gone = false;
+    for (int i = 0; i < 50 && !gone; ++i) {
+      const std::string stat = ReadFile("/proc/" + std::to_string(child) + "/stat");
+      gone = stat.empty() || stat.find(") Z ") != std::string::npos;
+      if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    EXPECT_TRUE(gone) << "run " << id << " (pid " << child << ") outlived the killed sweep";
+  }
 
   // Restart it: the rest runs, the finished runs are skipped.
   const Result r = RunCli("sweep " + file.string() + " --out " + out.string() + " --jobs 1");
