@@ -10,8 +10,8 @@ cpus=$(nproc)
 action=${1:-start}
 
 if [ "$action" = stop ]; then
-  for daemon in slurmd slurmctld; do
-    [ -f /run/$daemon.pid ] && kill "$(cat /run/$daemon.pid)" 2>/dev/null || true
+  for pid_file in /run/slurmd.pid /run/slurmctld.pid /run/munge/munged.pid; do
+    [ -f "$pid_file" ] && kill "$(cat "$pid_file")" 2>/dev/null || true
   done
   exit 0
 fi
