@@ -31,6 +31,11 @@ class LearnedExtractor : public FeatureExtractor {
   }
 
   Features Extract(const robot::RgbImage& image) const override {
+    if (image.width <= 0 || image.height <= 0 ||
+        image.pixels.size() != static_cast<std::size_t>(image.width) * image.height * 3) {
+      throw InputError("learned features: an empty image, or pixels that do not fill " +
+                       std::to_string(image.width) + "x" + std::to_string(image.height) + "x3");
+    }
     const int divisor = network_->input_divisor();
     if ((image.width / divisor) % learned::kWindow != 0 ||
         (image.height / divisor) % learned::kWindow != 0 || image.width % divisor != 0 ||

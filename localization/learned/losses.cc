@@ -97,37 +97,42 @@ torch::Tensor Hat(const torch::Tensor& w) {
 
 }  // namespace
 
-torch::Tensor Se3Log(const torch::Tensor& T) {
+torch::Tensor Se3Log(const torch::Tensor& T_in) {
+  // In double precision: the coefficients below cancel badly in float32 for small angles.
+  const torch::Tensor T = T_in.to(torch::kFloat64);
   const torch::Tensor R = T.narrow(1, 0, 3).narrow(2, 0, 3);
   const torch::Tensor t = T.narrow(1, 0, 3).select(2, 3);  // [B, 3]
 
   // Rotation angle from the trace and the skew part (sin(theta) times the axis).
-  const torch::Tensor vee = 0.5 * torch::stack({R.select(1, 2).select(1, 1) - R.select(1, 1).select(1, 2),
-                                                R.select(1, 0).select(1, 2) - R.select(1, 2).select(1, 0),
-                                                R.select(1, 1).select(1, 0) - R.select(1, 0).select(1, 1)},
-                                               1);
+  auto at = [&](int r, int c) { return R.select(1, r).select(1, c); };
+  const torch::Tensor vee =
+      0.5 * torch::stack({at(2, 1) - at(1, 2), at(0, 2) - at(2, 0), at(1, 0) - at(0, 1)}, 1);
   const torch::Tensor cos = 0.5 * (R.diagonal(0, 1, 2).sum(1) - 1.0);
-  const torch::Tensor sin = (vee.pow(2).sum(1) + 1e-20).sqrt();
+  const torch::Tensor sin = (vee.pow(2).sum(1) + 1e-30).sqrt();
   const torch::Tensor theta = torch::atan2(sin, cos);
 
-  // phi = theta / sin(theta) vee, with the series 1 + theta^2 / 6 near zero.
-  const torch::Tensor small = theta < 1e-3;
-  const torch::Tensor safe_sin = torch::where(small, torch::ones_like(sin), sin);
-  const torch::Tensor factor = torch::where(small, 1.0 + theta.pow(2) / 6.0, theta / safe_sin);
+  // phi = theta / sin(theta) vee, with its series near zero.
+  const torch::Tensor tiny = theta < 1e-3;
+  const torch::Tensor safe_sin = torch::where(tiny, torch::ones_like(sin), sin);
+  const torch::Tensor theta2 = theta.pow(2);
+  const torch::Tensor factor =
+      torch::where(tiny, 1.0 + theta2 / 6.0 + 7.0 * theta2.pow(2) / 360.0, theta / safe_sin);
   const torch::Tensor phi = vee * factor.unsqueeze(1);
 
-  // rho = J^-1 t, J^-1 = I - phi^/2 + c phi^2 with c = (1 - theta sin / (2 (1 - cos))) / theta^2
-  // (1/12 + theta^2/720 near zero).
+  // rho = J^-1 t, J^-1 = I - phi^/2 + c phi^2 with c = (1 - theta sin / (2 (1 - cos))) / theta^2,
+  // from its series 1/12 + theta^2/720 + theta^4/30240 below 0.1 rad.
+  const torch::Tensor small = theta < 0.1;
   const torch::Tensor safe_theta = torch::where(small, torch::ones_like(theta), theta);
   const torch::Tensor safe_one_minus_cos = torch::where(small, torch::ones_like(cos), 1.0 - cos);
-  const torch::Tensor c =
-      torch::where(small, 1.0 / 12.0 + theta.pow(2) / 720.0,
-                   (1.0 - safe_theta * sin / (2.0 * safe_one_minus_cos)) / safe_theta.pow(2));
+  const torch::Tensor safe_theta_sin = torch::where(small, torch::ones_like(sin), sin);
+  const torch::Tensor c = torch::where(
+      small, 1.0 / 12.0 + theta2 / 720.0 + theta2.pow(2) / 30240.0,
+      (1.0 - safe_theta * safe_theta_sin / (2.0 * safe_one_minus_cos)) / safe_theta.pow(2));
   const torch::Tensor Phi = Hat(phi);
   const torch::Tensor eye = torch::eye(3, T.options()).expand_as(Phi);
   const torch::Tensor J_inv = eye - 0.5 * Phi + c.view({-1, 1, 1}) * torch::bmm(Phi, Phi);
   const torch::Tensor rho = torch::bmm(J_inv, t.unsqueeze(2)).squeeze(2);
-  return torch::cat({rho, phi}, 1);
+  return torch::cat({rho, phi}, 1).to(T_in.scalar_type());
 }
 
 namespace {

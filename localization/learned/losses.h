@@ -44,7 +44,9 @@ torch::Tensor WeightedSvdPose(const torch::Tensor& source, const torch::Tensor& 
                               const torch::Tensor& weights);
 
 /// The SE(3) logarithm of [B, 4, 4] transforms: [B, 6] = (rho, phi), translation part first.
-/// Differentiable, with series expansions near the identity.
+/// Differentiable, with series expansions near the identity; computed in double precision and
+/// returned in the input's type. Rotations of nearly pi lose their axis (not met in training:
+/// pairs are a few degrees apart).
 torch::Tensor Se3Log(const torch::Tensor& T);
 
 /// A training batch: image pairs cropped alike, their 3D points and ground-truth relative poses.

@@ -18,8 +18,8 @@ void SaveModel(UNet& network, const std::filesystem::path& path);
 /// format version, or lacks a tensor of the network or has it with another shape.
 UNet LoadModel(const std::filesystem::path& path);
 
-/// Writes the network's tensors into `archive` (under `prefix`) and reads them back, checking
-/// names and shapes; shared by model files and training checkpoints.
+/// Writes the network's tensors into `archive` (float16 when `half`) and reads them back,
+/// checking names and shapes; shared by model files and training checkpoints.
 void WriteTensors(UNet& network, torch::serialize::OutputArchive& archive, bool half);
 void ReadTensors(UNet& network, torch::serialize::InputArchive& archive,
                  const std::filesystem::path& path);

@@ -73,6 +73,11 @@ class PairLoader {
                     .cu = dataset.cu,
                     .cv = dataset.cv,
                     .baseline_m = dataset.baseline_m} {
+    if (dataset.width % config.input_divisor != 0 || dataset.height % config.input_divisor != 0) {
+      throw InputError("train: the dataset's " + std::to_string(dataset.width) + "x" +
+                       std::to_string(dataset.height) + " images do not divide by input_divisor " +
+                       std::to_string(config.input_divisor));
+    }
     if (config.crop_width > input_width() || config.crop_height > input_height()) {
       throw InputError("train: crop " + std::to_string(config.crop_width) + "x" +
                        std::to_string(config.crop_height) + " is larger than the network's " +
@@ -227,7 +232,8 @@ std::vector<unsigned char> LossCurvePng(const std::vector<EpochRecord>& history)
     cv::putText(plot, label.str(), {5, y.y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1);
   }
   cv::rectangle(plot, {left, top}, {width - right, height - bottom}, black, 1);
-  cv::putText(plot, "epoch (1 to " + std::to_string(epochs) + ")", {width / 2 - 50, height - 15},
+  cv::putText(plot, "epoch (1 to " + std::to_string(history.size()) + ")",
+              {width / 2 - 50, height - 15},
               cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1);
 
   // The two curves and the legend.
@@ -240,6 +246,7 @@ std::vector<unsigned char> LossCurvePng(const std::vector<EpochRecord>& history)
     }
     const cv::Scalar colour = curve == 0 ? train_colour : validation_colour;
     cv::polylines(plot, points, false, colour, 2, cv::LINE_AA);
+    for (const cv::Point& point : points) cv::circle(plot, point, 4, colour, cv::FILLED, cv::LINE_AA);
     cv::putText(plot, curve == 0 ? "training loss" : "validation loss",
                 {width - 190, top + 20 + 20 * curve}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1);
   }
@@ -361,7 +368,10 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
                     (loader.input_height() - config.crop_height) / 2};
 
   const int first_epoch = static_cast<int>(history.size()) + 1;
-  for (int epoch = first_epoch; epoch <= config.max_epochs; ++epoch) {
+  if (result.resumed && static_cast<int>(history.size()) - best_epoch >= config.patience_epochs) {
+    result.stopped_early = true;  // the resumed run had already run out of patience
+  }
+  for (int epoch = first_epoch; epoch <= config.max_epochs && !result.stopped_early; ++epoch) {
     const auto epoch_start = Clock::now();
     const bool pose_loss = epoch >= config.pose_loss_from_epoch;
 
@@ -451,10 +461,12 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
     history.push_back(record);
 
     // The best model, the history, the plot, then the checkpoint (last: it marks the epoch done).
-    if (record.validation_loss < best) {
-      best = record.validation_loss;
-      best_epoch = epoch;
-      SaveModel(network, out / "model.pt");
+    if (record.validation_loss < best || !std::filesystem::exists(out / "model.pt")) {
+      if (record.validation_loss < best) {
+        best = record.validation_loss;
+        best_epoch = epoch;
+      }
+      SaveModel(network, out / "model.pt");  // the first epoch's model even when its loss is NaN
     }
     WriteFileAtomically(out / "history.csv", HistoryCsv(history));
     const std::vector<unsigned char> png = LossCurvePng(history);

@@ -149,5 +149,25 @@ TEST(Se3Log, GradientsAreFiniteAndMatchNumericNearIdentity) {
   }
 }
 
+TEST(Se3Log, Float32InputGivesTheDoublePrecisionValuesAndGradientsAtSmallAngles) {
+  // Angles where the closed-form coefficient cancels in float32.
+  for (const double angle : {3e-3, 0.02, 0.08}) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d(0.1, -0.2, 1.0).normalized()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(0.5, -0.3, 0.05);
+    const torch::Tensor T64 = ToTensor(T.matrix()).unsqueeze(0);
+    const torch::Tensor weights = torch::tensor({1.0, 50.0, 1.0, 1.0, 1.0, 10.0}, torch::kFloat64);
+    torch::Tensor in32 = T64.to(torch::kFloat32).requires_grad_(true);
+    torch::Tensor in64 = T64.clone().requires_grad_(true);
+    const torch::Tensor xi32 = Se3Log(in32);
+    const torch::Tensor xi64 = Se3Log(in64);
+    EXPECT_EQ(xi32.scalar_type(), torch::kFloat32);
+    EXPECT_LT((xi32.to(torch::kFloat64) - xi64).abs().max().item<double>(), 1e-6) << angle;
+    const torch::Tensor g32 = torch::autograd::grad({(xi32[0].to(torch::kFloat64) * weights).sum()}, {in32})[0];
+    const torch::Tensor g64 = torch::autograd::grad({(xi64[0] * weights).sum()}, {in64})[0];
+    EXPECT_LT((g32.to(torch::kFloat64) - g64).abs().max().item<double>(), 1e-3) << angle;
+  }
+}
+
 }  // namespace
 }  // namespace vtrb::localization::learned

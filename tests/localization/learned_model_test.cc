@@ -123,5 +123,28 @@ TEST(LearnedExtractor, OneKeypointPerWindowWithNormalisedDescriptors) {
   EXPECT_THROW(extractor->Extract(odd), InputError);
 }
 
+TEST(LearnedExtractor, AHalfSizeModelPutsKeypointsInTheFullImagesPixels) {
+  const fs::path path = fs::temp_directory_path() / "vtrb_model_half.pt";
+  torch::manual_seed(4);
+  UNet network(4, 2);
+  network->eval();
+  SaveModel(network, path);
+  EXPECT_EQ(LoadModel(path)->input_divisor(), 2);
+  const auto extractor = MakeFeatureExtractor({.kind = "learned", .learned_model = path});
+  robot::RgbImage image(128, 96);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = (i * 53) % 241;
+  const Features features = extractor->Extract(image);
+  ASSERT_EQ(features.size(), 4u * 3u);  // one per 32x32 window of the full image
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const float window_u = static_cast<float>(i % 4) * 32, window_v = static_cast<float>(i / 4) * 32;
+    EXPECT_GE(features.keypoints[i].x(), window_u) << i;
+    EXPECT_LE(features.keypoints[i].x(), window_u + 31.0f) << i;
+    EXPECT_GE(features.keypoints[i].y(), window_v) << i;
+    EXPECT_LE(features.keypoints[i].y(), window_v + 31.0f) << i;
+  }
+  // Sides must be multiples of 32 for this model.
+  EXPECT_THROW(extractor->Extract(robot::RgbImage(112, 96)), InputError);
+}
+
 }  // namespace
 }  // namespace vtrb::localization::learned
