@@ -47,7 +47,7 @@ TEST(Compare, ShippedCampusComparisonLoads) {
   EXPECT_EQ(c.teach, std::vector<std::string>({"12:00"}));
   EXPECT_EQ(c.repeat, std::vector<std::string>(
                           {"03:00", "05:50", "07:16", "12:00", "16:00", "19:57", "22:00"}));
-  EXPECT_EQ(c.features, std::vector<std::string>({"sift", "orb"}));
+  EXPECT_EQ(c.features, std::vector<std::string>({"sift", "orb", "learned"}));
 }
 
 TEST(Compare, BadFileNamesLineAndField) {
