@@ -14,17 +14,17 @@
 #include <sstream>
 #include <string>
 
+#include "robot/atomic_file.h"
 #include "robot/input_error.h"
 #include "scenarios/bench.h"
 #include "scenarios/compare.h"
 #include "scenarios/dataset.h"
-#include "scenarios/train_job.h"
-#include "robot/atomic_file.h"
 #include "scenarios/render_job.h"
 #include "scenarios/report_job.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 #include "scenarios/sweep.h"
+#include "scenarios/train_job.h"
 #include "scenarios/world_job.h"
 #include "sim/scene_lighting.h"
 #include "sim/sun.h"

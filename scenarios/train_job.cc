@@ -65,10 +65,12 @@ std::string TrainConfigYaml(const localization::learned::TrainerConfig& config) 
   localization::learned::TrainerConfig copy = config;
   std::ostringstream out;
   out.precision(10);
-  VisitFields(copy, [&](const char* key, const auto& field) { out << key << ": " << field << "\n"; });
+  VisitFields(copy,
+              [&](const char* key, const auto& field) { out << key << ": " << field << "\n"; });
   out << "loss:\n";
-  VisitLossFields(copy.loss,
-                  [&](const char* key, const auto& field) { out << "  " << key << ": " << field << "\n"; });
+  VisitLossFields(copy.loss, [&](const char* key, const auto& field) {
+    out << "  " << key << ": " << field << "\n";
+  });
   return out.str();
 }
 

@@ -63,7 +63,8 @@ Dataset LoadDataset(const std::filesystem::path& directory) {
   const std::filesystem::path meta_path = directory / "dataset.json";
   std::ifstream meta_file(meta_path);
   if (!meta_file) {
-    throw InputError(meta_path.string() + ": missing (not a dataset, or its generation did not finish)");
+    throw InputError(meta_path.string() +
+                     ": missing (not a dataset, or its generation did not finish)");
   }
   Dataset dataset;
   dataset.directory = directory;
@@ -81,7 +82,8 @@ Dataset LoadDataset(const std::filesystem::path& directory) {
     dataset.cv = rig.at("cv").get<double>();
     dataset.baseline_m = rig.at("baseline_m").get<double>();
     const std::vector<double> T = rig.at("T_vehicle_left").get<std::vector<double>>();
-    if (T.size() != 16) throw InputError(meta_path.string() + ": rig.T_vehicle_left is not 16 numbers");
+    if (T.size() != 16)
+      throw InputError(meta_path.string() + ": rig.T_vehicle_left is not 16 numbers");
     Eigen::Matrix4d matrix;
     for (int i = 0; i < 16; ++i) matrix(i / 4, i % 4) = T[i];
     dataset.T_vehicle_left.matrix() = matrix;
@@ -92,7 +94,8 @@ Dataset LoadDataset(const std::filesystem::path& directory) {
   }
   dataset.train = ReadPairs(directory / "pairs_train.csv", dataset.frames);
   dataset.validation = ReadPairs(directory / "pairs_validation.csv", dataset.frames);
-  if (dataset.train.empty()) throw InputError((directory / "pairs_train.csv").string() + ": no pairs");
+  if (dataset.train.empty())
+    throw InputError((directory / "pairs_train.csv").string() + ": no pairs");
   if (dataset.validation.empty()) {
     throw InputError((directory / "pairs_validation.csv").string() + ": no pairs");
   }

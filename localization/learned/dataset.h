@@ -21,7 +21,7 @@ struct DatasetPair {
 /// A dataset on disk: the camera, the frames' files and the pairs.
 struct Dataset {
   std::filesystem::path directory;
-  int width = 0;   ///< image size, pixels
+  int width = 0;  ///< image size, pixels
   int height = 0;
   double fu = 0.0, fv = 0.0, cu = 0.0, cv = 0.0, baseline_m = 0.0;
   Pose3 T_vehicle_left = Pose3::Identity();

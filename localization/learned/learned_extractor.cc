@@ -59,7 +59,8 @@ class LearnedExtractor : public FeatureExtractor {
     const learned::NetworkOutput out = network_->forward(input);
     const torch::Tensor keypoints = learned::WindowKeypoints(out.keypoint_logits);  // [1, N, 2]
     const torch::Tensor scores = learned::SampleAt(out.scores, keypoints, width, height).view({-1});
-    torch::Tensor descriptors = learned::DescriptorsAt(out.encoder, keypoints, width, height)[0].t();
+    torch::Tensor descriptors =
+        learned::DescriptorsAt(out.encoder, keypoints, width, height)[0].t();
     descriptors = (descriptors / std::sqrt(static_cast<double>(descriptors.size(1)))).contiguous();
 
     // The best-scored keypoints, in window order.
@@ -68,8 +69,9 @@ class LearnedExtractor : public FeatureExtractor {
     std::iota(order.begin(), order.end(), 0);
     const float* score = scores.data_ptr<float>();
     if (count > config_.max_features) {
-      std::nth_element(order.begin(), order.begin() + config_.max_features, order.end(),
-                       [&](int a, int b) { return score[a] > score[b] || (score[a] == score[b] && a < b); });
+      std::nth_element(
+          order.begin(), order.begin() + config_.max_features, order.end(),
+          [&](int a, int b) { return score[a] > score[b] || (score[a] == score[b] && a < b); });
       order.resize(config_.max_features);
       std::sort(order.begin(), order.end());
     }
@@ -77,7 +79,8 @@ class LearnedExtractor : public FeatureExtractor {
     // Copy out.
     Features features;
     features.kind = "learned";
-    // Keypoints in the full image's pixels: centre of shrunk pixel u is full pixel d u + (d - 1) / 2.
+    // Keypoints in the full image's pixels: centre of shrunk pixel u is full pixel d u + (d - 1)
+    // / 2.
     const torch::Tensor points = (keypoints[0] * divisor + 0.5 * (divisor - 1)).contiguous();
     const float* uv = points.data_ptr<float>();
     const int channels = static_cast<int>(descriptors.size(1));

@@ -22,9 +22,10 @@ std::filesystem::path DefaultLearnedModel();
 /// Keypoints, scores and descriptors from the U-Net: one keypoint per 16x16 window of the
 /// network's input (768 at 512x384; a model with input divisor 2 sees the image at half size: one
 /// per 32x32 window of the image, 192), its score, and its 31 m-channel descriptor sampled from
-/// the encoder at the keypoint only; keypoints in the full image's pixels. Descriptors are normalised (zero mean, unit deviation) and divided by sqrt(C), so the L2
-/// distance of two is sqrt(2 - 2 ZNCC). Throws vtrb::InputError naming the model file when it
-/// cannot be loaded, and when an image's sides are not multiples of 16 x the input divisor.
+/// the encoder at the keypoint only; keypoints in the full image's pixels. Descriptors are
+/// normalised (zero mean, unit deviation) and divided by sqrt(C), so the L2 distance of two is
+/// sqrt(2 - 2 ZNCC). Throws vtrb::InputError naming the model file when it cannot be loaded, and
+/// when an image's sides are not multiples of 16 x the input divisor.
 std::unique_ptr<FeatureExtractor> MakeLearnedExtractor(const LearnedExtractorConfig& config);
 
 }  // namespace vtrb::localization

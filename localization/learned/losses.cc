@@ -32,8 +32,8 @@ SoftMatches SoftMatch(const torch::Tensor& source_descriptors, const torch::Tens
   matches.points = torch::matmul(weights, coordinates);
 
   // The ZNCC with the target descriptor at the matched point.
-  const torch::Tensor matched = NormaliseDescriptors(SampleAt(
-      target_dense, matches.points, static_cast<int>(width), static_cast<int>(height)));
+  const torch::Tensor matched = NormaliseDescriptors(
+      SampleAt(target_dense, matches.points, static_cast<int>(width), static_cast<int>(height)));
   matches.zncc = (matched * source_descriptors).sum(1) / static_cast<double>(channels);
   return matches;
 }
@@ -54,7 +54,8 @@ std::pair<torch::Tensor, torch::Tensor> PointsFromDisparity(const torch::Tensor&
   const torch::Tensor x = scale * (u - intrinsics.cu);
   const torch::Tensor y = scale * (intrinsics.fu / intrinsics.fv) * (v - intrinsics.cv);
   const torch::Tensor valid =
-      (positive & (z >= intrinsics.min_depth_m) & (z <= intrinsics.max_depth_m)).to(options.dtype());
+      (positive & (z >= intrinsics.min_depth_m) & (z <= intrinsics.max_depth_m))
+          .to(options.dtype());
   return {torch::cat({x, y, z}, 1) * valid, valid};
 }
 
@@ -207,8 +208,8 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
   // Keypoint loss: mean squared planar error over the inliers of each pair.
   LossTerms terms;
   terms.inliers = inlier_count.detach();
-  terms.keypoint = config.keypoint_weight *
-                   ((inlier * error2).sum(1) / inlier_count.clamp_min(1.0)).mean();
+  terms.keypoint =
+      config.keypoint_weight * ((inlier * error2).sum(1) / inlier_count.clamp_min(1.0)).mean();
 
   // Pose from the weighted SVD in the camera frame, mapped to the vehicle frame, for the pairs
   // with enough inliers only (the SVD's gradient is undefined for degenerate point sets).
@@ -218,11 +219,11 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
   const torch::Tensor index = terms.pose_valid.nonzero().squeeze(1);
   if (index.numel() > 0) {
     auto pick = [&](const torch::Tensor& x) { return x.index_select(0, index); };
-    const torch::Tensor T_target_source_camera = WeightedSvdPose(
-        pick(source_camera), pick(target_camera), pick(weights) * pick(inlier));
-    const torch::Tensor T_estimate = torch::matmul(
-        batch.T_vehicle_camera,
-        torch::matmul(T_target_source_camera, InverseRigid(batch.T_vehicle_camera)));
+    const torch::Tensor T_target_source_camera =
+        WeightedSvdPose(pick(source_camera), pick(target_camera), pick(weights) * pick(inlier));
+    const torch::Tensor T_estimate =
+        torch::matmul(batch.T_vehicle_camera,
+                      torch::matmul(T_target_source_camera, InverseRigid(batch.T_vehicle_camera)));
     terms.T_estimate.index_copy_(0, index, T_estimate.detach());
 
     // Pose loss on x, y and yaw of log(T_estimate T_gt^-1).

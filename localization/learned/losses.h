@@ -60,9 +60,9 @@ struct PairBatch {
 
 /// The losses of a batch and what they were computed from.
 struct LossTerms {
-  torch::Tensor total;       ///< scalar: keypoint term + pose term (when on)
-  torch::Tensor keypoint;    ///< scalar, weighted
-  torch::Tensor pose;        ///< scalar, weighted (0 when off)
+  torch::Tensor total;     ///< scalar: keypoint term + pose term (when on)
+  torch::Tensor keypoint;  ///< scalar, weighted
+  torch::Tensor pose;      ///< scalar, weighted (0 when off)
   /// [B, 4, 4] T_target_source from the weighted SVD, vehicle frames, detached (the identity for
   /// pairs without enough inliers).
   torch::Tensor T_estimate;
@@ -76,7 +76,6 @@ struct LossTerms {
 /// frame, the keypoint loss (squared vehicle-frame x, y error of the ground-truth-transformed
 /// source points against the matched target points) and the pose loss xi^T W xi on x, y and yaw,
 /// xi = log(T_estimate T_gt^-1).
-LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& config,
-                   bool pose_loss);
+LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& config, bool pose_loss);
 
 }  // namespace vtrb::localization::learned

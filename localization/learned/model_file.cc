@@ -14,7 +14,8 @@ constexpr const char* kTag = "vtrbench_model";
 /// Every parameter and buffer with its module path.
 std::vector<std::pair<std::string, torch::Tensor>> NamedTensors(UNet& network) {
   std::vector<std::pair<std::string, torch::Tensor>> tensors;
-  for (const auto& item : network->named_parameters()) tensors.emplace_back(item.key(), item.value());
+  for (const auto& item : network->named_parameters())
+    tensors.emplace_back(item.key(), item.value());
   for (const auto& item : network->named_buffers()) tensors.emplace_back(item.key(), item.value());
   return tensors;
 }
@@ -50,8 +51,9 @@ void ReadTensors(UNet& network, torch::serialize::InputArchive& archive,
 
 void SaveModel(UNet& network, const std::filesystem::path& path) {
   torch::serialize::OutputArchive archive;
-  archive.write(kTag, torch::tensor({kMagic, kFormatVersion, int64_t{network->width()},
-                                      int64_t{network->input_divisor()}}),
+  archive.write(kTag,
+                torch::tensor({kMagic, kFormatVersion, int64_t{network->width()},
+                               int64_t{network->input_divisor()}}),
                 /*is_buffer=*/true);
   WriteTensors(network, archive, /*half=*/true);
   const std::filesystem::path temporary =

@@ -9,8 +9,9 @@
 namespace vtrb::localization::learned {
 
 /// Writes `network` to `path` atomically: a LibTorch archive holding the tag
-/// "vtrbench_model" = [magic, format version, width, input divisor] (int64) and every parameter and buffer under
-/// its module path, floating-point tensors stored as float16 (the shipped model is committed).
+/// "vtrbench_model" = [magic, format version, width, input divisor] (int64) and every parameter and
+/// buffer under its module path, floating-point tensors stored as float16 (the shipped model is
+/// committed).
 void SaveModel(UNet& network, const std::filesystem::path& path);
 
 /// Reads a model written by SaveModel, in evaluation mode (float32). Throws vtrb::InputError

@@ -96,8 +96,8 @@ torch::Tensor WindowKeypoints(const torch::Tensor& logits) {
   // Pixel coordinates of each window's pixels, [N, 256] for u and v.
   const auto options = logits.options();
   const torch::Tensor offset = torch::arange(kWindow, options);
-  const torch::Tensor in_u = offset.repeat({kWindow});                // column within the window
-  const torch::Tensor in_v = offset.repeat_interleave(kWindow);       // row within the window
+  const torch::Tensor in_u = offset.repeat({kWindow});           // column within the window
+  const torch::Tensor in_v = offset.repeat_interleave(kWindow);  // row within the window
   const torch::Tensor origin_u = (torch::arange(cols, options) * kWindow).repeat({rows});
   const torch::Tensor origin_v = (torch::arange(rows, options) * kWindow).repeat_interleave(cols);
   const torch::Tensor u = origin_u.unsqueeze(1) + in_u.unsqueeze(0);
@@ -143,13 +143,13 @@ torch::Tensor DenseDescriptors(const std::vector<torch::Tensor>& encoder, int im
                                int image_height) {
   std::vector<torch::Tensor> parts;
   for (const torch::Tensor& map : encoder) {
-    parts.push_back(map.size(2) == image_height && map.size(3) == image_width
-                        ? map
-                        : F::interpolate(map, F::InterpolateFuncOptions()
-                                                  .size(std::vector<int64_t>{image_height,
-                                                                             image_width})
-                                                  .mode(torch::kBilinear)
-                                                  .align_corners(false)));
+    parts.push_back(
+        map.size(2) == image_height && map.size(3) == image_width
+            ? map
+            : F::interpolate(map, F::InterpolateFuncOptions()
+                                      .size(std::vector<int64_t>{image_height, image_width})
+                                      .mode(torch::kBilinear)
+                                      .align_corners(false)));
   }
   return torch::cat(parts, 1);
 }

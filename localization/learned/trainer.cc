@@ -146,9 +146,8 @@ class PairLoader {
     // Disparity in pixels, then the 3D points of the whole image, then the crop.
     cv::Mat disparity_px;
     disparity.convertTo(disparity_px, CV_32F, 1.0 / dataset_.disparity_scale);
-    const torch::Tensor d =
-        torch::from_blob(disparity_px.data, {1, 1, disparity_px.rows, disparity_px.cols},
-                         torch::kFloat32);
+    const torch::Tensor d = torch::from_blob(
+        disparity_px.data, {1, 1, disparity_px.rows, disparity_px.cols}, torch::kFloat32);
     auto [xyz, ok] = PointsFromDisparity(d, intrinsics_);
     if (config_.input_divisor > 1) {
       // Block means of the points; a shrunk pixel is valid when its whole block is.
@@ -162,10 +161,8 @@ class PairLoader {
                          .narrow(1, crop.y, config_.crop_height)
                          .narrow(2, crop.x, config_.crop_width)
                          .clone());
-    valid.push_back(ok[0]
-                        .narrow(1, crop.y, config_.crop_height)
-                        .narrow(2, crop.x, config_.crop_width)
-                        .clone());
+    valid.push_back(
+        ok[0].narrow(1, crop.y, config_.crop_height).narrow(2, crop.x, config_.crop_width).clone());
   }
 
   const Dataset& dataset_;
@@ -190,8 +187,8 @@ std::string HistoryCsv(const std::vector<EpochRecord>& history) {
          "validation_inliers,seconds\n";
   for (const EpochRecord& r : history) {
     csv << r.epoch << "," << r.train_loss << "," << r.validation_loss << ","
-        << r.validation_translation_m << "," << r.validation_yaw_deg << ","
-        << r.validation_inliers << "," << r.seconds << "\n";
+        << r.validation_translation_m << "," << r.validation_yaw_deg << "," << r.validation_inliers
+        << "," << r.seconds << "\n";
   }
   return csv.str();
 }
@@ -218,8 +215,8 @@ std::vector<unsigned char> LossCurvePng(const std::vector<EpochRecord>& history)
   auto to_pixel = [&](double epoch, double value) {
     const double x = left + (epoch - 1) / (epochs - 1) * (width - left - right);
     const double fraction = (std::log10(value) - log_low) / std::max(1e-9, log_high - log_low);
-    return cv::Point(static_cast<int>(x), static_cast<int>(height - bottom -
-                                                          fraction * (height - top - bottom)));
+    return cv::Point(static_cast<int>(x),
+                     static_cast<int>(height - bottom - fraction * (height - top - bottom)));
   };
 
   // Axes, decades and labels.
@@ -233,8 +230,7 @@ std::vector<unsigned char> LossCurvePng(const std::vector<EpochRecord>& history)
   }
   cv::rectangle(plot, {left, top}, {width - right, height - bottom}, black, 1);
   cv::putText(plot, "epoch (1 to " + std::to_string(history.size()) + ")",
-              {width / 2 - 50, height - 15},
-              cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1);
+              {width / 2 - 50, height - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1);
 
   // The two curves and the legend.
   const cv::Scalar train_colour(200, 90, 30), validation_colour(30, 60, 220);
@@ -246,7 +242,8 @@ std::vector<unsigned char> LossCurvePng(const std::vector<EpochRecord>& history)
     }
     const cv::Scalar colour = curve == 0 ? train_colour : validation_colour;
     cv::polylines(plot, points, false, colour, 2, cv::LINE_AA);
-    for (const cv::Point& point : points) cv::circle(plot, point, 4, colour, cv::FILLED, cv::LINE_AA);
+    for (const cv::Point& point : points)
+      cv::circle(plot, point, 4, colour, cv::FILLED, cv::LINE_AA);
     cv::putText(plot, curve == 0 ? "training loss" : "validation loss",
                 {width - 190, top + 20 + 20 * curve}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1);
   }
@@ -266,17 +263,18 @@ void SaveArchiveAtomically(torch::serialize::OutputArchive& archive,
 
 /// The settings a checkpoint must share with the run that resumes it.
 torch::Tensor CheckpointTag(const TrainerConfig& config) {
-  return torch::tensor({int64_t{config.width}, int64_t{config.input_divisor}, int64_t{config.crop_width},
-                        int64_t{config.crop_height}, static_cast<int64_t>(config.seed)});
+  return torch::tensor({int64_t{config.width}, int64_t{config.input_divisor},
+                        int64_t{config.crop_width}, int64_t{config.crop_height},
+                        static_cast<int64_t>(config.seed)});
 }
 
 torch::Tensor HistoryTensor(const std::vector<EpochRecord>& history) {
   torch::Tensor t = torch::zeros({static_cast<int64_t>(history.size()), 7}, torch::kFloat64);
   for (std::size_t i = 0; i < history.size(); ++i) {
     const EpochRecord& r = history[i];
-    const double row[7] = {double(r.epoch), r.train_loss, r.validation_loss,
-                           r.validation_translation_m, r.validation_yaw_deg,
-                           r.validation_inliers, r.seconds};
+    const double row[7] = {
+        double(r.epoch),      r.train_loss,         r.validation_loss, r.validation_translation_m,
+        r.validation_yaw_deg, r.validation_inliers, r.seconds};
     for (int j = 0; j < 7; ++j) t[i][j] = row[j];
   }
   return t;
@@ -309,7 +307,8 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
   const auto start = Clock::now();
 
   // Device, threads, the network and the optimiser.
-  const bool cuda = config.device == "cuda" || (config.device == "auto" && torch::cuda::is_available());
+  const bool cuda =
+      config.device == "cuda" || (config.device == "auto" && torch::cuda::is_available());
   if (config.device == "cuda" && !torch::cuda::is_available()) {
     throw InputError("train: field 'device' is cuda, but LibTorch sees no CUDA device");
   }
@@ -361,7 +360,8 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
   PairLoader loader(dataset, config, device);
   std::vector<DatasetPair> validation = dataset.validation;
   std::shuffle(validation.begin(), validation.end(), std::mt19937_64(config.seed));
-  if (config.validation_pairs > 0 && static_cast<int>(validation.size()) > config.validation_pairs) {
+  if (config.validation_pairs > 0 &&
+      static_cast<int>(validation.size()) > config.validation_pairs) {
     validation.resize(config.validation_pairs);
   }
   const Crop centre{(loader.input_width() - config.crop_width) / 2,
@@ -390,7 +390,8 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
     network->train();
     double loss_sum = 0.0;
     int steps = 0;
-    const int batches = (static_cast<int>(pairs.size()) + config.batch_size - 1) / config.batch_size;
+    const int batches =
+        (static_cast<int>(pairs.size()) + config.batch_size - 1) / config.batch_size;
     for (int b = 0; b < batches; ++b) {
       std::vector<DatasetPair> batch_pairs;
       std::vector<Crop> crops;
@@ -443,12 +444,13 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
           validation_sum += loss;
           ++validation_batches;
         }
-        const torch::Tensor error = torch::matmul(terms.T_estimate, batch.T_target_source.inverse()).cpu();
+        const torch::Tensor error =
+            torch::matmul(terms.T_estimate, batch.T_target_source.inverse()).cpu();
         for (int64_t k = 0; k < error.size(0); ++k) {
           translation.push_back(error[k].narrow(0, 0, 3).select(1, 3).norm().item<double>());
-          yaw.push_back(std::abs(std::atan2(error[k][1][0].item<double>(),
-                                            error[k][0][0].item<double>())) *
-                        180.0 / M_PI);
+          yaw.push_back(
+              std::abs(std::atan2(error[k][1][0].item<double>(), error[k][0][0].item<double>())) *
+              180.0 / M_PI);
           inliers.push_back(terms.inliers[k].item<double>());
         }
       }

@@ -11,9 +11,9 @@ namespace vtrb::localization::learned {
 
 /// Weights and tolerances of the training losses.
 struct LossConfig {
-  double temperature = 0.01;         ///< of the ZNCC softmax matcher
-  double keypoint_weight = 2.5;      ///< weight of the keypoint loss
-  double pose_weight_x = 1.0;        ///< weights of xi's x, y and yaw in the pose loss
+  double temperature = 0.01;     ///< of the ZNCC softmax matcher
+  double keypoint_weight = 2.5;  ///< weight of the keypoint loss
+  double pose_weight_x = 1.0;    ///< weights of xi's x, y and yaw in the pose loss
   double pose_weight_y = 50.0;
   double pose_weight_yaw = 10.0;
   double outlier_tolerance_m = 3.0;  ///< ground-truth planar error beyond which a match is dropped
@@ -22,19 +22,19 @@ struct LossConfig {
 
 /// Settings of a training run.
 struct TrainerConfig {
-  int width = 16;           ///< U-Net width m (descriptors of 31 m channels)
+  int width = 16;  ///< U-Net width m (descriptors of 31 m channels)
   /// 1: the network sees the images as they are; 2: shrunk to half size (4x less arithmetic in
   /// training and at inference; one keypoint per 32x32 window of the full image).
   int input_divisor = 1;
-  int crop_width = 256;     ///< training crops, pixels of the network's input (multiples of 16;
-  int crop_height = 192;    ///< the same window in both images of a pair)
-  int batch_size = 3;       ///< pairs per step
+  int crop_width = 256;         ///< training crops, pixels of the network's input (multiples of 16;
+  int crop_height = 192;        ///< the same window in both images of a pair)
+  int batch_size = 3;           ///< pairs per step
   double learning_rate = 1e-4;  ///< Adam
   double gradient_clip_norm = 2.0;
   int max_epochs = 100;
-  int pairs_per_epoch = 0;     ///< training pairs drawn per epoch (0: all, in a seeded order)
-  int validation_pairs = 0;    ///< validation pairs used (0: all)
-  int patience_epochs = 50;    ///< stop after this many epochs without a better validation loss
+  int pairs_per_epoch = 0;       ///< training pairs drawn per epoch (0: all, in a seeded order)
+  int validation_pairs = 0;      ///< validation pairs used (0: all)
+  int patience_epochs = 50;      ///< stop after this many epochs without a better validation loss
   int pose_loss_from_epoch = 4;  ///< the pose loss is on from this epoch (1-based)
   double time_limit_min = 0.0;   ///< stop after the epoch that passes this (0: no limit)
   std::uint64_t seed = 1;        ///< crops and pair order
@@ -62,9 +62,9 @@ struct TrainResult {
   int epochs_run = 0;  ///< epochs completed, including those of earlier runs resumed
   int best_epoch = 0;
   double best_validation_loss = 0.0;
-  bool resumed = false;        ///< continued from out/checkpoint.pt
-  bool stopped_early = false;  ///< patience ran out
-  std::string device;          ///< "cpu" or "cuda"
+  bool resumed = false;         ///< continued from out/checkpoint.pt
+  bool stopped_early = false;   ///< patience ran out
+  std::string device;           ///< "cpu" or "cuda"
   std::filesystem::path model;  ///< out/model.pt, the best model
 };
 

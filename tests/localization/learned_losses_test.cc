@@ -1,8 +1,8 @@
-#include "localization/learned/losses.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+
+#include "localization/learned/losses.h"
 
 namespace vtrb::localization::learned {
 namespace {
@@ -29,7 +29,8 @@ TEST(SoftMatch, FindsAKnownShiftToSubPixel) {
   // above where the target has them, so each match should land 3 right and 2 down.
   torch::manual_seed(7);
   const torch::Tensor target = NormaliseDescriptors(torch::randn({1, 64, 24, 32}));
-  const torch::Tensor source_points = torch::tensor({{{5.0f, 4.0f}, {20.0f, 10.0f}, {12.0f, 17.0f}}});
+  const torch::Tensor source_points =
+      torch::tensor({{{5.0f, 4.0f}, {20.0f, 10.0f}, {12.0f, 17.0f}}});
   const torch::Tensor shifted = source_points + torch::tensor({3.0f, 2.0f});
   const torch::Tensor source = SampleAt(target, shifted, 32, 24);
   const SoftMatches matches = SoftMatch(source, target, 0.01);
@@ -43,8 +44,8 @@ TEST(SoftMatch, FindsAKnownShiftToSubPixel) {
 TEST(PointsFromDisparity, InverseStereoModelAndValidity) {
   const StereoIntrinsics intrinsics{.fu = 400, .fv = 400, .cu = 1.5, .cv = 0.5, .baseline_m = 0.2};
   torch::Tensor disparity = torch::full({1, 1, 2, 4}, 8.0);
-  disparity[0][0][1][3] = 0.0;      // invalid
-  disparity[0][0][0][0] = 1e-4;     // beyond 400 m
+  disparity[0][0][1][3] = 0.0;   // invalid
+  disparity[0][0][0][0] = 1e-4;  // beyond 400 m
   const auto [points, valid] = PointsFromDisparity(disparity, intrinsics);
   // Pixel (u 2, v 1): z = 0.2 * 400 / 8 = 10, x = 0.2 / 8 * 0.5, y = 0.2 / 8 * 0.5.
   EXPECT_NEAR(points[0][2][1][2].item<float>(), 10.0, 1e-5);
@@ -78,9 +79,9 @@ TEST(WeightedSvdPose, GradientsMatchNumericJacobians) {
   const torch::Tensor C = torch::randn({1, 4, 4}, torch::kFloat64);
   const torch::Tensor source0 = torch::randn({1, 8, 3}, torch::kFloat64) * 3.0;
   const torch::Tensor T = ToTensor(KnownPose());
-  const torch::Tensor target0 =
-      torch::matmul(source0, T.narrow(0, 0, 3).narrow(1, 0, 3).t()) + T.narrow(0, 0, 3).select(1, 3) +
-      0.05 * torch::randn({1, 8, 3}, torch::kFloat64);
+  const torch::Tensor target0 = torch::matmul(source0, T.narrow(0, 0, 3).narrow(1, 0, 3).t()) +
+                                T.narrow(0, 0, 3).select(1, 3) +
+                                0.05 * torch::randn({1, 8, 3}, torch::kFloat64);
   const torch::Tensor weights0 = torch::rand({1, 8}, torch::kFloat64) + 0.2;
   auto f = [&](const torch::Tensor& s, const torch::Tensor& t, const torch::Tensor& w) {
     return (C * WeightedSvdPose(s, t, w)).sum();
@@ -98,7 +99,8 @@ TEST(WeightedSvdPose, GradientsMatchNumericJacobians) {
       std::vector<torch::Tensor> minus = {source0.clone(), target0.clone(), weights0.clone()};
       plus[which].view(-1)[k] += h;
       minus[which].view(-1)[k] -= h;
-      const double numeric = (f(plus[0], plus[1], plus[2]) - f(minus[0], minus[1], minus[2])).item<double>() / (2 * h);
+      const double numeric =
+          (f(plus[0], plus[1], plus[2]) - f(minus[0], minus[1], minus[2])).item<double>() / (2 * h);
       EXPECT_NEAR(analytic[which].reshape(-1)[k].item<double>(), numeric, 1e-5)
           << "input " << which << " element " << k;
     }
@@ -130,7 +132,8 @@ TEST(Se3Log, GradientsAreFiniteAndMatchNumericNearIdentity) {
   // Near the identity (the series branch) and away from it (the closed form).
   for (const double angle : {1e-5, 0.4}) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d(0.2, 0.3, 1.0).normalized()).toRotationMatrix();
+    T.linear() =
+        Eigen::AngleAxisd(angle, Eigen::Vector3d(0.2, 0.3, 1.0).normalized()).toRotationMatrix();
     T.translation() = Eigen::Vector3d(0.3, -0.2, 0.1);
     const torch::Tensor T0 = ToTensor(T.matrix()).unsqueeze(0);
     const torch::Tensor weights = torch::tensor({1.0, 2.0, 3.0, 4.0, 5.0, 6.0}, torch::kFloat64);
@@ -144,7 +147,8 @@ TEST(Se3Log, GradientsAreFiniteAndMatchNumericNearIdentity) {
       plus.view(-1)[k] += h;
       minus.view(-1)[k] -= h;
       const double numeric = (f(plus) - f(minus)).item<double>() / (2 * h);
-      EXPECT_NEAR(analytic.view(-1)[k].item<double>(), numeric, 1e-4) << "angle " << angle << " element " << k;
+      EXPECT_NEAR(analytic.view(-1)[k].item<double>(), numeric, 1e-4)
+          << "angle " << angle << " element " << k;
     }
   }
 }
@@ -153,7 +157,8 @@ TEST(Se3Log, Float32InputGivesTheDoublePrecisionValuesAndGradientsAtSmallAngles)
   // Angles where the closed-form coefficient cancels in float32.
   for (const double angle : {3e-3, 0.02, 0.08}) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d(0.1, -0.2, 1.0).normalized()).toRotationMatrix();
+    T.linear() =
+        Eigen::AngleAxisd(angle, Eigen::Vector3d(0.1, -0.2, 1.0).normalized()).toRotationMatrix();
     T.translation() = Eigen::Vector3d(0.5, -0.3, 0.05);
     const torch::Tensor T64 = ToTensor(T.matrix()).unsqueeze(0);
     const torch::Tensor weights = torch::tensor({1.0, 50.0, 1.0, 1.0, 1.0, 10.0}, torch::kFloat64);
@@ -163,7 +168,8 @@ TEST(Se3Log, Float32InputGivesTheDoublePrecisionValuesAndGradientsAtSmallAngles)
     const torch::Tensor xi64 = Se3Log(in64);
     EXPECT_EQ(xi32.scalar_type(), torch::kFloat32);
     EXPECT_LT((xi32.to(torch::kFloat64) - xi64).abs().max().item<double>(), 1e-6) << angle;
-    const torch::Tensor g32 = torch::autograd::grad({(xi32[0].to(torch::kFloat64) * weights).sum()}, {in32})[0];
+    const torch::Tensor g32 =
+        torch::autograd::grad({(xi32[0].to(torch::kFloat64) * weights).sum()}, {in32})[0];
     const torch::Tensor g64 = torch::autograd::grad({(xi64[0] * weights).sum()}, {in64})[0];
     EXPECT_LT((g32.to(torch::kFloat64) - g64).abs().max().item<double>(), 1e-3) << angle;
   }

@@ -1,11 +1,10 @@
-#include "localization/learned/model_file.h"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "localization/features/extractor_factory.h"
 #include "localization/learned/learned_extractor.h"
+#include "localization/learned/model_file.h"
 #include "robot/input_error.h"
 
 namespace vtrb::localization::learned {
@@ -110,7 +109,8 @@ TEST(LearnedExtractor, OneKeypointPerWindowWithNormalisedDescriptors) {
     EXPECT_NEAR(cv::norm(features.descriptors.row(static_cast<int>(i))), 1.0, 1e-3);
   }
   // Fewer features asked for: the best-scored ones.
-  const auto few = MakeFeatureExtractor({.kind = "learned", .max_features = 10, .learned_model = path});
+  const auto few =
+      MakeFeatureExtractor({.kind = "learned", .max_features = 10, .learned_model = path});
   const Features best = few->Extract(image);
   ASSERT_EQ(best.size(), 10u);
   float lowest_kept = 1.0f;
@@ -136,7 +136,8 @@ TEST(LearnedExtractor, AHalfSizeModelPutsKeypointsInTheFullImagesPixels) {
   const Features features = extractor->Extract(image);
   ASSERT_EQ(features.size(), 4u * 3u);  // one per 32x32 window of the full image
   for (std::size_t i = 0; i < features.size(); ++i) {
-    const float window_u = static_cast<float>(i % 4) * 32, window_v = static_cast<float>(i / 4) * 32;
+    const float window_u = static_cast<float>(i % 4) * 32,
+                window_v = static_cast<float>(i / 4) * 32;
     EXPECT_GE(features.keypoints[i].x(), window_u) << i;
     EXPECT_LE(features.keypoints[i].x(), window_u + 31.0f) << i;
     EXPECT_GE(features.keypoints[i].y(), window_v) << i;

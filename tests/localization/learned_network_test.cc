@@ -1,6 +1,6 @@
-#include "localization/learned/network.h"
-
 #include <gtest/gtest.h>
+
+#include "localization/learned/network.h"
 
 namespace vtrb::localization::learned {
 namespace {
@@ -43,9 +43,12 @@ TEST(WindowKeypoints, IsDifferentiableInTheLogits) {
 TEST(SampleAt, EqualsResizingTheCoarseMapThenReadingThePixel) {
   torch::manual_seed(3);
   const torch::Tensor coarse = torch::randn({1, 4, 6, 8});
-  const torch::Tensor full = F::interpolate(
-      coarse, F::InterpolateFuncOptions().size(std::vector<int64_t>{48, 64}).mode(torch::kBilinear).align_corners(false));
-  const torch::Tensor points = torch::tensor({{{0.0f, 0.0f}, {13.0f, 29.0f}, {63.0f, 47.0f}, {30.0f, 5.0f}}});
+  const torch::Tensor full = F::interpolate(coarse, F::InterpolateFuncOptions()
+                                                        .size(std::vector<int64_t>{48, 64})
+                                                        .mode(torch::kBilinear)
+                                                        .align_corners(false));
+  const torch::Tensor points =
+      torch::tensor({{{0.0f, 0.0f}, {13.0f, 29.0f}, {63.0f, 47.0f}, {30.0f, 5.0f}}});
   const torch::Tensor sampled = SampleAt(coarse, points, 64, 48);
   for (int i = 0; i < 4; ++i) {
     const int u = static_cast<int>(points[0][i][0].item<float>());

@@ -1,5 +1,3 @@
-#include "localization/learned/trainer.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -9,6 +7,7 @@
 #include <random>
 
 #include "localization/learned/dataset.h"
+#include "localization/learned/trainer.h"
 #include "robot/input_error.h"
 #include "robot/stereo_rig.h"
 

@@ -9,24 +9,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/scenarios/shell.h"
+
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr together
-};
-
-Result RunCli(const std::string& arguments, const std::string& environment = "") {
-  const std::string command = std::string("env -u DISPLAY ") + environment + " " + VTRB_CLI_PATH +
-                              " " + arguments + " 2>&1";
-  Result result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using vtrb::testing::Result;
+using vtrb::testing::RunCli;
 
 std::filesystem::path TempDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / "vtrbench_tests" / ("cli_" + name);
@@ -242,23 +230,23 @@ TEST(Cli, TrainWithBadInputIsExitTwoNamingTheFileAndField) {
   const auto dir = TempDir("train_bad");
   const auto config = dir / "train.yaml";
   std::ofstream(config) << "width: 8\nlearning_rat: 0.001\n";
-  const Result unknown = RunCli("train " + config.string() + " --data " + dir.string() +
-                                " --out " + (dir / "out").string());
+  const Result unknown = RunCli("train " + config.string() + " --data " + dir.string() + " --out " +
+                                (dir / "out").string());
   EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
   EXPECT_EQ(CountLines(unknown.output), 1) << unknown.output;
   EXPECT_NE(unknown.output.find("train.yaml:2"), std::string::npos) << unknown.output;
   EXPECT_NE(unknown.output.find("learning_rat"), std::string::npos) << unknown.output;
 
   std::ofstream(config) << "width: 8\ncrop_width: 100\n";
-  const Result range = RunCli("train " + config.string() + " --data " + dir.string() +
-                              " --out " + (dir / "out").string());
+  const Result range = RunCli("train " + config.string() + " --data " + dir.string() + " --out " +
+                              (dir / "out").string());
   EXPECT_EQ(range.exit_code, 2) << range.output;
   EXPECT_NE(range.output.find("crop_width"), std::string::npos) << range.output;
 
   // A folder without dataset.json is not a dataset.
   std::ofstream(config) << "width: 8\n";
-  const Result no_data = RunCli("train " + config.string() + " --data " + dir.string() +
-                                " --out " + (dir / "out").string());
+  const Result no_data = RunCli("train " + config.string() + " --data " + dir.string() + " --out " +
+                                (dir / "out").string());
   EXPECT_EQ(no_data.exit_code, 2) << no_data.output;
   EXPECT_NE(no_data.output.find("dataset.json"), std::string::npos) << no_data.output;
 }
@@ -267,7 +255,8 @@ TEST(Cli, LearnedFeaturesWithACorruptModelAreExitTwoNamingIt) {
   const auto dir = TempDir("learned_corrupt");
   const auto model = dir / "model.pt";
   std::ofstream(model) << "garbage";
-  const Result r = RunCli("bench --features learned --frames 3", "VTRB_LEARNED_MODEL=" + model.string());
+  const Result r =
+      RunCli("bench --features learned --frames 3", "VTRB_LEARNED_MODEL=" + model.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(model.string()), std::string::npos) << r.output;
 }

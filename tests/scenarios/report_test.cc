@@ -13,31 +13,15 @@
 #include <sstream>
 #include <string>
 
+#include "tests/scenarios/shell.h"
+
 namespace {
 
+using vtrb::testing::ReadFile;
+using vtrb::testing::Result;
+using vtrb::testing::Shell;
+
 namespace fs = std::filesystem;
-
-struct Result {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr together (stderr dropped when `quiet`)
-};
-
-Result Shell(const std::string& command) {
-  Result result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-std::string ReadFile(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 /// The left camera images the run saved (each repeat_N/left_M.png).
 int SavedImages(const fs::path& run) {

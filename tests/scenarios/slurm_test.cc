@@ -17,31 +17,17 @@
 #include <string>
 #include <thread>
 
+#include "tests/scenarios/shell.h"
+
 namespace {
 
+using vtrb::testing::ReadFile;
+using vtrb::testing::Result;
+
+/// A command's output and errors together.
+Result Shell(const std::string& command) { return vtrb::testing::Shell(command + " 2>&1"); }
+
 namespace fs = std::filesystem;
-
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
-
-Result Shell(const std::string& command) {
-  Result result;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-std::string ReadFile(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 /// The job's state from `scontrol show job` ("COMPLETED", "PENDING", ...), or "" when unknown.
 std::string JobState(const std::string& id) {

@@ -17,33 +17,15 @@
 #include <string>
 #include <thread>
 
+#include "tests/scenarios/shell.h"
+
 namespace {
 
+using vtrb::testing::ReadFile;
+using vtrb::testing::Result;
+using vtrb::testing::RunCli;
+
 namespace fs = std::filesystem;
-
-struct Result {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr together
-};
-
-Result RunCli(const std::string& arguments) {
-  const std::string command =
-      std::string("env -u DISPLAY ") + VTRB_CLI_PATH + " " + arguments + " 2>&1";
-  Result result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) result.output += buffer.data();
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-std::string ReadFile(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 /// Lines of runs/<id>/attempts.log that record a start.
 int Starts(const fs::path& run_dir) {

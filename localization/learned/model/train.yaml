@@ -1,0 +1,24 @@
+width: 8
+input_divisor: 2
+crop_width: 192
+crop_height: 144
+batch_size: 3
+learning_rate: 0.0005
+gradient_clip_norm: 2
+max_epochs: 40
+pairs_per_epoch: 240
+validation_pairs: 60
+patience_epochs: 50
+pose_loss_from_epoch: 2
+time_limit_min: 70
+seed: 1
+device: auto
+threads: 2
+loss:
+  temperature: 0.01
+  keypoint_weight: 2.5
+  pose_weight_x: 1
+  pose_weight_y: 50
+  pose_weight_yaw: 10
+  outlier_tolerance_m: 3
+  min_pose_inliers: 6
