@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <numeric>
+#include <thread>
 
 #include "localization/learned/model_file.h"
 #include "localization/learned/network.h"
@@ -27,7 +28,11 @@ class LearnedExtractor : public FeatureExtractor {
       : config_(config),
         network_(learned::LoadModel(config.model.empty() ? DefaultLearnedModel() : config.model)) {
     if (config.max_features < 1) throw InputError("features: field 'max_features' must be >= 1");
-    if (config.threads > 0) torch::set_num_threads(config.threads);
+    // LibTorch's CPU threads (process-wide): as configured, else one per core.
+    const int threads = config.threads > 0
+                            ? config.threads
+                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    torch::set_num_threads(threads);
   }
 
   Features Extract(const robot::RgbImage& image) const override {

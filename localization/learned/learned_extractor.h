@@ -13,7 +13,7 @@ struct LearnedExtractorConfig {
   /// Model file written by `vtrbench train` (empty: the shipped model, DefaultLearnedModel()).
   std::filesystem::path model;
   int max_features = 1000;  ///< the best-scored keypoints kept, >= 1
-  int threads = 0;          ///< LibTorch CPU threads (0: its default)
+  int threads = 0;          ///< LibTorch CPU threads, process-wide (0: one per core)
 };
 
 /// The shipped model: $VTRB_LEARNED_MODEL when set, else the one in the source tree.
