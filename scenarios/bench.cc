@@ -45,7 +45,7 @@ double ThreadCpuMs() {
 }  // namespace
 
 std::map<std::string, double> RunBench(const BenchRequest& request) {
-  if (request.features != "sift" && request.features != "orb" && request.features != "learned") {
+  if (!localization::IsFeatureKind(request.features)) {
     throw InputError("--features: must be sift, orb or learned, not '" + request.features + "'");
   }
   if (request.frames < 3) throw InputError("bench: frames must be >= 3");

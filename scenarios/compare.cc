@@ -57,10 +57,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
     }
   }
   root.Optional("features", c.features);
-  root.Check(!c.features.empty() &&
-                 std::ranges::all_of(
-                     c.features,
-                     [](const std::string& f) { return f == "sift" || f == "orb" || f == "learned"; }),
+  root.Check(!c.features.empty() && std::ranges::all_of(c.features, localization::IsFeatureKind),
              "features", "a non-empty list of sift, orb and learned");
   yaml::MapReader route = root.Child("route");
   route.Optional("from_m", c.route_from_m);

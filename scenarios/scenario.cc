@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "localization/features/extractor_factory.h"
 #include "robot/input_error.h"
 #include "robot/mjcf_text.h"
 #include "scenarios/yaml_fields.h"
@@ -76,13 +77,11 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   route.Finish();
   // `features` sets both; `localization_features` overrides the map's and localization's.
   root.Optional("features", s.features);
-  root.Check(s.features == "sift" || s.features == "orb" || s.features == "learned", "features",
-             "sift, orb or learned");
+  root.Check(localization::IsFeatureKind(s.features), "features", "sift, orb or learned");
   s.localization_features = s.features;
   root.Optional("localization_features", s.localization_features);
-  root.Check(s.localization_features == "sift" || s.localization_features == "orb" ||
-                 s.localization_features == "learned",
-             "localization_features", "sift, orb or learned");
+  root.Check(localization::IsFeatureKind(s.localization_features), "localization_features",
+             "sift, orb or learned");
   yaml::MapReader control = root.Child("controller");
   control.Optional("type", s.controller.type);
   control.Check(s.controller.type == "mpc" || s.controller.type == "geometric", "type",

@@ -43,6 +43,11 @@ struct FeatureExtractorConfig {
   } orb;
 };
 
+/// Whether `kind` names an extractor: "sift", "orb" or "learned" (the one list configs check).
+inline bool IsFeatureKind(const std::string& kind) {
+  return kind == "sift" || kind == "orb" || kind == "learned";
+}
+
 /// Makes the extractor that `config.kind` names. Throws vtrb::InputError naming the field when a
 /// value is out of range or the kind is unknown, and when the learned model cannot be loaded.
 std::unique_ptr<FeatureExtractor> MakeFeatureExtractor(const FeatureExtractorConfig& config);
