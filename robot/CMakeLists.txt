@@ -1,5 +1,6 @@
 # robot: the robot's hardware interface. Depends on Eigen only.
 add_library(vtrb_robot
+  allocator.cc
   atomic_file.cc
   grizzly.cc
   stereo_rig.cc

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "robot/allocator.h"
 #include "robot/atomic_file.h"
 #include "robot/input_error.h"
 #include "scenarios/bench.h"
@@ -349,6 +350,7 @@ int Main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  vtrb::RetainFreedMemory();
   try {
     return Main(argc, argv);
   } catch (const vtrb::InputError& e) {

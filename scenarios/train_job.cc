@@ -39,6 +39,7 @@ void VisitLossFields(localization::learned::LossConfig& c, Visit&& visit) {
   visit("pose_weight_yaw", c.pose_weight_yaw);
   visit("outlier_tolerance_m", c.outlier_tolerance_m);
   visit("min_pose_inliers", c.min_pose_inliers);
+  visit("correspondence_weight", c.correspondence_weight);
 }
 
 }  // namespace

@@ -11,12 +11,12 @@ crop_height: 144
 batch_size: 3
 learning_rate: 5.0e-4
 gradient_clip_norm: 2.0
-max_epochs: 40
+max_epochs: 60
 pairs_per_epoch: 240
 validation_pairs: 60
 patience_epochs: 50
-pose_loss_from_epoch: 2
-time_limit_min: 70
+pose_loss_from_epoch: 3
+time_limit_min: 85
 seed: 1
 device: auto
 threads: 2
@@ -28,3 +28,5 @@ loss:
   pose_weight_yaw: 10.0
   outlier_tolerance_m: 3.0
   min_pose_inliers: 6
+  # An addition to the paper's losses (see LossConfig): 0 trains with the paper's losses only.
+  correspondence_weight: 1.0

@@ -21,7 +21,8 @@ SoftMatches SoftMatch(const torch::Tensor& source_descriptors, const torch::Tens
   const torch::Tensor deviation = (mean_square - mean * mean).clamp_min(0.0).add(1e-8).sqrt();
   const torch::Tensor logits = torch::bmm(source_descriptors.transpose(1, 2), target_flat) /
                                (deviation * (static_cast<double>(channels) * temperature));
-  const torch::Tensor weights = torch::softmax(logits, -1);
+  const torch::Tensor log_weights = torch::log_softmax(logits, -1);
+  const torch::Tensor weights = log_weights.exp();
 
   // The match: softmax-weighted mean of the target's pixel coordinates.
   const auto options = target_dense.options();
@@ -35,6 +36,7 @@ SoftMatches SoftMatch(const torch::Tensor& source_descriptors, const torch::Tens
   const torch::Tensor matched = NormaliseDescriptors(
       SampleAt(target_dense, matches.points, static_cast<int>(width), static_cast<int>(height)));
   matches.zncc = (matched * source_descriptors).sum(1) / static_cast<double>(channels);
+  matches.log_weights = log_weights;
   return matches;
 }
 
@@ -83,6 +85,28 @@ torch::Tensor WeightedSvdPose(const torch::Tensor& source, const torch::Tensor& 
   torch::Tensor bottom = torch::zeros({H.size(0), 1, 4}, H.options());
   bottom.select(2, 3).fill_(1.0);
   return torch::cat({top, bottom}, 1);
+}
+
+torch::Tensor ProjectToCrop(const torch::Tensor& points, const StereoIntrinsics& intrinsics,
+                            const torch::Tensor& crop_origin) {
+  const torch::Tensor x = points.select(2, 0), y = points.select(2, 1), z = points.select(2, 2);
+  const torch::Tensor in_front = z > 1e-6;
+  const torch::Tensor safe_z = torch::where(in_front, z, torch::ones_like(z));
+  const torch::Tensor u = intrinsics.fu * x / safe_z + intrinsics.cu;
+  const torch::Tensor v = intrinsics.fv * y / safe_z + intrinsics.cv;
+  const torch::Tensor pixels = torch::stack({u, v}, -1) - crop_origin.unsqueeze(1);
+  return torch::where(in_front.unsqueeze(-1), pixels, torch::full_like(pixels, -1e6));
+}
+
+torch::Tensor CorrespondenceLoss(const torch::Tensor& log_weights,
+                                 const torch::Tensor& target_pixels, const torch::Tensor& mask,
+                                 int width) {
+  const int64_t pixels = log_weights.size(2);
+  const torch::Tensor nearest = target_pixels.detach().round().to(torch::kLong);
+  const torch::Tensor index =
+      (nearest.select(2, 1) * width + nearest.select(2, 0)).clamp(0, pixels - 1);
+  const torch::Tensor log_p = log_weights.gather(2, index.unsqueeze(2)).squeeze(2);  // [B, N]
+  return -(log_p * mask).sum() / mask.sum().clamp_min(1.0);
 }
 
 namespace {
@@ -234,7 +258,31 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
                                    config.pose_weight_yaw * xi.select(1, 5).pow(2);
     if (pose_loss) terms.pose = per_pair.mean();
   }
-  terms.total = terms.keypoint + terms.pose;
+  // Correspondence loss: where the ground truth puts each source keypoint in the target crop,
+  // kept where it is inside the crop and visible there.
+  terms.correspondence = torch::zeros({}, weights.options());
+  if (config.correspondence_weight > 0.0) {
+    const torch::Tensor T_target_source_camera =
+        torch::matmul(InverseRigid(batch.T_vehicle_camera),
+                      torch::matmul(batch.T_target_source, batch.T_vehicle_camera.unsqueeze(0)));
+    const torch::Tensor in_target = Transform(T_target_source_camera, source_camera).detach();
+    const torch::Tensor pixels = ProjectToCrop(in_target, batch.intrinsics, batch.crop_origin);
+    const torch::Tensor u = pixels.select(2, 0), v = pixels.select(2, 1);
+    const torch::Tensor inside = (u >= 0) & (u <= width - 1) & (v >= 0) & (v <= height - 1);
+    const torch::Tensor clamped = torch::stack({u.clamp(0, width - 1), v.clamp(0, height - 1)}, -1);
+    const torch::Tensor seen_depth =
+        SampleAt(batch.target_points, clamped, width, height).select(1, 2);
+    const torch::Tensor seen_valid =
+        SampleAt(batch.target_valid, clamped, width, height).squeeze(1) > 0.999;
+    const torch::Tensor depth = in_target.select(2, 2);
+    const torch::Tensor visible = seen_valid & ((seen_depth - depth).abs() < 0.05 * depth + 0.1);
+    const torch::Tensor source_valid =
+        SampleAt(batch.source_valid, keypoints, width, height).squeeze(1) > 0.999;
+    const torch::Tensor mask = (source_valid & inside & visible).to(weights.dtype());
+    terms.correspondence = config.correspondence_weight *
+                           CorrespondenceLoss(matches.log_weights, clamped, mask, width);
+  }
+  terms.total = terms.keypoint + terms.pose + terms.correspondence;
   return terms;
 }
 

@@ -14,6 +14,7 @@ namespace vtrb::localization::learned {
 struct SoftMatches {
   torch::Tensor points;  ///< [B, N, 2] target pixel coordinates: softmax-weighted mean over pixels
   torch::Tensor zncc;    ///< [B, N] ZNCC of the source descriptor and the target's at the match
+  torch::Tensor log_weights;  ///< [B, N, H W] log of the softmax over the target's pixels
 };
 
 /// Dense soft matching: for each source descriptor ([B, C, N], normalised), the softmax over its
@@ -49,6 +50,20 @@ torch::Tensor WeightedSvdPose(const torch::Tensor& source, const torch::Tensor& 
 /// pairs are a few degrees apart).
 torch::Tensor Se3Log(const torch::Tensor& T);
 
+/// Pixel coordinates in a crop ([B, N, 2]) of camera-frame points ([B, N, 3]) under a pinhole
+/// `intrinsics` (of the network's input, before cropping); `crop_origin` ([B, 2]) is each crop's
+/// top-left pixel. Points behind the camera land far outside any crop.
+torch::Tensor ProjectToCrop(const torch::Tensor& points, const StereoIntrinsics& intrinsics,
+                            const torch::Tensor& crop_origin);
+
+/// The correspondence loss: the mean over the `mask`ed source keypoints ([B, N] 0 / 1) of minus
+/// the matcher's log-probability (`log_weights`, [B, N, H W]) at the target pixel nearest to the
+/// keypoint's ground-truth position `target_pixels` ([B, N, 2], inside the H x W crop where
+/// masked). 0 when nothing is masked.
+torch::Tensor CorrespondenceLoss(const torch::Tensor& log_weights,
+                                 const torch::Tensor& target_pixels, const torch::Tensor& mask,
+                                 int width);
+
 /// A training batch: image pairs cropped alike, their 3D points and ground-truth relative poses.
 struct PairBatch {
   torch::Tensor source_images, target_images;  ///< [B, 3, h, w] RGB in [0, 1]
@@ -56,13 +71,16 @@ struct PairBatch {
   torch::Tensor source_valid, target_valid;    ///< [B, 1, h, w], 0 / 1
   torch::Tensor T_target_source;               ///< [B, 4, 4] ground truth, vehicle frames
   torch::Tensor T_vehicle_camera;              ///< [4, 4] the left camera's mount
+  StereoIntrinsics intrinsics;  ///< the left camera at the network's input size, before cropping
+  torch::Tensor crop_origin;    ///< [B, 2] top-left pixel of each pair's crop at that size
 };
 
 /// The losses of a batch and what they were computed from.
 struct LossTerms {
-  torch::Tensor total;     ///< scalar: keypoint term + pose term (when on)
-  torch::Tensor keypoint;  ///< scalar, weighted
-  torch::Tensor pose;      ///< scalar, weighted (0 when off)
+  torch::Tensor total;           ///< scalar: keypoint term + pose term (when on)
+  torch::Tensor keypoint;        ///< scalar, weighted
+  torch::Tensor pose;            ///< scalar, weighted (0 when off)
+  torch::Tensor correspondence;  ///< scalar, weighted (0 when its weight is 0)
   /// [B, 4, 4] T_target_source from the weighted SVD, vehicle frames, detached (the identity for
   /// pairs without enough inliers).
   torch::Tensor T_estimate;
@@ -75,7 +93,9 @@ struct LossTerms {
 /// (planar error above the tolerance), weighted SVD pose in the camera frame mapped to the vehicle
 /// frame, the keypoint loss (squared vehicle-frame x, y error of the ground-truth-transformed
 /// source points against the matched target points) and the pose loss xi^T W xi on x, y and yaw,
-/// xi = log(T_estimate T_gt^-1).
+/// xi = log(T_estimate T_gt^-1). With a correspondence weight, also the correspondence loss of the
+/// source keypoints whose ground-truth position in the target is inside the crop and not occluded
+/// (the target's depth there agrees within 5% + 0.1 m).
 LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& config, bool pose_loss);
 
 }  // namespace vtrb::localization::learned

@@ -49,6 +49,7 @@ void Validate(const TrainerConfig& config) {
           "loss.pose_weight_*", ">= 0");
   require(config.loss.outlier_tolerance_m > 0.0, "loss.outlier_tolerance_m", "> 0");
   require(config.loss.min_pose_inliers >= 3, "loss.min_pose_inliers", ">= 3");
+  require(config.loss.correspondence_weight >= 0.0, "loss.correspondence_weight", ">= 0");
 }
 
 namespace {
@@ -115,10 +116,29 @@ class PairLoader {
     batch.target_valid = torch::stack(target_valid).to(device_);
     batch.T_target_source = torch::stack(poses).to(device_);
     batch.T_vehicle_camera = T_vehicle_camera_;
+    batch.intrinsics = InputIntrinsics();
+    std::vector<float> origins;
+    for (const Crop& crop : crops) {
+      origins.push_back(static_cast<float>(crop.x));
+      origins.push_back(static_cast<float>(crop.y));
+    }
+    batch.crop_origin = torch::tensor(origins).view({-1, 2}).to(device_);
     return batch;
   }
 
  private:
+  /// The left camera's intrinsics at the network's input size: an input pixel is the mean of a
+  /// divisor x divisor block, its centre at the block's centre.
+  StereoIntrinsics InputIntrinsics() const {
+    const double d = config_.input_divisor;
+    StereoIntrinsics scaled = intrinsics_;
+    scaled.fu /= d;
+    scaled.fv /= d;
+    scaled.cu = (intrinsics_.cu - 0.5 * (d - 1.0)) / d;
+    scaled.cv = (intrinsics_.cv - 0.5 * (d - 1.0)) / d;
+    return scaled;
+  }
+
   /// The image, 3D points and validity of one frame, cropped.
   void LoadFrame(int frame, const Crop& crop, std::vector<torch::Tensor>& images,
                  std::vector<torch::Tensor>& points, std::vector<torch::Tensor>& valid) const {

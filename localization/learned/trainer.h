@@ -18,6 +18,12 @@ struct LossConfig {
   double pose_weight_yaw = 10.0;
   double outlier_tolerance_m = 3.0;  ///< ground-truth planar error beyond which a match is dropped
   int min_pose_inliers = 6;          ///< pairs with fewer inliers get no pose loss
+  /// Weight of the correspondence loss, an addition to the paper's losses (0 turns it off): the
+  /// cross-entropy of the soft matcher's distribution at the pixel where the ground truth puts
+  /// each source keypoint in the target. The simulator's exact depth and poses make that pixel
+  /// known; it supervises the descriptors directly, which the keypoint loss does only through
+  /// the slope of the 3D point map.
+  double correspondence_weight = 0.0;
 };
 
 /// Settings of a training run.

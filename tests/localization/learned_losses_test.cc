@@ -24,6 +24,40 @@ Eigen::Matrix4d KnownPose() {
   return T.matrix();
 }
 
+TEST(ProjectToCrop, UsesThePinholeModelAndTheCropOrigin) {
+  StereoIntrinsics intrinsics{.fu = 100.0, .fv = 80.0, .cu = 50.0, .cv = 40.0};
+  const torch::Tensor points = torch::tensor({{{1.0f, -0.5f, 4.0f}, {0.0f, 0.0f, -2.0f}}});
+  const torch::Tensor origin = torch::tensor({{10.0f, 5.0f}});
+  const torch::Tensor pixels = ProjectToCrop(points, intrinsics, origin);
+  EXPECT_NEAR(pixels[0][0][0].item<float>(), 100.0 * 0.25 + 50.0 - 10.0, 1e-4);
+  EXPECT_NEAR(pixels[0][0][1].item<float>(), 80.0 * -0.125 + 40.0 - 5.0, 1e-4);
+  // Behind the camera: far outside any crop.
+  EXPECT_LT(pixels[0][1][0].item<float>(), -1e5);
+  EXPECT_LT(pixels[0][1][1].item<float>(), -1e5);
+}
+
+TEST(CorrespondenceLoss, IsSmallAtTheTrueMatchesAndLargeElsewhere) {
+  // Source descriptors copied from the target at known pixels: the matcher's distribution peaks
+  // there, so the loss at those pixels is near 0 and at pixels 5 away it is large.
+  torch::manual_seed(3);
+  const int width = 32, height = 24;
+  const torch::Tensor target = NormaliseDescriptors(torch::randn({1, 64, height, width}));
+  const torch::Tensor truth = torch::tensor({{{5.0f, 4.0f}, {20.0f, 10.0f}, {12.0f, 17.0f}}});
+  const SoftMatches matches = SoftMatch(SampleAt(target, truth, width, height), target, 0.01);
+  const torch::Tensor all = torch::ones({1, 3});
+  EXPECT_LT(CorrespondenceLoss(matches.log_weights, truth + 0.3, all, width).item<float>(), 1e-3);
+  const torch::Tensor wrong = truth + torch::tensor({5.0f, 5.0f});
+  EXPECT_GT(CorrespondenceLoss(matches.log_weights, wrong, all, width).item<float>(), 20.0);
+
+  // Only masked keypoints count; none masked gives 0.
+  const torch::Tensor mixed = torch::cat({truth.narrow(1, 0, 2), wrong.narrow(1, 2, 1)}, 1);
+  const torch::Tensor first_two = torch::tensor({{1.0f, 1.0f, 0.0f}});
+  EXPECT_LT(CorrespondenceLoss(matches.log_weights, mixed, first_two, width).item<float>(), 1e-3);
+  EXPECT_EQ(
+      CorrespondenceLoss(matches.log_weights, wrong, torch::zeros({1, 3}), width).item<float>(),
+      0.0f);
+}
+
 TEST(SoftMatch, FindsAKnownShiftToSubPixel) {
   // A random descriptor map; the source descriptors are read at pixels 3 columns left and 2 rows
   // above where the target has them, so each match should land 3 right and 2 down.

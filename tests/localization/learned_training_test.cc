@@ -151,6 +151,30 @@ TEST(Train, AFewEpochsLowerTheLossAndResumeContinues) {
   }
 }
 
+TEST(Train, TheCorrespondenceLossFalls) {
+  // The correspondence term alone (the keypoint term off, the pose term never on): its training
+  // loss falls by more than 10% over a few epochs.
+  const fs::path data = WriteTinyDataset(fs::temp_directory_path() / "vtrb_learned_data_corr", 16);
+  const fs::path out = fs::temp_directory_path() / "vtrb_learned_train_corr";
+  fs::remove_all(out);
+  TrainerConfig config = TinyConfig();
+  config.max_epochs = 4;
+  config.pose_loss_from_epoch = 5;
+  config.loss.keypoint_weight = 0.0;
+  config.loss.correspondence_weight = 1.0;
+  const TrainResult result = Train(config, data, out);
+  ASSERT_EQ(result.epochs_run, 4);
+  std::ifstream history(out / "history.csv");
+  std::string line;
+  std::vector<double> train_loss;
+  std::getline(history, line);
+  while (std::getline(history, line))
+    train_loss.push_back(std::stod(line.substr(line.find(',') + 1)));
+  ASSERT_EQ(train_loss.size(), 4u);
+  EXPECT_GT(train_loss[0], 2.0);
+  EXPECT_LT(train_loss[3], 0.9 * train_loss[0]);
+}
+
 TEST(Validate, NamesTheField) {
   TrainerConfig config = TinyConfig();
   config.crop_width = 50;
