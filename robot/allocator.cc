@@ -5,10 +5,10 @@
 namespace vtrb {
 
 void RetainFreedMemory() {
-  // No allocation is served by mmap(), so none is unmapped on free; and the top of the heap is
-  // never given back (the threshold is the largest value mallopt accepts).
+  // No allocation of the main arena is served by mmap(), so none is unmapped on free; and the top
+  // of its heap is never given back (-1 turns trimming off).
   mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, 0x7fffffff);
+  mallopt(M_TRIM_THRESHOLD, -1);
 }
 
 }  // namespace vtrb

@@ -295,6 +295,7 @@ int Main(int argc, char** argv) {
                                 {"best_epoch", result.best_epoch},
                                 {"best_validation_loss", result.best_validation_loss},
                                 {"resumed", result.resumed},
+                                {"loss_changed", result.loss_changed},
                                 {"stopped_early", result.stopped_early},
                                 {"device", result.device}}
                      .dump()

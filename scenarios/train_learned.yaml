@@ -15,7 +15,7 @@ max_epochs: 60
 pairs_per_epoch: 240
 validation_pairs: 60
 patience_epochs: 50
-pose_loss_from_epoch: 3
+pose_loss_from_epoch: 25
 time_limit_min: 85
 seed: 1
 device: auto

@@ -21,8 +21,7 @@ SoftMatches SoftMatch(const torch::Tensor& source_descriptors, const torch::Tens
   const torch::Tensor deviation = (mean_square - mean * mean).clamp_min(0.0).add(1e-8).sqrt();
   const torch::Tensor logits = torch::bmm(source_descriptors.transpose(1, 2), target_flat) /
                                (deviation * (static_cast<double>(channels) * temperature));
-  const torch::Tensor log_weights = torch::log_softmax(logits, -1);
-  const torch::Tensor weights = log_weights.exp();
+  const torch::Tensor weights = torch::softmax(logits, -1);
 
   // The match: softmax-weighted mean of the target's pixel coordinates.
   const auto options = target_dense.options();
@@ -36,7 +35,7 @@ SoftMatches SoftMatch(const torch::Tensor& source_descriptors, const torch::Tens
   const torch::Tensor matched = NormaliseDescriptors(
       SampleAt(target_dense, matches.points, static_cast<int>(width), static_cast<int>(height)));
   matches.zncc = (matched * source_descriptors).sum(1) / static_cast<double>(channels);
-  matches.log_weights = log_weights;
+  matches.logits = logits;
   return matches;
 }
 
@@ -98,15 +97,27 @@ torch::Tensor ProjectToCrop(const torch::Tensor& points, const StereoIntrinsics&
   return torch::where(in_front.unsqueeze(-1), pixels, torch::full_like(pixels, -1e6));
 }
 
-torch::Tensor CorrespondenceLoss(const torch::Tensor& log_weights,
-                                 const torch::Tensor& target_pixels, const torch::Tensor& mask,
-                                 int width) {
-  const int64_t pixels = log_weights.size(2);
+torch::Tensor CorrespondenceLoss(const torch::Tensor& logits, const torch::Tensor& target_pixels,
+                                 const torch::Tensor& mask, int width) {
+  const int64_t pixels = logits.size(2);
   const torch::Tensor nearest = target_pixels.detach().round().to(torch::kLong);
   const torch::Tensor index =
       (nearest.select(2, 1) * width + nearest.select(2, 0)).clamp(0, pixels - 1);
-  const torch::Tensor log_p = log_weights.gather(2, index.unsqueeze(2)).squeeze(2);  // [B, N]
-  return -(log_p * mask).sum() / mask.sum().clamp_min(1.0);
+  // The log-softmax at the index, without a second [B, N, H W] tensor.
+  const torch::Tensor log_p =
+      logits.gather(2, index.unsqueeze(2)).squeeze(2) - torch::logsumexp(logits, 2);  // [B, N]
+  const torch::Tensor masked = torch::where(mask > 0, log_p, torch::zeros_like(log_p));
+  return -masked.sum() / mask.sum().clamp_min(1.0);
+}
+
+StereoIntrinsics ShrunkIntrinsics(const StereoIntrinsics& full, int divisor) {
+  const double d = divisor;
+  StereoIntrinsics shrunk = full;
+  shrunk.fu = full.fu / d;
+  shrunk.fv = full.fv / d;
+  shrunk.cu = (full.cu - 0.5 * (d - 1.0)) / d;
+  shrunk.cv = (full.cv - 0.5 * (d - 1.0)) / d;
+  return shrunk;
 }
 
 namespace {
@@ -180,6 +191,12 @@ torch::Tensor InverseRigid(const torch::Tensor& T) {
 }
 
 }  // namespace
+
+torch::Tensor CameraMotion(const torch::Tensor& T_target_source_vehicle,
+                           const torch::Tensor& T_vehicle_camera) {
+  return torch::matmul(InverseRigid(T_vehicle_camera),
+                       torch::matmul(T_target_source_vehicle, T_vehicle_camera.unsqueeze(0)));
+}
 
 LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& config,
                    bool pose_loss) {
@@ -262,10 +279,9 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
   // kept where it is inside the crop and visible there.
   terms.correspondence = torch::zeros({}, weights.options());
   if (config.correspondence_weight > 0.0) {
-    const torch::Tensor T_target_source_camera =
-        torch::matmul(InverseRigid(batch.T_vehicle_camera),
-                      torch::matmul(batch.T_target_source, batch.T_vehicle_camera.unsqueeze(0)));
-    const torch::Tensor in_target = Transform(T_target_source_camera, source_camera).detach();
+    const torch::Tensor in_target =
+        Transform(CameraMotion(batch.T_target_source, batch.T_vehicle_camera), source_camera)
+            .detach();
     const torch::Tensor pixels = ProjectToCrop(in_target, batch.intrinsics, batch.crop_origin);
     const torch::Tensor u = pixels.select(2, 0), v = pixels.select(2, 1);
     const torch::Tensor inside = (u >= 0) & (u <= width - 1) & (v >= 0) & (v <= height - 1);
@@ -279,8 +295,8 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
     const torch::Tensor source_valid =
         SampleAt(batch.source_valid, keypoints, width, height).squeeze(1) > 0.999;
     const torch::Tensor mask = (source_valid & inside & visible).to(weights.dtype());
-    terms.correspondence = config.correspondence_weight *
-                           CorrespondenceLoss(matches.log_weights, clamped, mask, width);
+    terms.correspondence =
+        config.correspondence_weight * CorrespondenceLoss(matches.logits, clamped, mask, width);
   }
   terms.total = terms.keypoint + terms.pose + terms.correspondence;
   return terms;

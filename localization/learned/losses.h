@@ -14,7 +14,7 @@ namespace vtrb::localization::learned {
 struct SoftMatches {
   torch::Tensor points;  ///< [B, N, 2] target pixel coordinates: softmax-weighted mean over pixels
   torch::Tensor zncc;    ///< [B, N] ZNCC of the source descriptor and the target's at the match
-  torch::Tensor log_weights;  ///< [B, N, H W] log of the softmax over the target's pixels
+  torch::Tensor logits;  ///< [B, N, H W] the softmax's input: ZNCC / temperature
 };
 
 /// Dense soft matching: for each source descriptor ([B, C, N], normalised), the softmax over its
@@ -50,6 +50,15 @@ torch::Tensor WeightedSvdPose(const torch::Tensor& source, const torch::Tensor& 
 /// pairs are a few degrees apart).
 torch::Tensor Se3Log(const torch::Tensor& T);
 
+/// The intrinsics of images shrunk by `divisor` (each pixel the mean of a divisor x divisor block
+/// of the full image, its centre at the block's centre): f / d and (c - (d - 1) / 2) / d.
+StereoIntrinsics ShrunkIntrinsics(const StereoIntrinsics& full, int divisor);
+
+/// The relative pose of the left camera, T_target_source in camera frames ([B, 4, 4]), from the
+/// vehicles' T_target_source ([B, 4, 4]) and the camera mount T_vehicle_camera ([4, 4]).
+torch::Tensor CameraMotion(const torch::Tensor& T_target_source_vehicle,
+                           const torch::Tensor& T_vehicle_camera);
+
 /// Pixel coordinates in a crop ([B, N, 2]) of camera-frame points ([B, N, 3]) under a pinhole
 /// `intrinsics` (of the network's input, before cropping); `crop_origin` ([B, 2]) is each crop's
 /// top-left pixel. Points behind the camera land far outside any crop.
@@ -57,12 +66,11 @@ torch::Tensor ProjectToCrop(const torch::Tensor& points, const StereoIntrinsics&
                             const torch::Tensor& crop_origin);
 
 /// The correspondence loss: the mean over the `mask`ed source keypoints ([B, N] 0 / 1) of minus
-/// the matcher's log-probability (`log_weights`, [B, N, H W]) at the target pixel nearest to the
-/// keypoint's ground-truth position `target_pixels` ([B, N, 2], inside the H x W crop where
-/// masked). 0 when nothing is masked.
-torch::Tensor CorrespondenceLoss(const torch::Tensor& log_weights,
-                                 const torch::Tensor& target_pixels, const torch::Tensor& mask,
-                                 int width);
+/// the matcher's log-probability (the log-softmax of `logits`, [B, N, H W]) at the target pixel
+/// nearest to the keypoint's ground-truth position `target_pixels` ([B, N, 2], inside the H x W
+/// crop where masked). 0 when nothing is masked.
+torch::Tensor CorrespondenceLoss(const torch::Tensor& logits, const torch::Tensor& target_pixels,
+                                 const torch::Tensor& mask, int width);
 
 /// A training batch: image pairs cropped alike, their 3D points and ground-truth relative poses.
 struct PairBatch {
@@ -77,9 +85,9 @@ struct PairBatch {
 
 /// The losses of a batch and what they were computed from.
 struct LossTerms {
-  torch::Tensor total;           ///< scalar: keypoint term + pose term (when on)
-  torch::Tensor keypoint;        ///< scalar, weighted
-  torch::Tensor pose;            ///< scalar, weighted (0 when off)
+  torch::Tensor total;     ///< scalar: keypoint + pose (when on) + correspondence (when weighted)
+  torch::Tensor keypoint;  ///< scalar, weighted
+  torch::Tensor pose;      ///< scalar, weighted (0 when off)
   torch::Tensor correspondence;  ///< scalar, weighted (0 when its weight is 0)
   /// [B, 4, 4] T_target_source from the weighted SVD, vehicle frames, detached (the identity for
   /// pairs without enough inliers).
@@ -95,7 +103,9 @@ struct LossTerms {
 /// source points against the matched target points) and the pose loss xi^T W xi on x, y and yaw,
 /// xi = log(T_estimate T_gt^-1). With a correspondence weight, also the correspondence loss of the
 /// source keypoints whose ground-truth position in the target is inside the crop and not occluded
-/// (the target's depth there agrees within 5% + 0.1 m).
+/// (the target's depth there agrees within 5% + 0.1 m). Its gradient reaches the network through
+/// the source descriptors (and their keypoints' positions) and the target's dense descriptors; the
+/// ground-truth pixel itself is a constant.
 LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& config, bool pose_loss);
 
 }  // namespace vtrb::localization::learned

@@ -116,7 +116,7 @@ class PairLoader {
     batch.target_valid = torch::stack(target_valid).to(device_);
     batch.T_target_source = torch::stack(poses).to(device_);
     batch.T_vehicle_camera = T_vehicle_camera_;
-    batch.intrinsics = InputIntrinsics();
+    batch.intrinsics = ShrunkIntrinsics(intrinsics_, config_.input_divisor);
     std::vector<float> origins;
     for (const Crop& crop : crops) {
       origins.push_back(static_cast<float>(crop.x));
@@ -127,18 +127,6 @@ class PairLoader {
   }
 
  private:
-  /// The left camera's intrinsics at the network's input size: an input pixel is the mean of a
-  /// divisor x divisor block, its centre at the block's centre.
-  StereoIntrinsics InputIntrinsics() const {
-    const double d = config_.input_divisor;
-    StereoIntrinsics scaled = intrinsics_;
-    scaled.fu /= d;
-    scaled.fv /= d;
-    scaled.cu = (intrinsics_.cu - 0.5 * (d - 1.0)) / d;
-    scaled.cv = (intrinsics_.cv - 0.5 * (d - 1.0)) / d;
-    return scaled;
-  }
-
   /// The image, 3D points and validity of one frame, cropped.
   void LoadFrame(int frame, const Crop& crop, std::vector<torch::Tensor>& images,
                  std::vector<torch::Tensor>& points, std::vector<torch::Tensor>& valid) const {
@@ -204,11 +192,13 @@ double Median(std::vector<double> values) {
 std::string HistoryCsv(const std::vector<EpochRecord>& history) {
   std::ostringstream csv;
   csv << "epoch,train_loss,validation_loss,validation_translation_m,validation_yaw_deg,"
-         "validation_inliers,seconds\n";
+         "validation_inliers,seconds,validation_keypoint,validation_correspondence,"
+         "validation_pose\n";
   for (const EpochRecord& r : history) {
     csv << r.epoch << "," << r.train_loss << "," << r.validation_loss << ","
         << r.validation_translation_m << "," << r.validation_yaw_deg << "," << r.validation_inliers
-        << "," << r.seconds << "\n";
+        << "," << r.seconds << "," << r.validation_keypoint << "," << r.validation_correspondence
+        << "," << r.validation_pose << "\n";
   }
   return csv.str();
 }
@@ -288,14 +278,30 @@ torch::Tensor CheckpointTag(const TrainerConfig& config) {
                         static_cast<int64_t>(config.seed)});
 }
 
+/// The loss settings, stored with a checkpoint: a resumed run with others judges its best anew.
+torch::Tensor LossTag(const LossConfig& loss) {
+  return torch::tensor({loss.temperature, loss.keypoint_weight, loss.pose_weight_x,
+                        loss.pose_weight_y, loss.pose_weight_yaw, loss.outlier_tolerance_m,
+                        double(loss.min_pose_inliers), loss.correspondence_weight},
+                       torch::kFloat64);
+}
+
 torch::Tensor HistoryTensor(const std::vector<EpochRecord>& history) {
-  torch::Tensor t = torch::zeros({static_cast<int64_t>(history.size()), 7}, torch::kFloat64);
+  constexpr int kColumns = 10;
+  torch::Tensor t = torch::zeros({static_cast<int64_t>(history.size()), kColumns}, torch::kFloat64);
   for (std::size_t i = 0; i < history.size(); ++i) {
     const EpochRecord& r = history[i];
-    const double row[7] = {
-        double(r.epoch),      r.train_loss,         r.validation_loss, r.validation_translation_m,
-        r.validation_yaw_deg, r.validation_inliers, r.seconds};
-    for (int j = 0; j < 7; ++j) t[i][j] = row[j];
+    const double row[kColumns] = {double(r.epoch),
+                                  r.train_loss,
+                                  r.validation_loss,
+                                  r.validation_translation_m,
+                                  r.validation_yaw_deg,
+                                  r.validation_inliers,
+                                  r.seconds,
+                                  r.validation_keypoint,
+                                  r.validation_correspondence,
+                                  r.validation_pose};
+    for (int j = 0; j < kColumns; ++j) t[i][j] = row[j];
   }
   return t;
 }
@@ -311,6 +317,10 @@ std::vector<EpochRecord> HistoryFromTensor(const torch::Tensor& t) {
     r.validation_yaw_deg = t[i][4].item<double>();
     r.validation_inliers = t[i][5].item<double>();
     r.seconds = t[i][6].item<double>();
+    const bool terms = t.size(1) >= 10;  // checkpoints of earlier versions have 7 columns
+    r.validation_keypoint = terms ? t[i][7].item<double>() : NAN;
+    r.validation_correspondence = terms ? t[i][8].item<double>() : NAN;
+    r.validation_pose = terms ? t[i][9].item<double>() : NAN;
     history.push_back(r);
   }
   return history;
@@ -374,6 +384,13 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
     best = best_tensor[0].item<double>();
     best_epoch = static_cast<int>(best_tensor[1].item<double>());
     result.resumed = true;
+    torch::Tensor loss_tag;
+    if (!archive.try_read("loss", loss_tag, true) ||
+        !torch::equal(loss_tag.cpu(), LossTag(config.loss))) {
+      result.loss_changed = true;
+      best = INFINITY;
+      best_epoch = static_cast<int>(history.size());
+    }
   }
 
   // The validation pairs and their crops are fixed: a seeded subset, centred crops.
@@ -437,7 +454,10 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
       if (progress) {
         std::ostringstream status;
         status.precision(4);
-        status << "epoch " << epoch << "/" << config.max_epochs << " loss " << loss;
+        status << "epoch " << epoch << "/" << config.max_epochs << " loss " << loss << " (keypoint "
+               << terms.keypoint.item<double>() << ", correspondence "
+               << terms.correspondence.item<double>() << ", pose " << terms.pose.item<double>()
+               << ")";
         progress((epoch - 1 + (b + 1.0) / batches) / config.max_epochs, status.str());
       }
     }
@@ -449,7 +469,7 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
     record.train_loss = steps > 0 ? loss_sum / steps : NAN;
     {
       torch::NoGradGuard no_grad;
-      double validation_sum = 0.0;
+      double validation_sum = 0.0, keypoint_sum = 0.0, correspondence_sum = 0.0, pose_sum = 0.0;
       int validation_batches = 0;
       std::vector<double> translation, yaw, inliers;
       for (std::size_t i = 0; i < validation.size(); i += config.batch_size) {
@@ -462,6 +482,9 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
         const double loss = terms.total.item<double>();
         if (std::isfinite(loss)) {
           validation_sum += loss;
+          keypoint_sum += terms.keypoint.item<double>();
+          correspondence_sum += terms.correspondence.item<double>();
+          pose_sum += terms.pose.item<double>();
           ++validation_batches;
         }
         const torch::Tensor error =
@@ -474,7 +497,11 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
           inliers.push_back(terms.inliers[k].item<double>());
         }
       }
-      record.validation_loss = validation_batches > 0 ? validation_sum / validation_batches : NAN;
+      const double batches_seen = validation_batches > 0 ? validation_batches : NAN;
+      record.validation_loss = validation_sum / batches_seen;
+      record.validation_keypoint = keypoint_sum / batches_seen;
+      record.validation_correspondence = correspondence_sum / batches_seen;
+      record.validation_pose = pose_sum / batches_seen;
       record.validation_translation_m = Median(translation);
       record.validation_yaw_deg = Median(yaw);
       record.validation_inliers = Median(inliers);
@@ -498,6 +525,7 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
     WriteTensors(network, model_archive, /*half=*/false);
     optimiser.save(optimiser_archive);
     archive.write("tag", CheckpointTag(config), true);
+    archive.write("loss", LossTag(config.loss), true);
     archive.write("history", HistoryTensor(history), true);
     archive.write("best", torch::tensor({best, double(best_epoch)}, torch::kFloat64), true);
     archive.write("model", model_archive);

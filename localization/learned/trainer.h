@@ -61,6 +61,10 @@ struct EpochRecord {
   double validation_yaw_deg = 0.0;        ///< median |yaw| of the same
   double validation_inliers = 0.0;        ///< median ground-truth inliers per pair
   double seconds = 0.0;                   ///< wall time of the epoch
+  /// The validation loss's terms, weighted, mean over its batches.
+  double validation_keypoint = 0.0;
+  double validation_correspondence = 0.0;
+  double validation_pose = 0.0;
 };
 
 /// What a training run did.
@@ -68,7 +72,10 @@ struct TrainResult {
   int epochs_run = 0;  ///< epochs completed, including those of earlier runs resumed
   int best_epoch = 0;
   double best_validation_loss = 0.0;
-  bool resumed = false;         ///< continued from out/checkpoint.pt
+  bool resumed = false;  ///< continued from out/checkpoint.pt
+  /// Resumed with other loss settings than the checkpoint's: validation losses before and after
+  /// are not comparable, so the best model is chosen anew from the first resumed epoch on.
+  bool loss_changed = false;
   bool stopped_early = false;   ///< patience ran out
   std::string device;           ///< "cpu" or "cuda"
   std::filesystem::path model;  ///< out/model.pt, the best model

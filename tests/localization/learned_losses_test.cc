@@ -24,16 +24,61 @@ Eigen::Matrix4d KnownPose() {
   return T.matrix();
 }
 
-TEST(ProjectToCrop, UsesThePinholeModelAndTheCropOrigin) {
+TEST(ProjectToCrop, UsesThePinholeModelAndEachPairsCropOrigin) {
   StereoIntrinsics intrinsics{.fu = 100.0, .fv = 80.0, .cu = 50.0, .cv = 40.0};
-  const torch::Tensor points = torch::tensor({{{1.0f, -0.5f, 4.0f}, {0.0f, 0.0f, -2.0f}}});
-  const torch::Tensor origin = torch::tensor({{10.0f, 5.0f}});
+  // Two pairs with the same points and different crops.
+  const torch::Tensor one = torch::tensor({{1.0f, -0.5f, 4.0f}, {0.0f, 0.0f, -2.0f}});
+  const torch::Tensor points = torch::stack({one, one});
+  const torch::Tensor origin = torch::tensor({{10.0f, 5.0f}, {0.0f, 20.0f}});
   const torch::Tensor pixels = ProjectToCrop(points, intrinsics, origin);
-  EXPECT_NEAR(pixels[0][0][0].item<float>(), 100.0 * 0.25 + 50.0 - 10.0, 1e-4);
-  EXPECT_NEAR(pixels[0][0][1].item<float>(), 80.0 * -0.125 + 40.0 - 5.0, 1e-4);
-  // Behind the camera: far outside any crop.
-  EXPECT_LT(pixels[0][1][0].item<float>(), -1e5);
-  EXPECT_LT(pixels[0][1][1].item<float>(), -1e5);
+  ASSERT_EQ(pixels.sizes(), (std::vector<int64_t>{2, 2, 2}));
+  for (int b = 0; b < 2; ++b) {
+    EXPECT_NEAR(pixels[b][0][0].item<float>(), 100.0 * 0.25 + 50.0 - origin[b][0].item<float>(),
+                1e-4);
+    EXPECT_NEAR(pixels[b][0][1].item<float>(), 80.0 * -0.125 + 40.0 - origin[b][1].item<float>(),
+                1e-4);
+    // Behind the camera: far outside any crop.
+    EXPECT_LT(pixels[b][1][0].item<float>(), -1e5);
+    EXPECT_LT(pixels[b][1][1].item<float>(), -1e5);
+  }
+}
+
+TEST(ShrunkIntrinsics, PutsABlocksCentreOnItsShrunkPixel) {
+  const StereoIntrinsics full{.fu = 388.4, .fv = 388.4, .cu = 255.5, .cv = 191.5};
+  // A point that projects to the full image's (101.5, 51.5), the centre of the 2x2 block of
+  // pixels 101-102, 51-52: shrunk pixel (50.75, 25.75) = the block's centre at half size.
+  const double z = 7.0;
+  const torch::Tensor point = torch::tensor({{{float((101.5 - full.cu) * z / full.fu),
+                                               float((51.5 - full.cv) * z / full.fv), float(z)}}});
+  const torch::Tensor at_half =
+      ProjectToCrop(point, ShrunkIntrinsics(full, 2), torch::zeros({1, 2}));
+  EXPECT_NEAR(at_half[0][0][0].item<float>(), (101.5 - 0.5) / 2.0, 1e-3);
+  EXPECT_NEAR(at_half[0][0][1].item<float>(), (51.5 - 0.5) / 2.0, 1e-3);
+  const torch::Tensor at_full =
+      ProjectToCrop(point, ShrunkIntrinsics(full, 1), torch::zeros({1, 2}));
+  EXPECT_NEAR(at_full[0][0][0].item<float>(), 101.5, 1e-3);
+  EXPECT_NEAR(at_full[0][0][1].item<float>(), 51.5, 1e-3);
+}
+
+TEST(CameraMotion, MapsSourceCameraPointsIntoTheTargetCamera) {
+  // Against Eigen: p_target_camera = T_camera_vehicle T_target_source T_vehicle_camera p.
+  Eigen::Isometry3d T_vehicle_camera = Eigen::Isometry3d::Identity();
+  T_vehicle_camera.linear() = (Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(-M_PI / 2 - 0.34, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+  T_vehicle_camera.translation() = Eigen::Vector3d(0.159, 0.12, 1.528);
+  const Eigen::Matrix4d T_target_source = KnownPose();
+  const Eigen::Vector4d p(0.7, -0.2, 6.0, 1.0);
+  const Eigen::Vector4d expected =
+      T_vehicle_camera.inverse().matrix() * T_target_source * T_vehicle_camera.matrix() * p;
+  const torch::Tensor T =
+      CameraMotion(torch::stack({ToTensor(Eigen::Matrix4d::Identity()), ToTensor(T_target_source)}),
+                   ToTensor(T_vehicle_camera.matrix()));
+  ASSERT_EQ(T.sizes(), (std::vector<int64_t>{2, 4, 4}));
+  EXPECT_TRUE(torch::allclose(T[0], torch::eye(4, torch::kFloat64), 0.0, 1e-12));
+  const torch::Tensor mapped =
+      torch::matmul(T[1], torch::tensor({0.7, -0.2, 6.0, 1.0}, torch::kFloat64));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(mapped[i].item<double>(), expected(i), 1e-9);
 }
 
 TEST(CorrespondenceLoss, IsSmallAtTheTrueMatchesAndLargeElsewhere) {
@@ -45,17 +90,16 @@ TEST(CorrespondenceLoss, IsSmallAtTheTrueMatchesAndLargeElsewhere) {
   const torch::Tensor truth = torch::tensor({{{5.0f, 4.0f}, {20.0f, 10.0f}, {12.0f, 17.0f}}});
   const SoftMatches matches = SoftMatch(SampleAt(target, truth, width, height), target, 0.01);
   const torch::Tensor all = torch::ones({1, 3});
-  EXPECT_LT(CorrespondenceLoss(matches.log_weights, truth + 0.3, all, width).item<float>(), 1e-3);
+  EXPECT_LT(CorrespondenceLoss(matches.logits, truth + 0.3, all, width).item<float>(), 1e-3);
   const torch::Tensor wrong = truth + torch::tensor({5.0f, 5.0f});
-  EXPECT_GT(CorrespondenceLoss(matches.log_weights, wrong, all, width).item<float>(), 20.0);
+  EXPECT_GT(CorrespondenceLoss(matches.logits, wrong, all, width).item<float>(), 20.0);
 
   // Only masked keypoints count; none masked gives 0.
   const torch::Tensor mixed = torch::cat({truth.narrow(1, 0, 2), wrong.narrow(1, 2, 1)}, 1);
   const torch::Tensor first_two = torch::tensor({{1.0f, 1.0f, 0.0f}});
-  EXPECT_LT(CorrespondenceLoss(matches.log_weights, mixed, first_two, width).item<float>(), 1e-3);
-  EXPECT_EQ(
-      CorrespondenceLoss(matches.log_weights, wrong, torch::zeros({1, 3}), width).item<float>(),
-      0.0f);
+  EXPECT_LT(CorrespondenceLoss(matches.logits, mixed, first_two, width).item<float>(), 1e-3);
+  EXPECT_EQ(CorrespondenceLoss(matches.logits, wrong, torch::zeros({1, 3}), width).item<float>(),
+            0.0f);
 }
 
 TEST(SoftMatch, FindsAKnownShiftToSubPixel) {

@@ -166,13 +166,32 @@ TEST(Train, TheCorrespondenceLossFalls) {
   ASSERT_EQ(result.epochs_run, 4);
   std::ifstream history(out / "history.csv");
   std::string line;
-  std::vector<double> train_loss;
+  std::vector<std::vector<double>> rows;
   std::getline(history, line);
-  while (std::getline(history, line))
-    train_loss.push_back(std::stod(line.substr(line.find(',') + 1)));
-  ASSERT_EQ(train_loss.size(), 4u);
-  EXPECT_GT(train_loss[0], 2.0);
-  EXPECT_LT(train_loss[3], 0.9 * train_loss[0]);
+  while (std::getline(history, line)) {
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    std::vector<double> row(10);
+    for (double& value : row) fields >> value;
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_GT(rows[0][1], 2.0);
+  EXPECT_LT(rows[3][1], 0.9 * rows[0][1]);
+  for (const auto& row : rows) {
+    // The validation loss is its terms' sum: keypoint (weight 0), correspondence and pose.
+    EXPECT_EQ(row[7], 0.0);
+    EXPECT_GT(row[8], 0.0);
+    EXPECT_NEAR(row[7] + row[8] + row[9], row[2], 1e-4 * row[2]);
+  }
+
+  // Resumed with another loss weight: the best model is judged anew from the resumed epoch.
+  config.max_epochs = 5;
+  config.loss.correspondence_weight = 0.5;
+  const TrainResult resumed = Train(config, data, out);
+  EXPECT_TRUE(resumed.resumed);
+  EXPECT_TRUE(resumed.loss_changed);
+  EXPECT_EQ(resumed.best_epoch, 5);
 }
 
 TEST(Validate, NamesTheField) {
@@ -183,6 +202,14 @@ TEST(Validate, NamesTheField) {
     FAIL() << "no error";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("crop_width"), std::string::npos);
+  }
+  config = TinyConfig();
+  config.loss.correspondence_weight = -1.0;
+  try {
+    Validate(config);
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("correspondence_weight"), std::string::npos);
   }
 }
 
