@@ -7,6 +7,7 @@
 
 #include "localization/features/extractor_factory.h"
 #include "localization/map/pose_graph.h"
+#include "localization/matching/descriptor_matcher.h"
 #include "localization/navigator/localizer.h"
 #include "localization/stereo/stereo_features.h"
 #include "localization/stereo/stereo_matcher.h"
@@ -70,6 +71,13 @@ Comparison LoadComparison(const std::filesystem::path& file) {
              "in [0.1, 10] m");
   root.Optional("speed_mps", c.speed_mps);
   root.Check(c.speed_mps > 0.05 && c.speed_mps <= 3, "speed_mps", "in (0.05, 3] m/s");
+  if (root.Has("matcher_ratio")) {
+    double ratio = 0.0;
+    root.Required("matcher_ratio", ratio);
+    root.Check(ratio > 0 && ratio <= 1, "matcher_ratio", "in (0, 1]");
+    c.matcher_ratio = ratio;
+  }
+  root.Optional("matcher_mutual", c.matcher_mutual);
   int seed = static_cast<int>(c.seed);
   root.Optional("seed", seed);
   root.Check(seed >= 0, "seed", ">= 0");
@@ -163,7 +171,11 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
     const std::vector<Keyframe> keyframes = drive(c.repeat[r]);
     for (std::size_t t = 0; t < c.teach.size(); ++t) {
       for (const std::string& f : c.features) {
-        const localization::Localizer localizer(maps[t].at(f), rig, {});
+        localization::Localizer::Config config;
+        config.matcher = localization::MatcherConfigFor(f);
+        if (c.matcher_ratio) config.matcher.ratio = *c.matcher_ratio;
+        config.matcher.mutual = c.matcher_mutual;
+        const localization::Localizer localizer(maps[t].at(f), rig, config);
         for (const Keyframe& keyframe : keyframes) {
           const Pose3 prior = T_world_map[t].inverse() * keyframe.T_world_vehicle;
           inliers[f][t][r].push_back(
@@ -198,7 +210,10 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                    {"repeat", c.repeat},
                    {"median_inliers", median},
                    {"success_rate", success},
-                   {"keyframes", keyframe_counts}};
+                   {"keyframes", keyframe_counts},
+                   {"matcher",
+                    {{"ratio", c.matcher_ratio.value_or(localization::MatcherConfigFor(f).ratio)},
+                     {"mutual", c.matcher_mutual}}}};
   }
   const nlohmann::json result = {{"scene", generated.name},
                                  {"comparison", c.name},

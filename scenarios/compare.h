@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,11 @@ struct Comparison {
   double route_length_m = 0.0;      ///< 0: to the route's end
   double keyframe_spacing_m = 0.3;  ///< a keyframe every this much of driving
   double speed_mps = 0.8;
-  std::uint64_t seed = 1;  ///< driver variation; each drive adds its index
+  /// The localizer's descriptor matcher for every feature: Lowe's ratio (1 turns the test off);
+  /// unset, each feature's own (MatcherConfigFor: 0.8 for SIFT and ORB, none for learned).
+  std::optional<double> matcher_ratio;
+  bool matcher_mutual = true;  ///< the mutual check
+  std::uint64_t seed = 1;      ///< driver variation; each drive adds its index
 };
 
 /// Reads a comparison file. Bad input throws vtrb::InputError with file:line:col and the field.

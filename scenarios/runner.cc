@@ -36,6 +36,13 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+/// VO as configured by default, with the matcher of the scenario's VO features.
+localization::VisualOdometry::Config VoConfig(const Scenario& scenario) {
+  localization::VisualOdometry::Config config;
+  config.matcher = localization::MatcherConfigFor(scenario.features);
+  return config;
+}
+
 /// The perception front end: SGBM disparity, then features and landmarks for VO on every frame
 /// and, when localization uses another feature type, for localization on keyframes.
 class FrontEnd {
@@ -130,7 +137,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   const Eigen::Vector2d start = route.PointAt(0.0);
   world.PlaceVehicle(start.x(), start.y(), route.HeadingAt(0.0));
   TeachDriver driver(route, {.speed_mps = scenario.teach_speed_mps, .seed = scenario.teach_seed});
-  localization::VisualOdometry teach_vo({});
+  localization::VisualOdometry teach_vo(VoConfig(scenario));
   localization::PoseGraph map;
   std::vector<Eigen::Vector2d> taught_gt;  // ground-truth teach path, world x, y
   Pose3 T_world_map = Pose3::Identity();
@@ -202,8 +209,11 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     const Eigen::Vector2d p0 =
         start + offset * Eigen::Vector2d(-std::sin(heading), std::cos(heading));
     world.PlaceVehicle(p0.x(), p0.y(), heading);
-    localization::VisualOdometry vo({});
-    localization::Navigator navigator(map, rig, {});
+    localization::VisualOdometry vo(VoConfig(scenario));
+    localization::Navigator::Config navigator_config;
+    navigator_config.localizer.matcher =
+        localization::MatcherConfigFor(scenario.localization_features);
+    localization::Navigator navigator(map, rig, navigator_config);
     navigator.Start(Pose3::Identity());
     controller::LocalPathBuilder local_path(taught_path, {});
     std::unique_ptr<controller::PathTracker> tracker = controller::MakeTracker(scenario.controller);

@@ -128,4 +128,10 @@ Matches DescriptorMatcher::MatchGuided(
   return matches;
 }
 
+DescriptorMatcher::Config MatcherConfigFor(std::string_view feature_kind) {
+  DescriptorMatcher::Config config;
+  if (feature_kind == "learned") config.ratio = 1.0;
+  return config;
+}
+
 }  // namespace vtrb::localization

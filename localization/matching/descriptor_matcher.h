@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <limits>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "localization/features/features.h"
@@ -48,5 +49,12 @@ class DescriptorMatcher {
  private:
   Config config_;
 };
+
+/// The matcher for a feature kind (extractor_factory.h): the classical kinds keep Lowe's ratio
+/// test at 0.8; learned descriptors are matched as the learned pipeline matches them, by their best
+/// ZNCC (the nearest neighbour of normalised descriptors) with the mutual check and no ratio test.
+/// Their descriptors, bilinear samples of smooth encoder maps, are alike at neighbouring keypoints,
+/// so a ratio test rejects correct matches.
+DescriptorMatcher::Config MatcherConfigFor(std::string_view feature_kind);
 
 }  // namespace vtrb::localization

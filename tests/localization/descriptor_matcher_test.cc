@@ -91,6 +91,22 @@ TEST(DescriptorMatcher, RatioTestDropsAmbiguousMatches) {
   EXPECT_FLOAT_EQ(matches[0].distance, 0.5f);
 }
 
+TEST(MatcherConfigFor, LearnedDescriptorsSkipTheRatioTest) {
+  EXPECT_DOUBLE_EQ(MatcherConfigFor("sift").ratio, 0.8);
+  EXPECT_DOUBLE_EQ(MatcherConfigFor("orb").ratio, 0.8);
+  EXPECT_DOUBLE_EQ(MatcherConfigFor("learned").ratio, 1.0);
+  EXPECT_TRUE(MatcherConfigFor("learned").mutual);
+  // With it, a query equally near two train features keeps one of them.
+  Features query;
+  query.keypoints = {{0, 0}};
+  query.descriptors = (cv::Mat_<float>(1, 2) << 0, 0);
+  Features train;
+  train.keypoints = {{0, 0}, {1, 1}};
+  train.descriptors = (cv::Mat_<float>(2, 2) << 1, 0, -1, 0.01f);
+  EXPECT_EQ(DescriptorMatcher(MatcherConfigFor("learned")).Match(query, train).size(), 1u);
+  EXPECT_TRUE(DescriptorMatcher(MatcherConfigFor("sift")).Match(query, train).empty());
+}
+
 TEST(DescriptorMatcher, HammingDistanceForBinaryDescriptors) {
   Features query;
   query.keypoints = {{0, 0}};

@@ -38,6 +38,25 @@ TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {
   const double night = orb.at("median_inliers")[0][1].get<double>();
   EXPECT_GT(noon, 50.0);
   EXPECT_LT(night, 0.5 * noon);
+  EXPECT_DOUBLE_EQ(orb.at("matcher").at("ratio").get<double>(), 0.8);
+}
+
+TEST(Compare, MatcherSettingsAreReadAndChecked) {
+  const auto dir = TestDir("matcher");
+  const std::string head = "name: m\nworld: campus\nteach: [\"12:00\"]\nrepeat: [\"13:00\"]\n";
+  std::ofstream(dir / "default.yaml") << head;
+  EXPECT_FALSE(LoadComparison(dir / "default.yaml").matcher_ratio.has_value());
+  std::ofstream(dir / "set.yaml") << head << "matcher_ratio: 0.9\nmatcher_mutual: false\n";
+  const Comparison set = LoadComparison(dir / "set.yaml");
+  EXPECT_DOUBLE_EQ(set.matcher_ratio.value_or(0.0), 0.9);
+  EXPECT_FALSE(set.matcher_mutual);
+  std::ofstream(dir / "bad.yaml") << head << "matcher_ratio: 1.5\n";
+  try {
+    LoadComparison(dir / "bad.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("matcher_ratio"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Compare, ShippedCampusComparisonLoads) {
