@@ -15,8 +15,8 @@ max_epochs: 60
 pairs_per_epoch: 240
 validation_pairs: 60
 patience_epochs: 50
-pose_loss_from_epoch: 25
-time_limit_min: 85
+pose_loss_from_epoch: 2
+time_limit_min: 50
 seed: 1
 device: auto
 threads: 2
@@ -28,5 +28,5 @@ loss:
   pose_weight_yaw: 10.0
   outlier_tolerance_m: 3.0
   min_pose_inliers: 6
-  # An addition to the paper's losses (see LossConfig): 0 trains with the paper's losses only.
-  correspondence_weight: 1.0
+  # An addition to the paper's losses (README, "Learned features"); 0: the paper's losses only.
+  correspondence_weight: 0.0

@@ -302,4 +302,52 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
   return terms;
 }
 
+torch::Tensor CorrectKeypointMatches(UNet& network, const PairBatch& batch, double tolerance_m) {
+  const int64_t batch_size = batch.source_images.size(0);
+  const int height = static_cast<int>(batch.source_images.size(2));
+  const int width = static_cast<int>(batch.source_images.size(3));
+  const NetworkOutput out =
+      network->forward(torch::cat({batch.source_images, batch.target_images}, 0));
+  std::vector<torch::Tensor> source_encoder, target_encoder;
+  for (const torch::Tensor& map : out.encoder) {
+    source_encoder.push_back(map.narrow(0, 0, batch_size));
+    target_encoder.push_back(map.narrow(0, batch_size, batch_size));
+  }
+  const torch::Tensor source_keypoints =
+      WindowKeypoints(out.keypoint_logits.narrow(0, 0, batch_size));
+  const torch::Tensor target_keypoints =
+      WindowKeypoints(out.keypoint_logits.narrow(0, batch_size, batch_size));
+  const torch::Tensor source_descriptors =
+      DescriptorsAt(source_encoder, source_keypoints, width, height);  // [B, C, N]
+  const torch::Tensor target_descriptors =
+      DescriptorsAt(target_encoder, target_keypoints, width, height);
+
+  // Mutual nearest neighbours by ZNCC.
+  const torch::Tensor zncc = torch::bmm(source_descriptors.transpose(1, 2), target_descriptors);
+  const torch::Tensor best_target = zncc.argmax(2);  // [B, N]
+  const torch::Tensor best_source = zncc.argmax(1);  // [B, N]
+  const torch::Tensor own =
+      torch::arange(best_target.size(1), best_target.options()).unsqueeze(0).expand_as(best_target);
+  const torch::Tensor mutual = best_source.gather(1, best_target) == own;
+
+  // 3D points at both ends of each match, in the vehicle frames; the ground truth's error.
+  auto points_at = [&](const torch::Tensor& points, const torch::Tensor& valid,
+                       const torch::Tensor& keypoints) {
+    return std::pair{
+        Transform(batch.T_vehicle_camera,
+                  SampleAt(points, keypoints, width, height).transpose(1, 2)),  // [B, N, 3]
+        SampleAt(valid, keypoints, width, height).squeeze(1) > 0.999};          // [B, N]
+  };
+  const auto [source_points, source_valid] =
+      points_at(batch.source_points, batch.source_valid, source_keypoints);
+  const auto [target_points, target_valid] =
+      points_at(batch.target_points, batch.target_valid, target_keypoints);
+  const torch::Tensor matched_points =
+      target_points.gather(1, best_target.unsqueeze(2).expand({-1, -1, 3}));
+  const torch::Tensor matched_valid = target_valid.gather(1, best_target);
+  const torch::Tensor error =
+      (Transform(batch.T_target_source, source_points) - matched_points).norm(2, 2);
+  return (mutual & source_valid & matched_valid & (error < tolerance_m)).sum(1);
+}
+
 }  // namespace vtrb::localization::learned

@@ -108,4 +108,10 @@ struct LossTerms {
 /// ground-truth pixel itself is a constant.
 LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& config, bool pose_loss);
 
+/// Matching as at inference, for validation: keypoints and their descriptors in both images,
+/// mutual nearest neighbours by ZNCC (MatcherConfigFor("learned")). Returns [B] the number of
+/// matches per pair whose 3D points (both valid) agree with the ground truth within
+/// `tolerance_m` (3D, vehicle frame): the inliers a localizer with a perfect pose would count.
+torch::Tensor CorrectKeypointMatches(UNet& network, const PairBatch& batch, double tolerance_m);
+
 }  // namespace vtrb::localization::learned

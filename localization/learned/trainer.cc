@@ -193,12 +193,12 @@ std::string HistoryCsv(const std::vector<EpochRecord>& history) {
   std::ostringstream csv;
   csv << "epoch,train_loss,validation_loss,validation_translation_m,validation_yaw_deg,"
          "validation_inliers,seconds,validation_keypoint,validation_correspondence,"
-         "validation_pose\n";
+         "validation_pose,validation_matches\n";
   for (const EpochRecord& r : history) {
     csv << r.epoch << "," << r.train_loss << "," << r.validation_loss << ","
         << r.validation_translation_m << "," << r.validation_yaw_deg << "," << r.validation_inliers
         << "," << r.seconds << "," << r.validation_keypoint << "," << r.validation_correspondence
-        << "," << r.validation_pose << "\n";
+        << "," << r.validation_pose << "," << r.validation_matches << "\n";
   }
   return csv.str();
 }
@@ -287,7 +287,7 @@ torch::Tensor LossTag(const LossConfig& loss) {
 }
 
 torch::Tensor HistoryTensor(const std::vector<EpochRecord>& history) {
-  constexpr int kColumns = 10;
+  constexpr int kColumns = 11;
   torch::Tensor t = torch::zeros({static_cast<int64_t>(history.size()), kColumns}, torch::kFloat64);
   for (std::size_t i = 0; i < history.size(); ++i) {
     const EpochRecord& r = history[i];
@@ -300,7 +300,8 @@ torch::Tensor HistoryTensor(const std::vector<EpochRecord>& history) {
                                   r.seconds,
                                   r.validation_keypoint,
                                   r.validation_correspondence,
-                                  r.validation_pose};
+                                  r.validation_pose,
+                                  r.validation_matches};
     for (int j = 0; j < kColumns; ++j) t[i][j] = row[j];
   }
   return t;
@@ -321,6 +322,7 @@ std::vector<EpochRecord> HistoryFromTensor(const torch::Tensor& t) {
     r.validation_keypoint = terms ? t[i][7].item<double>() : NAN;
     r.validation_correspondence = terms ? t[i][8].item<double>() : NAN;
     r.validation_pose = terms ? t[i][9].item<double>() : NAN;
+    r.validation_matches = t.size(1) >= 11 ? t[i][10].item<double>() : NAN;
     history.push_back(r);
   }
   return history;
@@ -471,7 +473,7 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
       torch::NoGradGuard no_grad;
       double validation_sum = 0.0, keypoint_sum = 0.0, correspondence_sum = 0.0, pose_sum = 0.0;
       int validation_batches = 0;
-      std::vector<double> translation, yaw, inliers;
+      std::vector<double> translation, yaw, inliers, matches;
       for (std::size_t i = 0; i < validation.size(); i += config.batch_size) {
         const std::vector<DatasetPair> batch_pairs(
             validation.begin() + i,
@@ -487,6 +489,7 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
           pose_sum += terms.pose.item<double>();
           ++validation_batches;
         }
+        const torch::Tensor correct = CorrectKeypointMatches(network, batch, 0.15).cpu();
         const torch::Tensor error =
             torch::matmul(terms.T_estimate, batch.T_target_source.inverse()).cpu();
         for (int64_t k = 0; k < error.size(0); ++k) {
@@ -495,6 +498,7 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
               std::abs(std::atan2(error[k][1][0].item<double>(), error[k][0][0].item<double>())) *
               180.0 / M_PI);
           inliers.push_back(terms.inliers[k].item<double>());
+          matches.push_back(correct[k].item<double>());
         }
       }
       const double batches_seen = validation_batches > 0 ? validation_batches : NAN;
@@ -505,6 +509,7 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
       record.validation_translation_m = Median(translation);
       record.validation_yaw_deg = Median(yaw);
       record.validation_inliers = Median(inliers);
+      record.validation_matches = Median(matches);
     }
     record.seconds = std::chrono::duration<double>(Clock::now() - epoch_start).count();
     history.push_back(record);

@@ -102,6 +102,36 @@ TEST(CorrespondenceLoss, IsSmallAtTheTrueMatchesAndLargeElsewhere) {
             0.0f);
 }
 
+TEST(CorrectKeypointMatches, CountsMatchesThatAgreeWithTheGroundTruth) {
+  // The same image as source and target: every keypoint matches itself. With the true relative
+  // pose (identity) all 16 matches are correct; with a pose 1 m off, none is.
+  torch::manual_seed(5);
+  UNet network(4, 1);
+  network->eval();
+  torch::NoGradGuard no_grad;
+  PairBatch batch;
+  batch.source_images = torch::rand({1, 3, 64, 64});
+  batch.target_images = batch.source_images.clone();
+  const torch::Tensor u =
+      torch::arange(64, torch::kFloat32).view({1, 1, 1, 64}).expand({1, 1, 64, 64});
+  const torch::Tensor v =
+      torch::arange(64, torch::kFloat32).view({1, 1, 64, 1}).expand({1, 1, 64, 64});
+  batch.source_points =
+      torch::cat({(u - 32) / 50, (v - 32) / 50, torch::full({1, 1, 64, 64}, 5.0f)}, 1);
+  batch.target_points = batch.source_points.clone();
+  batch.source_valid = torch::ones({1, 1, 64, 64});
+  batch.target_valid = batch.source_valid.clone();
+  batch.T_vehicle_camera = torch::eye(4);
+  batch.T_target_source = torch::eye(4).unsqueeze(0);
+  EXPECT_EQ(CorrectKeypointMatches(network, batch, 0.15)[0].item<int64_t>(), 16);
+  batch.T_target_source[0][0][3] = 1.0f;
+  EXPECT_EQ(CorrectKeypointMatches(network, batch, 0.15)[0].item<int64_t>(), 0);
+  // Invalid target depth: no match counts.
+  batch.T_target_source[0][0][3] = 0.0f;
+  batch.target_valid.zero_();
+  EXPECT_EQ(CorrectKeypointMatches(network, batch, 0.15)[0].item<int64_t>(), 0);
+}
+
 TEST(SoftMatch, FindsAKnownShiftToSubPixel) {
   // A random descriptor map; the source descriptors are read at pixels 3 columns left and 2 rows
   // above where the target has them, so each match should land 3 right and 2 down.

@@ -171,7 +171,7 @@ TEST(Train, TheCorrespondenceLossFalls) {
   while (std::getline(history, line)) {
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream fields(line);
-    std::vector<double> row(10);
+    std::vector<double> row(11);
     for (double& value : row) fields >> value;
     rows.push_back(row);
   }
@@ -183,6 +183,9 @@ TEST(Train, TheCorrespondenceLossFalls) {
     EXPECT_EQ(row[7], 0.0);
     EXPECT_GT(row[8], 0.0);
     EXPECT_NEAR(row[7] + row[8] + row[9], row[2], 1e-4 * row[2]);
+    // Correct inference-style matches: a count, at most the 12 keypoints of a 64x48 crop.
+    EXPECT_GE(row[10], 0.0);
+    EXPECT_LE(row[10], 12.0);
   }
 
   // Resumed with another loss weight: the best model is judged anew from the resumed epoch.
