@@ -1,6 +1,7 @@
 #include "scenarios/compare.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -24,6 +25,12 @@
 
 namespace vtrb::scenarios {
 namespace {
+
+/// A localization succeeds with this many RANSAC inliers (the localizer's min_inliers).
+constexpr int kMinInliers = 6;
+/// A successful localization whose pose is farther than this from the ground truth is wrong.
+constexpr double kWrongPoseM = 0.5;
+constexpr double kWrongPoseRad = 5.0 * M_PI / 180.0;
 
 /// A keyframe of one drive: its ground-truth pose and its stereo features per feature type.
 struct Keyframe {
@@ -147,10 +154,13 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   // Teach drives become maps, one per condition and feature type.
   std::vector<std::map<std::string, localization::PoseGraph>> maps(c.teach.size());
   std::vector<Pose3> T_world_map(c.teach.size());
+  std::vector<std::vector<Pose3>> T_world_vertex(c.teach.size());  // ground truth of the maps
   for (std::size_t t = 0; t < c.teach.size(); ++t) {
     const std::vector<Keyframe> keyframes = drive(c.teach[t]);
     VTRB_CHECK(keyframes.size() >= 2);
     T_world_map[t] = keyframes.front().T_world_vehicle;
+    for (const Keyframe& keyframe : keyframes)
+      T_world_vertex[t].push_back(keyframe.T_world_vehicle);
     for (const std::string& f : c.features) {
       for (std::size_t k = 0; k < keyframes.size(); ++k) {
         const Pose3 T_previous_new =
@@ -164,8 +174,10 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
 
   // Repeat drives: every keyframe localized against every teach map, unguided.
   std::map<std::string, std::vector<std::vector<std::vector<int>>>> inliers;  // [f][t][r]
+  std::map<std::string, std::vector<std::vector<int>>> wrong;  // localized, pose off; [f][t][r]
   for (const std::string& f : c.features) {
     inliers[f].assign(c.teach.size(), std::vector<std::vector<int>>(c.repeat.size()));
+    wrong[f].assign(c.teach.size(), std::vector<int>(c.repeat.size(), 0));
   }
   for (std::size_t r = 0; r < c.repeat.size(); ++r) {
     const std::vector<Keyframe> keyframes = drive(c.repeat[r]);
@@ -178,8 +190,18 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
         const localization::Localizer localizer(maps[t].at(f), rig, config);
         for (const Keyframe& keyframe : keyframes) {
           const Pose3 prior = T_world_map[t].inverse() * keyframe.T_world_vehicle;
-          inliers[f][t][r].push_back(
-              localizer.Localize(keyframe.features.at(f), prior, std::nullopt, false).inliers);
+          const localization::LocalizationResult result =
+              localizer.Localize(keyframe.features.at(f), prior, std::nullopt, false);
+          inliers[f][t][r].push_back(result.inliers);
+          if (result.inliers >= kMinInliers) {
+            const Pose3 truth =
+                T_world_vertex[t].at(result.vertex.index).inverse() * keyframe.T_world_vehicle;
+            const Pose3 error = truth.inverse() * result.T_vertex_live;
+            const double yaw = std::abs(std::atan2(error.linear()(1, 0), error.linear()(0, 0)));
+            if (error.translation().head<2>().norm() > kWrongPoseM || yaw > kWrongPoseRad) {
+              ++wrong[f][t][r];
+            }
+          }
         }
       }
     }
@@ -191,26 +213,31 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
     nlohmann::json median = nlohmann::json::array();
     nlohmann::json success = nlohmann::json::array();
     nlohmann::json keyframe_counts = nlohmann::json::array();
+    nlohmann::json wrong_rates = nlohmann::json::array();
     for (std::size_t t = 0; t < c.teach.size(); ++t) {
       nlohmann::json median_row = nlohmann::json::array();
       nlohmann::json success_row = nlohmann::json::array();
       nlohmann::json count_row = nlohmann::json::array();
+      nlohmann::json wrong_row = nlohmann::json::array();
       for (std::size_t r = 0; r < c.repeat.size(); ++r) {
         const std::vector<int>& values = inliers[f][t][r];
         median_row.push_back(Median(values));
-        const auto good = std::ranges::count_if(values, [](int n) { return n >= 6; });
+        const auto good = std::ranges::count_if(values, [](int n) { return n >= kMinInliers; });
         success_row.push_back(values.empty() ? 0.0 : double(good) / values.size());
+        wrong_row.push_back(values.empty() ? 0.0 : double(wrong[f][t][r]) / values.size());
         count_row.push_back(values.size());
       }
       median.push_back(median_row);
       success.push_back(success_row);
       keyframe_counts.push_back(count_row);
+      wrong_rates.push_back(wrong_row);
     }
     features[f] = {{"teach", c.teach},
                    {"repeat", c.repeat},
                    {"median_inliers", median},
                    {"success_rate", success},
                    {"keyframes", keyframe_counts},
+                   {"wrong_pose_rate", wrong_rates},
                    {"matcher",
                     {{"ratio", c.matcher_ratio.value_or(localization::MatcherConfigFor(f).ratio)},
                      {"mutual", c.matcher_mutual}}}};

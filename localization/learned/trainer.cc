@@ -509,7 +509,9 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
       record.validation_translation_m = Median(translation);
       record.validation_yaw_deg = Median(yaw);
       record.validation_inliers = Median(inliers);
-      record.validation_matches = Median(matches);
+      record.validation_matches =
+          matches.empty() ? NAN
+                          : std::accumulate(matches.begin(), matches.end(), 0.0) / matches.size();
     }
     record.seconds = std::chrono::duration<double>(Clock::now() - epoch_start).count();
     history.push_back(record);

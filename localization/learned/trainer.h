@@ -65,8 +65,9 @@ struct EpochRecord {
   double validation_keypoint = 0.0;
   double validation_correspondence = 0.0;
   double validation_pose = 0.0;
-  /// Median over the validation pairs of the keypoint matches found as at inference that agree
-  /// with the ground truth within the localizer's 0.15 m (CorrectKeypointMatches).
+  /// Mean over the validation pairs of the keypoint matches found as at inference that agree with
+  /// the ground truth within the localizer's 0.15 m (CorrectKeypointMatches). A mean, not a
+  /// median: pairs with a night or fog frame, often without any, are a large share.
   double validation_matches = 0.0;
 };
 

@@ -39,6 +39,10 @@ TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {
   EXPECT_GT(noon, 50.0);
   EXPECT_LT(night, 0.5 * noon);
   EXPECT_DOUBLE_EQ(orb.at("matcher").at("ratio").get<double>(), 0.8);
+  // At noon the localizations are right: none is 0.5 m or 5 deg off the ground truth.
+  EXPECT_DOUBLE_EQ(orb.at("wrong_pose_rate")[0][0].get<double>(), 0.0);
+  EXPECT_LE(orb.at("wrong_pose_rate")[0][1].get<double>(),
+            orb.at("success_rate")[0][1].get<double>());
 }
 
 TEST(Compare, MatcherSettingsAreReadAndChecked) {

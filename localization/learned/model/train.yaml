@@ -5,12 +5,12 @@ crop_height: 144
 batch_size: 3
 learning_rate: 0.0005
 gradient_clip_norm: 2
-max_epochs: 40
+max_epochs: 60
 pairs_per_epoch: 240
 validation_pairs: 60
 patience_epochs: 50
 pose_loss_from_epoch: 2
-time_limit_min: 70
+time_limit_min: 50
 seed: 1
 device: auto
 threads: 2
@@ -22,3 +22,4 @@ loss:
   pose_weight_yaw: 10
   outlier_tolerance_m: 3
   min_pose_inliers: 6
+  correspondence_weight: 0
