@@ -2,8 +2,9 @@
 # dataset of scenarios/dataset_train.yaml (training worlds only):
 #   vtrbench dataset scenarios/dataset_train.yaml --out data/train
 #   vtrbench train scenarios/train_learned.yaml --data data/train --out train_out
-# Sized for 2 CPU cores and about 70 minutes: width 8 instead of 16 and images at half size
-# (256x192), cropped to 192x144 for training. On a GPU, raise width, time and pairs.
+# Sized for 2 CPU cores: width 8 instead of 16 and images at half size (256x192), cropped to
+# 192x144 for training; about a minute an epoch here. The time limit counts per invocation: run
+# the same command again to continue. On a GPU, raise width, time and pairs.
 width: 8
 input_divisor: 2
 crop_width: 192
