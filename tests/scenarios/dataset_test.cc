@@ -1,6 +1,7 @@
 #include "scenarios/dataset.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -64,23 +65,34 @@ Pose3 PoseAt(const std::vector<std::string>& row, std::size_t first) {
   return T;
 }
 
-/// The tiny dataset, generated once for the suite (it renders).
+/// The tiny dataset, generated once for the suite (it renders), in a directory of this process:
+/// ctest runs each test in its own process, two at a time.
 class TinyDataset : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::filesystem::path(TestDir("tiny"));
-    result_ = new DatasetResult(GenerateDataset(LoadDataset(TinyConfig()), *dir_ / "out", {}));
+    try {
+      dir_ = new std::filesystem::path(TestDir("tiny_" + std::to_string(::getpid())));
+      result_ = new DatasetResult(GenerateDataset(LoadDataset(TinyConfig()), *dir_ / "out", {}));
+    } catch (const std::exception& e) {
+      setup_error_ = e.what();  // reported by SetUp: a failure here would count as a skip
+    }
   }
   static void TearDownTestSuite() {
+    if (dir_ != nullptr) std::filesystem::remove_all(*dir_);
     delete dir_;
     delete result_;
+  }
+  void SetUp() override {
+    ASSERT_TRUE(setup_error_.empty()) << "generating the tiny dataset: " << setup_error_;
   }
   static std::filesystem::path out() { return *dir_ / "out"; }
   static std::filesystem::path* dir_;
   static DatasetResult* result_;
+  static std::string setup_error_;
 };
 std::filesystem::path* TinyDataset::dir_ = nullptr;
 DatasetResult* TinyDataset::result_ = nullptr;
+std::string TinyDataset::setup_error_;
 
 constexpr const char* kFramesHeader = "frame,run,world,datetime,vertex,route_m,x,y,z,qw,qx,qy,qz";
 constexpr const char* kPairsHeader = "source,target,x,y,z,qw,qx,qy,qz";

@@ -58,15 +58,19 @@ images_per_repeat: 2
     const Result run =
         Shell(std::string("env -u DISPLAY ") + VTRB_CLI_PATH + " run " +
               (dir_ / "tiny.yaml").string() + " --out " + (dir_ / "out").string() + " 2>&1");
-    ASSERT_EQ(run.exit_code, 0) << run.output;
+    run_ = run;  // checked by SetUp: a failure here would count as a skip
+    if (run.exit_code != 0) return;
     std::ofstream(dir_ / "out" / "compare.json") << R"({"scene": "proving_ground", "features": {
       "orb": {"teach": ["12:00"], "repeat": ["03:00", "12:00"], "median_inliers": [[0, 140]],
               "success_rate": [[0.05, 1.0]]}}})";
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
+  void SetUp() override { ASSERT_EQ(run_.exit_code, 0) << run_.output; }
   static fs::path dir_;
+  static Result run_;
 };
 fs::path ReportTest::dir_;
+Result ReportTest::run_;
 
 TEST_F(ReportTest, HtmlHoldsEverySectionWithEmbeddedFiguresAndThePngs) {
   const fs::path out = dir_ / "out";
