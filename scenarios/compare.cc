@@ -26,8 +26,6 @@
 namespace vtrb::scenarios {
 namespace {
 
-/// A localization succeeds with this many RANSAC inliers (the localizer's min_inliers).
-constexpr int kMinInliers = 6;
 /// A successful localization whose pose is farther than this from the ground truth is wrong.
 constexpr double kWrongPoseM = 0.5;
 constexpr double kWrongPoseRad = 5.0 * M_PI / 180.0;
@@ -193,7 +191,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
           const localization::LocalizationResult result =
               localizer.Localize(keyframe.features.at(f), prior, std::nullopt, false);
           inliers[f][t][r].push_back(result.inliers);
-          if (result.inliers >= kMinInliers) {
+          if (result.success) {
             const Pose3 truth =
                 T_world_vertex[t].at(result.vertex.index).inverse() * keyframe.T_world_vehicle;
             const Pose3 error = truth.inverse() * result.T_vertex_live;
@@ -207,7 +205,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
     }
   }
 
-  // compare.json.
+  // compare.json; a keyframe localizes with the localizer's minimum of RANSAC inliers.
+  const int min_inliers = localization::Localizer::Config{}.ransac.min_inliers;
   nlohmann::json features = nlohmann::json::object();
   for (const std::string& f : c.features) {
     nlohmann::json median = nlohmann::json::array();
@@ -222,7 +221,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
       for (std::size_t r = 0; r < c.repeat.size(); ++r) {
         const std::vector<int>& values = inliers[f][t][r];
         median_row.push_back(Median(values));
-        const auto good = std::ranges::count_if(values, [](int n) { return n >= kMinInliers; });
+        const auto good = std::ranges::count_if(values, [](int n) { return n >= min_inliers; });
         success_row.push_back(values.empty() ? 0.0 : double(good) / values.size());
         wrong_row.push_back(values.empty() ? 0.0 : double(wrong[f][t][r]) / values.size());
         count_row.push_back(values.size());

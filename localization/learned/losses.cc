@@ -192,6 +192,25 @@ torch::Tensor InverseRigid(const torch::Tensor& T) {
 
 }  // namespace
 
+namespace {
+
+/// The source and target halves of the network's output on cat(sources, targets).
+std::pair<NetworkOutput, NetworkOutput> SplitPairs(const NetworkOutput& both, int64_t batch) {
+  auto half = [&](const torch::Tensor& x, int64_t first) { return x.narrow(0, first, batch); };
+  NetworkOutput source, target;
+  source.keypoint_logits = half(both.keypoint_logits, 0);
+  target.keypoint_logits = half(both.keypoint_logits, batch);
+  source.scores = half(both.scores, 0);
+  target.scores = half(both.scores, batch);
+  for (const torch::Tensor& map : both.encoder) {
+    source.encoder.push_back(half(map, 0));
+    target.encoder.push_back(half(map, batch));
+  }
+  return {source, target};
+}
+
+}  // namespace
+
 torch::Tensor CameraMotion(const torch::Tensor& T_target_source_vehicle,
                            const torch::Tensor& T_vehicle_camera) {
   return torch::matmul(InverseRigid(T_vehicle_camera),
@@ -205,25 +224,18 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
   const int width = static_cast<int>(batch.source_images.size(3));
 
   // The network on both images of every pair at once.
-  const NetworkOutput out =
-      network->forward(torch::cat({batch.source_images, batch.target_images}, 0));
-  auto source_half = [&](const torch::Tensor& x) { return x.narrow(0, 0, batch_size); };
-  auto target_half = [&](const torch::Tensor& x) { return x.narrow(0, batch_size, batch_size); };
-  std::vector<torch::Tensor> source_encoder, target_encoder;
-  for (const torch::Tensor& map : out.encoder) {
-    source_encoder.push_back(source_half(map));
-    target_encoder.push_back(target_half(map));
-  }
+  LossTerms terms;
+  terms.output = network->forward(torch::cat({batch.source_images, batch.target_images}, 0));
+  const auto [source, target] = SplitPairs(terms.output, batch_size);
 
   // Source keypoints with their descriptors and scores; soft matches in the target.
-  const torch::Tensor keypoints = WindowKeypoints(source_half(out.keypoint_logits));
-  const torch::Tensor descriptors = DescriptorsAt(source_encoder, keypoints, width, height);
-  const torch::Tensor source_scores =
-      SampleAt(source_half(out.scores), keypoints, width, height).squeeze(1);
+  const torch::Tensor keypoints = WindowKeypoints(source.keypoint_logits);
+  const torch::Tensor descriptors = DescriptorsAt(source.encoder, keypoints, width, height);
+  const torch::Tensor source_scores = SampleAt(source.scores, keypoints, width, height).squeeze(1);
   const SoftMatches matches =
-      SoftMatch(descriptors, DenseDescriptors(target_encoder, width, height), config.temperature);
+      SoftMatch(descriptors, DenseDescriptors(target.encoder, width, height), config.temperature);
   const torch::Tensor target_scores =
-      SampleAt(target_half(out.scores), matches.points, width, height).squeeze(1);
+      SampleAt(target.scores, matches.points, width, height).squeeze(1);
   const torch::Tensor weights = 0.5 * (matches.zncc + 1.0) * source_scores * target_scores;
 
   // 3D points at the keypoints and matches (camera frame), valid where all four neighbours are.
@@ -231,8 +243,10 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
       SampleAt(batch.source_points, keypoints, width, height).transpose(1, 2);
   const torch::Tensor target_camera =
       SampleAt(batch.target_points, matches.points, width, height).transpose(1, 2);
+  const torch::Tensor source_valid =
+      SampleAt(batch.source_valid, keypoints, width, height).squeeze(1) > 0.999;
   const torch::Tensor valid =
-      (SampleAt(batch.source_valid, keypoints, width, height).squeeze(1) > 0.999) &
+      source_valid &
       (SampleAt(batch.target_valid, matches.points, width, height).squeeze(1) > 0.999);
   const torch::Tensor source_vehicle = Transform(batch.T_vehicle_camera, source_camera);
   const torch::Tensor target_vehicle = Transform(batch.T_vehicle_camera, target_camera);
@@ -247,7 +261,6 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
   const torch::Tensor inlier_count = inlier.sum(1);
 
   // Keypoint loss: mean squared planar error over the inliers of each pair.
-  LossTerms terms;
   terms.inliers = inlier_count.detach();
   terms.keypoint =
       config.keypoint_weight * ((inlier * error2).sum(1) / inlier_count.clamp_min(1.0)).mean();
@@ -292,8 +305,6 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
         SampleAt(batch.target_valid, clamped, width, height).squeeze(1) > 0.999;
     const torch::Tensor depth = in_target.select(2, 2);
     const torch::Tensor visible = seen_valid & ((seen_depth - depth).abs() < 0.05 * depth + 0.1);
-    const torch::Tensor source_valid =
-        SampleAt(batch.source_valid, keypoints, width, height).squeeze(1) > 0.999;
     const torch::Tensor mask = (source_valid & inside & visible).to(weights.dtype());
     terms.correspondence =
         config.correspondence_weight * CorrespondenceLoss(matches.logits, clamped, mask, width);
@@ -302,25 +313,17 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
   return terms;
 }
 
-torch::Tensor CorrectKeypointMatches(UNet& network, const PairBatch& batch, double tolerance_m) {
-  const int64_t batch_size = batch.source_images.size(0);
+torch::Tensor CorrectKeypointMatches(const NetworkOutput& output, const PairBatch& batch,
+                                     double tolerance_m) {
   const int height = static_cast<int>(batch.source_images.size(2));
   const int width = static_cast<int>(batch.source_images.size(3));
-  const NetworkOutput out =
-      network->forward(torch::cat({batch.source_images, batch.target_images}, 0));
-  std::vector<torch::Tensor> source_encoder, target_encoder;
-  for (const torch::Tensor& map : out.encoder) {
-    source_encoder.push_back(map.narrow(0, 0, batch_size));
-    target_encoder.push_back(map.narrow(0, batch_size, batch_size));
-  }
-  const torch::Tensor source_keypoints =
-      WindowKeypoints(out.keypoint_logits.narrow(0, 0, batch_size));
-  const torch::Tensor target_keypoints =
-      WindowKeypoints(out.keypoint_logits.narrow(0, batch_size, batch_size));
+  const auto [source, target] = SplitPairs(output, batch.source_images.size(0));
+  const torch::Tensor source_keypoints = WindowKeypoints(source.keypoint_logits);
+  const torch::Tensor target_keypoints = WindowKeypoints(target.keypoint_logits);
   const torch::Tensor source_descriptors =
-      DescriptorsAt(source_encoder, source_keypoints, width, height);  // [B, C, N]
+      DescriptorsAt(source.encoder, source_keypoints, width, height);  // [B, C, N]
   const torch::Tensor target_descriptors =
-      DescriptorsAt(target_encoder, target_keypoints, width, height);
+      DescriptorsAt(target.encoder, target_keypoints, width, height);
 
   // Mutual nearest neighbours by ZNCC.
   const torch::Tensor zncc = torch::bmm(source_descriptors.transpose(1, 2), target_descriptors);

@@ -94,6 +94,7 @@ struct LossTerms {
   torch::Tensor T_estimate;
   torch::Tensor pose_valid;  ///< [B] bool: pairs with enough inliers for a pose
   torch::Tensor inliers;     ///< [B] number of ground-truth inliers per pair
+  NetworkOutput output;      ///< the network on the sources, then the targets ([2 B, ...])
 };
 
 /// The full differentiable pipeline on one batch: network on both images, keypoints, descriptors
@@ -108,10 +109,12 @@ struct LossTerms {
 /// ground-truth pixel itself is a constant.
 LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& config, bool pose_loss);
 
-/// Matching as at inference, for validation: keypoints and their descriptors in both images,
-/// mutual nearest neighbours by ZNCC (MatcherConfigFor("learned")). Returns [B] the number of
-/// matches per pair whose 3D points (both valid) agree with the ground truth within
-/// `tolerance_m` (3D, vehicle frame): the inliers a localizer with a perfect pose would count.
-torch::Tensor CorrectKeypointMatches(UNet& network, const PairBatch& batch, double tolerance_m);
+/// Matching as at inference, for validation: keypoints and their descriptors in both images of
+/// `output` (the network on the batch's sources, then its targets: LossTerms::output), mutual
+/// nearest neighbours by ZNCC (MatcherConfigFor("learned")). Returns [B] the number of matches per
+/// pair whose 3D points (both valid) agree with the ground truth within `tolerance_m` (3D, vehicle
+/// frame): the inliers a localizer with a perfect pose would count.
+torch::Tensor CorrectKeypointMatches(const NetworkOutput& output, const PairBatch& batch,
+                                     double tolerance_m);
 
 }  // namespace vtrb::localization::learned

@@ -489,7 +489,7 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
           pose_sum += terms.pose.item<double>();
           ++validation_batches;
         }
-        const torch::Tensor correct = CorrectKeypointMatches(network, batch, 0.15).cpu();
+        const torch::Tensor correct = CorrectKeypointMatches(terms.output, batch, 0.15).cpu();
         const torch::Tensor error =
             torch::matmul(terms.T_estimate, batch.T_target_source.inverse()).cpu();
         for (int64_t k = 0; k < error.size(0); ++k) {

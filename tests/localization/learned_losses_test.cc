@@ -123,13 +123,15 @@ TEST(CorrectKeypointMatches, CountsMatchesThatAgreeWithTheGroundTruth) {
   batch.target_valid = batch.source_valid.clone();
   batch.T_vehicle_camera = torch::eye(4);
   batch.T_target_source = torch::eye(4).unsqueeze(0);
-  EXPECT_EQ(CorrectKeypointMatches(network, batch, 0.15)[0].item<int64_t>(), 16);
+  const NetworkOutput output =
+      network->forward(torch::cat({batch.source_images, batch.target_images}, 0));
+  EXPECT_EQ(CorrectKeypointMatches(output, batch, 0.15)[0].item<int64_t>(), 16);
   batch.T_target_source[0][0][3] = 1.0f;
-  EXPECT_EQ(CorrectKeypointMatches(network, batch, 0.15)[0].item<int64_t>(), 0);
+  EXPECT_EQ(CorrectKeypointMatches(output, batch, 0.15)[0].item<int64_t>(), 0);
   // Invalid target depth: no match counts.
   batch.T_target_source[0][0][3] = 0.0f;
   batch.target_valid.zero_();
-  EXPECT_EQ(CorrectKeypointMatches(network, batch, 0.15)[0].item<int64_t>(), 0);
+  EXPECT_EQ(CorrectKeypointMatches(output, batch, 0.15)[0].item<int64_t>(), 0);
 }
 
 TEST(SoftMatch, FindsAKnownShiftToSubPixel) {

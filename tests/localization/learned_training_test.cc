@@ -73,6 +73,23 @@ fs::path WriteTinyDataset(const fs::path& dir, int pairs) {
   return dir;
 }
 
+/// The rows of `out`/history.csv, every column as a number.
+std::vector<std::vector<double>> ReadHistory(const fs::path& out) {
+  std::ifstream history(out / "history.csv");
+  std::string line;
+  std::getline(history, line);
+  const auto columns = std::count(line.begin(), line.end(), ',') + 1;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(history, line)) {
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    std::vector<double> row(columns);
+    for (double& value : row) fields >> value;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 TrainerConfig TinyConfig() {
   TrainerConfig config;
   config.width = 4;
@@ -122,17 +139,7 @@ TEST(Train, AFewEpochsLowerTheLossAndResumeContinues) {
   const TrainResult second = Train(config, data, out);
   EXPECT_TRUE(second.resumed);
   EXPECT_EQ(second.epochs_run, 6);
-  std::ifstream history(out / "history.csv");
-  std::string line;
-  std::vector<std::vector<double>> rows;
-  std::getline(history, line);
-  while (std::getline(history, line)) {
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream fields(line);
-    std::vector<double> row(7);
-    for (double& value : row) fields >> value;
-    rows.push_back(row);
-  }
+  const std::vector<std::vector<double>> rows = ReadHistory(out);
   ASSERT_EQ(rows.size(), 6u);
   // Training loss falls over the keypoint-only epochs, and again over the epochs with the pose
   // loss (epochs 3 to 6 share one loss definition).
@@ -164,17 +171,7 @@ TEST(Train, TheCorrespondenceLossFalls) {
   config.loss.correspondence_weight = 1.0;
   const TrainResult result = Train(config, data, out);
   ASSERT_EQ(result.epochs_run, 4);
-  std::ifstream history(out / "history.csv");
-  std::string line;
-  std::vector<std::vector<double>> rows;
-  std::getline(history, line);
-  while (std::getline(history, line)) {
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream fields(line);
-    std::vector<double> row(11);
-    for (double& value : row) fields >> value;
-    rows.push_back(row);
-  }
+  const std::vector<std::vector<double>> rows = ReadHistory(out);
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_GT(rows[0][1], 2.0);
   EXPECT_LT(rows[3][1], 0.9 * rows[0][1]);
