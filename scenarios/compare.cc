@@ -83,6 +83,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
     c.matcher_ratio = ratio;
   }
   root.Optional("matcher_mutual", c.matcher_mutual);
+  root.Optional("joint_window", c.joint_window);
   int seed = static_cast<int>(c.seed);
   root.Optional("seed", seed);
   root.Check(seed >= 0, "seed", ">= 0");
@@ -185,6 +186,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
         config.matcher = localization::MatcherConfigFor(f);
         if (c.matcher_ratio) config.matcher.ratio = *c.matcher_ratio;
         config.matcher.mutual = c.matcher_mutual;
+        config.joint_window = c.joint_window;
         const localization::Localizer localizer(maps[t].at(f), rig, config);
         for (const Keyframe& keyframe : keyframes) {
           const Pose3 prior = T_world_map[t].inverse() * keyframe.T_world_vehicle;
@@ -239,7 +241,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                    {"wrong_pose_rate", wrong_rates},
                    {"matcher",
                     {{"ratio", c.matcher_ratio.value_or(localization::MatcherConfigFor(f).ratio)},
-                     {"mutual", c.matcher_mutual}}}};
+                     {"mutual", c.matcher_mutual}}},
+                   {"joint_window", c.joint_window}};
   }
   const nlohmann::json result = {{"scene", generated.name},
                                  {"comparison", c.name},

@@ -28,7 +28,10 @@ struct Comparison {
   /// unset, each feature's own (MatcherConfigFor: 0.8 for SIFT and ORB, none for learned).
   std::optional<double> matcher_ratio;
   bool matcher_mutual = true;  ///< the mutual check
-  std::uint64_t seed = 1;      ///< driver variation; each drive adds its index
+  /// The localizer's window mode (Localizer::Config::joint_window): one alignment of the pooled
+  /// window, or each vertex on its own.
+  bool joint_window = true;
+  std::uint64_t seed = 1;  ///< driver variation; each drive adds its index
 };
 
 /// Reads a comparison file. Bad input throws vtrb::InputError with file:line:col and the field.

@@ -18,6 +18,7 @@ void VisitFields(localization::learned::TrainerConfig& c, Visit&& visit) {
   visit("input_divisor", c.input_divisor);
   visit("crop_width", c.crop_width);
   visit("crop_height", c.crop_height);
+  visit("independent_crops", c.independent_crops);
   visit("batch_size", c.batch_size);
   visit("learning_rate", c.learning_rate);
   visit("gradient_clip_norm", c.gradient_clip_norm);
@@ -75,11 +76,18 @@ std::string TrainConfigYaml(const localization::learned::TrainerConfig& config) 
   localization::learned::TrainerConfig copy = config;
   std::ostringstream out;
   out.precision(10);
+  out << std::boolalpha;
   VisitFields(copy, [&](const char* key, const auto& field) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(field)>, std::string>) {
+    using Field = std::decay_t<decltype(field)>;
+    if constexpr (std::is_same_v<Field, std::string>) {
       if (field.empty()) return;  // an unset path
+      // Double-quoted, so that any path reads back.
+      out << key << ": \"";
+      for (const char ch : field) out << (ch == '"' || ch == '\\' ? "\\" : "") << ch;
+      out << "\"\n";
+    } else {
+      out << key << ": " << field << "\n";
     }
-    out << key << ": " << field << "\n";
   });
   out << "loss:\n";
   VisitLossFields(copy.loss, [&](const char* key, const auto& field) {

@@ -96,13 +96,15 @@ class PairLoader {
   int input_width() const { return dataset_.width / config_.input_divisor; }
   int input_height() const { return dataset_.height / config_.input_divisor; }
 
-  /// A batch of `pairs`, each cropped at its window.
-  PairBatch Load(const std::vector<DatasetPair>& pairs, const std::vector<Crop>& crops) const {
+  /// A batch of `pairs`, the source images cropped at `source_crops`, the targets at
+  /// `target_crops`.
+  PairBatch Load(const std::vector<DatasetPair>& pairs, const std::vector<Crop>& source_crops,
+                 const std::vector<Crop>& target_crops) const {
     std::vector<torch::Tensor> source_images, target_images, source_points, target_points,
         source_valid, target_valid, poses;
     for (std::size_t i = 0; i < pairs.size(); ++i) {
-      LoadFrame(pairs[i].source, crops[i], source_images, source_points, source_valid);
-      LoadFrame(pairs[i].target, crops[i], target_images, target_points, target_valid);
+      LoadFrame(pairs[i].source, source_crops[i], source_images, source_points, source_valid);
+      LoadFrame(pairs[i].target, target_crops[i], target_images, target_points, target_valid);
       const Eigen::Matrix4f T = pairs[i].T_target_source.matrix().cast<float>();
       poses.push_back(
           torch::from_blob(const_cast<float*>(T.data()), {4, 4}, torch::kFloat32).t().clone());
@@ -118,7 +120,7 @@ class PairLoader {
     batch.T_vehicle_camera = T_vehicle_camera_;
     batch.intrinsics = ShrunkIntrinsics(intrinsics_, config_.input_divisor);
     std::vector<float> origins;
-    for (const Crop& crop : crops) {
+    for (const Crop& crop : target_crops) {
       origins.push_back(static_cast<float>(crop.x));
       origins.push_back(static_cast<float>(crop.y));
     }
@@ -453,14 +455,19 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
         (static_cast<int>(pairs.size()) + config.batch_size - 1) / config.batch_size;
     for (int b = 0; b < batches; ++b) {
       std::vector<DatasetPair> batch_pairs;
-      std::vector<Crop> crops;
+      std::vector<Crop> source_crops;
+      std::vector<Crop> target_crops;
       for (int i = b * config.batch_size;
            i < std::min<int>(pairs.size(), (b + 1) * config.batch_size); ++i) {
         batch_pairs.push_back(pairs[i]);
-        crops.push_back({crop_x(rng), crop_y(rng)});
+        source_crops.push_back({crop_x(rng), crop_y(rng)});
+        // Independent crops: the target's window is drawn on its own (after the source's, so
+        // that runs without them draw as before).
+        target_crops.push_back(config.independent_crops ? Crop{crop_x(rng), crop_y(rng)}
+                                                        : source_crops.back());
       }
-      const LossTerms terms =
-          PairLoss(network, loader.Load(batch_pairs, crops), config.loss, pose_loss);
+      const LossTerms terms = PairLoss(
+          network, loader.Load(batch_pairs, source_crops, target_crops), config.loss, pose_loss);
       const double loss = terms.total.item<double>();
       optimiser.zero_grad();
       if (std::isfinite(loss)) {
@@ -499,7 +506,8 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
             validation.begin() + i,
             validation.begin() + std::min(validation.size(), i + config.batch_size));
         const PairBatch batch =
-            loader.Load(batch_pairs, std::vector<Crop>(batch_pairs.size(), centre));
+            loader.Load(batch_pairs, std::vector<Crop>(batch_pairs.size(), centre),
+                        std::vector<Crop>(batch_pairs.size(), centre));
         const LossTerms terms = PairLoss(network, batch, config.loss, /*pose_loss=*/true);
         const double loss = terms.total.item<double>();
         if (std::isfinite(loss)) {

@@ -32,8 +32,13 @@ struct TrainerConfig {
   /// 1: the network sees the images as they are; 2: shrunk to half size (4x less arithmetic in
   /// training and at inference; one keypoint per 32x32 window of the full image).
   int input_divisor = 1;
-  int crop_width = 256;         ///< training crops, pixels of the network's input (multiples of 16;
-  int crop_height = 192;        ///< the same window in both images of a pair)
+  int crop_width = 256;   ///< training crops, pixels of the network's input (multiples of 16;
+  int crop_height = 192;  ///< the same window in both images of a pair unless independent_crops)
+  /// Draw the target image's crop independently of the source's. The same world point then sits
+  /// at different crop positions in the two images, so descriptors cannot match by where they are
+  /// in the crop (zero padding lets deep encoder maps encode it) rather than by what they see.
+  /// Validation crops stay centred in both images.
+  bool independent_crops = false;
   int batch_size = 3;           ///< pairs per step
   double learning_rate = 1e-4;  ///< Adam
   double gradient_clip_norm = 2.0;

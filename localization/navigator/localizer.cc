@@ -1,5 +1,6 @@
 #include "localization/navigator/localizer.h"
 
+#include <algorithm>
 #include <limits>
 
 #include "localization/vo/visual_odometry.h"
@@ -48,57 +49,106 @@ std::uint32_t Localizer::NearestVertex(const Eigen::Vector3d& position_map,
   return nearest;
 }
 
+Matches Localizer::MatchVertex(const StereoFeatures& live, const Pose3& T_map_live_prior, int index,
+                               bool guided) const {
+  const StereoFeatures& taught =
+      map_.vertex({PoseGraph::kTeachRun, static_cast<std::uint32_t>(index)}).features;
+  if (!guided) return matcher_.Match(live.features, taught.features);
+  // Guided: the vertex's landmarks projected into the live image with the prior.
+  const Pose3 T_live_vertex = T_map_live_prior.inverse() * T_map_vertex_[index];
+  std::vector<std::optional<Eigen::Vector2f>> predicted(taught.landmarks_vehicle.size());
+  for (std::size_t j = 0; j < predicted.size(); ++j) {
+    const auto pixel = rig_.ProjectVehicle(T_live_vertex * taught.landmarks_vehicle[j]);
+    if (pixel) predicted[j] = Eigen::Vector2f(pixel->u, pixel->v);
+  }
+  return matcher_.MatchGuided(live.features, taught.features, predicted, config_.guided_radius_px);
+}
+
 LocalizationResult Localizer::Localize(const StereoFeatures& live, const Pose3& T_map_live_prior,
                                        std::optional<std::uint32_t> near_index, bool guided) const {
-  LocalizationResult best;
   const int count = static_cast<int>(T_map_vertex_.size());
   const int nearest = static_cast<int>(NearestVertex(T_map_live_prior.translation(), near_index));
 
-  // Try the nearest vertex, then its neighbours outwards (ahead first); keep the most inliers,
-  // so that a tie goes to the vertex nearer the prior.
+  // The window: the nearest vertex, then its neighbours outwards (ahead first), so that a tie in
+  // the per-vertex mode goes to the vertex nearer the prior.
   std::vector<int> order = {nearest};
   for (int step = 1; step <= config_.search_vertices; ++step) {
     if (nearest + step < count) order.push_back(nearest + step);
     if (nearest - step >= 0) order.push_back(nearest - step);
   }
-  for (const int index : order) {
-    const VertexId id{PoseGraph::kTeachRun, static_cast<std::uint32_t>(index)};
-    const StereoFeatures& taught = map_.vertex(id).features;
-    ++best.candidates;
 
-    // Match: guided by the vertex's landmarks projected into the live image with the prior.
-    Matches matches;
-    if (guided) {
-      const Pose3 T_live_vertex = T_map_live_prior.inverse() * T_map_vertex_[index];
-      std::vector<std::optional<Eigen::Vector2f>> predicted(taught.landmarks_vehicle.size());
-      for (std::size_t j = 0; j < predicted.size(); ++j) {
-        const auto pixel = rig_.ProjectVehicle(T_live_vertex * taught.landmarks_vehicle[j]);
-        if (pixel) predicted[j] = Eigen::Vector2f(pixel->u, pixel->v);
-      }
-      matches =
-          matcher_.MatchGuided(live.features, taught.features, predicted, config_.guided_radius_px);
-    } else {
-      matches = matcher_.Match(live.features, taught.features);
-    }
-
-    // Align the matched landmarks: T_vertex_live.
+  // Pairs (live landmark, taught landmark in the frame of `frame_index`) of some vertices.
+  struct Pairs {
     std::vector<Eigen::Vector3d> source;
     std::vector<Eigen::Vector3d> target;
     std::vector<double> weights;
-    for (const Match& match : matches) {
-      source.push_back(live.landmarks_vehicle[match.query]);
-      target.push_back(taught.landmarks_vehicle[match.train]);
-      weights.push_back(RangeWeight(source.back(), target.back()));
+    std::vector<int> live_index;
+  };
+  auto add_pairs = [&](int index, int frame_index, Pairs& pairs) {
+    const StereoFeatures& taught =
+        map_.vertex({PoseGraph::kTeachRun, static_cast<std::uint32_t>(index)}).features;
+    const Pose3 T_frame_vertex = T_map_vertex_[frame_index].inverse() * T_map_vertex_[index];
+    for (const Match& match : MatchVertex(live, T_map_live_prior, index, guided)) {
+      const Eigen::Vector3d& taught_point = taught.landmarks_vehicle[match.train];
+      pairs.source.push_back(live.landmarks_vehicle[match.query]);
+      pairs.target.push_back(T_frame_vertex * taught_point);
+      // Weighted by range from the vertex that saw the landmark.
+      pairs.weights.push_back(RangeWeight(pairs.source.back(), taught_point));
+      pairs.live_index.push_back(match.query);
     }
-    const PoseEstimate estimate = ransac_.Estimate(source, target, weights);
-    const int inliers = estimate.success ? estimate.inlier_count : 0;
+  };
+  // Live keypoints among the inlier pairs, each once.
+  auto distinct_live = [](const Pairs& pairs, const PoseEstimate& estimate) {
+    std::vector<int> live;
+    for (const int i : estimate.inliers) live.push_back(pairs.live_index[i]);
+    std::sort(live.begin(), live.end());
+    return static_cast<int>(std::unique(live.begin(), live.end()) - live.begin());
+  };
+  const int min_inliers = config_.ransac.min_inliers;
+
+  LocalizationResult best;
+  if (config_.joint_window) {
+    // One alignment of the pooled window, in the nearest vertex's frame.
+    Pairs pairs;
+    for (const int index : order) add_pairs(index, nearest, pairs);
+    const PoseEstimate estimate = ransac_.Estimate(pairs.source, pairs.target, pairs.weights);
+    best.candidates = static_cast<int>(order.size());
+    best.matches = static_cast<int>(pairs.source.size());
+    best.inliers = estimate.success ? distinct_live(pairs, estimate) : 0;
+    best.success = estimate.success && best.inliers >= min_inliers;
+    const Pose3 T_map_live =
+        best.success ? T_map_vertex_[nearest] * estimate.T_target_source : T_map_live_prior;
+    // Reported against the window vertex nearest the estimate.
+    int reported = nearest;
+    double reported_distance = std::numeric_limits<double>::infinity();
+    for (const int index : order) {
+      const double distance =
+          (T_map_vertex_[index].translation() - T_map_live.translation()).head<2>().norm();
+      if (distance < reported_distance) {
+        reported_distance = distance;
+        reported = index;
+      }
+    }
+    best.vertex = VertexId{PoseGraph::kTeachRun, static_cast<std::uint32_t>(reported)};
+    best.T_vertex_live = T_map_vertex_[reported].inverse() * T_map_live;
+    return best;
+  }
+
+  // Each vertex on its own; keep the most inliers.
+  for (const int index : order) {
+    Pairs pairs;
+    add_pairs(index, index, pairs);
+    ++best.candidates;
+    const PoseEstimate estimate = ransac_.Estimate(pairs.source, pairs.target, pairs.weights);
+    const int inliers = estimate.success ? distinct_live(pairs, estimate) : 0;
+    const bool success = estimate.success && inliers >= min_inliers;
     if (best.candidates == 1 || inliers > best.inliers) {
-      best.vertex = id;
-      best.matches = static_cast<int>(matches.size());
+      best.vertex = VertexId{PoseGraph::kTeachRun, static_cast<std::uint32_t>(index)};
+      best.matches = static_cast<int>(pairs.source.size());
       best.inliers = inliers;
-      best.success = estimate.success;
-      best.T_vertex_live = estimate.success ? estimate.T_target_source
-                                            : T_map_vertex_[index].inverse() * T_map_live_prior;
+      best.success = success;
+      best.T_vertex_live =
+          success ? estimate.T_target_source : T_map_vertex_[index].inverse() * T_map_live_prior;
     }
   }
   return best;

@@ -16,21 +16,27 @@ struct LocalizationResult {
   VertexId vertex;       ///< the taught vertex it was localized against (best inliers)
   Pose3 T_vertex_live = Pose3::Identity();  ///< live vehicle frame in the vertex's vehicle frame
   int matches = 0;                          ///< descriptor matches at `vertex`
-  int inliers = 0;                          ///< RANSAC inliers at `vertex`
-  int candidates = 0;                       ///< vertices tried
+  int inliers = 0;     ///< live keypoints among the RANSAC inliers (each counted once)
+  int candidates = 0;  ///< vertices tried
 };
 
-/// Localizes live keyframes against the teach run of a map: the taught vertex nearest the prior
-/// estimate and a few vertices ahead and behind are tried, each by descriptor matching (guided by
-/// the prior: map landmarks projected into the live image, or unguided) and RANSAC + SVD on the
-/// landmarks (vehicle frames); the candidate with the most inliers wins.
+/// Localizes live keyframes against the teach run of a map. The window is the taught vertex
+/// nearest the prior estimate and a few vertices ahead and behind. The live features are matched
+/// to each window vertex's features (guided by the prior: map landmarks projected into the live
+/// image, or unguided). Then, by default, the matches of the whole window are pooled with their
+/// landmarks moved into the nearest vertex's frame through the teach poses, and one RANSAC + SVD
+/// estimates the pose: landmarks seen from several vertices all vote for it, while matches that
+/// only agree with "no motion from whichever vertex" (same-pixel matches on a flat road) split
+/// their votes across the window. With `joint_window` false, each vertex is aligned on its own and
+/// the one with the most inliers wins.
 class Localizer {
  public:
   struct Config {
     int search_vertices = 3;         ///< candidates this many vertices ahead and behind, >= 0
     double guided_radius_px = 40.0;  ///< guided matching radius, pixels, > 0
+    bool joint_window = true;        ///< one RANSAC on the window's pooled matches
     DescriptorMatcher::Config matcher;
-    RansacPoseEstimator::Config ransac{.iterations = 300,
+    RansacPoseEstimator::Config ransac{.iterations = 1000,
                                        .inlier_tolerance_m = 0.15,
                                        .stop_inlier_ratio = 0.9,
                                        .min_inliers = 6,
@@ -56,6 +62,10 @@ class Localizer {
   const Config& config() const { return config_; }
 
  private:
+  /// Matches of the live features to the features of taught vertex `index`.
+  Matches MatchVertex(const StereoFeatures& live, const Pose3& T_map_live_prior, int index,
+                      bool guided) const;
+
   const PoseGraph& map_;
   robot::StereoRig rig_;
   Config config_;

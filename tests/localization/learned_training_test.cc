@@ -220,6 +220,24 @@ TEST(Train, TheCorrespondenceLossFalls) {
   EXPECT_EQ(resumed.best_epoch, 5);
 }
 
+TEST(Train, TheCorrespondenceLossFallsWithIndependentCrops) {
+  // The target crop drawn apart from the source crop: the supervision follows the target's own
+  // crop origin, and the correspondence loss still falls by more than 10%.
+  const fs::path data = WriteTinyDataset(fs::temp_directory_path() / "vtrb_learned_data_crops", 16);
+  const fs::path out = fs::temp_directory_path() / "vtrb_learned_train_crops";
+  fs::remove_all(out);
+  TrainerConfig config = TinyConfig();
+  config.max_epochs = 4;
+  config.pose_loss_from_epoch = 5;
+  config.loss.keypoint_weight = 0.0;
+  config.loss.correspondence_weight = 1.0;
+  config.independent_crops = true;
+  ASSERT_EQ(Train(config, data, out).epochs_run, 4);
+  const std::vector<std::vector<double>> rows = ReadHistory(out);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_LT(rows[3][1], 0.9 * rows[0][1]);
+}
+
 TEST(Validate, NamesTheField) {
   TrainerConfig config = TinyConfig();
   config.crop_width = 50;

@@ -299,6 +299,20 @@ TEST(TrainConfig, ShippedFileRoundTripsAndAnInitialModelIsRelativeToItsFile) {
   EXPECT_EQ(read.initial_model, (dir / "models" / "m.pt").lexically_normal().string());
   std::ofstream(dir / "again.yaml") << TrainConfigYaml(read);
   EXPECT_EQ(LoadTrainConfig(dir / "again.yaml").initial_model, read.initial_model);
+  // Flags and any path read back: independent crops, and a path with ": " and quotes in it.
+  localization::learned::TrainerConfig odd = config;
+  odd.independent_crops = true;
+  odd.initial_model = (dir / "a: \"b\".pt").string();
+  std::ofstream(dir / "odd.yaml") << TrainConfigYaml(odd);
+  const localization::learned::TrainerConfig odd_read = LoadTrainConfig(dir / "odd.yaml");
+  EXPECT_TRUE(odd_read.independent_crops);
+  EXPECT_EQ(odd_read.initial_model, odd.initial_model);
+  EXPECT_FALSE(config.independent_crops);
+  // The independent-crops file fine-tunes the shipped model.
+  const localization::learned::TrainerConfig crops =
+      LoadTrainConfig(shipped.parent_path() / "train_learned_crops.yaml");
+  EXPECT_TRUE(crops.independent_crops);
+  EXPECT_TRUE(std::filesystem::equivalent(crops.initial_model, finetune.initial_model));
 
   // A misspelt key is an error naming the file, line and key.
   std::ofstream(dir / "bad.yaml") << "width: 8\ninitial_modle: m.pt\n";
