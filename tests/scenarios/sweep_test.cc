@@ -200,6 +200,11 @@ TEST(Sweep, ShippedSweepsLoad) {
   EXPECT_EQ(paper.runs.front().params.at("repeat"), "2021-08-09 03:08");
   EXPECT_EQ(paper.runs.back().params.at("repeat"), "2021-08-03 22:18");
   EXPECT_EQ(LoadSweep(dir / "sweep_paper_quick.yaml").runs.size(), 6u);
+  const Sweep learned = LoadSweep(dir / "sweep_paper_quick_learned.yaml");
+  ASSERT_EQ(learned.runs.size(), 6u);
+  EXPECT_EQ(learned.runs.front().params.at("localization_features"), "learned");
+  EXPECT_NE(learned.runs.front().scenario_yaml.find("localization_features: learned"),
+            std::string::npos);
 }
 
 }  // namespace

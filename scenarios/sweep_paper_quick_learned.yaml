@@ -1,0 +1,13 @@
+# sweep_paper_quick_learned: sweep_paper_quick.yaml with the learned features for the map and
+# localization (SIFT for VO): the first 12 m of the campus loop at 6 of the paper's repeat times.
+#   vtrbench sweep scenarios/sweep_paper_quick_learned.yaml --out out/paper_quick_learned --jobs 2
+#   vtrbench report out/paper_quick_learned
+name: paper_quick_learned
+scenario: paper_lighting_change.yaml
+repeats:
+  datetimes: ["2021-08-09 03:08", "2021-08-09 05:50", "2021-08-03 07:16", "2021-08-03 12:04",
+              "2021-08-03 19:57", "2021-08-03 20:51"]
+split_repeats: true
+grid:
+  route.length_m: [12]
+  localization_features: [learned]
