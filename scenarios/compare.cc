@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -36,7 +37,8 @@ struct Keyframe {
   std::map<std::string, localization::StereoFeatures> features;
 };
 
-double Median(std::vector<int> values) {
+template <typename T>
+double Median(std::vector<T> values) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
@@ -174,13 +176,30 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   // Repeat drives: every keyframe localized against every teach map, unguided.
   std::map<std::string, std::vector<std::vector<std::vector<int>>>> inliers;  // [f][t][r]
   std::map<std::string, std::vector<std::vector<int>>> wrong;  // localized, pose off; [f][t][r]
+  // Planar position errors of the localized keyframes, metres; [f][t][r][keyframe].
+  std::map<std::string, std::vector<std::vector<std::vector<double>>>> errors;
+  // Distance of each repeat keyframe to its nearest taught vertex: the error of a localizer that
+  // returned "no motion from the nearest vertex". [t][r][keyframe].
+  std::vector<std::vector<std::vector<double>>> offsets(
+      c.teach.size(), std::vector<std::vector<double>>(c.repeat.size()));
   for (const std::string& f : c.features) {
     inliers[f].assign(c.teach.size(), std::vector<std::vector<int>>(c.repeat.size()));
     wrong[f].assign(c.teach.size(), std::vector<int>(c.repeat.size(), 0));
+    errors[f].assign(c.teach.size(), std::vector<std::vector<double>>(c.repeat.size()));
   }
   for (std::size_t r = 0; r < c.repeat.size(); ++r) {
     const std::vector<Keyframe> keyframes = drive(c.repeat[r]);
     for (std::size_t t = 0; t < c.teach.size(); ++t) {
+      for (const Keyframe& keyframe : keyframes) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (const Pose3& T_world_vertex_k : T_world_vertex[t]) {
+          nearest = std::min(
+              nearest, (T_world_vertex_k.translation() - keyframe.T_world_vehicle.translation())
+                           .head<2>()
+                           .norm());
+        }
+        offsets[t][r].push_back(nearest);
+      }
       for (const std::string& f : c.features) {
         localization::Localizer::Config config;
         config.matcher = localization::MatcherConfigFor(f);
@@ -198,6 +217,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                 T_world_vertex[t].at(result.vertex.index).inverse() * keyframe.T_world_vehicle;
             const Pose3 error = truth.inverse() * result.T_vertex_live;
             const double yaw = std::abs(std::atan2(error.linear()(1, 0), error.linear()(0, 0)));
+            errors[f][t][r].push_back(error.translation().head<2>().norm());
             if (error.translation().head<2>().norm() > kWrongPoseM || yaw > kWrongPoseRad) {
               ++wrong[f][t][r];
             }
@@ -215,12 +235,17 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
     nlohmann::json success = nlohmann::json::array();
     nlohmann::json keyframe_counts = nlohmann::json::array();
     nlohmann::json wrong_rates = nlohmann::json::array();
+    nlohmann::json median_errors = nlohmann::json::array();
     for (std::size_t t = 0; t < c.teach.size(); ++t) {
       nlohmann::json median_row = nlohmann::json::array();
       nlohmann::json success_row = nlohmann::json::array();
       nlohmann::json count_row = nlohmann::json::array();
       nlohmann::json wrong_row = nlohmann::json::array();
+      nlohmann::json error_row = nlohmann::json::array();
       for (std::size_t r = 0; r < c.repeat.size(); ++r) {
+        const std::vector<double>& cell_errors = errors[f][t][r];
+        error_row.push_back(cell_errors.empty() ? nlohmann::json(nullptr)
+                                                : nlohmann::json(Median(cell_errors)));
         const std::vector<int>& values = inliers[f][t][r];
         median_row.push_back(Median(values));
         const auto good = std::ranges::count_if(values, [](int n) { return n >= min_inliers; });
@@ -232,6 +257,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
       success.push_back(success_row);
       keyframe_counts.push_back(count_row);
       wrong_rates.push_back(wrong_row);
+      median_errors.push_back(error_row);
     }
     features[f] = {{"teach", c.teach},
                    {"repeat", c.repeat},
@@ -239,15 +265,23 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                    {"success_rate", success},
                    {"keyframes", keyframe_counts},
                    {"wrong_pose_rate", wrong_rates},
+                   {"median_error_m", median_errors},
                    {"matcher",
                     {{"ratio", c.matcher_ratio.value_or(localization::MatcherConfigFor(f).ratio)},
                      {"mutual", c.matcher_mutual}}},
                    {"joint_window", c.joint_window}};
   }
+  nlohmann::json median_offsets = nlohmann::json::array();
+  for (std::size_t t = 0; t < c.teach.size(); ++t) {
+    nlohmann::json row = nlohmann::json::array();
+    for (std::size_t r = 0; r < c.repeat.size(); ++r) row.push_back(Median(offsets[t][r]));
+    median_offsets.push_back(row);
+  }
   const nlohmann::json result = {{"scene", generated.name},
                                  {"comparison", c.name},
                                  {"date", c.date},
                                  {"route_length_m", route.Length()},
+                                 {"median_nearest_vertex_m", median_offsets},
                                  {"features", features}};
   WriteFileAtomically(out / "compare.json", result.dump(2) + "\n");
   if (progress) progress(1.0, "done");

@@ -43,6 +43,13 @@ TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {
   EXPECT_DOUBLE_EQ(orb.at("wrong_pose_rate")[0][0].get<double>(), 0.0);
   EXPECT_LE(orb.at("wrong_pose_rate")[0][1].get<double>(),
             orb.at("success_rate")[0][1].get<double>());
+  // The median position error at noon is centimetres, well below the median distance to the
+  // nearest taught vertex (what a "no motion from the nearest vertex" answer would be off by).
+  const double offset = result.at("median_nearest_vertex_m")[0][0].get<double>();
+  EXPECT_GT(offset, 0.0);
+  EXPECT_LE(offset, 0.5);  // keyframes every 0.5 m
+  EXPECT_LT(orb.at("median_error_m")[0][0].get<double>(), 0.03);
+  EXPECT_TRUE(orb.at("joint_window").get<bool>());
 }
 
 TEST(Compare, MatcherSettingsAreReadAndChecked) {
@@ -54,6 +61,9 @@ TEST(Compare, MatcherSettingsAreReadAndChecked) {
   const Comparison set = LoadComparison(dir / "set.yaml");
   EXPECT_DOUBLE_EQ(set.matcher_ratio.value_or(0.0), 0.9);
   EXPECT_FALSE(set.matcher_mutual);
+  EXPECT_TRUE(set.joint_window);
+  std::ofstream(dir / "per_vertex.yaml") << head << "joint_window: false\n";
+  EXPECT_FALSE(LoadComparison(dir / "per_vertex.yaml").joint_window);
   std::ofstream(dir / "bad.yaml") << head << "matcher_ratio: 1.5\n";
   try {
     LoadComparison(dir / "bad.yaml");
