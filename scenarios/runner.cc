@@ -149,12 +149,14 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   const double teach_limit_s = 3.0 * route.Length() / scenario.teach_speed_mps + 30.0;
   while (!driver.finished() && world.t_ns() * 1e-9 < teach_limit_s) {
     const Pose3 T_world_vehicle = world.T_world_vehicle();
-    const localization::VoUpdate vo = teach_vo.Track(
-        world.t_ns(), front_end.Process(Capture(world, renderer, scene_lighting, teach_start,
-                                                world.t_ns(), teach_camera)));
+    const robot::StereoFrame frame =
+        Capture(world, renderer, scene_lighting, teach_start, world.t_ns(), teach_camera);
+    localization::VoUpdate vo = teach_vo.Track(world.t_ns(), front_end.Process(frame));
     if (vo.keyframe) {
       if (teach_keyframes == 0) T_world_map = T_world_vehicle;
-      map.AddKeyframe(localization::PoseGraph::kTeachRun, vo.keyframe->t_ns, vo.keyframe->features,
+      // The map holds the localization features (the VO features when of the same type).
+      map.AddKeyframe(localization::PoseGraph::kTeachRun, vo.keyframe->t_ns,
+                      front_end.ForLocalization(frame, std::move(vo.keyframe->features)),
                       vo.keyframe->T_previous_keyframe);
       ++teach_keyframes;
     }

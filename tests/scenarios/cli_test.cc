@@ -209,6 +209,26 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
   }
 }
 
+TEST(Cli, RunWithOtherLocalizationFeaturesMapsAndLocalizesWithThem) {
+  // ORB for VO, SIFT for the map and localization, 8 m at noon: the map holds SIFT features, and
+  // every live keyframe localizes against them.
+  const auto out = TempDir("run_loc_features");
+  std::ofstream(out / "mixed.yaml")
+      << "name: mixed\nworld: campus\nteach: \"2021-08-03 12:00\"\n"
+         "repeats:\n  datetimes: [\"2021-08-03 12:00\"]\nroute: {from_m: 0, length_m: 8}\n"
+         "features: orb\nlocalization_features: sift\nimages_per_repeat: 0\n";
+  const Result r =
+      RunCli("run " + (out / "mixed.yaml").string() + " --out " + (out / "o").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(out / "o" / "summary.json");
+  const auto repeat = nlohmann::json::parse(in).at("repeats").at(0);
+  EXPECT_EQ(repeat.at("features"), "sift");
+  EXPECT_TRUE(repeat.at("autonomous").get<bool>());
+  EXPECT_EQ(repeat.at("localization_failures").get<int>(), 0);
+  EXPECT_GT(repeat.at("localization_attempts").get<int>(), 10);
+  EXPECT_GT(repeat.at("inliers").at("median").get<double>(), 50.0);
+}
+
 TEST(Cli, RunWithABadScenarioIsExitTwoNamingFileLineAndField) {
   const auto dir = TempDir("run_bad");
   const auto scenario = dir / "bad.yaml";
