@@ -184,17 +184,22 @@ TEST(Train, AFewEpochsLowerTheLossAndResumeContinues) {
   }
 }
 
-TEST(Train, TheCorrespondenceLossFalls) {
-  // The correspondence term alone (the keypoint term off, the pose term never on): its training
-  // loss falls by more than 10% over a few epochs.
-  const fs::path data = WriteTinyDataset(fs::temp_directory_path() / "vtrb_learned_data_corr", 16);
-  const fs::path out = fs::temp_directory_path() / "vtrb_learned_train_corr";
-  fs::remove_all(out);
+/// Four epochs of the correspondence term alone (the keypoint term off, the pose term never on).
+TrainerConfig CorrespondenceOnlyConfig() {
   TrainerConfig config = TinyConfig();
   config.max_epochs = 4;
   config.pose_loss_from_epoch = 5;
   config.loss.keypoint_weight = 0.0;
   config.loss.correspondence_weight = 1.0;
+  return config;
+}
+
+TEST(Train, TheCorrespondenceLossFalls) {
+  // The correspondence term's training loss falls by more than 10% over a few epochs.
+  const fs::path data = WriteTinyDataset(fs::temp_directory_path() / "vtrb_learned_data_corr", 16);
+  const fs::path out = fs::temp_directory_path() / "vtrb_learned_train_corr";
+  fs::remove_all(out);
+  TrainerConfig config = CorrespondenceOnlyConfig();
   const TrainResult result = Train(config, data, out);
   ASSERT_EQ(result.epochs_run, 4);
   const std::vector<std::vector<double>> rows = ReadHistory(out);
@@ -226,11 +231,7 @@ TEST(Train, TheCorrespondenceLossFallsWithIndependentCrops) {
   const fs::path data = WriteTinyDataset(fs::temp_directory_path() / "vtrb_learned_data_crops", 16);
   const fs::path out = fs::temp_directory_path() / "vtrb_learned_train_crops";
   fs::remove_all(out);
-  TrainerConfig config = TinyConfig();
-  config.max_epochs = 4;
-  config.pose_loss_from_epoch = 5;
-  config.loss.keypoint_weight = 0.0;
-  config.loss.correspondence_weight = 1.0;
+  TrainerConfig config = CorrespondenceOnlyConfig();
   config.independent_crops = true;
   ASSERT_EQ(Train(config, data, out).epochs_run, 4);
   const std::vector<std::vector<double>> rows = ReadHistory(out);
