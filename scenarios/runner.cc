@@ -300,6 +300,12 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       report((1.0 + r + along) / total_work, "repeat " + spec.label);
     }
 
+    // The end reached on the ground, not only by the estimate: a repeat that drove on drifting VO
+    // can finish by the estimate short of the taught path's end.
+    const double end_error_m =
+        (world.T_world_vehicle().translation().head<2>() - taught_gt.back()).norm();
+    const bool reached_end = completed && end_error_m <= scenario.corridor_m;
+
     // Outputs of the repeat.
     WriteFileAtomically(dir / "frames.csv", frames.str());
     WriteFileAtomically(dir / "trajectory_estimated.tum", tum_estimated);
@@ -311,7 +317,9 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
          {"features", scenario.localization_features},
          {"vo_features", scenario.features},
          {"completed", completed},
-         {"autonomous", completed && !left_corridor && !stalled},
+         {"autonomous", reached_end && !left_corridor && !stalled},
+         {"reached_end", reached_end},
+         {"end_error_m", end_error_m},
          {"left_corridor", left_corridor},
          {"stalled", stalled},
          {"distance_m", distance},

@@ -196,6 +196,9 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
   }
   EXPECT_EQ(repeat.at("datetime"), "2021-08-03T12:00");
   EXPECT_TRUE(repeat.at("autonomous").get<bool>());
+  // It stopped at the taught path's end on the ground (the tracker stops within 0.3 m of it).
+  EXPECT_TRUE(repeat.at("reached_end").get<bool>());
+  EXPECT_LT(repeat.at("end_error_m").get<double>(), 0.4);
   // At noon on the taught conditions: tracking within 5 cm RMSE, every localization succeeds.
   EXPECT_LT(repeat.at("rmse_m").get<double>(), 0.05);
   EXPECT_EQ(repeat.at("localization_failures").get<int>(), 0);
