@@ -217,8 +217,9 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                 T_world_vertex[t].at(result.vertex.index).inverse() * keyframe.T_world_vehicle;
             const Pose3 error = truth.inverse() * result.T_vertex_live;
             const double yaw = std::abs(std::atan2(error.linear()(1, 0), error.linear()(0, 0)));
-            errors[f][t][r].push_back(error.translation().head<2>().norm());
-            if (error.translation().head<2>().norm() > kWrongPoseM || yaw > kWrongPoseRad) {
+            const double position_error = error.translation().head<2>().norm();
+            errors[f][t][r].push_back(position_error);
+            if (position_error > kWrongPoseM || yaw > kWrongPoseRad) {
               ++wrong[f][t][r];
             }
           }

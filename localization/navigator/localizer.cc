@@ -118,18 +118,10 @@ LocalizationResult Localizer::Localize(const StereoFeatures& live, const Pose3& 
     best.success = estimate.success && best.inliers >= min_inliers;
     const Pose3 T_map_live =
         best.success ? T_map_vertex_[nearest] * estimate.T_target_source : T_map_live_prior;
-    // Reported against the window vertex nearest the estimate.
-    int reported = nearest;
-    double reported_distance = std::numeric_limits<double>::infinity();
-    for (const int index : order) {
-      const double distance =
-          (T_map_vertex_[index].translation() - T_map_live.translation()).head<2>().norm();
-      if (distance < reported_distance) {
-        reported_distance = distance;
-        reported = index;
-      }
-    }
-    best.vertex = VertexId{PoseGraph::kTeachRun, static_cast<std::uint32_t>(reported)};
+    // Reported against the taught vertex nearest the estimate (searched around the window).
+    const std::uint32_t reported =
+        NearestVertex(T_map_live.translation(), static_cast<std::uint32_t>(nearest));
+    best.vertex = VertexId{PoseGraph::kTeachRun, reported};
     best.T_vertex_live = T_map_vertex_[reported].inverse() * T_map_live;
     return best;
   }

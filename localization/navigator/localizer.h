@@ -25,10 +25,10 @@ struct LocalizationResult {
 /// to each window vertex's features (guided by the prior: map landmarks projected into the live
 /// image, or unguided). Then, by default, the matches of the whole window are pooled with their
 /// landmarks moved into the nearest vertex's frame through the teach poses, and one RANSAC + SVD
-/// estimates the pose: landmarks seen from several vertices all vote for it, while matches that
-/// only agree with "no motion from whichever vertex" (same-pixel matches on a flat road) split
-/// their votes across the window. With `joint_window` false, each vertex is aligned on its own and
-/// the one with the most inliers wins.
+/// estimates the pose, reported from the taught vertex nearest it: landmarks seen from several
+/// vertices all vote for it, while matches that only agree with "no motion from whichever vertex"
+/// (same-pixel matches on a flat road) split their votes across the window. With `joint_window`
+/// false, each vertex is aligned on its own and the one with the most inliers wins.
 class Localizer {
  public:
   struct Config {
