@@ -10,6 +10,7 @@ add_library(vtrb_localization
   learned/trainer.cc
   map/pose_graph.cc
   matching/descriptor_matcher.cc
+  matching/match_refinement.cc
   navigator/localizer.cc
   navigator/navigator.cc
   pose/point_alignment.cc

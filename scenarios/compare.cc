@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -86,6 +87,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   }
   root.Optional("matcher_mutual", c.matcher_mutual);
   root.Optional("joint_window", c.joint_window);
+  root.Optional("refine_matches", c.refine_matches);
   int seed = static_cast<int>(c.seed);
   root.Optional("seed", seed);
   root.Check(seed >= 0, "seed", ">= 0");
@@ -112,10 +114,11 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   lighting_config.where = c.place;
   const sim::SceneLighting lighting(lighting_config);
 
-  // One drive on ground truth at a condition: keyframes every keyframe_spacing_m.
+  // One drive on ground truth at a condition: keyframes every keyframe_spacing_m, each passed to
+  // `use` as it is made, then kept without its per-pixel lookups (tens of MB a frame).
   const std::size_t drives = c.teach.size() + c.repeat.size();
   std::size_t drive_index = 0;
-  auto drive = [&](const std::string& time) {
+  auto drive = [&](const std::string& time, const std::function<void(const Keyframe&)>& use) {
     const sim::LocalDateTime start = sim::ParseLocalDateTime(c.date + " " + time);
     sim::CameraEffects::Config camera;
     camera.noise.seed = c.seed + 1000 + drive_index;
@@ -139,6 +142,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
           keyframe.features[name] = localization::MakeStereoFeatures(extractor->Extract(frame.left),
                                                                      disparity, stereo, rig);
         }
+        if (use) use(keyframe);
+        for (auto& [name, features] : keyframe.features) features.DropDenseLookups();
         keyframes.push_back(std::move(keyframe));
         last = T.translation().head<2>();
       }
@@ -157,7 +162,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   std::vector<Pose3> T_world_map(c.teach.size());
   std::vector<std::vector<Pose3>> T_world_vertex(c.teach.size());  // ground truth of the maps
   for (std::size_t t = 0; t < c.teach.size(); ++t) {
-    const std::vector<Keyframe> keyframes = drive(c.teach[t]);
+    const std::vector<Keyframe> keyframes = drive(c.teach[t], nullptr);
     VTRB_CHECK(keyframes.size() >= 2);
     T_world_map[t] = keyframes.front().T_world_vehicle;
     for (const Keyframe& keyframe : keyframes)
@@ -187,10 +192,24 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
     wrong[f].assign(c.teach.size(), std::vector<int>(c.repeat.size(), 0));
     errors[f].assign(c.teach.size(), std::vector<std::vector<double>>(c.repeat.size()));
   }
+  // One localizer per teach map and feature type.
+  std::vector<std::map<std::string, std::unique_ptr<localization::Localizer>>> localizers(
+      c.teach.size());
+  for (std::size_t t = 0; t < c.teach.size(); ++t) {
+    for (const std::string& f : c.features) {
+      localization::Localizer::Config config;
+      config.matcher = localization::MatcherConfigFor(f);
+      if (c.matcher_ratio) config.matcher.ratio = *c.matcher_ratio;
+      config.matcher.mutual = c.matcher_mutual;
+      config.joint_window = c.joint_window;
+      if (!c.refine_matches) config.refinement.radius_px = 0.0;
+      localizers[t][f] = std::make_unique<localization::Localizer>(maps[t].at(f), rig, config);
+    }
+  }
   for (std::size_t r = 0; r < c.repeat.size(); ++r) {
-    const std::vector<Keyframe> keyframes = drive(c.repeat[r]);
-    for (std::size_t t = 0; t < c.teach.size(); ++t) {
-      for (const Keyframe& keyframe : keyframes) {
+    // Each keyframe localized as it is made, while it has its per-pixel lookups.
+    auto localize = [&](const Keyframe& keyframe) {
+      for (std::size_t t = 0; t < c.teach.size(); ++t) {
         double nearest = std::numeric_limits<double>::infinity();
         for (const Pose3& T_world_vertex_k : T_world_vertex[t]) {
           nearest = std::min(
@@ -199,18 +218,10 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                            .norm());
         }
         offsets[t][r].push_back(nearest);
-      }
-      for (const std::string& f : c.features) {
-        localization::Localizer::Config config;
-        config.matcher = localization::MatcherConfigFor(f);
-        if (c.matcher_ratio) config.matcher.ratio = *c.matcher_ratio;
-        config.matcher.mutual = c.matcher_mutual;
-        config.joint_window = c.joint_window;
-        const localization::Localizer localizer(maps[t].at(f), rig, config);
-        for (const Keyframe& keyframe : keyframes) {
+        for (const std::string& f : c.features) {
           const Pose3 prior = T_world_map[t].inverse() * keyframe.T_world_vehicle;
           const localization::LocalizationResult result =
-              localizer.Localize(keyframe.features.at(f), prior, std::nullopt, false);
+              localizers[t].at(f)->Localize(keyframe.features.at(f), prior, std::nullopt, false);
           inliers[f][t][r].push_back(result.inliers);
           if (result.success) {
             const Pose3 truth =
@@ -225,7 +236,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
           }
         }
       }
-    }
+    };
+    drive(c.repeat[r], localize);
   }
 
   // compare.json; a keyframe localizes with the localizer's minimum of RANSAC inliers.
@@ -270,7 +282,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                    {"matcher",
                     {{"ratio", c.matcher_ratio.value_or(localization::MatcherConfigFor(f).ratio)},
                      {"mutual", c.matcher_mutual}}},
-                   {"joint_window", c.joint_window}};
+                   {"joint_window", c.joint_window},
+                   {"refine_matches", c.refine_matches}};
   }
   nlohmann::json median_offsets = nlohmann::json::array();
   for (std::size_t t = 0; t < c.teach.size(); ++t) {

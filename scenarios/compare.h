@@ -31,6 +31,8 @@ struct Comparison {
   /// The localizer's window mode (Localizer::Config::joint_window): one alignment of the pooled
   /// window, or each vertex on its own.
   bool joint_window = true;
+  /// Refinement of learned matches off the keypoint grid (Localizer::Config::refinement).
+  bool refine_matches = true;
   std::uint64_t seed = 1;  ///< driver variation; each drive adds its index
 };
 

@@ -63,6 +63,8 @@ vtrb_add_test(localization_visual_odometry_slow_test localization/visual_odometr
   LIBS vtrbench::localization vtrbench::sim vtrbench::scenes LABELS slow GL)
 vtrb_add_test(localization_localizer_test localization/localizer_test.cc
   LIBS vtrbench::localization)
+vtrb_add_test(localization_match_refinement_test localization/match_refinement_test.cc
+  LIBS vtrbench::localization)
 vtrb_add_test(localization_navigator_test localization/navigator_test.cc
   LIBS vtrbench::localization vtrbench::sim vtrbench::scenes GL)
 vtrb_add_test(sim_shipped_worlds_test sim/shipped_worlds_test.cc LIBS vtrbench::sim GL)

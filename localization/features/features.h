@@ -1,7 +1,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
+#include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,12 +12,31 @@
 
 namespace vtrb::localization {
 
+/// Descriptors at any pixel of the image that features were extracted from, sampled on demand.
+/// Learned features carry one (the network's encoder maps of the image) so that a match can be
+/// moved to the pixel whose descriptor agrees best with the other image's keypoint.
+class DescriptorField {
+ public:
+  virtual ~DescriptorField() = default;
+  /// One row per pixel (u, v in the image's pixels), of the type and length of the features'
+  /// descriptors.
+  virtual cv::Mat At(const std::vector<Eigen::Vector2f>& pixels) const = 0;
+  /// The image's size, pixels.
+  virtual cv::Size image_size() const = 0;
+  /// The descriptor's channels in consecutive groups, finest first: for learned descriptors, the
+  /// encoder levels (m, 2m, 4m, 8m and 16m channels).
+  virtual std::vector<int> channel_groups() const = 0;
+};
+
 /// Sparse features of one (left) image: sub-pixel keypoints with a descriptor and a score each.
 struct Features {
   std::string kind;                        ///< extractor name: "sift", "orb", "learned"
   std::vector<Eigen::Vector2f> keypoints;  ///< pixel coordinates (u right, v down), sub-pixel
   std::vector<float> scores;               ///< one per keypoint; larger is better
   cv::Mat descriptors;                     ///< one row per keypoint (CV_32F, or CV_8U for binary)
+  /// The image's descriptors at any pixel; empty for classical features. A live frame's only: a
+  /// map drops it (it holds the image's encoder maps, tens of MB).
+  std::shared_ptr<const DescriptorField> field;
 
   std::size_t size() const { return keypoints.size(); }
 };
@@ -24,6 +46,15 @@ struct Features {
 struct StereoFeatures {
   Features features;
   std::vector<Eigen::Vector3d> landmarks_vehicle;  ///< one per keypoint, vehicle frame, metres
+  /// The landmark (vehicle frame, metres) at any pixel of the frame, empty where stereo has no
+  /// valid depth there; set together with `features.field`, for the matches it refines.
+  std::function<std::optional<Eigen::Vector3d>(const Eigen::Vector2f&)> landmark_at;
+
+  /// Drops the per-pixel lookups (`features.field`, `landmark_at`), as a stored map does.
+  void DropDenseLookups() {
+    features.field.reset();
+    landmark_at = nullptr;
+  }
 };
 
 /// Extracts features from an image. Implementations: SIFT, ORB and the learned network.

@@ -22,6 +22,52 @@ std::filesystem::path DefaultLearnedModel() {
 
 namespace {
 
+/// Descriptors of one image at any pixel, from its encoder maps: sampled exactly as at the
+/// keypoints.
+class EncoderField : public DescriptorField {
+ public:
+  EncoderField(std::vector<torch::Tensor> encoder, int width, int height, int divisor)
+      : encoder_(std::move(encoder)), width_(width), height_(height), divisor_(divisor) {}
+
+  cv::Mat At(const std::vector<Eigen::Vector2f>& pixels) const override {
+    torch::InferenceMode inference;
+    const int count = static_cast<int>(pixels.size());
+    // Full-image pixels to the network's: full pixel d u + (d - 1) / 2 is the centre of shrunk
+    // pixel u.
+    torch::Tensor points = torch::empty({1, count, 2}, torch::kFloat32);
+    float* p = points.data_ptr<float>();
+    for (int i = 0; i < count; ++i) {
+      p[2 * i] = (pixels[i].x() - 0.5f * (divisor_ - 1)) / divisor_;
+      p[2 * i + 1] = (pixels[i].y() - 0.5f * (divisor_ - 1)) / divisor_;
+    }
+    cv::Mat rows;
+    if (count == 0) return rows;
+    const torch::Tensor descriptors = ScaledDescriptors(encoder_, points, width_, height_);
+    rows.create(count, static_cast<int>(descriptors.size(1)), CV_32F);
+    std::copy_n(descriptors.data_ptr<float>(), descriptors.numel(), rows.ptr<float>());
+    return rows;
+  }
+
+  cv::Size image_size() const override { return {width_ * divisor_, height_ * divisor_}; }
+
+  std::vector<int> channel_groups() const override {
+    std::vector<int> groups;
+    for (const torch::Tensor& map : encoder_) groups.push_back(static_cast<int>(map.size(1)));
+    return groups;
+  }
+
+  /// Descriptors [N, C] at network pixels [1, N, 2], normalised and divided by sqrt(C).
+  static torch::Tensor ScaledDescriptors(const std::vector<torch::Tensor>& encoder,
+                                         const torch::Tensor& points, int width, int height) {
+    const torch::Tensor descriptors = learned::DescriptorsAt(encoder, points, width, height)[0].t();
+    return (descriptors / std::sqrt(static_cast<double>(descriptors.size(1)))).contiguous();
+  }
+
+ private:
+  std::vector<torch::Tensor> encoder_;
+  int width_, height_, divisor_;
+};
+
 class LearnedExtractor : public FeatureExtractor {
  public:
   explicit LearnedExtractor(const LearnedExtractorConfig& config)
@@ -64,9 +110,8 @@ class LearnedExtractor : public FeatureExtractor {
     const learned::NetworkOutput out = network_->forward(input);
     const torch::Tensor keypoints = learned::WindowKeypoints(out.keypoint_logits);  // [1, N, 2]
     const torch::Tensor scores = learned::SampleAt(out.scores, keypoints, width, height).view({-1});
-    torch::Tensor descriptors =
-        learned::DescriptorsAt(out.encoder, keypoints, width, height)[0].t();
-    descriptors = (descriptors / std::sqrt(static_cast<double>(descriptors.size(1)))).contiguous();
+    const torch::Tensor descriptors =
+        EncoderField::ScaledDescriptors(out.encoder, keypoints, width, height);
 
     // The best-scored keypoints, in window order.
     const int count = static_cast<int>(keypoints.size(1));
@@ -98,6 +143,7 @@ class LearnedExtractor : public FeatureExtractor {
       std::copy_n(descriptor + static_cast<std::size_t>(k) * channels, channels,
                   features.descriptors.ptr<float>(static_cast<int>(i)));
     }
+    features.field = std::make_shared<EncoderField>(out.encoder, width, height, divisor);
     return features;
   }
 

@@ -24,7 +24,9 @@ std::filesystem::path DefaultLearnedModel();
 /// per 32x32 window of the image, 192), its score, and its 31 m-channel descriptor sampled from
 /// the encoder at the keypoint only; keypoints in the full image's pixels. Descriptors are
 /// normalised (zero mean, unit deviation) and divided by sqrt(C), so the L2 distance of two is
-/// sqrt(2 - 2 ZNCC). Throws vtrb::InputError naming the model file when it cannot be loaded, and
+/// sqrt(2 - 2 ZNCC). The features carry the image's encoder maps as their descriptor field
+/// (Features::field), for the localizer's match refinement; nothing is sampled from them unless
+/// asked. Throws vtrb::InputError naming the model file when it cannot be loaded, and
 /// when an image's sides are not multiples of 16 x the input divisor.
 std::unique_ptr<FeatureExtractor> MakeLearnedExtractor(const LearnedExtractorConfig& config);
 

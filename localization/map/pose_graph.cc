@@ -192,6 +192,7 @@ void PoseGraph::AddSpatialEdge(VertexId from, VertexId to, const Pose3& T_from_t
 
 void PoseGraph::AddVertex(Vertex vertex) {
   const VertexId id = vertex.id;
+  vertex.features.DropDenseLookups();
   if (!vertices_.emplace(id, std::move(vertex)).second) {
     throw InputError("pose graph: duplicate vertex (" + std::to_string(id.run) + ", " +
                      std::to_string(id.index) + ")");

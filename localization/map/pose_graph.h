@@ -44,7 +44,8 @@ class PoseGraph {
   static constexpr std::uint32_t kTeachRun = 0;
 
   /// Appends a vertex to `run` (its index is the run's next) and, unless it is the run's first, a
-  /// temporal edge from the run's previous vertex with T_previous_new. Returns the new id.
+  /// temporal edge from the run's previous vertex with T_previous_new. Returns the new id. Like
+  /// AddVertex, keeps the features without their per-pixel lookups (DropDenseLookups).
   VertexId AddKeyframe(std::uint32_t run, std::int64_t t_ns, StereoFeatures features,
                        const Pose3& T_previous_new);
   /// Adds a spatial edge (a localization of `to` against `from`). Both must exist.

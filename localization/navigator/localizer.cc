@@ -21,6 +21,7 @@ Localizer::Localizer(const PoseGraph& map, const robot::StereoRig& rig, const Co
   if (!(config.guided_radius_px > 0.0)) {
     throw InputError("localizer: field 'guided_radius_px' must be > 0");
   }
+  CheckMatchRefinementConfig(config.refinement);
   if (T_map_vertex_.empty()) throw InputError("localizer: the map has no teach run");
 }
 
@@ -84,17 +85,34 @@ LocalizationResult Localizer::Localize(const StereoFeatures& live, const Pose3& 
     std::vector<double> weights;
     std::vector<int> live_index;
   };
+  const bool refine = config_.refinement.radius_px > 0.0 && live.features.field &&
+                      live.landmark_at && live.features.descriptors.type() == CV_32F;
   auto add_pairs = [&](int index, int frame_index, Pairs& pairs) {
     const StereoFeatures& taught =
         map_.vertex({PoseGraph::kTeachRun, static_cast<std::uint32_t>(index)}).features;
     const Pose3 T_frame_vertex = T_map_vertex_[frame_index].inverse() * T_map_vertex_[index];
-    for (const Match& match : MatchVertex(live, T_map_live_prior, index, guided)) {
-      const Eigen::Vector3d& taught_point = taught.landmarks_vehicle[match.train];
-      pairs.source.push_back(live.landmarks_vehicle[match.query]);
+    const Matches matches = MatchVertex(live, T_map_live_prior, index, guided);
+    std::vector<int> live_index;
+    for (const Match& match : matches) live_index.push_back(match.query);
+    std::vector<std::optional<RefinedMatch>> refined;
+    if (refine) {
+      cv::Mat descriptors(static_cast<int>(matches.size()), taught.features.descriptors.cols,
+                          CV_32F);
+      for (std::size_t i = 0; i < matches.size(); ++i) {
+        taught.features.descriptors.row(matches[i].train)
+            .copyTo(descriptors.row(static_cast<int>(i)));
+      }
+      refined = RefineMatches(live, live_index, descriptors, config_.refinement);
+    }
+    for (std::size_t i = 0; i < matches.size(); ++i) {
+      if (refine && !refined[i]) continue;  // no stereo depth at the refined pixel
+      const Eigen::Vector3d& taught_point = taught.landmarks_vehicle[matches[i].train];
+      pairs.source.push_back(refine ? refined[i]->landmark_vehicle
+                                    : live.landmarks_vehicle[matches[i].query]);
       pairs.target.push_back(T_frame_vertex * taught_point);
       // Weighted by range from the vertex that saw the landmark.
       pairs.weights.push_back(RangeWeight(pairs.source.back(), taught_point));
-      pairs.live_index.push_back(match.query);
+      pairs.live_index.push_back(matches[i].query);
     }
   };
   // Live keypoints among the inlier pairs, each once.

@@ -5,6 +5,7 @@
 
 #include "localization/map/pose_graph.h"
 #include "localization/matching/descriptor_matcher.h"
+#include "localization/matching/match_refinement.h"
 #include "localization/pose/point_alignment.h"
 #include "robot/stereo_rig.h"
 
@@ -28,13 +29,18 @@ struct LocalizationResult {
 /// estimates the pose, reported from the taught vertex nearest it: landmarks seen from several
 /// vertices all vote for it, while matches that only agree with "no motion from whichever vertex"
 /// (same-pixel matches on a flat road) split their votes across the window. With `joint_window`
-/// false, each vertex is aligned on its own and the one with the most inliers wins.
+/// false, each vertex is aligned on its own and the one with the most inliers wins. Live features
+/// that carry a descriptor field (learned) have their matches refined before the alignment
+/// (match_refinement.h): each match's live point moves to the pixel near the matched keypoint
+/// whose descriptor agrees best with the taught one, and its landmark is read from stereo there.
 class Localizer {
  public:
   struct Config {
     int search_vertices = 3;         ///< candidates this many vertices ahead and behind, >= 0
     double guided_radius_px = 40.0;  ///< guided matching radius, pixels, > 0
     bool joint_window = true;        ///< one RANSAC on the window's pooled matches
+    /// Refinement of the matches of live features with a descriptor field; radius 0: off.
+    MatchRefinementConfig refinement;
     DescriptorMatcher::Config matcher;
     RansacPoseEstimator::Config ransac{.iterations = 1000,
                                        .inlier_tolerance_m = 0.15,

@@ -21,6 +21,20 @@ StereoFeatures MakeStereoFeatures(const Features& features, const DisparityMap& 
     out.landmarks_vehicle.push_back(rig.T_vehicle_left() * p_left);
   }
 
+  // Per-pixel lookups when the features can sample descriptors anywhere: the landmark at a pixel
+  // from a copy of this disparity map.
+  if (features.field) {
+    out.features.field = features.field;
+    out.landmark_at = [disparity = DisparityMap{disparity.disparity.clone()}, matcher,
+                       rig](const Eigen::Vector2f& pixel) {
+      Eigen::Vector3d p_left;
+      if (!matcher.PointAt(disparity, pixel.x(), pixel.y(), p_left)) {
+        return std::optional<Eigen::Vector3d>();
+      }
+      return std::optional<Eigen::Vector3d>(rig.T_vehicle_left() * p_left);
+    };
+  }
+
   // The kept descriptor rows, in the same order.
   if (has_descriptors) {
     out.features.descriptors.create(static_cast<int>(kept.size()), features.descriptors.cols,

@@ -1,11 +1,18 @@
 // Time of learned feature extraction on a 512x384 image (Google Benchmark), side by side: the
 // paper's width m = 16 on the full image, and the shipped setting m = 8 on the image shrunk to
 // 256x192; network, keypoints, scores and descriptors at the keypoints, as the extractor runs them.
-// Weights are random (the time does not depend on them). LibTorch uses 2 threads.
+// Weights are random (the time does not depend on them). LibTorch uses 2 threads. Then the
+// localizer's refinement of one keyframe's pooled matches (match_refinement.h) with the shipped
+// model: 7 window vertices x 192 keypoints.
 
 #include <benchmark/benchmark.h>
 
+#include <random>
+
+#include "localization/learned/learned_extractor.h"
 #include "localization/learned/network.h"
+#include "localization/matching/match_refinement.h"
+#include "localization/stereo/stereo_features.h"
 
 namespace vtrb::localization::learned {
 namespace {
@@ -39,6 +46,39 @@ BENCHMARK(Extract)
     ->Args({16, 1})
     ->Args({8, 1})
     ->Args({8, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0)
+    ->UseRealTime();
+
+void RefineWindowMatches(benchmark::State& state) {
+  const auto extractor = MakeLearnedExtractor({.threads = 2});
+  robot::RgbImage image(512, 384);
+  std::mt19937 rng(1);
+  for (unsigned char& v : image.pixels) v = static_cast<unsigned char>(rng() % 256);
+  const robot::StereoRig rig({});
+  const StereoMatcher stereo(rig, {});
+  DisparityMap disparity{cv::Mat(384, 512, CV_32F, cv::Scalar(10.0f))};
+  const StereoFeatures live = MakeStereoFeatures(extractor->Extract(image), disparity, stereo, rig);
+  // Every keypoint matched once per window vertex, to some keypoint's descriptor.
+  std::vector<int> live_index;
+  cv::Mat taught;
+  const int count = static_cast<int>(live.features.size());
+  for (int vertex = 0; vertex < 7; ++vertex) {
+    for (int k = 0; k < count; ++k) {
+      live_index.push_back(k);
+      taught.push_back(live.features.descriptors.row(static_cast<int>(rng() % count)));
+    }
+  }
+  const MatchRefinementConfig config{.levels = static_cast<int>(state.range(0))};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(RefineMatches(live, live_index, taught, config));
+  }
+  state.counters["matches"] = static_cast<double>(live_index.size());
+}
+BENCHMARK(RefineWindowMatches)
+    ->ArgNames({"levels"})
+    ->Arg(3)
+    ->Arg(0)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)
     ->UseRealTime();

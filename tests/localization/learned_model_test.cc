@@ -108,6 +108,14 @@ TEST(LearnedExtractor, OneKeypointPerWindowWithNormalisedDescriptors) {
     EXPECT_LE(features.keypoints[i].y(), window_v + 15.5f);
     EXPECT_NEAR(cv::norm(features.descriptors.row(static_cast<int>(i))), 1.0, 1e-3);
   }
+  // The descriptor field samples the same descriptors at the keypoints, and others elsewhere.
+  ASSERT_TRUE(features.field);
+  EXPECT_EQ(features.field->image_size(), cv::Size(128, 96));
+  EXPECT_LT(cv::norm(features.field->At(features.keypoints), features.descriptors, cv::NORM_INF),
+            1e-5);
+  const cv::Mat shifted = features.field->At({features.keypoints[9] + Eigen::Vector2f(3.0f, 0.0f)});
+  EXPECT_NEAR(cv::norm(shifted), 1.0, 1e-3);
+  EXPECT_GT(cv::norm(shifted, features.descriptors.row(9), cv::NORM_INF), 1e-3);
   // Fewer features asked for: the best-scored ones.
   const auto few =
       MakeFeatureExtractor({.kind = "learned", .max_features = 10, .learned_model = path});
@@ -143,6 +151,11 @@ TEST(LearnedExtractor, AHalfSizeModelPutsKeypointsInTheFullImagesPixels) {
     EXPECT_GE(features.keypoints[i].y(), window_v) << i;
     EXPECT_LE(features.keypoints[i].y(), window_v + 31.0f) << i;
   }
+  // The field takes the full image's pixels too.
+  ASSERT_TRUE(features.field);
+  EXPECT_EQ(features.field->image_size(), cv::Size(128, 96));
+  EXPECT_LT(cv::norm(features.field->At(features.keypoints), features.descriptors, cv::NORM_INF),
+            1e-5);
   // Sides must be multiples of 32 for this model.
   EXPECT_THROW(extractor->Extract(robot::RgbImage(112, 96)), InputError);
 }

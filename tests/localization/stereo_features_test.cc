@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "localization/map/pose_graph.h"
+
 namespace vtrb::localization {
 namespace {
 
@@ -40,6 +42,59 @@ TEST(MakeStereoFeatures, LiftsKeypointsToVehicleFrameLandmarksAndDropsInvalidDep
     EXPECT_NEAR(pixel->v, stereo.features.keypoints[i].y(), 1e-6);
     EXPECT_NEAR(pixel->disparity, 12.0, 1e-6);
   }
+}
+
+/// A field whose descriptor at a pixel is (u, v).
+class PixelField : public DescriptorField {
+ public:
+  cv::Mat At(const std::vector<Eigen::Vector2f>& pixels) const override {
+    cv::Mat rows(static_cast<int>(pixels.size()), 2, CV_32F);
+    for (std::size_t i = 0; i < pixels.size(); ++i) {
+      rows.at<float>(static_cast<int>(i), 0) = pixels[i].x();
+      rows.at<float>(static_cast<int>(i), 1) = pixels[i].y();
+    }
+    return rows;
+  }
+  cv::Size image_size() const override { return {512, 384}; }
+  std::vector<int> channel_groups() const override { return {2}; }
+};
+
+TEST(MakeStereoFeatures, KeepsADescriptorFieldWithLandmarksAnywhereAndAMapDropsThem) {
+  const robot::StereoRig rig({});
+  const StereoMatcher matcher(rig, {});
+  DisparityMap disparity;
+  disparity.disparity = cv::Mat(rig.height(), rig.width(), CV_32F, cv::Scalar(12.0f));
+  disparity.disparity.colRange(300, rig.width()).setTo(-1.0f);
+  Features features;
+  features.kind = "learned";
+  features.keypoints = {{100.0f, 50.0f}};
+  features.scores = {1.0f};
+  features.descriptors = (cv::Mat_<float>(1, 2) << 100, 50);
+  features.field = std::make_shared<PixelField>();
+
+  StereoFeatures stereo = MakeStereoFeatures(features, disparity, matcher, rig);
+  ASSERT_EQ(stereo.features.field, features.field);
+  ASSERT_TRUE(stereo.landmark_at);
+  // The landmark at the keypoint is its landmark; anywhere else, the stereo model's; none in the
+  // hole. The disparity map is copied: changing it afterwards changes nothing.
+  disparity.disparity.setTo(-1.0f);
+  EXPECT_LT((*stereo.landmark_at({100.0f, 50.0f}) - stereo.landmarks_vehicle[0]).norm(), 1e-9);
+  const auto elsewhere = stereo.landmark_at({250.0f, 300.0f});
+  ASSERT_TRUE(elsewhere);
+  const auto pixel = rig.ProjectVehicle(*elsewhere);
+  EXPECT_NEAR(pixel->u, 250.0, 1e-6);
+  EXPECT_NEAR(pixel->v, 300.0, 1e-6);
+  EXPECT_FALSE(stereo.landmark_at({400.0f, 300.0f}));
+
+  // Classical features have neither; a map keeps the features without them.
+  features.field.reset();
+  EXPECT_FALSE(MakeStereoFeatures(features, disparity, matcher, rig).landmark_at);
+  PoseGraph map;
+  map.AddKeyframe(PoseGraph::kTeachRun, 0, stereo, Pose3::Identity());
+  const StereoFeatures& kept = map.vertex({PoseGraph::kTeachRun, 0}).features;
+  EXPECT_FALSE(kept.features.field);
+  EXPECT_FALSE(kept.landmark_at);
+  EXPECT_EQ(kept.landmarks_vehicle.size(), 1u);
 }
 
 }  // namespace

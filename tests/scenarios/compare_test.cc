@@ -50,6 +50,7 @@ TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {
   EXPECT_LE(offset, 0.5);  // keyframes every 0.5 m
   EXPECT_LT(orb.at("median_error_m")[0][0].get<double>(), 0.03);
   EXPECT_TRUE(orb.at("joint_window").get<bool>());
+  EXPECT_TRUE(orb.at("refine_matches").get<bool>());
 }
 
 TEST(Compare, MatcherSettingsAreReadAndChecked) {
@@ -64,6 +65,9 @@ TEST(Compare, MatcherSettingsAreReadAndChecked) {
   EXPECT_TRUE(set.joint_window);
   std::ofstream(dir / "per_vertex.yaml") << head << "joint_window: false\n";
   EXPECT_FALSE(LoadComparison(dir / "per_vertex.yaml").joint_window);
+  EXPECT_TRUE(set.refine_matches);
+  std::ofstream(dir / "unrefined.yaml") << head << "refine_matches: false\n";
+  EXPECT_FALSE(LoadComparison(dir / "unrefined.yaml").refine_matches);
   std::ofstream(dir / "bad.yaml") << head << "matcher_ratio: 1.5\n";
   try {
     LoadComparison(dir / "bad.yaml");
