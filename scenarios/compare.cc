@@ -115,7 +115,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   const sim::SceneLighting lighting(lighting_config);
 
   // One drive on ground truth at a condition: keyframes every keyframe_spacing_m, each passed to
-  // `use` as it is made, then kept without its per-pixel lookups (tens of MB a frame).
+  // `use` as it is made, then kept without its per-pixel lookups (megabytes a frame).
   const std::size_t drives = c.teach.size() + c.repeat.size();
   std::size_t drive_index = 0;
   auto drive = [&](const std::string& time, const std::function<void(const Keyframe&)>& use) {

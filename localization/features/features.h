@@ -18,9 +18,10 @@ namespace vtrb::localization {
 class DescriptorField {
  public:
   virtual ~DescriptorField() = default;
-  /// One row per pixel (u, v in the image's pixels), of the type and length of the features'
-  /// descriptors.
-  virtual cv::Mat At(const std::vector<Eigen::Vector2f>& pixels) const = 0;
+  /// One row per pixel (u, v in the image's pixels), of the features' descriptor type: made of
+  /// the first `groups` channel groups (0: all, the features' descriptors), normalised over
+  /// those channels as the features' descriptors are over all of theirs.
+  virtual cv::Mat At(const std::vector<Eigen::Vector2f>& pixels, int groups) const = 0;
   /// The image's size, pixels.
   virtual cv::Size image_size() const = 0;
   /// The descriptor's channels in consecutive groups, finest first: for learned descriptors, the
@@ -35,7 +36,7 @@ struct Features {
   std::vector<float> scores;               ///< one per keypoint; larger is better
   cv::Mat descriptors;                     ///< one row per keypoint (CV_32F, or CV_8U for binary)
   /// The image's descriptors at any pixel; empty for classical features. A live frame's only: a
-  /// map drops it (it holds the image's encoder maps, tens of MB).
+  /// map drops it (it holds the image's encoder maps: 3 MB for the shipped model, 24 MB at m = 16).
   std::shared_ptr<const DescriptorField> field;
 
   std::size_t size() const { return keypoints.size(); }

@@ -29,7 +29,7 @@ class EncoderField : public DescriptorField {
   EncoderField(std::vector<torch::Tensor> encoder, int width, int height, int divisor)
       : encoder_(std::move(encoder)), width_(width), height_(height), divisor_(divisor) {}
 
-  cv::Mat At(const std::vector<Eigen::Vector2f>& pixels) const override {
+  cv::Mat At(const std::vector<Eigen::Vector2f>& pixels, int groups) const override {
     torch::InferenceMode inference;
     const int count = static_cast<int>(pixels.size());
     // Full-image pixels to the network's: full pixel d u + (d - 1) / 2 is the centre of shrunk
@@ -42,7 +42,9 @@ class EncoderField : public DescriptorField {
     }
     cv::Mat rows;
     if (count == 0) return rows;
-    const torch::Tensor descriptors = ScaledDescriptors(encoder_, points, width_, height_);
+    const int levels = groups > 0 ? std::min<int>(groups, encoder_.size()) : encoder_.size();
+    const std::vector<torch::Tensor> maps(encoder_.begin(), encoder_.begin() + levels);
+    const torch::Tensor descriptors = ScaledDescriptors(maps, points, width_, height_);
     rows.create(count, static_cast<int>(descriptors.size(1)), CV_32F);
     std::copy_n(descriptors.data_ptr<float>(), descriptors.numel(), rows.ptr<float>());
     return rows;

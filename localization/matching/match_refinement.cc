@@ -52,15 +52,13 @@ std::vector<std::optional<RefinedMatch>> RefineMatches(const StereoFeatures& liv
   }
   std::sort(by_keypoint.begin(), by_keypoint.end());
 
-  // Live keypoints a batch at a time: their candidates' descriptors, then each match's ZNCC
-  // softmax over its keypoint's candidates.
-  constexpr std::size_t kBatchKeypoints = 64;
+  // The channels compared: the first `levels` groups.
   const int all_channels = taught_descriptors.cols;
-  int channels = 0;
   const std::vector<int> groups = live.features.field->channel_groups();
-  for (std::size_t g = 0; g < groups.size(); ++g) {
-    if (config.levels <= 0 || static_cast<int>(g) < config.levels) channels += groups[g];
-  }
+  const int levels =
+      config.levels > 0 ? std::min<int>(config.levels, groups.size()) : groups.size();
+  int channels = 0;
+  for (int g = 0; g < levels; ++g) channels += groups[g];
   VTRB_CHECK(channels > 0 && channels <= all_channels);
   // Centres and scales rows of `channels` values to unit length: their dot is the ZNCC.
   auto normalise = [channels](Eigen::MatrixXf rows) {
@@ -70,7 +68,16 @@ std::vector<std::optional<RefinedMatch>> RefineMatches(const StereoFeatures& liv
     }
     return rows;
   };
+  auto inside = [&](const Eigen::Vector2f& p) {
+    return p.x() >= 0.f && p.y() >= 0.f && p.x() <= image_size.width - 1.f &&
+           p.y() <= image_size.height - 1.f;
+  };
+
+  // Live keypoints a batch at a time: their candidates' descriptors, then each match's ZNCC
+  // softmax over its keypoint's candidates.
+  constexpr std::size_t kBatchKeypoints = 64;
   using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  std::vector<double> weights(per_keypoint);
   std::size_t first = 0;
   while (first < by_keypoint.size()) {
     // The next batch of distinct keypoints and its candidate pixels.
@@ -90,11 +97,11 @@ std::vector<std::optional<RefinedMatch>> RefineMatches(const StereoFeatures& liv
         pixels.push_back(live.features.keypoints[k] + offset);
       }
     }
-    const cv::Mat sampled = live.features.field->At(pixels);
-    VTRB_CHECK(sampled.type() == CV_32F && sampled.cols == all_channels && sampled.isContinuous());
+    // Only the channels compared are sampled.
+    const cv::Mat sampled = live.features.field->At(pixels, levels);
+    VTRB_CHECK(sampled.type() == CV_32F && sampled.cols == channels && sampled.isContinuous());
     const Eigen::MatrixXf candidates =
-        normalise(Eigen::Map<const RowMatrix>(sampled.ptr<float>(), sampled.rows, all_channels)
-                      .leftCols(channels));
+        normalise(Eigen::Map<const RowMatrix>(sampled.ptr<float>(), sampled.rows, channels));
 
     for (std::size_t m = first, slot = 0; m < last; ++m) {
       while (keypoints[slot] != by_keypoint[m].first) ++slot;
@@ -105,12 +112,8 @@ std::vector<std::optional<RefinedMatch>> RefineMatches(const StereoFeatures& liv
       const Eigen::VectorXf zncc =
           candidates.middleRows(slot * per_keypoint, per_keypoint) * taught;
 
-      // Softmax over the candidates inside the image; its weighted mean pixel.
+      // Softmax over the candidates inside the image (weight 0 outside); its weighted mean.
       const Eigen::Vector2f* candidate = pixels.data() + slot * per_keypoint;
-      auto inside = [&](const Eigen::Vector2f& p) {
-        return p.x() >= 0.f && p.y() >= 0.f && p.x() <= image_size.width - 1.f &&
-               p.y() <= image_size.height - 1.f;
-      };
       float best = -std::numeric_limits<float>::infinity();
       for (int c = 0; c < per_keypoint; ++c) {
         if (inside(candidate[c])) best = std::max(best, zncc[c]);
@@ -118,10 +121,9 @@ std::vector<std::optional<RefinedMatch>> RefineMatches(const StereoFeatures& liv
       double sum = 0.0;
       Eigen::Vector2d mean = Eigen::Vector2d::Zero();
       for (int c = 0; c < per_keypoint; ++c) {
-        if (!inside(candidate[c])) continue;
-        const double w = std::exp((zncc[c] - best) / config.temperature);
-        sum += w;
-        mean += w * candidate[c].cast<double>();
+        weights[c] = inside(candidate[c]) ? std::exp((zncc[c] - best) / config.temperature) : 0.0;
+        sum += weights[c];
+        mean += weights[c] * candidate[c].cast<double>();
       }
       if (!(sum > 0.0)) continue;
       mean /= sum;
@@ -130,9 +132,7 @@ std::vector<std::optional<RefinedMatch>> RefineMatches(const StereoFeatures& liv
         // candidates apart (a ridge along an edge, a flat patch).
         double spread = 0.0;
         for (int c = 0; c < per_keypoint; ++c) {
-          if (!inside(candidate[c])) continue;
-          spread += std::exp((zncc[c] - best) / config.temperature) *
-                    (candidate[c].cast<double>() - mean).squaredNorm();
+          spread += weights[c] * (candidate[c].cast<double>() - mean).squaredNorm();
         }
         if (std::sqrt(spread / sum) > config.max_spread_px) continue;
       }

@@ -111,9 +111,10 @@ TEST(LearnedExtractor, OneKeypointPerWindowWithNormalisedDescriptors) {
   // The descriptor field samples the same descriptors at the keypoints, and others elsewhere.
   ASSERT_TRUE(features.field);
   EXPECT_EQ(features.field->image_size(), cv::Size(128, 96));
-  EXPECT_LT(cv::norm(features.field->At(features.keypoints), features.descriptors, cv::NORM_INF),
+  EXPECT_LT(cv::norm(features.field->At(features.keypoints, 0), features.descriptors, cv::NORM_INF),
             1e-5);
-  const cv::Mat shifted = features.field->At({features.keypoints[9] + Eigen::Vector2f(3.0f, 0.0f)});
+  const cv::Mat shifted =
+      features.field->At({features.keypoints[9] + Eigen::Vector2f(3.0f, 0.0f)}, 0);
   EXPECT_NEAR(cv::norm(shifted), 1.0, 1e-3);
   EXPECT_GT(cv::norm(shifted, features.descriptors.row(9), cv::NORM_INF), 1e-3);
   // Fewer features asked for: the best-scored ones.
@@ -154,8 +155,18 @@ TEST(LearnedExtractor, AHalfSizeModelPutsKeypointsInTheFullImagesPixels) {
   // The field takes the full image's pixels too.
   ASSERT_TRUE(features.field);
   EXPECT_EQ(features.field->image_size(), cv::Size(128, 96));
-  EXPECT_LT(cv::norm(features.field->At(features.keypoints), features.descriptors, cv::NORM_INF),
+  EXPECT_LT(cv::norm(features.field->At(features.keypoints, 0), features.descriptors, cv::NORM_INF),
             1e-5);
+  // The two finest levels only (4 + 8 channels at width 4): the ZNCC of those channels of the
+  // full descriptors.
+  const cv::Mat fine = features.field->At(features.keypoints, 2);
+  ASSERT_EQ(fine.cols, 12);
+  for (int i = 0; i < fine.rows; ++i) {
+    cv::Mat head = features.descriptors.row(i).colRange(0, 12).clone();
+    head -= cv::mean(head)[0];
+    head /= cv::norm(head);
+    EXPECT_NEAR(fine.row(i).dot(head), 1.0, 1e-4) << i;
+  }
   // Sides must be multiples of 32 for this model.
   EXPECT_THROW(extractor->Extract(robot::RgbImage(112, 96)), InputError);
 }

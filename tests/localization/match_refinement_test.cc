@@ -34,7 +34,7 @@ class SpotField : public DescriptorField {
             double sigma_px)
       : spots_(std::move(spots)), descriptors_(std::move(descriptors)), sigma_px_(sigma_px) {}
 
-  cv::Mat At(const std::vector<Eigen::Vector2f>& pixels) const override {
+  cv::Mat At(const std::vector<Eigen::Vector2f>& pixels, int) const override {
     cv::Mat rows(static_cast<int>(pixels.size()), kChannels, CV_32F);
     for (std::size_t i = 0; i < pixels.size(); ++i) {
       EXPECT_TRUE(pixels[i].x() >= -30 && pixels[i].x() <= 540);  // near the image only
@@ -127,8 +127,9 @@ class TwoLevelField : public DescriptorField {
   TwoLevelField(SpotField fine, Eigen::Vector2f fixed, std::vector<float> fixed_descriptor)
       : fine_(std::move(fine)), fixed_(fixed), fixed_descriptor_(std::move(fixed_descriptor)) {}
 
-  cv::Mat At(const std::vector<Eigen::Vector2f>& pixels) const override {
-    const cv::Mat fine = fine_.At(pixels);
+  cv::Mat At(const std::vector<Eigen::Vector2f>& pixels, int groups) const override {
+    const cv::Mat fine = fine_.At(pixels, 0);
+    if (groups == 1) return fine;
     cv::Mat rows(fine.rows, 2 * kChannels, CV_32F);
     fine.copyTo(rows.colRange(0, kChannels));
     for (std::size_t i = 0; i < pixels.size(); ++i) {

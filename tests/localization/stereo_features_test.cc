@@ -47,7 +47,7 @@ TEST(MakeStereoFeatures, LiftsKeypointsToVehicleFrameLandmarksAndDropsInvalidDep
 /// A field whose descriptor at a pixel is (u, v).
 class PixelField : public DescriptorField {
  public:
-  cv::Mat At(const std::vector<Eigen::Vector2f>& pixels) const override {
+  cv::Mat At(const std::vector<Eigen::Vector2f>& pixels, int) const override {
     cv::Mat rows(static_cast<int>(pixels.size()), 2, CV_32F);
     for (std::size_t i = 0; i < pixels.size(); ++i) {
       rows.at<float>(static_cast<int>(i), 0) = pixels[i].x();
