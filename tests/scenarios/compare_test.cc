@@ -53,6 +53,33 @@ TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {
   EXPECT_TRUE(orb.at("refine_matches").get<bool>());
 }
 
+TEST(Compare, RefinedLearnedMatchesMeasureThePoseAtNoon) {
+  // 8 m of the proving ground (unseen in training), the shipped learned model, noon on noon.
+  const auto dir = TestDir("learned_refined");
+  const std::string file =
+      "name: learned\nworld: proving_ground\nteach: [\"12:00\"]\nrepeat: [\"12:00\"]\n"
+      "features: [learned]\nroute: {from_m: 2, length_m: 8}\nkeyframe_spacing_m: 0.5\n";
+  std::ofstream(dir / "refined.yaml") << file;
+  std::ofstream(dir / "unrefined.yaml") << file << "refine_matches: false\n";
+  const auto refined = RunComparison(LoadComparison(dir / "refined.yaml"), dir / "on", {});
+  const auto unrefined = RunComparison(LoadComparison(dir / "unrefined.yaml"), dir / "off", {});
+  const auto& on = refined.at("features").at("learned");
+  const auto& off = unrefined.at("features").at("learned");
+  EXPECT_TRUE(on.at("refine_matches").get<bool>());
+  EXPECT_FALSE(off.at("refine_matches").get<bool>());
+  EXPECT_DOUBLE_EQ(on.at("success_rate")[0][0].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(on.at("wrong_pose_rate")[0][0].get<double>(), 0.0);
+  // Unrefined, the error is about the distance to the nearest taught vertex (same-pixel matches:
+  // "no motion from that vertex"); refined, well below it (measured: 0.035 m, 0.080 m unrefined,
+  // 0.078 m to the nearest vertex).
+  const double nearest = refined.at("median_nearest_vertex_m")[0][0].get<double>();
+  const double error_on = on.at("median_error_m")[0][0].get<double>();
+  const double error_off = off.at("median_error_m")[0][0].get<double>();
+  EXPECT_GT(nearest, 0.04);
+  EXPECT_LT(error_on, 0.05);
+  EXPECT_LT(error_on, 0.7 * error_off);
+}
+
 TEST(Compare, MatcherSettingsAreReadAndChecked) {
   const auto dir = TestDir("matcher");
   const std::string head = "name: m\nworld: campus\nteach: [\"12:00\"]\nrepeat: [\"13:00\"]\n";
