@@ -105,7 +105,7 @@ LocalizationResult Localizer::Localize(const StereoFeatures& live, const Pose3& 
       refined = RefineMatches(live, live_index, descriptors, config_.refinement);
     }
     for (std::size_t i = 0; i < matches.size(); ++i) {
-      if (refine && !refined[i]) continue;  // no stereo depth at the refined pixel
+      if (refine && !refined[i]) continue;  // no depth at the refined pixel, or ambiguous
       const Eigen::Vector3d& taught_point = taught.landmarks_vehicle[matches[i].train];
       pairs.source.push_back(refine ? refined[i]->landmark_vehicle
                                     : live.landmarks_vehicle[matches[i].query]);
