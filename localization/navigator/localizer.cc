@@ -85,34 +85,50 @@ LocalizationResult Localizer::Localize(const StereoFeatures& live, const Pose3& 
     std::vector<double> weights;
     std::vector<int> live_index;
   };
+  // The matches of every window vertex (in `order`). Learned ones are refined in one call, so
+  // that a live keypoint matched at several vertices has its candidates sampled once.
+  auto taught_features = [&](int index) -> const StereoFeatures& {
+    return map_.vertex({PoseGraph::kTeachRun, static_cast<std::uint32_t>(index)}).features;
+  };
+  std::vector<Matches> matches;
+  for (const int index : order)
+    matches.push_back(MatchVertex(live, T_map_live_prior, index, guided));
   const bool refine = config_.refinement.radius_px > 0.0 && live.features.field &&
                       live.landmark_at && live.features.descriptors.type() == CV_32F;
-  auto add_pairs = [&](int index, int frame_index, Pairs& pairs) {
-    const StereoFeatures& taught =
-        map_.vertex({PoseGraph::kTeachRun, static_cast<std::uint32_t>(index)}).features;
-    const Pose3 T_frame_vertex = T_map_vertex_[frame_index].inverse() * T_map_vertex_[index];
-    const Matches matches = MatchVertex(live, T_map_live_prior, index, guided);
+  std::vector<std::optional<RefinedMatch>> refined;  // all vertices' matches, in order
+  if (refine) {
     std::vector<int> live_index;
-    for (const Match& match : matches) live_index.push_back(match.query);
-    std::vector<std::optional<RefinedMatch>> refined;
-    if (refine) {
-      cv::Mat descriptors(static_cast<int>(matches.size()), taught.features.descriptors.cols,
-                          CV_32F);
-      for (std::size_t i = 0; i < matches.size(); ++i) {
-        taught.features.descriptors.row(matches[i].train)
-            .copyTo(descriptors.row(static_cast<int>(i)));
+    cv::Mat descriptors(0, live.features.descriptors.cols, CV_32F);
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const cv::Mat& taught = taught_features(order[k]).features.descriptors;
+      for (const Match& match : matches[k]) {
+        live_index.push_back(match.query);
+        descriptors.push_back(taught.row(match.train));
       }
+    }
+    if (!live_index.empty()) {
       refined = RefineMatches(live, live_index, descriptors, config_.refinement);
     }
-    for (std::size_t i = 0; i < matches.size(); ++i) {
-      if (refine && !refined[i]) continue;  // no depth at the refined pixel, or ambiguous
-      const Eigen::Vector3d& taught_point = taught.landmarks_vehicle[matches[i].train];
-      pairs.source.push_back(refine ? refined[i]->landmark_vehicle
-                                    : live.landmarks_vehicle[matches[i].query]);
+  }
+  std::vector<std::size_t> first_match = {0};  // index into `refined` of each vertex's first
+  for (const Matches& m : matches) first_match.push_back(first_match.back() + m.size());
+
+  auto add_pairs = [&](std::size_t k, int frame_index, Pairs& pairs) {
+    const int index = order[k];
+    const StereoFeatures& taught = taught_features(index);
+    const Pose3 T_frame_vertex = T_map_vertex_[frame_index].inverse() * T_map_vertex_[index];
+    for (std::size_t i = 0; i < matches[k].size(); ++i) {
+      const Match& match = matches[k][i];
+      const std::optional<RefinedMatch>* refinement =
+          refine ? &refined[first_match[k] + i] : nullptr;
+      if (refinement && !*refinement) continue;  // no depth at the refined pixel, or ambiguous
+      const Eigen::Vector3d& taught_point = taught.landmarks_vehicle[match.train];
+      pairs.source.push_back(refinement ? (*refinement)->landmark_vehicle
+                                        : live.landmarks_vehicle[match.query]);
       pairs.target.push_back(T_frame_vertex * taught_point);
       // Weighted by range from the vertex that saw the landmark.
       pairs.weights.push_back(RangeWeight(pairs.source.back(), taught_point));
-      pairs.live_index.push_back(matches[i].query);
+      pairs.live_index.push_back(match.query);
     }
   };
   // Live keypoints among the inlier pairs, each once.
@@ -128,7 +144,7 @@ LocalizationResult Localizer::Localize(const StereoFeatures& live, const Pose3& 
   if (config_.joint_window) {
     // One alignment of the pooled window, in the nearest vertex's frame.
     Pairs pairs;
-    for (const int index : order) add_pairs(index, nearest, pairs);
+    for (std::size_t k = 0; k < order.size(); ++k) add_pairs(k, nearest, pairs);
     const PoseEstimate estimate = ransac_.Estimate(pairs.source, pairs.target, pairs.weights);
     best.candidates = static_cast<int>(order.size());
     best.matches = static_cast<int>(pairs.source.size());
@@ -145,9 +161,10 @@ LocalizationResult Localizer::Localize(const StereoFeatures& live, const Pose3& 
   }
 
   // Each vertex on its own; keep the most inliers.
-  for (const int index : order) {
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const int index = order[k];
     Pairs pairs;
-    add_pairs(index, index, pairs);
+    add_pairs(k, index, pairs);
     ++best.candidates;
     const PoseEstimate estimate = ransac_.Estimate(pairs.source, pairs.target, pairs.weights);
     const int inliers = estimate.success ? distinct_live(pairs, estimate) : 0;
