@@ -88,6 +88,9 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Optional("matcher_mutual", c.matcher_mutual);
   root.Optional("joint_window", c.joint_window);
   root.Optional("refine_matches", c.refine_matches);
+  root.Optional("learned_input_divisor", c.learned_input_divisor);
+  root.Check(c.learned_input_divisor >= 0 && c.learned_input_divisor <= 2, "learned_input_divisor",
+             "0 (the model's), 1 or 2");
   int seed = static_cast<int>(c.seed);
   root.Optional("seed", seed);
   root.Check(seed >= 0, "seed", ">= 0");
@@ -108,7 +111,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   const localization::StereoMatcher stereo(rig, {});
   std::map<std::string, std::unique_ptr<localization::FeatureExtractor>> extractors;
   for (const std::string& f : c.features) {
-    extractors[f] = localization::MakeFeatureExtractor({.kind = f});
+    extractors[f] = localization::MakeFeatureExtractor(
+        {.kind = f, .learned_input_divisor = c.learned_input_divisor});
   }
   sim::SceneLighting::Config lighting_config;
   lighting_config.where = c.place;
@@ -283,7 +287,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                     {{"ratio", c.matcher_ratio.value_or(localization::MatcherConfigFor(f).ratio)},
                      {"mutual", c.matcher_mutual}}},
                    {"joint_window", c.joint_window},
-                   {"refine_matches", c.refine_matches}};
+                   {"refine_matches", c.refine_matches},
+                   {"learned_input_divisor", c.learned_input_divisor}};
   }
   nlohmann::json median_offsets = nlohmann::json::array();
   for (std::size_t t = 0; t < c.teach.size(); ++t) {

@@ -48,12 +48,14 @@ localization::VisualOdometry::Config VoConfig(const Scenario& scenario) {
 class FrontEnd {
  public:
   FrontEnd(const robot::StereoRig& rig, const std::string& vo_features,
-           const std::string& localization_features)
+           const std::string& localization_features, int learned_input_divisor)
       : rig_(rig),
         matcher_(rig, {}),
-        vo_extractor_(localization::MakeFeatureExtractor({.kind = vo_features})) {
+        vo_extractor_(localization::MakeFeatureExtractor(
+            {.kind = vo_features, .learned_input_divisor = learned_input_divisor})) {
     if (localization_features != vo_features) {
-      localization_extractor_ = localization::MakeFeatureExtractor({.kind = localization_features});
+      localization_extractor_ = localization::MakeFeatureExtractor(
+          {.kind = localization_features, .learned_input_divisor = learned_input_divisor});
     }
   }
 
@@ -125,7 +127,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   sim::World world(generated, {});
   sim::StereoRenderer renderer(world, {});
   const robot::StereoRig& rig = world.rig();
-  FrontEnd front_end(rig, scenario.features, scenario.localization_features);
+  FrontEnd front_end(rig, scenario.features, scenario.localization_features,
+                     scenario.learned_input_divisor);
   const auto frame_ns = static_cast<std::int64_t>(std::llround(1e9 / scenario.camera_rate_hz));
   const double dt_s = frame_ns * 1e-9;
   WriteFileAtomically(options.out / "scenario.yaml", ScenarioYaml(scenario));

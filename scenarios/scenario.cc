@@ -82,6 +82,9 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Optional("localization_features", s.localization_features);
   root.Check(localization::IsFeatureKind(s.localization_features), "localization_features",
              "sift, orb or learned");
+  root.Optional("learned_input_divisor", s.learned_input_divisor);
+  root.Check(s.learned_input_divisor >= 0 && s.learned_input_divisor <= 2, "learned_input_divisor",
+             "0 (the model's), 1 or 2");
   yaml::MapReader control = root.Child("controller");
   control.Optional("type", s.controller.type);
   control.Check(s.controller.type == "mpc" || s.controller.type == "geometric", "type",
@@ -174,6 +177,7 @@ std::string ScenarioYaml(const Scenario& s) {
   out << "route: {from_m: " << MjcfNumber(s.route_from_m)
       << ", length_m: " << MjcfNumber(s.route_length_m) << "}\nfeatures: " << s.features
       << "\nlocalization_features: " << s.localization_features
+      << "\nlearned_input_divisor: " << s.learned_input_divisor
       << "\ncontroller: {type: " << s.controller.type
       << ", max_speed_mps: " << MjcfNumber(s.controller.mpc.speed.max_speed_mps)
       << ", lateral_gain: " << MjcfNumber(s.controller.geometric.lateral_gain)

@@ -33,6 +33,9 @@ struct Scenario {
   double route_length_m = 0.0;                ///< and length (0: to the route's end)
   std::string features = "orb";               ///< for VO: sift or orb
   std::string localization_features = "orb";  ///< for the map and localization: sift or orb
+  /// The learned network's input is the image divided by this: 1 or 2, 0 the model's own
+  /// (LearnedExtractorConfig::input_divisor).
+  int learned_input_divisor = 0;
   controller::TrackerConfig controller;
   double teach_speed_mps = 0.8;
   double corridor_m = 1.5;          ///< a repeat leaving this lateral error is not autonomous

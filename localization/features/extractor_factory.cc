@@ -159,8 +159,9 @@ std::unique_ptr<FeatureExtractor> MakeFeatureExtractor(const FeatureExtractorCon
   }
   if (config.kind == "learned") {
     Require(!config.colour_constant, "colour_constant", "false for learned features");
-    return MakeLearnedExtractor(
-        {.model = config.learned_model, .max_features = config.max_features});
+    return MakeLearnedExtractor({.model = config.learned_model,
+                                 .max_features = config.max_features,
+                                 .input_divisor = config.learned_input_divisor});
   }
   throw InputError("features: field 'kind' must be sift, orb or learned, not '" + config.kind +
                    "'");

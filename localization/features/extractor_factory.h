@@ -24,6 +24,9 @@ struct FeatureExtractorConfig {
 
   /// The learned extractor's model file (empty: the shipped model).
   std::filesystem::path learned_model;
+  /// The learned network's input is the image divided by this, 1 or 2 (0: the model's own;
+  /// LearnedExtractorConfig::input_divisor).
+  int learned_input_divisor = 0;
 
   /// SIFT settings (OpenCV's names and defaults).
   struct Sift {

@@ -76,6 +76,10 @@ class LearnedExtractor : public FeatureExtractor {
       : config_(config),
         network_(learned::LoadModel(config.model.empty() ? DefaultLearnedModel() : config.model)) {
     if (config.max_features < 1) throw InputError("features: field 'max_features' must be >= 1");
+    if (config.input_divisor < 0 || config.input_divisor > 2) {
+      throw InputError("features: field 'learned_input_divisor' must be 0 (the model's), 1 or 2");
+    }
+    divisor_ = config.input_divisor > 0 ? config.input_divisor : network_->input_divisor();
     // LibTorch's CPU threads (process-wide): as configured, else one per core.
     const int threads = config.threads > 0
                             ? config.threads
@@ -89,7 +93,7 @@ class LearnedExtractor : public FeatureExtractor {
       throw InputError("learned features: an empty image, or pixels that do not fill " +
                        std::to_string(image.width) + "x" + std::to_string(image.height) + "x3");
     }
-    const int divisor = network_->input_divisor();
+    const int divisor = divisor_;
     if ((image.width / divisor) % learned::kWindow != 0 ||
         (image.height / divisor) % learned::kWindow != 0 || image.width % divisor != 0 ||
         image.height % divisor != 0) {
@@ -154,6 +158,7 @@ class LearnedExtractor : public FeatureExtractor {
  private:
   LearnedExtractorConfig config_;
   mutable learned::UNet network_;  // forward() is not const in LibTorch
+  int divisor_;                    // the image is shrunk by this for the network
 };
 
 }  // namespace

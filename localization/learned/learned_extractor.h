@@ -14,6 +14,10 @@ struct LearnedExtractorConfig {
   std::filesystem::path model;
   int max_features = 1000;  ///< the best-scored keypoints kept, >= 1
   int threads = 0;          ///< LibTorch CPU threads, process-wide (0: one per core)
+  /// The network sees the image shrunk by this factor, 1 or 2 (0: the model's own divisor). A
+  /// model trained at half size run with 1 sees the full image: four times the keypoints, one per
+  /// 16x16 window, and a descriptor field at full resolution.
+  int input_divisor = 0;
 };
 
 /// The shipped model: $VTRB_LEARNED_MODEL when set, else the one in the source tree.
@@ -27,7 +31,8 @@ std::filesystem::path DefaultLearnedModel();
 /// sqrt(2 - 2 ZNCC). The features carry the image's encoder maps as their descriptor field
 /// (Features::field), for the localizer's match refinement; nothing is sampled from them unless
 /// asked. Throws vtrb::InputError naming the model file when it cannot be loaded, and
-/// when an image's sides are not multiples of 16 x the input divisor.
+/// when the input divisor is not 0, 1 or 2 or an image's sides are not multiples of 16 x the input
+/// divisor.
 std::unique_ptr<FeatureExtractor> MakeLearnedExtractor(const LearnedExtractorConfig& config);
 
 }  // namespace vtrb::localization

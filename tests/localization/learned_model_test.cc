@@ -171,5 +171,45 @@ TEST(LearnedExtractor, AHalfSizeModelPutsKeypointsInTheFullImagesPixels) {
   EXPECT_THROW(extractor->Extract(robot::RgbImage(112, 96)), InputError);
 }
 
+TEST(LearnedExtractor, AHalfSizeModelRunOnTheFullImageGivesOneKeypointPer16x16Window) {
+  const fs::path path = fs::temp_directory_path() / "vtrb_model_half_on_full.pt";
+  torch::manual_seed(4);
+  UNet network(4, 2);
+  network->eval();
+  SaveModel(network, path);
+  const auto extractor =
+      MakeFeatureExtractor({.kind = "learned", .learned_model = path, .learned_input_divisor = 1});
+  robot::RgbImage image(128, 96);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = (i * 53) % 241;
+  const Features features = extractor->Extract(image);
+  ASSERT_EQ(features.size(), 8u * 6u);
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const float window_u = static_cast<float>(i % 8) * 16,
+                window_v = static_cast<float>(i / 8) * 16;
+    EXPECT_GE(features.keypoints[i].x(), window_u) << i;
+    EXPECT_LE(features.keypoints[i].x(), window_u + 15.0f) << i;
+    EXPECT_GE(features.keypoints[i].y(), window_v) << i;
+    EXPECT_LE(features.keypoints[i].y(), window_v + 15.0f) << i;
+  }
+  // The network's own output on the full image, unshrunk: the same descriptors.
+  torch::NoGradGuard no_grad;
+  const NetworkOutput out = network->forward(ImageTensor(image.pixels.data(), 128, 96));
+  const torch::Tensor keypoints = WindowKeypoints(out.keypoint_logits);
+  EXPECT_NEAR(keypoints[0][9][0].item<float>(), features.keypoints[9].x(), 1e-4);
+  EXPECT_NEAR(keypoints[0][9][1].item<float>(), features.keypoints[9].y(), 1e-4);
+  ASSERT_TRUE(features.field);
+  EXPECT_EQ(features.field->image_size(), cv::Size(128, 96));
+  EXPECT_LT(cv::norm(features.field->At(features.keypoints, 0), features.descriptors, cv::NORM_INF),
+            1e-5);
+  // Sides that are multiples of 16 now do; a divisor other than 0, 1 or 2 is refused.
+  EXPECT_EQ(extractor->Extract(robot::RgbImage(112, 96)).size(), 7u * 6u);
+  try {
+    MakeFeatureExtractor({.kind = "learned", .learned_model = path, .learned_input_divisor = 3});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("learned_input_divisor"), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace vtrb::localization::learned

@@ -95,6 +95,11 @@ TEST(Compare, MatcherSettingsAreReadAndChecked) {
   EXPECT_TRUE(set.refine_matches);
   std::ofstream(dir / "unrefined.yaml") << head << "refine_matches: false\n";
   EXPECT_FALSE(LoadComparison(dir / "unrefined.yaml").refine_matches);
+  EXPECT_EQ(set.learned_input_divisor, 0);
+  std::ofstream(dir / "full_size.yaml") << head << "learned_input_divisor: 1\n";
+  EXPECT_EQ(LoadComparison(dir / "full_size.yaml").learned_input_divisor, 1);
+  std::ofstream(dir / "bad_divisor.yaml") << head << "learned_input_divisor: 3\n";
+  EXPECT_THROW(LoadComparison(dir / "bad_divisor.yaml"), InputError);
   std::ofstream(dir / "bad.yaml") << head << "matcher_ratio: 1.5\n";
   try {
     LoadComparison(dir / "bad.yaml");

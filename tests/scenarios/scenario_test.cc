@@ -68,6 +68,7 @@ TEST(Scenario, RepeatRangeExpandsToTimes) {
 TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   const Scenario a = LoadScenario(Write("a.yaml", std::string(kMinimal) +
                                                       "features: orb\nlocalization_features: sift\n"
+                                                      "learned_input_divisor: 1\n"
                                                       "corridor_m: 1.2\n"
                                                       "controller: {type: geometric, "
                                                       "lateral_gain: 2, horizon_steps: 12}\n"
@@ -77,6 +78,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.features, "orb");
   EXPECT_EQ(b.localization_features, "sift");
+  EXPECT_EQ(b.learned_input_divisor, 1);
   EXPECT_DOUBLE_EQ(b.corridor_m, 1.2);
   EXPECT_EQ(b.controller.type, "geometric");
   EXPECT_DOUBLE_EQ(b.controller.geometric.lateral_gain, 2.0);
@@ -92,6 +94,9 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   std::string message = ErrorOf(std::string(kMinimal) + "speed: fast\n");
   EXPECT_NE(message.find("bad_scenario.yaml:5:1"), std::string::npos) << message;
   EXPECT_NE(message.find("'speed'"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "learned_input_divisor: 4\n");
+  EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
+  EXPECT_NE(message.find("learned_input_divisor"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "corridor_m: wide\n");
   EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
   EXPECT_NE(message.find("corridor_m"), std::string::npos) << message;
