@@ -155,6 +155,9 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   check.Optional("max_correction_deg", s.prior_check.max_correction_deg);
   check.Check(s.prior_check.max_correction_deg > 0 && s.prior_check.max_correction_deg <= 180,
               "max_correction_deg", "in (0, 180] deg");
+  check.Optional("correction_per_vo_deg", s.prior_check.correction_per_vo_deg);
+  check.Check(s.prior_check.correction_per_vo_deg >= 0 && s.prior_check.correction_per_vo_deg <= 10,
+              "correction_per_vo_deg", "in [0, 10] deg per m");
   check.Optional("reacquire_tolerance_m", s.prior_check.reacquire_tolerance_m);
   check.Check(s.prior_check.reacquire_tolerance_m >= 0 && s.prior_check.reacquire_tolerance_m <= 1,
               "reacquire_tolerance_m", "in [0, 1] m");
@@ -202,6 +205,7 @@ std::string ScenarioYaml(const Scenario& s) {
       << "}\nprior_check: {max_correction_m: " << MjcfNumber(s.prior_check.max_correction_m)
       << ", correction_per_vo_m: " << MjcfNumber(s.prior_check.correction_per_vo_m)
       << ", max_correction_deg: " << MjcfNumber(s.prior_check.max_correction_deg)
+      << ", correction_per_vo_deg: " << MjcfNumber(s.prior_check.correction_per_vo_deg)
       << ", reacquire_tolerance_m: " << MjcfNumber(s.prior_check.reacquire_tolerance_m) << "}\n";
   return out.str();
 }

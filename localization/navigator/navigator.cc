@@ -34,10 +34,12 @@ Navigator::Navigator(const PoseGraph& map, const robot::StereoRig& rig, const Co
   const PriorCheckConfig& check = config.prior_check;
   if (!std::isfinite(check.max_correction_m) || !(check.correction_per_vo_m >= 0.0) ||
       !std::isfinite(check.correction_per_vo_m) || !std::isfinite(check.max_correction_deg) ||
+      !(check.correction_per_vo_deg >= 0.0) || !std::isfinite(check.correction_per_vo_deg) ||
       !(check.reacquire_tolerance_m >= 0.0) || !std::isfinite(check.reacquire_tolerance_m)) {
     throw InputError(
         "navigator: fields 'max_correction_m', 'correction_per_vo_m' (>= 0), "
-        "'max_correction_deg' and 'reacquire_tolerance_m' (>= 0) must be finite");
+        "'max_correction_deg', 'correction_per_vo_deg' (>= 0) and 'reacquire_tolerance_m' (>= 0) "
+        "must be finite");
   }
 }
 
@@ -51,11 +53,12 @@ bool Navigator::AgreesWithPrior(const Pose3& T_map_estimate) const {
   const PriorCheckConfig& check = config_.prior_check;
   if (check.max_correction_m < 0.0 || check.max_correction_deg < 0.0) return true;
   const Pose3 correction = T_map_keyframe_.inverse() * T_map_estimate;
-  const double bound_m =
-      check.max_correction_m + check.correction_per_vo_m * state_.vo_distance_since_localization_m;
+  const double on_vo_m = state_.vo_distance_since_localization_m;
+  const double bound_m = check.max_correction_m + check.correction_per_vo_m * on_vo_m;
+  const double bound_deg = check.max_correction_deg + check.correction_per_vo_deg * on_vo_m;
   const double angle = Eigen::AngleAxisd(correction.linear()).angle();
   return correction.translation().norm() <= bound_m &&
-         angle <= check.max_correction_deg * std::numbers::pi / 180.0;
+         angle <= bound_deg * std::numbers::pi / 180.0;
 }
 
 void Navigator::Start(const Pose3& T_map_vehicle) {

@@ -3,17 +3,20 @@
 namespace vtrb::localization {
 
 /// The navigator's check of localizations against the VO-propagated prior. Once localized, a
-/// localization that moves the prior by more than max_correction_m + correction_per_vo_m x
-/// (distance driven on VO since the last success), or turns it by more than max_correction_deg,
-/// is refused as a wrong match (a failure): a matcher fooled by places that look alike must not
-/// move the estimate. Two refused localizations in a row that agree with each other (their
-/// relative pose within reacquire_tolerance_m and 2 deg of VO's motion between them) are taken:
-/// the prior, not the localization, was wrong (VO misled by flare, say). Negative
-/// max_correction_m: no check.
+/// localization that moves the prior by more than max_correction_m + correction_per_vo_m x d, or
+/// turns it by more than max_correction_deg + correction_per_vo_deg x d, where d is the distance
+/// driven on VO since the last success, is refused as a wrong match (a failure): a matcher fooled
+/// by places that look alike must not move the estimate. Two refused localizations in a row that
+/// agree with each other (their relative pose within reacquire_tolerance_m and 2 deg of VO's motion
+/// between them) are taken: the prior, not the localization, was wrong (VO misled by flare, say).
+/// Negative max_correction_m: no check.
 struct PriorCheckConfig {
   double max_correction_m = 0.3;
   double correction_per_vo_m = 0.05;
   double max_correction_deg = 5.0;
+  /// Degrees of turn allowed more per metre on VO (VO's heading drifts too: in fog, by degrees
+  /// over tens of metres); 0: a fixed bound.
+  double correction_per_vo_deg = 0.0;
   double reacquire_tolerance_m = 0.1;
 };
 

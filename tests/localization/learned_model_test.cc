@@ -32,6 +32,34 @@ UNet TrainedLookingNetwork(int width) {
   return network;
 }
 
+/// A width-4 network that sees images at half size (input divisor 2), seeded.
+UNet HalfSizeNetwork() {
+  torch::manual_seed(4);
+  UNet network(4, 2);
+  network->eval();
+  return network;
+}
+
+/// A 128x96 image of a fixed pattern.
+robot::RgbImage PatternImage() {
+  robot::RgbImage image(128, 96);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = (i * 53) % 241;
+  return image;
+}
+
+/// Keypoint i lies in the i-th `window` x `window` window of the image (row-major, `columns` a
+/// row), in the full image's pixel centres.
+void ExpectEachKeypointInItsWindow(const Features& features, int window, int columns) {
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const float u = static_cast<float>(static_cast<int>(i) % columns * window);
+    const float v = static_cast<float>(static_cast<int>(i) / columns * window);
+    EXPECT_GE(features.keypoints[i].x(), u) << i;
+    EXPECT_LE(features.keypoints[i].x(), u + window - 1.0f) << i;
+    EXPECT_GE(features.keypoints[i].y(), v) << i;
+    EXPECT_LE(features.keypoints[i].y(), v + window - 1.0f) << i;
+  }
+}
+
 TEST(ModelFile, SaveThenLoadGivesTheSameOutputs) {
   const fs::path path = fs::temp_directory_path() / "vtrb_model_roundtrip.pt";
   UNet network = TrainedLookingNetwork(4);
@@ -134,24 +162,13 @@ TEST(LearnedExtractor, OneKeypointPerWindowWithNormalisedDescriptors) {
 
 TEST(LearnedExtractor, AHalfSizeModelPutsKeypointsInTheFullImagesPixels) {
   const fs::path path = fs::temp_directory_path() / "vtrb_model_half.pt";
-  torch::manual_seed(4);
-  UNet network(4, 2);
-  network->eval();
+  UNet network = HalfSizeNetwork();
   SaveModel(network, path);
   EXPECT_EQ(LoadModel(path)->input_divisor(), 2);
   const auto extractor = MakeFeatureExtractor({.kind = "learned", .learned_model = path});
-  robot::RgbImage image(128, 96);
-  for (std::size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = (i * 53) % 241;
-  const Features features = extractor->Extract(image);
+  const Features features = extractor->Extract(PatternImage());
   ASSERT_EQ(features.size(), 4u * 3u);  // one per 32x32 window of the full image
-  for (std::size_t i = 0; i < features.size(); ++i) {
-    const float window_u = static_cast<float>(i % 4) * 32,
-                window_v = static_cast<float>(i / 4) * 32;
-    EXPECT_GE(features.keypoints[i].x(), window_u) << i;
-    EXPECT_LE(features.keypoints[i].x(), window_u + 31.0f) << i;
-    EXPECT_GE(features.keypoints[i].y(), window_v) << i;
-    EXPECT_LE(features.keypoints[i].y(), window_v + 31.0f) << i;
-  }
+  ExpectEachKeypointInItsWindow(features, 32, 4);
   // The field takes the full image's pixels too.
   ASSERT_TRUE(features.field);
   EXPECT_EQ(features.field->image_size(), cv::Size(128, 96));
@@ -173,24 +190,14 @@ TEST(LearnedExtractor, AHalfSizeModelPutsKeypointsInTheFullImagesPixels) {
 
 TEST(LearnedExtractor, AHalfSizeModelRunOnTheFullImageGivesOneKeypointPer16x16Window) {
   const fs::path path = fs::temp_directory_path() / "vtrb_model_half_on_full.pt";
-  torch::manual_seed(4);
-  UNet network(4, 2);
-  network->eval();
+  UNet network = HalfSizeNetwork();
   SaveModel(network, path);
   const auto extractor =
       MakeFeatureExtractor({.kind = "learned", .learned_model = path, .learned_input_divisor = 1});
-  robot::RgbImage image(128, 96);
-  for (std::size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = (i * 53) % 241;
+  const robot::RgbImage image = PatternImage();
   const Features features = extractor->Extract(image);
   ASSERT_EQ(features.size(), 8u * 6u);
-  for (std::size_t i = 0; i < features.size(); ++i) {
-    const float window_u = static_cast<float>(i % 8) * 16,
-                window_v = static_cast<float>(i / 8) * 16;
-    EXPECT_GE(features.keypoints[i].x(), window_u) << i;
-    EXPECT_LE(features.keypoints[i].x(), window_u + 15.0f) << i;
-    EXPECT_GE(features.keypoints[i].y(), window_v) << i;
-    EXPECT_LE(features.keypoints[i].y(), window_v + 15.0f) << i;
-  }
+  ExpectEachKeypointInItsWindow(features, 16, 8);
   // The network's own output on the full image, unshrunk: the same descriptors.
   torch::NoGradGuard no_grad;
   const NetworkOutput out = network->forward(ImageTensor(image.pixels.data(), 128, 96));

@@ -208,6 +208,49 @@ TEST(Navigator, RefusesALocalizationFarFromTheVoPrior) {
   EXPECT_NEAR(update.state.distance_along_m, 1.7, 1e-6);
 }
 
+TEST(Navigator, AllowsMoreTurnTheLongerItDroveOnVo) {
+  // Taught: ten vertices 0.3 m apart along +x, each seeing its own scene.
+  PoseGraph map;
+  for (int i = 0; i < 10; ++i) {
+    map.AddKeyframe(PoseGraph::kTeachRun, i, SceneFeatures(200, 10 + i, PlanarPose(0.3 * i, 0, 0)),
+                    i == 0 ? Pose3::Identity() : PlanarPose(0.3, 0, 0));
+  }
+  // Localized at vertex 1, then six keyframes of an unknown scene (1.8 m on VO, which says
+  // straight on), then at 2.1 m on VO vertex 8's scene, seen turned by 7 deg: VO's heading had
+  // drifted.
+  auto drive = [&](const PriorCheckConfig& check) {
+    Navigator navigator(map, robot::StereoRig({}), {.prior_check = check});
+    navigator.Start(PlanarPose(0.3, 0, 0));
+    auto keyframe = [&](int index, int scene, const Pose3& T_scene_live) {
+      VoUpdate vo;
+      vo.T_previous_live = PlanarPose(0.3, 0, 0);
+      vo.keyframe = KeyframeEvent{.index = index,
+                                  .T_previous_keyframe = PlanarPose(0.3, 0, 0),
+                                  .features = SceneFeatures(200, scene, T_scene_live)};
+      return navigator.Update(vo);
+    };
+    EXPECT_TRUE(keyframe(1, 11, PlanarPose(0.3, 0, 0)).state.localized);
+    for (int k = 2; k <= 7; ++k)
+      EXPECT_FALSE(keyframe(k, 90 + k, Pose3::Identity()).state.localized);
+    EXPECT_NEAR(navigator.state().vo_distance_since_localization_m, 1.8, 1e-9);
+    return keyframe(8, 18, PlanarPose(2.4, 0.0, 7.0 * std::numbers::pi / 180.0));
+  };
+  // 5 deg + 0 deg/m: refused. 5 deg + 1.5 deg/m x 2.1 m = 8.15 deg: taken, the heading corrected.
+  NavigatorUpdate update = drive({});
+  ASSERT_TRUE(update.localization && update.localization->success);
+  EXPECT_TRUE(update.refused);
+  update = drive({.correction_per_vo_deg = 1.5});
+  ASSERT_TRUE(update.localization && update.localization->success);
+  EXPECT_FALSE(update.refused);
+  EXPECT_TRUE(update.state.localized);
+  EXPECT_NEAR(update.state.heading_error_rad, 7.0 * std::numbers::pi / 180.0, 1e-3);
+  // 0.5 deg/m allows 6.05 deg: refused.
+  EXPECT_TRUE(drive({.correction_per_vo_deg = 0.5}).refused);
+  // A negative rate is refused when the navigator is made.
+  EXPECT_THROW(Navigator(map, robot::StereoRig({}), {.prior_check = {.correction_per_vo_deg = -1}}),
+               InputError);
+}
+
 /// Signed lateral distance (left positive) of `position` from the polyline `path` (x, y).
 double LateralOf(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& position) {
   double best = std::numeric_limits<double>::infinity();

@@ -66,14 +66,15 @@ TEST(Scenario, RepeatRangeExpandsToTimes) {
 }
 
 TEST(Scenario, EffectiveConfigReadsBackTheSame) {
-  const Scenario a = LoadScenario(Write("a.yaml", std::string(kMinimal) +
-                                                      "features: orb\nlocalization_features: sift\n"
-                                                      "learned_input_divisor: 1\n"
-                                                      "corridor_m: 1.2\n"
-                                                      "controller: {type: geometric, "
-                                                      "lateral_gain: 2, horizon_steps: 12}\n"
-                                                      "lighting: {fog_density_per_m: 0.02}\n"
-                                                      "prior_check: {max_correction_m: -1}\n"));
+  const Scenario a = LoadScenario(
+      Write("a.yaml", std::string(kMinimal) +
+                          "features: orb\nlocalization_features: sift\n"
+                          "learned_input_divisor: 1\n"
+                          "corridor_m: 1.2\n"
+                          "controller: {type: geometric, "
+                          "lateral_gain: 2, horizon_steps: 12}\n"
+                          "lighting: {fog_density_per_m: 0.02}\n"
+                          "prior_check: {max_correction_m: -1, correction_per_vo_deg: 0.5}\n"));
   const Scenario b = LoadScenario(Write("b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.features, "orb");
@@ -87,6 +88,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_DOUBLE_EQ(*b.fog_density_per_m, 0.02);
   EXPECT_DOUBLE_EQ(b.prior_check.max_correction_m, -1.0);
   EXPECT_DOUBLE_EQ(b.prior_check.max_correction_deg, 5.0);
+  EXPECT_DOUBLE_EQ(b.prior_check.correction_per_vo_deg, 0.5);
 }
 
 TEST(Scenario, ErrorsNameFileLineColumnAndField) {
