@@ -3,7 +3,7 @@
 // 256x192; network, keypoints, scores and descriptors at the keypoints, as the extractor runs them.
 // Weights are random (the time does not depend on them). LibTorch uses 2 threads. Then the
 // localizer's refinement of one keyframe's pooled matches (match_refinement.h) with the shipped
-// model: 7 window vertices x 192 keypoints.
+// model: 7 window vertices x 192 keypoints at its half size, x 768 on the full image.
 
 #include <benchmark/benchmark.h>
 
@@ -51,7 +51,8 @@ BENCHMARK(Extract)
     ->UseRealTime();
 
 void RefineWindowMatches(benchmark::State& state) {
-  const auto extractor = MakeLearnedExtractor({.threads = 2});
+  const auto extractor =
+      MakeLearnedExtractor({.threads = 2, .input_divisor = static_cast<int>(state.range(1))});
   robot::RgbImage image(512, 384);
   std::mt19937 rng(1);
   for (unsigned char& v : image.pixels) v = static_cast<unsigned char>(rng() % 256);
@@ -76,9 +77,10 @@ void RefineWindowMatches(benchmark::State& state) {
   state.counters["matches"] = static_cast<double>(live_index.size());
 }
 BENCHMARK(RefineWindowMatches)
-    ->ArgNames({"levels"})
-    ->Arg(3)
-    ->Arg(0)
+    ->ArgNames({"levels", "divisor"})
+    ->Args({3, 0})
+    ->Args({0, 0})
+    ->Args({3, 1})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)
     ->UseRealTime();
