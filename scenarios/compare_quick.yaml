@@ -1,5 +1,5 @@
 # compare_quick: the campus comparison on the first 40 m of the loop (road), keyframes every 0.5 m:
-# a few minutes here.
+# about ten minutes here.
 name: compare_quick
 world: campus
 place: {latitude_deg: 43.7822, longitude_deg: -79.4661, utc_offset_h: -4}
