@@ -137,22 +137,32 @@ TEST(Navigator, CountsFailuresAndTheDistanceDrivenOnVoUntilItLocalizesAgain) {
   EXPECT_NEAR(update.state.distance_along_m, 0.6, 1e-6);
 }
 
-TEST(Navigator, RefusesALocalizationFarFromTheVoPrior) {
-  // Taught: ten vertices 0.3 m apart along +x, each seeing its own scene.
+/// Taught: ten vertices 0.3 m apart along +x, vertex i seeing its own scene (seed 10 + i).
+PoseGraph TenVertexMap() {
   PoseGraph map;
   for (int i = 0; i < 10; ++i) {
     map.AddKeyframe(PoseGraph::kTeachRun, i, SceneFeatures(200, 10 + i, PlanarPose(0.3 * i, 0, 0)),
                     i == 0 ? Pose3::Identity() : PlanarPose(0.3, 0, 0));
   }
+  return map;
+}
+
+/// A live keyframe that VO puts 0.3 m on, seeing scene `seed` from `T_scene_live`.
+NavigatorUpdate KeyframeOn(Navigator& navigator, int index, int seed, const Pose3& T_scene_live) {
+  VoUpdate vo;
+  vo.T_previous_live = PlanarPose(0.3, 0, 0);
+  vo.keyframe = KeyframeEvent{.index = index,
+                              .T_previous_keyframe = PlanarPose(0.3, 0, 0),
+                              .features = SceneFeatures(200, seed, T_scene_live)};
+  return navigator.Update(vo);
+}
+
+TEST(Navigator, RefusesALocalizationFarFromTheVoPrior) {
+  const PoseGraph map = TenVertexMap();
   Navigator navigator(map, robot::StereoRig({}), {});
   navigator.Start(PlanarPose(0.3, 0, 0));
-  auto keyframe = [&](int index, int scene, const Pose3& T_scene_live) {
-    VoUpdate vo;
-    vo.T_previous_live = PlanarPose(0.3, 0, 0);
-    vo.keyframe = KeyframeEvent{.index = index,
-                                .T_previous_keyframe = PlanarPose(0.3, 0, 0),
-                                .features = SceneFeatures(200, 10 + scene, T_scene_live)};
-    return navigator.Update(vo);
+  auto keyframe = [&](int index, int vertex, const Pose3& T_scene_live) {
+    return KeyframeOn(navigator, index, 10 + vertex, T_scene_live);
   };
 
   // First at vertex 2, as VO says: localized.
@@ -196,44 +206,26 @@ TEST(Navigator, RefusesALocalizationFarFromTheVoPrior) {
   // With the check off, the far match moves the estimate.
   Navigator unchecked(map, robot::StereoRig({}), {.prior_check = {.max_correction_m = -1.0}});
   unchecked.Start(PlanarPose(0.3, 0, 0));
-  VoUpdate vo;
-  vo.T_previous_live = PlanarPose(0.3, 0, 0);
-  vo.keyframe = KeyframeEvent{.index = 1,
-                              .T_previous_keyframe = PlanarPose(0.3, 0, 0),
-                              .features = SceneFeatures(200, 12, PlanarPose(0.6, 0.0, 0.0))};
-  ASSERT_TRUE(unchecked.Update(vo).state.localized);
-  vo.keyframe->features = SceneFeatures(200, 15, PlanarPose(1.7, 0.0, 0.0));
-  update = unchecked.Update(vo);
+  ASSERT_TRUE(KeyframeOn(unchecked, 1, 12, PlanarPose(0.6, 0.0, 0.0)).state.localized);
+  update = KeyframeOn(unchecked, 1, 15, PlanarPose(1.7, 0.0, 0.0));
   EXPECT_FALSE(update.refused);
   EXPECT_NEAR(update.state.distance_along_m, 1.7, 1e-6);
 }
 
 TEST(Navigator, AllowsMoreTurnTheLongerItDroveOnVo) {
-  // Taught: ten vertices 0.3 m apart along +x, each seeing its own scene.
-  PoseGraph map;
-  for (int i = 0; i < 10; ++i) {
-    map.AddKeyframe(PoseGraph::kTeachRun, i, SceneFeatures(200, 10 + i, PlanarPose(0.3 * i, 0, 0)),
-                    i == 0 ? Pose3::Identity() : PlanarPose(0.3, 0, 0));
-  }
+  const PoseGraph map = TenVertexMap();
   // Localized at vertex 1, then six keyframes of an unknown scene (1.8 m on VO, which says
   // straight on), then at 2.1 m on VO vertex 8's scene, seen turned by 7 deg: VO's heading had
   // drifted.
   auto drive = [&](const PriorCheckConfig& check) {
     Navigator navigator(map, robot::StereoRig({}), {.prior_check = check});
     navigator.Start(PlanarPose(0.3, 0, 0));
-    auto keyframe = [&](int index, int scene, const Pose3& T_scene_live) {
-      VoUpdate vo;
-      vo.T_previous_live = PlanarPose(0.3, 0, 0);
-      vo.keyframe = KeyframeEvent{.index = index,
-                                  .T_previous_keyframe = PlanarPose(0.3, 0, 0),
-                                  .features = SceneFeatures(200, scene, T_scene_live)};
-      return navigator.Update(vo);
-    };
-    EXPECT_TRUE(keyframe(1, 11, PlanarPose(0.3, 0, 0)).state.localized);
-    for (int k = 2; k <= 7; ++k)
-      EXPECT_FALSE(keyframe(k, 90 + k, Pose3::Identity()).state.localized);
+    EXPECT_TRUE(KeyframeOn(navigator, 1, 11, PlanarPose(0.3, 0, 0)).state.localized);
+    for (int k = 2; k <= 7; ++k) {
+      EXPECT_FALSE(KeyframeOn(navigator, k, 90 + k, Pose3::Identity()).state.localized);
+    }
     EXPECT_NEAR(navigator.state().vo_distance_since_localization_m, 1.8, 1e-9);
-    return keyframe(8, 18, PlanarPose(2.4, 0.0, 7.0 * std::numbers::pi / 180.0));
+    return KeyframeOn(navigator, 8, 18, PlanarPose(2.4, 0.0, 7.0 * std::numbers::pi / 180.0));
   };
   // 5 deg + 0 deg/m: refused. 5 deg + 1.5 deg/m x 2.1 m = 8.15 deg: taken, the heading corrected.
   NavigatorUpdate update = drive({});
