@@ -89,7 +89,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Optional("joint_window", c.joint_window);
   root.Optional("refine_matches", c.refine_matches);
   root.Optional("learned_input_divisor", c.learned_input_divisor);
-  root.Check(c.learned_input_divisor >= 0 && c.learned_input_divisor <= 2, "learned_input_divisor",
+  root.Check(localization::IsLearnedInputDivisor(c.learned_input_divisor), "learned_input_divisor",
              "0 (the model's), 1 or 2");
   int seed = static_cast<int>(c.seed);
   root.Optional("seed", seed);

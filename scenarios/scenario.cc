@@ -83,7 +83,7 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Check(localization::IsFeatureKind(s.localization_features), "localization_features",
              "sift, orb or learned");
   root.Optional("learned_input_divisor", s.learned_input_divisor);
-  root.Check(s.learned_input_divisor >= 0 && s.learned_input_divisor <= 2, "learned_input_divisor",
+  root.Check(localization::IsLearnedInputDivisor(s.learned_input_divisor), "learned_input_divisor",
              "0 (the model's), 1 or 2");
   yaml::MapReader control = root.Child("controller");
   control.Optional("type", s.controller.type);

@@ -51,6 +51,10 @@ inline bool IsFeatureKind(const std::string& kind) {
   return kind == "sift" || kind == "orb" || kind == "learned";
 }
 
+/// Whether `divisor` is a learned input divisor: 0 (the model's own), 1 or 2 (the one range configs
+/// check).
+inline bool IsLearnedInputDivisor(int divisor) { return divisor >= 0 && divisor <= 2; }
+
 /// Makes the extractor that `config.kind` names. Throws vtrb::InputError naming the field when a
 /// value is out of range or the kind is unknown, and when the learned model cannot be loaded.
 std::unique_ptr<FeatureExtractor> MakeFeatureExtractor(const FeatureExtractorConfig& config);
