@@ -50,7 +50,10 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
   }
   if (request.frames < 3) throw InputError("bench: frames must be >= 3");
   const std::unique_ptr<localization::FeatureExtractor> extractor =
-      localization::MakeFeatureExtractor({.kind = request.features});
+      localization::MakeFeatureExtractor(
+          {.kind = request.features,
+           .learned_input_divisor = request.learned_input_divisor,
+           .learned_keypoint_window = request.learned_keypoint_window});
 
   // A world with the camera at the requested size (focal length scaled with the width).
   sim::World::Config config;

@@ -10,7 +10,11 @@ namespace vtrb::scenarios {
 /// What `vtrbench bench` measures.
 struct BenchRequest {
   std::string scene = "proving_ground";
-  std::string features = "sift";  ///< extractor of the feature stages: sift or orb
+  std::string features = "sift";  ///< extractor of the feature stages: sift, orb or learned
+  /// The learned network's input divisor and keypoint window (FeatureExtractorConfig's
+  /// learned_input_divisor and learned_keypoint_window).
+  int learned_input_divisor = 0;
+  int learned_keypoint_window = 16;
   int width = 512;
   int height = 384;
   int frames = 30;                 ///< stereo pairs rendered while driving along the route

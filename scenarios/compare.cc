@@ -91,6 +91,9 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Optional("learned_input_divisor", c.learned_input_divisor);
   root.Check(localization::IsLearnedInputDivisor(c.learned_input_divisor), "learned_input_divisor",
              "0 (the model's), 1 or 2");
+  root.Optional("learned_keypoint_window", c.learned_keypoint_window);
+  root.Check(localization::IsLearnedKeypointWindow(c.learned_keypoint_window),
+             "learned_keypoint_window", "16, 8, 4 or 2");
   int seed = static_cast<int>(c.seed);
   root.Optional("seed", seed);
   root.Check(seed >= 0, "seed", ">= 0");
@@ -111,8 +114,10 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   const localization::StereoMatcher stereo(rig, {});
   std::map<std::string, std::unique_ptr<localization::FeatureExtractor>> extractors;
   for (const std::string& f : c.features) {
-    extractors[f] = localization::MakeFeatureExtractor(
-        {.kind = f, .learned_input_divisor = c.learned_input_divisor});
+    extractors[f] =
+        localization::MakeFeatureExtractor({.kind = f,
+                                            .learned_input_divisor = c.learned_input_divisor,
+                                            .learned_keypoint_window = c.learned_keypoint_window});
   }
   sim::SceneLighting::Config lighting_config;
   lighting_config.where = c.place;
@@ -288,7 +293,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                      {"mutual", c.matcher_mutual}}},
                    {"joint_window", c.joint_window},
                    {"refine_matches", c.refine_matches},
-                   {"learned_input_divisor", c.learned_input_divisor}};
+                   {"learned_input_divisor", c.learned_input_divisor},
+                   {"learned_keypoint_window", c.learned_keypoint_window}};
   }
   nlohmann::json median_offsets = nlohmann::json::array();
   for (std::size_t t = 0; t < c.teach.size(); ++t) {

@@ -36,6 +36,8 @@ struct Comparison {
   /// The learned network's input is the image divided by this: 1 or 2, 0 the model's own
   /// (LearnedExtractorConfig::input_divisor).
   int learned_input_divisor = 0;
+  /// The learned keypoint block's window, 16, 8, 4 or 2 (LearnedExtractorConfig::keypoint_window).
+  int learned_keypoint_window = 16;
   std::uint64_t seed = 1;  ///< driver variation; each drive adds its index
 };
 

@@ -1,7 +1,7 @@
 # compare_campus: the offline feature comparison on the campus loop (unseen in training): teach at
 # noon, localize every keyframe of drives at night, dawn, low sun, noon, afternoon, sun flare and
 # dusk against it (the paper's Table I in simulation). The whole ~265 m loop at 8 conditions:
-# about three hours here, most of it the learned features' extraction and match refinement.
+# the time here is in the README, most of it the learned features' extraction and match refinement.
 name: compare_campus
 world: campus
 place: {latitude_deg: 43.7822, longitude_deg: -79.4661, utc_offset_h: -4}
@@ -10,4 +10,4 @@ teach: ["12:00"]
 repeat: ["03:00", "05:50", "07:16", "12:00", "16:00", "19:57", "22:00"]
 features: [sift, orb, learned]
 learned_input_divisor: 1  # the shipped half-size model on the full image (README)
-keyframe_spacing_m: 0.3
+keyframe_spacing_m: 0.5

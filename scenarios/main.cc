@@ -146,6 +146,14 @@ int Main(int argc, char** argv) {
       ->capture_default_str();
   bench_cmd->add_option("--size", size, "Image size WxH")->capture_default_str();
   bench_cmd->add_option("--frames", bench.frames, "Stereo pairs to time")->capture_default_str();
+  bench_cmd
+      ->add_option("--learned-input-divisor", bench.learned_input_divisor,
+                   "Learned network's input divisor: 0 (the model's), 1 or 2")
+      ->capture_default_str();
+  bench_cmd
+      ->add_option("--learned-keypoint-window", bench.learned_keypoint_window,
+                   "Learned keypoint window: 16, 8, 4 or 2")
+      ->capture_default_str();
 
   // run
   std::string scenario_file;

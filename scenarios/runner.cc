@@ -47,15 +47,10 @@ localization::VisualOdometry::Config VoConfig(const Scenario& scenario) {
 /// and, when localization uses another feature type, for localization on keyframes.
 class FrontEnd {
  public:
-  FrontEnd(const robot::StereoRig& rig, const std::string& vo_features,
-           const std::string& localization_features, int learned_input_divisor)
-      : rig_(rig),
-        matcher_(rig, {}),
-        vo_extractor_(localization::MakeFeatureExtractor(
-            {.kind = vo_features, .learned_input_divisor = learned_input_divisor})) {
-    if (localization_features != vo_features) {
-      localization_extractor_ = localization::MakeFeatureExtractor(
-          {.kind = localization_features, .learned_input_divisor = learned_input_divisor});
+  FrontEnd(const robot::StereoRig& rig, const Scenario& scenario)
+      : rig_(rig), matcher_(rig, {}), vo_extractor_(MakeExtractor(scenario, scenario.features)) {
+    if (scenario.localization_features != scenario.features) {
+      localization_extractor_ = MakeExtractor(scenario, scenario.localization_features);
     }
   }
 
@@ -76,6 +71,15 @@ class FrontEnd {
   }
 
  private:
+  /// The extractor of `kind` with the scenario's learned-network settings.
+  static std::unique_ptr<localization::FeatureExtractor> MakeExtractor(const Scenario& scenario,
+                                                                       const std::string& kind) {
+    return localization::MakeFeatureExtractor(
+        {.kind = kind,
+         .learned_input_divisor = scenario.learned_input_divisor,
+         .learned_keypoint_window = scenario.learned_keypoint_window});
+  }
+
   robot::StereoRig rig_;
   localization::StereoMatcher matcher_;
   std::unique_ptr<localization::FeatureExtractor> vo_extractor_;
@@ -127,8 +131,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   sim::World world(generated, {});
   sim::StereoRenderer renderer(world, {});
   const robot::StereoRig& rig = world.rig();
-  FrontEnd front_end(rig, scenario.features, scenario.localization_features,
-                     scenario.learned_input_divisor);
+  FrontEnd front_end(rig, scenario);
   const auto frame_ns = static_cast<std::int64_t>(std::llround(1e9 / scenario.camera_rate_hz));
   const double dt_s = frame_ns * 1e-9;
   WriteFileAtomically(options.out / "scenario.yaml", ScenarioYaml(scenario));

@@ -85,6 +85,9 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Optional("learned_input_divisor", s.learned_input_divisor);
   root.Check(localization::IsLearnedInputDivisor(s.learned_input_divisor), "learned_input_divisor",
              "0 (the model's), 1 or 2");
+  root.Optional("learned_keypoint_window", s.learned_keypoint_window);
+  root.Check(localization::IsLearnedKeypointWindow(s.learned_keypoint_window),
+             "learned_keypoint_window", "16, 8, 4 or 2");
   yaml::MapReader control = root.Child("controller");
   control.Optional("type", s.controller.type);
   control.Check(s.controller.type == "mpc" || s.controller.type == "geometric", "type",
@@ -181,6 +184,7 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", length_m: " << MjcfNumber(s.route_length_m) << "}\nfeatures: " << s.features
       << "\nlocalization_features: " << s.localization_features
       << "\nlearned_input_divisor: " << s.learned_input_divisor
+      << "\nlearned_keypoint_window: " << s.learned_keypoint_window
       << "\ncontroller: {type: " << s.controller.type
       << ", max_speed_mps: " << MjcfNumber(s.controller.mpc.speed.max_speed_mps)
       << ", lateral_gain: " << MjcfNumber(s.controller.geometric.lateral_gain)

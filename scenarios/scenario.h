@@ -36,6 +36,8 @@ struct Scenario {
   /// The learned network's input is the image divided by this: 1 or 2, 0 the model's own
   /// (LearnedExtractorConfig::input_divisor).
   int learned_input_divisor = 0;
+  /// The learned keypoint block's window, 16, 8, 4 or 2 (LearnedExtractorConfig::keypoint_window).
+  int learned_keypoint_window = 16;
   controller::TrackerConfig controller;
   double teach_speed_mps = 0.8;
   double corridor_m = 1.5;          ///< a repeat leaving this lateral error is not autonomous

@@ -161,7 +161,8 @@ std::unique_ptr<FeatureExtractor> MakeFeatureExtractor(const FeatureExtractorCon
     Require(!config.colour_constant, "colour_constant", "false for learned features");
     return MakeLearnedExtractor({.model = config.learned_model,
                                  .max_features = config.max_features,
-                                 .input_divisor = config.learned_input_divisor});
+                                 .input_divisor = config.learned_input_divisor,
+                                 .keypoint_window = config.learned_keypoint_window});
   }
   throw InputError("features: field 'kind' must be sift, orb or learned, not '" + config.kind +
                    "'");

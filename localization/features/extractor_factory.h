@@ -27,6 +27,9 @@ struct FeatureExtractorConfig {
   /// The learned network's input is the image divided by this, 1 or 2 (0: the model's own;
   /// LearnedExtractorConfig::input_divisor).
   int learned_input_divisor = 0;
+  /// The learned keypoint block's window in the network's pixels, 16, 8, 4 or 2
+  /// (LearnedExtractorConfig::keypoint_window).
+  int learned_keypoint_window = 16;
 
   /// SIFT settings (OpenCV's names and defaults).
   struct Sift {
@@ -54,6 +57,11 @@ inline bool IsFeatureKind(const std::string& kind) {
 /// Whether `divisor` is a learned input divisor: 0 (the model's own), 1 or 2 (the one range configs
 /// check).
 inline bool IsLearnedInputDivisor(int divisor) { return divisor >= 0 && divisor <= 2; }
+
+/// Whether `window` is a learned keypoint window: 16 (the network's), 8, 4 or 2.
+inline bool IsLearnedKeypointWindow(int window) {
+  return window == 16 || window == 8 || window == 4 || window == 2;
+}
 
 /// Makes the extractor that `config.kind` names. Throws vtrb::InputError naming the field when a
 /// value is out of range or the kind is unknown, and when the learned model cannot be loaded.

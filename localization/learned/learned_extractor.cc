@@ -5,6 +5,7 @@
 #include <numeric>
 #include <thread>
 
+#include "localization/features/extractor_factory.h"
 #include "localization/learned/model_file.h"
 #include "localization/learned/network.h"
 #include "robot/input_error.h"
@@ -79,6 +80,9 @@ class LearnedExtractor : public FeatureExtractor {
     if (config.input_divisor < 0 || config.input_divisor > 2) {
       throw InputError("features: field 'learned_input_divisor' must be 0 (the model's), 1 or 2");
     }
+    if (!IsLearnedKeypointWindow(config.keypoint_window)) {
+      throw InputError("features: field 'learned_keypoint_window' must be 16, 8, 4 or 2");
+    }
     divisor_ = config.input_divisor > 0 ? config.input_divisor : network_->input_divisor();
     // LibTorch's CPU threads (process-wide): as configured, else one per core.
     const int threads = config.threads > 0
@@ -112,42 +116,46 @@ class LearnedExtractor : public FeatureExtractor {
           input, torch::nn::functional::AvgPool2dFuncOptions(divisor));
     }
 
-    // Network, keypoints, scores and descriptors at the keypoints only.
+    // Network, keypoints [1, N, 2] and their scores.
     const learned::NetworkOutput out = network_->forward(input);
-    const torch::Tensor keypoints = learned::WindowKeypoints(out.keypoint_logits);  // [1, N, 2]
+    const torch::Tensor keypoints =
+        learned::WindowKeypoints(out.keypoint_logits, config_.keypoint_window);
     const torch::Tensor scores = learned::SampleAt(out.scores, keypoints, width, height).view({-1});
-    const torch::Tensor descriptors =
-        EncoderField::ScaledDescriptors(out.encoder, keypoints, width, height);
 
     // The best-scored keypoints, in window order.
     const int count = static_cast<int>(keypoints.size(1));
-    std::vector<int> order(count);
+    std::vector<int64_t> order(count);
     std::iota(order.begin(), order.end(), 0);
     const float* score = scores.data_ptr<float>();
     if (count > config_.max_features) {
-      std::nth_element(
-          order.begin(), order.begin() + config_.max_features, order.end(),
-          [&](int a, int b) { return score[a] > score[b] || (score[a] == score[b] && a < b); });
+      std::nth_element(order.begin(), order.begin() + config_.max_features, order.end(),
+                       [&](int64_t a, int64_t b) {
+                         return score[a] > score[b] || (score[a] == score[b] && a < b);
+                       });
       order.resize(config_.max_features);
       std::sort(order.begin(), order.end());
     }
+    const torch::Tensor kept =
+        keypoints.index_select(1, torch::tensor(order, torch::kInt64)).contiguous();
+
+    // Descriptors at the kept keypoints only.
+    const torch::Tensor descriptors =
+        EncoderField::ScaledDescriptors(out.encoder, kept, width, height);
 
     // Copy out.
     Features features;
     features.kind = "learned";
     // Keypoints in the full image's pixels: centre of shrunk pixel u is full pixel d u + (d - 1)
     // / 2.
-    const torch::Tensor points = (keypoints[0] * divisor + 0.5 * (divisor - 1)).contiguous();
+    const torch::Tensor points = (kept[0] * divisor + 0.5 * (divisor - 1)).contiguous();
     const float* uv = points.data_ptr<float>();
     const int channels = static_cast<int>(descriptors.size(1));
-    const float* descriptor = descriptors.data_ptr<float>();
     features.descriptors.create(static_cast<int>(order.size()), channels, CV_32F);
+    std::copy_n(descriptors.data_ptr<float>(), descriptors.numel(),
+                features.descriptors.ptr<float>());
     for (std::size_t i = 0; i < order.size(); ++i) {
-      const int k = order[i];
-      features.keypoints.emplace_back(uv[2 * k], uv[2 * k + 1]);
-      features.scores.push_back(score[k]);
-      std::copy_n(descriptor + static_cast<std::size_t>(k) * channels, channels,
-                  features.descriptors.ptr<float>(static_cast<int>(i)));
+      features.keypoints.emplace_back(uv[2 * i], uv[2 * i + 1]);
+      features.scores.push_back(score[order[i]]);
     }
     features.field = std::make_shared<EncoderField>(out.encoder, width, height, divisor);
     return features;

@@ -18,6 +18,10 @@ struct LearnedExtractorConfig {
   /// model trained at half size run with 1 sees the full image: four times the keypoints, one per
   /// 16x16 window, and a descriptor field at full resolution.
   int input_divisor = 0;
+  /// Side of the windows the keypoint block takes one keypoint from, in the network's pixels: 16
+  /// (the network's own), 8, 4 or 2. Each halving gives 4 times the keypoints from the same
+  /// keypoint logits, of which the `max_features` best-scored are kept.
+  int keypoint_window = 16;
 };
 
 /// The shipped model: $VTRB_LEARNED_MODEL when set, else the one in the source tree.
@@ -31,8 +35,8 @@ std::filesystem::path DefaultLearnedModel();
 /// sqrt(2 - 2 ZNCC). The features carry the image's encoder maps as their descriptor field
 /// (Features::field), for the localizer's match refinement; nothing is sampled from them unless
 /// asked. Throws vtrb::InputError naming the model file when it cannot be loaded, and
-/// when the input divisor is not 0, 1 or 2 or an image's sides are not multiples of 16 x the input
-/// divisor.
+/// when the input divisor is not 0, 1 or 2, the keypoint window not 16, 8, 4 or 2, or an image's
+/// sides are not multiples of 16 x the input divisor.
 std::unique_ptr<FeatureExtractor> MakeLearnedExtractor(const LearnedExtractorConfig& config);
 
 }  // namespace vtrb::localization

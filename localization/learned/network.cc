@@ -79,27 +79,27 @@ NetworkOutput UNetImpl::forward(const torch::Tensor& images) {
   return out;
 }
 
-torch::Tensor WindowKeypoints(const torch::Tensor& logits) {
+torch::Tensor WindowKeypoints(const torch::Tensor& logits, int window) {
   const int64_t batch = logits.size(0);
   const int64_t height = logits.size(2);
   const int64_t width = logits.size(3);
-  VTRB_CHECK(height % kWindow == 0 && width % kWindow == 0);
-  const int64_t rows = height / kWindow;
-  const int64_t cols = width / kWindow;
+  VTRB_CHECK(window >= 1 && height % window == 0 && width % window == 0);
+  const int64_t rows = height / window;
+  const int64_t cols = width / window;
 
-  // Windows as rows of 256 logits: [B, rows, cols, 16 * 16], softmax over each window.
-  const torch::Tensor windows = logits.reshape({batch, rows, kWindow, cols, kWindow})
+  // Windows as rows of window^2 logits: [B, rows * cols, window^2], softmax over each window.
+  const torch::Tensor windows = logits.reshape({batch, rows, window, cols, window})
                                     .permute({0, 1, 3, 2, 4})
-                                    .reshape({batch, rows * cols, kWindow * kWindow});
+                                    .reshape({batch, rows * cols, window * window});
   const torch::Tensor weights = torch::softmax(windows, -1);
 
-  // Pixel coordinates of each window's pixels, [N, 256] for u and v.
+  // Pixel coordinates of each window's pixels, [N, window^2] for u and v.
   const auto options = logits.options();
-  const torch::Tensor offset = torch::arange(kWindow, options);
-  const torch::Tensor in_u = offset.repeat({kWindow});           // column within the window
-  const torch::Tensor in_v = offset.repeat_interleave(kWindow);  // row within the window
-  const torch::Tensor origin_u = (torch::arange(cols, options) * kWindow).repeat({rows});
-  const torch::Tensor origin_v = (torch::arange(rows, options) * kWindow).repeat_interleave(cols);
+  const torch::Tensor offset = torch::arange(window, options);
+  const torch::Tensor in_u = offset.repeat({window});           // column within the window
+  const torch::Tensor in_v = offset.repeat_interleave(window);  // row within the window
+  const torch::Tensor origin_u = (torch::arange(cols, options) * window).repeat({rows});
+  const torch::Tensor origin_v = (torch::arange(rows, options) * window).repeat_interleave(cols);
   const torch::Tensor u = origin_u.unsqueeze(1) + in_u.unsqueeze(0);
   const torch::Tensor v = origin_v.unsqueeze(1) + in_v.unsqueeze(0);
 

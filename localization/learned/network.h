@@ -71,11 +71,12 @@ class UNetImpl : public torch::nn::Module {
 };
 TORCH_MODULE(UNet);
 
-/// The keypoint block: in each 16x16 window of `logits` ([B, 1, H, W], sides multiples of 16),
-/// the softmax-weighted mean of the window's pixel coordinates. Returns [B, N, 2] (u, v) pixel
-/// coordinates (centre of pixel (0, 0) at (0, 0)), N = (H / 16)(W / 16), windows in row-major
-/// order. Differentiable in the logits.
-torch::Tensor WindowKeypoints(const torch::Tensor& logits);
+/// The keypoint block: in each `window` x `window` window of `logits` ([B, 1, H, W], sides
+/// multiples of the window; the network's is kWindow = 16), the softmax-weighted mean of the
+/// window's pixel coordinates. Returns [B, N, 2] (u, v) pixel coordinates (centre of pixel (0, 0)
+/// at (0, 0)), N = (H / window)(W / window), windows in row-major order. Differentiable in the
+/// logits. A smaller window at inference gives more keypoints from the same logits.
+torch::Tensor WindowKeypoints(const torch::Tensor& logits, int window = kWindow);
 
 /// Bilinear samples of `map` ([B, C, h, w], a map of an image of `image_width` x
 /// `image_height` pixels, possibly coarser) at pixel coordinates `points` ([B, N, 2] in the

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <functional>
 
 #include "localization/features/extractor_factory.h"
 #include "localization/learned/learned_extractor.h"
@@ -215,6 +217,51 @@ TEST(LearnedExtractor, AHalfSizeModelRunOnTheFullImageGivesOneKeypointPer16x16Wi
     ADD_FAILURE() << "no error";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("learned_input_divisor"), std::string::npos);
+  }
+}
+
+TEST(LearnedExtractor, ASmallerKeypointWindowGivesMoreKeypointsAndKeepsTheBestScored) {
+  const fs::path path = fs::temp_directory_path() / "vtrb_model_half_window.pt";
+  UNet network = HalfSizeNetwork();
+  SaveModel(network, path);
+  const robot::RgbImage image = PatternImage();
+  // On the full image, 8x8 windows: 16 x 12 keypoints, each in its window.
+  const auto all = MakeFeatureExtractor({.kind = "learned",
+                                         .learned_model = path,
+                                         .learned_input_divisor = 1,
+                                         .learned_keypoint_window = 8})
+                       ->Extract(image);
+  ASSERT_EQ(all.size(), 16u * 12u);
+  ExpectEachKeypointInItsWindow(all, 8, 16);
+  EXPECT_LT(cv::norm(all.field->At(all.keypoints, 0), all.descriptors, cv::NORM_INF), 1e-5);
+  // At the model's half size, 8x8 windows of the network are 16x16 of the image.
+  const auto half =
+      MakeFeatureExtractor({.kind = "learned", .learned_model = path, .learned_keypoint_window = 8})
+          ->Extract(image);
+  ASSERT_EQ(half.size(), 8u * 6u);
+  ExpectEachKeypointInItsWindow(half, 16, 8);
+  // With a budget of 50, the 50 best-scored of the 192, in window order.
+  const auto best = MakeFeatureExtractor({.kind = "learned",
+                                          .max_features = 50,
+                                          .learned_model = path,
+                                          .learned_input_divisor = 1,
+                                          .learned_keypoint_window = 8})
+                        ->Extract(image);
+  ASSERT_EQ(best.size(), 50u);
+  std::vector<float> scores = all.scores;
+  std::nth_element(scores.begin(), scores.begin() + 49, scores.end(), std::greater<>());
+  const auto window_of = [](const Eigen::Vector2f& uv) {
+    return static_cast<int>(uv.y()) / 8 * 16 + static_cast<int>(uv.x()) / 8;
+  };
+  for (std::size_t i = 0; i < best.size(); ++i) {
+    EXPECT_GE(best.scores[i], scores[49]) << i;
+    if (i > 0) EXPECT_GT(window_of(best.keypoints[i]), window_of(best.keypoints[i - 1])) << i;
+  }
+  try {
+    MakeFeatureExtractor({.kind = "learned", .learned_model = path, .learned_keypoint_window = 12});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("learned_keypoint_window"), std::string::npos);
   }
 }
 

@@ -34,6 +34,23 @@ TEST(WindowKeypoints, FlatWindowGivesItsCentreAndTwoPeaksTheirMidpoint) {
   EXPECT_NEAR(keypoints[0][1][1].item<float>(), 6.0, 1e-3);
 }
 
+TEST(WindowKeypoints, ASmallerWindowSplitsEachWindowIntoFour) {
+  // One 16x16 window with a peak in each of its four 8x8 quarters.
+  torch::Tensor logits = torch::zeros({1, 1, 16, 16});
+  const int peaks[4][2] = {{2, 3}, {13, 1}, {6, 9}, {15, 15}};  // u, v; quarters row-major
+  for (const auto& peak : peaks) logits[0][0][peak[1]][peak[0]] = 50.0;
+  const torch::Tensor keypoints = WindowKeypoints(logits, 8);
+  ASSERT_EQ(keypoints.sizes(), (std::vector<int64_t>{1, 4, 2}));
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(keypoints[0][i][0].item<float>(), peaks[i][0], 1e-3) << "quarter " << i;
+    EXPECT_NEAR(keypoints[0][i][1].item<float>(), peaks[i][1], 1e-3) << "quarter " << i;
+  }
+  // The 16x16 window of the same logits: the four peaks' mean.
+  const torch::Tensor one = WindowKeypoints(logits);
+  EXPECT_NEAR(one[0][0][0].item<float>(), 9.0, 1e-3);
+  EXPECT_NEAR(one[0][0][1].item<float>(), 7.0, 1e-3);
+}
+
 TEST(WindowKeypoints, IsDifferentiableInTheLogits) {
   torch::Tensor logits = torch::randn({1, 1, 16, 16}, torch::requires_grad());
   WindowKeypoints(logits).sum().backward();

@@ -172,6 +172,10 @@ TEST(Cli, BenchReportsMedianMillisecondsPerStage) {
   const Result bad = RunCli("bench --features surf --frames 3");
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_EQ(CountLines(bad.output), 1) << bad.output;
+  const Result bad_window = RunCli("bench --features learned --learned-keypoint-window 12");
+  EXPECT_EQ(bad_window.exit_code, 2) << bad_window.output;
+  EXPECT_NE(bad_window.output.find("learned_keypoint_window"), std::string::npos)
+      << bad_window.output;
 }
 
 TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {

@@ -100,6 +100,11 @@ TEST(Compare, MatcherSettingsAreReadAndChecked) {
   EXPECT_EQ(LoadComparison(dir / "full_size.yaml").learned_input_divisor, 1);
   std::ofstream(dir / "bad_divisor.yaml") << head << "learned_input_divisor: 3\n";
   EXPECT_THROW(LoadComparison(dir / "bad_divisor.yaml"), InputError);
+  EXPECT_EQ(set.learned_keypoint_window, 16);
+  std::ofstream(dir / "window.yaml") << head << "learned_keypoint_window: 8\n";
+  EXPECT_EQ(LoadComparison(dir / "window.yaml").learned_keypoint_window, 8);
+  std::ofstream(dir / "bad_window.yaml") << head << "learned_keypoint_window: 12\n";
+  EXPECT_THROW(LoadComparison(dir / "bad_window.yaml"), InputError);
   std::ofstream(dir / "bad.yaml") << head << "matcher_ratio: 1.5\n";
   try {
     LoadComparison(dir / "bad.yaml");

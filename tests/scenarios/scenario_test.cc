@@ -70,6 +70,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
       Write("a.yaml", std::string(kMinimal) +
                           "features: orb\nlocalization_features: sift\n"
                           "learned_input_divisor: 1\n"
+                          "learned_keypoint_window: 8\n"
                           "corridor_m: 1.2\n"
                           "controller: {type: geometric, "
                           "lateral_gain: 2, horizon_steps: 12}\n"
@@ -80,6 +81,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_EQ(b.features, "orb");
   EXPECT_EQ(b.localization_features, "sift");
   EXPECT_EQ(b.learned_input_divisor, 1);
+  EXPECT_EQ(b.learned_keypoint_window, 8);
   EXPECT_DOUBLE_EQ(b.corridor_m, 1.2);
   EXPECT_EQ(b.controller.type, "geometric");
   EXPECT_DOUBLE_EQ(b.controller.geometric.lateral_gain, 2.0);
@@ -99,6 +101,9 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   message = ErrorOf(std::string(kMinimal) + "learned_input_divisor: 4\n");
   EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
   EXPECT_NE(message.find("learned_input_divisor"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "learned_keypoint_window: 32\n");
+  EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
+  EXPECT_NE(message.find("learned_keypoint_window"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "corridor_m: wide\n");
   EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
   EXPECT_NE(message.find("corridor_m"), std::string::npos) << message;
