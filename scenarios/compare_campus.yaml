@@ -10,4 +10,5 @@ teach: ["12:00"]
 repeat: ["03:00", "05:50", "07:16", "12:00", "16:00", "19:57", "22:00"]
 features: [sift, orb, learned]
 learned_input_divisor: 1  # the shipped half-size model on the full image (README)
+learned_keypoint_window: 4  # its 1000 best-scored keypoints of one per 4x4 window (README)
 keyframe_spacing_m: 0.5

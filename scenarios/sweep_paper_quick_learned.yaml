@@ -1,8 +1,9 @@
 # sweep_paper_quick_learned: sweep_paper_quick.yaml with the learned features for the map and
 # localization (SIFT for VO): the first 12 m of the campus loop at 6 of the paper's repeat times.
-# The shipped model (trained at half size) runs on the full image (learned_input_divisor 1: one
-# keypoint per 16x16 window), and the prior check refuses corrections over 0.15 m, half the
-# keyframe spacing, so that "no motion since the last keyframe" answers are refused (README).
+# The shipped model (trained at half size) runs on the full image (learned_input_divisor 1) with
+# its 1000 best-scored keypoints of one per 4x4 window (learned_keypoint_window 4), and the prior
+# check refuses corrections over 0.15 m, half the keyframe spacing, so that "no motion since the
+# last keyframe" answers are refused (README).
 #   vtrbench sweep scenarios/sweep_paper_quick_learned.yaml --out out/paper_quick_learned --jobs 2
 #   vtrbench report out/paper_quick_learned
 name: paper_quick_learned
@@ -15,4 +16,5 @@ grid:
   route.length_m: [12]
   localization_features: [learned]
   learned_input_divisor: [1]
+  learned_keypoint_window: [4]
   prior_check.max_correction_m: [0.15]

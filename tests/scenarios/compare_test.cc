@@ -123,6 +123,7 @@ TEST(Compare, ShippedCampusComparisonLoads) {
                           {"03:00", "05:50", "07:16", "12:00", "16:00", "19:57", "22:00"}));
   EXPECT_EQ(c.features, std::vector<std::string>({"sift", "orb", "learned"}));
   EXPECT_EQ(c.learned_input_divisor, 1);
+  EXPECT_EQ(c.learned_keypoint_window, 4);
 }
 
 TEST(Compare, BadFileNamesLineAndField) {
