@@ -77,7 +77,7 @@ class LearnedExtractor : public FeatureExtractor {
       : config_(config),
         network_(learned::LoadModel(config.model.empty() ? DefaultLearnedModel() : config.model)) {
     if (config.max_features < 1) throw InputError("features: field 'max_features' must be >= 1");
-    if (config.input_divisor < 0 || config.input_divisor > 2) {
+    if (!IsLearnedInputDivisor(config.input_divisor)) {
       throw InputError("features: field 'learned_input_divisor' must be 0 (the model's), 1 or 2");
     }
     if (!IsLearnedKeypointWindow(config.keypoint_window)) {
