@@ -94,6 +94,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Optional("learned_keypoint_window", c.learned_keypoint_window);
   root.Check(localization::IsLearnedKeypointWindow(c.learned_keypoint_window),
              "learned_keypoint_window", "16, 8, 4 or 2");
+  root.Optional("keypoints_with_depth", c.keypoints_with_depth);
   int seed = static_cast<int>(c.seed);
   root.Optional("seed", seed);
   root.Check(seed >= 0, "seed", ">= 0");
@@ -146,10 +147,11 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
         robot::StereoFrame frame = renderer.Render(world, light);
         effects.Apply(sim::LocateSunInEyes(world, light), frame);
         const localization::DisparityMap disparity = stereo.Match(frame.left, frame.right);
+        const cv::Mat mask = c.keypoints_with_depth ? stereo.DepthMask(disparity) : cv::Mat();
         Keyframe keyframe{.T_world_vehicle = T};
         for (const auto& [name, extractor] : extractors) {
-          keyframe.features[name] = localization::MakeStereoFeatures(extractor->Extract(frame.left),
-                                                                     disparity, stereo, rig);
+          keyframe.features[name] = localization::MakeStereoFeatures(
+              extractor->Extract(frame.left, mask), disparity, stereo, rig);
         }
         if (use) use(keyframe);
         for (auto& [name, features] : keyframe.features) features.DropDenseLookups();
@@ -189,6 +191,9 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
 
   // Repeat drives: every keyframe localized against every teach map, unguided.
   std::map<std::string, std::vector<std::vector<std::vector<int>>>> inliers;  // [f][t][r]
+  // Descriptor matches at the chosen vertex, [f][t][r], and live keypoints with a depth, [f][r].
+  std::map<std::string, std::vector<std::vector<std::vector<int>>>> matches;
+  std::map<std::string, std::vector<std::vector<int>>> live_features;
   std::map<std::string, std::vector<std::vector<int>>> wrong;  // localized, pose off; [f][t][r]
   // Planar position errors of the localized keyframes, metres; [f][t][r][keyframe].
   std::map<std::string, std::vector<std::vector<std::vector<double>>>> errors;
@@ -198,6 +203,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
       c.teach.size(), std::vector<std::vector<double>>(c.repeat.size()));
   for (const std::string& f : c.features) {
     inliers[f].assign(c.teach.size(), std::vector<std::vector<int>>(c.repeat.size()));
+    matches[f].assign(c.teach.size(), std::vector<std::vector<int>>(c.repeat.size()));
+    live_features[f].assign(c.repeat.size(), {});
     wrong[f].assign(c.teach.size(), std::vector<int>(c.repeat.size(), 0));
     errors[f].assign(c.teach.size(), std::vector<std::vector<double>>(c.repeat.size()));
   }
@@ -218,6 +225,9 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   for (std::size_t r = 0; r < c.repeat.size(); ++r) {
     // Each keyframe localized as it is made, while it has its per-pixel lookups.
     auto localize = [&](const Keyframe& keyframe) {
+      for (const std::string& f : c.features) {
+        live_features[f][r].push_back(static_cast<int>(keyframe.features.at(f).features.size()));
+      }
       for (std::size_t t = 0; t < c.teach.size(); ++t) {
         double nearest = std::numeric_limits<double>::infinity();
         for (const Pose3& T_world_vertex_k : T_world_vertex[t]) {
@@ -232,6 +242,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
           const localization::LocalizationResult result =
               localizers[t].at(f)->Localize(keyframe.features.at(f), prior, std::nullopt, false);
           inliers[f][t][r].push_back(result.inliers);
+          matches[f][t][r].push_back(result.matches);
           if (result.success) {
             const Pose3 truth =
                 T_world_vertex[t].at(result.vertex.index).inverse() * keyframe.T_world_vehicle;
@@ -258,12 +269,17 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
     nlohmann::json keyframe_counts = nlohmann::json::array();
     nlohmann::json wrong_rates = nlohmann::json::array();
     nlohmann::json median_errors = nlohmann::json::array();
+    nlohmann::json median_matches = nlohmann::json::array();
+    nlohmann::json median_live = nlohmann::json::array();
+    for (std::size_t r = 0; r < c.repeat.size(); ++r)
+      median_live.push_back(Median(live_features[f][r]));
     for (std::size_t t = 0; t < c.teach.size(); ++t) {
       nlohmann::json median_row = nlohmann::json::array();
       nlohmann::json success_row = nlohmann::json::array();
       nlohmann::json count_row = nlohmann::json::array();
       nlohmann::json wrong_row = nlohmann::json::array();
       nlohmann::json error_row = nlohmann::json::array();
+      nlohmann::json matches_row = nlohmann::json::array();
       for (std::size_t r = 0; r < c.repeat.size(); ++r) {
         const std::vector<double>& cell_errors = errors[f][t][r];
         error_row.push_back(cell_errors.empty() ? nlohmann::json(nullptr)
@@ -274,12 +290,14 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
         success_row.push_back(values.empty() ? 0.0 : double(good) / values.size());
         wrong_row.push_back(values.empty() ? 0.0 : double(wrong[f][t][r]) / values.size());
         count_row.push_back(values.size());
+        matches_row.push_back(Median(matches[f][t][r]));
       }
       median.push_back(median_row);
       success.push_back(success_row);
       keyframe_counts.push_back(count_row);
       wrong_rates.push_back(wrong_row);
       median_errors.push_back(error_row);
+      median_matches.push_back(matches_row);
     }
     features[f] = {{"teach", c.teach},
                    {"repeat", c.repeat},
@@ -288,13 +306,16 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                    {"keyframes", keyframe_counts},
                    {"wrong_pose_rate", wrong_rates},
                    {"median_error_m", median_errors},
+                   {"median_matches", median_matches},
+                   {"median_live_features", median_live},
                    {"matcher",
                     {{"ratio", c.matcher_ratio.value_or(localization::MatcherConfigFor(f).ratio)},
                      {"mutual", c.matcher_mutual}}},
                    {"joint_window", c.joint_window},
                    {"refine_matches", c.refine_matches},
                    {"learned_input_divisor", c.learned_input_divisor},
-                   {"learned_keypoint_window", c.learned_keypoint_window}};
+                   {"learned_keypoint_window", c.learned_keypoint_window},
+                   {"keypoints_with_depth", c.keypoints_with_depth}};
   }
   nlohmann::json median_offsets = nlohmann::json::array();
   for (std::size_t t = 0; t < c.teach.size(); ++t) {

@@ -48,7 +48,10 @@ localization::VisualOdometry::Config VoConfig(const Scenario& scenario) {
 class FrontEnd {
  public:
   FrontEnd(const robot::StereoRig& rig, const Scenario& scenario)
-      : rig_(rig), matcher_(rig, {}), vo_extractor_(MakeExtractor(scenario, scenario.features)) {
+      : rig_(rig),
+        matcher_(rig, {}),
+        keypoints_with_depth_(scenario.keypoints_with_depth),
+        vo_extractor_(MakeExtractor(scenario, scenario.features)) {
     if (scenario.localization_features != scenario.features) {
       localization_extractor_ = MakeExtractor(scenario, scenario.localization_features);
     }
@@ -57,7 +60,8 @@ class FrontEnd {
   /// Disparity and VO features of a frame.
   localization::StereoFeatures Process(const robot::StereoFrame& frame) {
     disparity_ = matcher_.Match(frame.left, frame.right);
-    return localization::MakeStereoFeatures(vo_extractor_->Extract(frame.left), disparity_,
+    mask_ = keypoints_with_depth_ ? matcher_.DepthMask(disparity_) : cv::Mat();
+    return localization::MakeStereoFeatures(vo_extractor_->Extract(frame.left, mask_), disparity_,
                                             matcher_, rig_);
   }
 
@@ -66,7 +70,7 @@ class FrontEnd {
   localization::StereoFeatures ForLocalization(const robot::StereoFrame& frame,
                                                localization::StereoFeatures vo_features) const {
     if (!localization_extractor_) return vo_features;
-    return localization::MakeStereoFeatures(localization_extractor_->Extract(frame.left),
+    return localization::MakeStereoFeatures(localization_extractor_->Extract(frame.left, mask_),
                                             disparity_, matcher_, rig_);
   }
 
@@ -82,9 +86,11 @@ class FrontEnd {
 
   robot::StereoRig rig_;
   localization::StereoMatcher matcher_;
+  bool keypoints_with_depth_;
   std::unique_ptr<localization::FeatureExtractor> vo_extractor_;
   std::unique_ptr<localization::FeatureExtractor> localization_extractor_;
   localization::DisparityMap disparity_;
+  cv::Mat mask_;  // keypoints only where non-zero (empty: anywhere), of the frame last processed
 };
 
 /// One TUM trajectory line: t x y z qx qy qz qw.

@@ -88,6 +88,7 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Optional("learned_keypoint_window", s.learned_keypoint_window);
   root.Check(localization::IsLearnedKeypointWindow(s.learned_keypoint_window),
              "learned_keypoint_window", "16, 8, 4 or 2");
+  root.Optional("keypoints_with_depth", s.keypoints_with_depth);
   yaml::MapReader control = root.Child("controller");
   control.Optional("type", s.controller.type);
   control.Check(s.controller.type == "mpc" || s.controller.type == "geometric", "type",
@@ -185,6 +186,7 @@ std::string ScenarioYaml(const Scenario& s) {
       << "\nlocalization_features: " << s.localization_features
       << "\nlearned_input_divisor: " << s.learned_input_divisor
       << "\nlearned_keypoint_window: " << s.learned_keypoint_window
+      << "\nkeypoints_with_depth: " << (s.keypoints_with_depth ? "true" : "false")
       << "\ncontroller: {type: " << s.controller.type
       << ", max_speed_mps: " << MjcfNumber(s.controller.mpc.speed.max_speed_mps)
       << ", lateral_gain: " << MjcfNumber(s.controller.geometric.lateral_gain)

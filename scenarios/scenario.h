@@ -38,6 +38,9 @@ struct Scenario {
   int learned_input_divisor = 0;
   /// The learned keypoint block's window, 16, 8, 4 or 2 (LearnedExtractorConfig::keypoint_window).
   int learned_keypoint_window = 16;
+  /// Keypoints only where stereo gives a depth (StereoMatcher::DepthMask): every kind's
+  /// keypoint budget is spent on keypoints that get a landmark.
+  bool keypoints_with_depth = false;
   controller::TrackerConfig controller;
   double teach_speed_mps = 0.8;
   double corridor_m = 1.5;          ///< a repeat leaving this lateral error is not autonomous

@@ -1,10 +1,10 @@
 # sweep_paper_lighting_change_learned: the paper's lighting-change study (the whole campus loop,
 # 40 repeat times; sweep_paper_lighting_change.yaml) with the learned features for the map and
 # localization and SIFT for VO, in the settings of sweep_paper_quick_learned.yaml: the shipped
-# model on the full image, keypoints from 4x4 windows, corrections over 0.15 m refused. About
-# 40 x 12 simulated minutes, more than SIFT's wall time (learned extraction and match refinement
-# on every keyframe): run it on a cluster (tools/slurm/submit_sweep.sh) or over a night or two
-# here.
+# model on the full image, keypoints from 4x4 windows where stereo gives a depth, corrections
+# over 0.15 m refused. About 40 x 12 simulated minutes, more than SIFT's wall time (learned
+# extraction and match refinement on every keyframe): run it on a cluster
+# (tools/slurm/submit_sweep.sh) or over a night or two here.
 #   vtrbench sweep scenarios/sweep_paper_lighting_change_learned.yaml --out out/paper_learned --jobs 2
 #   vtrbench report out/paper_learned
 name: paper_lighting_change_learned
@@ -14,4 +14,5 @@ grid:
   localization_features: [learned]
   learned_input_divisor: [1]
   learned_keypoint_window: [4]
+  keypoints_with_depth: [true]
   prior_check.max_correction_m: [0.15]

@@ -1,7 +1,8 @@
 # sweep_paper_quick_learned: sweep_paper_quick.yaml with the learned features for the map and
 # localization (SIFT for VO): the first 12 m of the campus loop at 6 of the paper's repeat times.
 # The shipped model (trained at half size) runs on the full image (learned_input_divisor 1) with
-# its 1000 best-scored keypoints of one per 4x4 window (learned_keypoint_window 4), and the prior
+# its 1000 best-scored keypoints of one per 4x4 window (learned_keypoint_window 4) among those
+# where stereo gives a depth (keypoints_with_depth, for SIFT VO too), and the prior
 # check refuses corrections over 0.15 m, half the keyframe spacing, so that "no motion since the
 # last keyframe" answers are refused (README).
 #   vtrbench sweep scenarios/sweep_paper_quick_learned.yaml --out out/paper_quick_learned --jobs 2
@@ -17,4 +18,5 @@ grid:
   localization_features: [learned]
   learned_input_divisor: [1]
   learned_keypoint_window: [4]
+  keypoints_with_depth: [true]
   prior_check.max_correction_m: [0.15]

@@ -46,13 +46,24 @@ class SiftExtractor : public FeatureExtractor {
       : config_(config),
         sift_(cv::SIFT::create(config.max_features, config.sift.octave_layers,
                                config.sift.contrast_threshold, config.sift.edge_threshold,
-                               config.sift.sigma)) {}
+                               config.sift.sigma)),
+        sift_all_(cv::SIFT::create(0, config.sift.octave_layers, config.sift.contrast_threshold,
+                                   config.sift.edge_threshold, config.sift.sigma)) {}
 
-  Features Extract(const robot::RgbImage& image) const override {
+  Features Extract(const robot::RgbImage& image, const cv::Mat& mask) const override {
+    CheckKeypointMask(image, mask);
     const cv::Mat input = InputImage(image, config_);
     std::vector<cv::KeyPoint> keypoints;
     cv::Mat descriptors;
-    sift_->detectAndCompute(input, cv::noArray(), keypoints, descriptors);
+    if (mask.empty()) {
+      sift_->detectAndCompute(input, cv::noArray(), keypoints, descriptors);
+    } else {
+      // OpenCV's SIFT keeps its strongest max_features before it applies a mask: detect all
+      // within the mask, keep the strongest, then describe them.
+      sift_all_->detect(input, keypoints, mask);
+      cv::KeyPointsFilter::retainBest(keypoints, config_.max_features);
+      sift_->compute(input, keypoints, descriptors);
+    }
     // OpenCV may keep a few more than asked for when responses tie at the cut.
     if (static_cast<int>(keypoints.size()) > config_.max_features) {
       keypoints.resize(config_.max_features);
@@ -65,6 +76,7 @@ class SiftExtractor : public FeatureExtractor {
  private:
   FeatureExtractorConfig config_;
   cv::Ptr<cv::SIFT> sift_;
+  cv::Ptr<cv::SIFT> sift_all_;  // the same detector without a keypoint budget
 };
 
 /// ORB (Rublee et al. 2011) through OpenCV: FAST corners ranked by the Harris score, refined to
@@ -77,11 +89,14 @@ class OrbExtractor : public FeatureExtractor {
                              config.orb.levels, config.orb.edge_threshold, 0, 2,
                              cv::ORB::HARRIS_SCORE, 31, config.orb.fast_threshold)) {}
 
-  Features Extract(const robot::RgbImage& image) const override {
+  Features Extract(const robot::RgbImage& image, const cv::Mat& mask) const override {
+    CheckKeypointMask(image, mask);
     const cv::Mat input = InputImage(image, config_);
     std::vector<cv::KeyPoint> keypoints;
     cv::Mat descriptors;
-    orb_->detectAndCompute(input, cv::noArray(), keypoints, descriptors);
+    // ORB applies the mask on each pyramid level before it keeps that level's strongest (an
+    // empty mask is none).
+    orb_->detectAndCompute(input, mask, keypoints, descriptors);
 
     // FAST corners sit on the pixel grid of their pyramid level: refine them on the full image.
     // The descriptor stays the one of the detected corner (the shift is below a pixel).
@@ -107,6 +122,16 @@ class OrbExtractor : public FeatureExtractor {
 };
 
 }  // namespace
+
+void CheckKeypointMask(const robot::RgbImage& image, const cv::Mat& mask) {
+  if (mask.empty()) return;
+  if (mask.type() != CV_8UC1 || mask.cols != image.width || mask.rows != image.height) {
+    throw InputError("features: a keypoint mask must be 8-bit, one channel, of the image's " +
+                     std::to_string(image.width) + "x" + std::to_string(image.height) +
+                     " pixels (got " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows) +
+                     ", type " + std::to_string(mask.type()) + ")");
+  }
+}
 
 cv::Mat GreyImage(const robot::RgbImage& image) {
   const cv::Mat rgb(image.height, image.width, CV_8UC3,

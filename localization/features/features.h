@@ -63,9 +63,16 @@ class FeatureExtractor {
  public:
   virtual ~FeatureExtractor() = default;
   /// Features of `image` (8-bit RGB).
-  virtual Features Extract(const robot::RgbImage& image) const = 0;
+  Features Extract(const robot::RgbImage& image) const { return Extract(image, cv::Mat()); }
+  /// Features of `image` with keypoints only where `mask` (CV_8U, the image's size) is non-zero,
+  /// at the keypoint's nearest pixel; the keypoint budget is spent there. An empty mask allows
+  /// every pixel. Throws vtrb::InputError when a non-empty mask is not CV_8U of the image's size.
+  virtual Features Extract(const robot::RgbImage& image, const cv::Mat& mask) const = 0;
   /// The extractor's name, as used in configs ("sift", "orb", "learned").
   virtual std::string name() const = 0;
 };
+
+/// Throws vtrb::InputError unless `mask` is empty or CV_8U of `image`'s size.
+void CheckKeypointMask(const robot::RgbImage& image, const cv::Mat& mask);
 
 }  // namespace vtrb::localization

@@ -1,6 +1,7 @@
 #include "localization/learned/learned_extractor.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <numeric>
 #include <thread>
@@ -91,7 +92,7 @@ class LearnedExtractor : public FeatureExtractor {
     torch::set_num_threads(threads);
   }
 
-  Features Extract(const robot::RgbImage& image) const override {
+  Features Extract(const robot::RgbImage& image, const cv::Mat& mask) const override {
     if (image.width <= 0 || image.height <= 0 ||
         image.pixels.size() != static_cast<std::size_t>(image.width) * image.height * 3) {
       throw InputError("learned features: an empty image, or pixels that do not fill " +
@@ -105,6 +106,7 @@ class LearnedExtractor : public FeatureExtractor {
                        std::to_string(image.height) + " pixels; this model needs sides that are " +
                        "multiples of " + std::to_string(learned::kWindow * divisor));
     }
+    CheckKeypointMask(image, mask);
     torch::InferenceMode inference;
 
     // The image at the network's scale (area average when shrunk).
@@ -122,12 +124,31 @@ class LearnedExtractor : public FeatureExtractor {
         learned::WindowKeypoints(out.keypoint_logits, config_.keypoint_window);
     const torch::Tensor scores = learned::SampleAt(out.scores, keypoints, width, height).view({-1});
 
-    // The best-scored keypoints, in window order.
+    // The best-scored keypoints within the mask, in window order. Keypoint u in the network's
+    // pixels is d u + (d - 1) / 2 in the full image's.
     const int count = static_cast<int>(keypoints.size(1));
-    std::vector<int64_t> order(count);
-    std::iota(order.begin(), order.end(), 0);
+    std::vector<int64_t> order;
+    order.reserve(count);
+    const float* network_uv = keypoints.data_ptr<float>();
+    for (int i = 0; i < count; ++i) {
+      if (!mask.empty()) {
+        const long col = std::lround(network_uv[2 * i] * divisor + 0.5 * (divisor - 1));
+        const long row = std::lround(network_uv[2 * i + 1] * divisor + 0.5 * (divisor - 1));
+        if (mask.at<std::uint8_t>(static_cast<int>(row), static_cast<int>(col)) == 0) continue;
+      }
+      order.push_back(i);
+    }
     const float* score = scores.data_ptr<float>();
-    if (count > config_.max_features) {
+    Features features;
+    features.kind = "learned";
+    features.field = std::make_shared<EncoderField>(out.encoder, width, height, divisor);
+    if (order.empty()) {  // nothing within the mask
+      int channels = 0;
+      for (const torch::Tensor& map : out.encoder) channels += static_cast<int>(map.size(1));
+      features.descriptors.create(0, channels, CV_32F);
+      return features;
+    }
+    if (static_cast<int>(order.size()) > config_.max_features) {
       std::nth_element(order.begin(), order.begin() + config_.max_features, order.end(),
                        [&](int64_t a, int64_t b) {
                          return score[a] > score[b] || (score[a] == score[b] && a < b);
@@ -142,11 +163,8 @@ class LearnedExtractor : public FeatureExtractor {
     const torch::Tensor descriptors =
         EncoderField::ScaledDescriptors(out.encoder, kept, width, height);
 
-    // Copy out.
-    Features features;
-    features.kind = "learned";
-    // Keypoints in the full image's pixels: centre of shrunk pixel u is full pixel d u + (d - 1)
-    // / 2.
+    // Copy out. Keypoints in the full image's pixels: centre of shrunk pixel u is full pixel d u +
+    // (d - 1) / 2.
     const torch::Tensor points = (kept[0] * divisor + 0.5 * (divisor - 1)).contiguous();
     const float* uv = points.data_ptr<float>();
     const int channels = static_cast<int>(descriptors.size(1));
@@ -157,7 +175,6 @@ class LearnedExtractor : public FeatureExtractor {
       features.keypoints.emplace_back(uv[2 * i], uv[2 * i + 1]);
       features.scores.push_back(score[order[i]]);
     }
-    features.field = std::make_shared<EncoderField>(out.encoder, width, height, divisor);
     return features;
   }
 

@@ -64,4 +64,16 @@ bool StereoMatcher::PointAt(const DisparityMap& map, double u, double v,
   return point.z() >= config_.min_depth_m && point.z() <= config_.max_depth_m;
 }
 
+cv::Mat StereoMatcher::DepthMask(const DisparityMap& map) const {
+  cv::Mat mask(map.disparity.size(), CV_8UC1, cv::Scalar(0));
+  Eigen::Vector3d point;
+  for (int row = 0; row < mask.rows; ++row) {
+    std::uint8_t* out = mask.ptr<std::uint8_t>(row);
+    for (int col = 0; col < mask.cols; ++col) {
+      if (PointAt(map, col, row, point)) out[col] = 255;
+    }
+  }
+  return mask;
+}
+
 }  // namespace vtrb::localization

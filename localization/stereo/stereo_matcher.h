@@ -43,6 +43,11 @@ class StereoMatcher {
   /// pixel; false when the disparity there is invalid or the depth is outside the valid range.
   bool PointAt(const DisparityMap& map, double u, double v, Eigen::Vector3d& point) const;
 
+  /// The pixels of `map` where PointAt gives a point: CV_8U, 255 there and 0 elsewhere. A mask
+  /// for FeatureExtractor::Extract, so that keypoints are detected only where stereo gives a
+  /// landmark.
+  cv::Mat DepthMask(const DisparityMap& map) const;
+
   const Config& config() const { return config_; }
 
  private:

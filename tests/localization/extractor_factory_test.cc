@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -63,6 +64,41 @@ TEST_P(ExtractorTest, ColourConstantInputFindsFeaturesToo) {
                                                .colour_constant = true,
                                                .colour_constant_gain = 300});
   EXPECT_GT(extractor->Extract(TexturedImage(1.0)).size(), 100u);
+}
+
+TEST_P(ExtractorTest, AMaskKeepsKeypointsInsideItAndSpendsTheBudgetThere) {
+  // Few features, so that the budget binds; without the mask most fall outside it.
+  const auto extractor = MakeFeatureExtractor({.kind = GetParam(), .max_features = 100});
+  const robot::RgbImage image = TexturedImage(1.0);
+  const Features all = extractor->Extract(image);
+  ASSERT_GE(all.size(), 80u);  // ORB shares the budget among pyramid levels: a few short
+  ASSERT_LE(all.size(), 100u);
+  const auto in_right_half = [](const Features& f) {
+    return std::ranges::count_if(f.keypoints,
+                                 [](const auto& p) { return std::lround(p.x()) >= 256; });
+  };
+  EXPECT_LT(in_right_half(all), 0.75 * all.size());
+
+  cv::Mat mask(384, 512, CV_8UC1, cv::Scalar(0));
+  mask.colRange(256, 512).setTo(255);
+  const Features masked = extractor->Extract(image, mask);
+  // The budget is spent in the right half: as many keypoints as without the mask, all there.
+  EXPECT_GE(masked.size(), 0.9 * all.size());
+  EXPECT_LE(masked.size(), 100u);
+  EXPECT_EQ(masked.descriptors.rows, static_cast<int>(masked.size()));
+  EXPECT_EQ(in_right_half(masked), static_cast<long>(masked.size()));
+  for (const Eigen::Vector2f& p : masked.keypoints) {
+    EXPECT_GT(mask.at<std::uint8_t>(std::lround(p.y()), std::lround(p.x())), 0) << p.transpose();
+  }
+  // An empty mask is no mask.
+  EXPECT_EQ(extractor->Extract(image, cv::Mat()).keypoints, all.keypoints);
+}
+
+TEST_P(ExtractorTest, AMaskOfTheWrongSizeOrTypeIsAnError) {
+  const auto extractor = MakeFeatureExtractor({.kind = GetParam()});
+  const robot::RgbImage image = TexturedImage(1.0);
+  EXPECT_THROW(extractor->Extract(image, cv::Mat(384, 256, CV_8UC1, cv::Scalar(255))), InputError);
+  EXPECT_THROW(extractor->Extract(image, cv::Mat(384, 512, CV_32FC1, cv::Scalar(1))), InputError);
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, ExtractorTest, ::testing::Values("sift", "orb"));

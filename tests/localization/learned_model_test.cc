@@ -265,5 +265,49 @@ TEST(LearnedExtractor, ASmallerKeypointWindowGivesMoreKeypointsAndKeepsTheBestSc
   }
 }
 
+TEST(LearnedExtractor, AMaskKeepsTheBestScoredKeypointsInsideIt) {
+  const fs::path path = fs::temp_directory_path() / "vtrb_model_half_mask.pt";
+  UNet network = HalfSizeNetwork();
+  SaveModel(network, path);
+  const robot::RgbImage image = PatternImage();
+  const FeatureExtractorConfig config{.kind = "learned",
+                                      .max_features = 50,
+                                      .learned_model = path,
+                                      .learned_input_divisor = 1,
+                                      .learned_keypoint_window = 8};
+  const auto extractor = MakeFeatureExtractor(config);
+  auto unlimited = config;
+  unlimited.max_features = 1000;
+  const Features all = MakeFeatureExtractor(unlimited)->Extract(image);
+  ASSERT_EQ(all.size(), 16u * 12u);
+
+  // The right half only: the 50 best-scored of the 96 keypoints there.
+  cv::Mat mask(96, 128, CV_8UC1, cv::Scalar(0));
+  mask.colRange(64, 128).setTo(255);
+  const Features masked = extractor->Extract(image, mask);
+  ASSERT_EQ(masked.size(), 50u);
+  ASSERT_EQ(masked.descriptors.rows, 50);
+  std::vector<float> right;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (all.keypoints[i].x() >= 64) right.push_back(all.scores[i]);
+  }
+  ASSERT_EQ(right.size(), 96u);
+  std::nth_element(right.begin(), right.begin() + 49, right.end(), std::greater<>());
+  for (std::size_t i = 0; i < masked.size(); ++i) {
+    EXPECT_GE(masked.keypoints[i].x(), 64.0f) << i;
+    EXPECT_GE(masked.scores[i], right[49]) << i;
+  }
+  EXPECT_LT(cv::norm(masked.field->At(masked.keypoints, 0), masked.descriptors, cv::NORM_INF),
+            1e-5);
+
+  // Nothing allowed: no keypoints, descriptors of the model's width, the field still there.
+  const Features none = extractor->Extract(image, cv::Mat(96, 128, CV_8UC1, cv::Scalar(0)));
+  EXPECT_EQ(none.size(), 0u);
+  EXPECT_EQ(none.descriptors.rows, 0);
+  EXPECT_EQ(none.descriptors.cols, all.descriptors.cols);
+  EXPECT_TRUE(none.field);
+  EXPECT_THROW(extractor->Extract(image, cv::Mat(96, 64, CV_8UC1, cv::Scalar(255))), InputError);
+}
+
 }  // namespace
 }  // namespace vtrb::localization::learned

@@ -57,6 +57,28 @@ TEST(StereoMatcher, RecoversAConstantDisparityAndItsDepth) {
   EXPECT_FALSE(matcher.PointAt(map, -5, 10, point));
 }
 
+TEST(StereoMatcher, TheDepthMaskIsWherePointAtGivesAPoint) {
+  const robot::StereoRig rig({});
+  const StereoMatcher matcher(rig, {.max_depth_m = 30.0});
+  // Invalid (0 and negative), too far (z = f b / d beyond 30 m), and valid disparities.
+  const double too_far = 0.5 * rig.fu() * rig.baseline() / 30.0;
+  DisparityMap map{cv::Mat(rig.height(), rig.width(), CV_32F, cv::Scalar(12.0f))};
+  map.disparity.rowRange(0, 10).setTo(0.0f);
+  map.disparity.rowRange(10, 20).setTo(-1.0f);
+  map.disparity.rowRange(20, 30).setTo(static_cast<float>(too_far));
+  const cv::Mat mask = matcher.DepthMask(map);
+  ASSERT_EQ(mask.type(), CV_8UC1);
+  ASSERT_EQ(mask.size(), map.disparity.size());
+  EXPECT_EQ(cv::countNonZero(mask.rowRange(0, 30)), 0);
+  EXPECT_EQ(cv::countNonZero(mask.rowRange(30, rig.height())), (rig.height() - 30) * rig.width());
+  Eigen::Vector3d point;
+  for (int row = 0; row < rig.height(); row += 7) {
+    for (int col = 0; col < rig.width(); col += 7) {
+      EXPECT_EQ(mask.at<std::uint8_t>(row, col) > 0, matcher.PointAt(map, col, row, point));
+    }
+  }
+}
+
 TEST(StereoMatcher, RejectsBadSettingsNamingTheField) {
   const robot::StereoRig rig({});
   StereoMatcher::Config config;

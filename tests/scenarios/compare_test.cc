@@ -105,6 +105,11 @@ TEST(Compare, MatcherSettingsAreReadAndChecked) {
   EXPECT_EQ(LoadComparison(dir / "window.yaml").learned_keypoint_window, 8);
   std::ofstream(dir / "bad_window.yaml") << head << "learned_keypoint_window: 12\n";
   EXPECT_THROW(LoadComparison(dir / "bad_window.yaml"), InputError);
+  EXPECT_FALSE(set.keypoints_with_depth);
+  std::ofstream(dir / "with_depth.yaml") << head << "keypoints_with_depth: true\n";
+  EXPECT_TRUE(LoadComparison(dir / "with_depth.yaml").keypoints_with_depth);
+  std::ofstream(dir / "bad_depth.yaml") << head << "keypoints_with_depth: sometimes\n";
+  EXPECT_THROW(LoadComparison(dir / "bad_depth.yaml"), InputError);
   std::ofstream(dir / "bad.yaml") << head << "matcher_ratio: 1.5\n";
   try {
     LoadComparison(dir / "bad.yaml");
@@ -124,6 +129,10 @@ TEST(Compare, ShippedCampusComparisonLoads) {
   EXPECT_EQ(c.features, std::vector<std::string>({"sift", "orb", "learned"}));
   EXPECT_EQ(c.learned_input_divisor, 1);
   EXPECT_EQ(c.learned_keypoint_window, 4);
+  EXPECT_TRUE(c.keypoints_with_depth);
+  EXPECT_TRUE(LoadComparison(std::filesystem::path(VTRB_TEST_DATA_DIR) / ".." / ".." / "scenarios" /
+                             "compare_quick.yaml")
+                  .keypoints_with_depth);
 }
 
 TEST(Compare, BadFileNamesLineAndField) {

@@ -71,6 +71,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "features: orb\nlocalization_features: sift\n"
                           "learned_input_divisor: 1\n"
                           "learned_keypoint_window: 8\n"
+                          "keypoints_with_depth: true\n"
                           "corridor_m: 1.2\n"
                           "controller: {type: geometric, "
                           "lateral_gain: 2, horizon_steps: 12}\n"
@@ -82,6 +83,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_EQ(b.localization_features, "sift");
   EXPECT_EQ(b.learned_input_divisor, 1);
   EXPECT_EQ(b.learned_keypoint_window, 8);
+  EXPECT_TRUE(b.keypoints_with_depth);
+  EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).keypoints_with_depth);
   EXPECT_DOUBLE_EQ(b.corridor_m, 1.2);
   EXPECT_EQ(b.controller.type, "geometric");
   EXPECT_DOUBLE_EQ(b.controller.geometric.lateral_gain, 2.0);

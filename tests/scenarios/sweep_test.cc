@@ -208,6 +208,8 @@ TEST(Sweep, ShippedSweepsLoad) {
   EXPECT_NE(learned.runs.front().scenario_yaml.find("learned_input_divisor: 1"), std::string::npos);
   EXPECT_NE(learned.runs.front().scenario_yaml.find("learned_keypoint_window: 4"),
             std::string::npos);
+  EXPECT_NE(learned.runs.front().scenario_yaml.find("keypoints_with_depth: true"),
+            std::string::npos);
   const Sweep learned_paper = LoadSweep(dir / "sweep_paper_lighting_change_learned.yaml");
   ASSERT_EQ(learned_paper.runs.size(), 40u);
   EXPECT_EQ(learned_paper.runs.back().params.at("localization_features"), "learned");
