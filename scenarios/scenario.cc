@@ -165,6 +165,9 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   check.Optional("reacquire_tolerance_m", s.prior_check.reacquire_tolerance_m);
   check.Check(s.prior_check.reacquire_tolerance_m >= 0 && s.prior_check.reacquire_tolerance_m <= 1,
               "reacquire_tolerance_m", "in [0, 1] m");
+  check.Optional("reacquire_distance_m", s.prior_check.reacquire_distance_m);
+  check.Check(s.prior_check.reacquire_distance_m >= 0 && s.prior_check.reacquire_distance_m <= 10,
+              "reacquire_distance_m", "in [0, 10] m");
   check.Finish();
   root.Optional("images_per_repeat", s.images_per_repeat);
   root.Check(s.images_per_repeat >= 0 && s.images_per_repeat <= 100, "images_per_repeat",
@@ -212,7 +215,8 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", correction_per_vo_m: " << MjcfNumber(s.prior_check.correction_per_vo_m)
       << ", max_correction_deg: " << MjcfNumber(s.prior_check.max_correction_deg)
       << ", correction_per_vo_deg: " << MjcfNumber(s.prior_check.correction_per_vo_deg)
-      << ", reacquire_tolerance_m: " << MjcfNumber(s.prior_check.reacquire_tolerance_m) << "}\n";
+      << ", reacquire_tolerance_m: " << MjcfNumber(s.prior_check.reacquire_tolerance_m)
+      << ", reacquire_distance_m: " << MjcfNumber(s.prior_check.reacquire_distance_m) << "}\n";
   return out.str();
 }
 

@@ -16,3 +16,4 @@ grid:
   learned_keypoint_window: [4]
   keypoints_with_depth: [true]
   prior_check.max_correction_m: [0.15]
+  prior_check.reacquire_distance_m: [0.5]

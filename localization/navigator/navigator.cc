@@ -35,11 +35,12 @@ Navigator::Navigator(const PoseGraph& map, const robot::StereoRig& rig, const Co
   if (!std::isfinite(check.max_correction_m) || !(check.correction_per_vo_m >= 0.0) ||
       !std::isfinite(check.correction_per_vo_m) || !std::isfinite(check.max_correction_deg) ||
       !(check.correction_per_vo_deg >= 0.0) || !std::isfinite(check.correction_per_vo_deg) ||
-      !(check.reacquire_tolerance_m >= 0.0) || !std::isfinite(check.reacquire_tolerance_m)) {
+      !(check.reacquire_tolerance_m >= 0.0) || !std::isfinite(check.reacquire_tolerance_m) ||
+      !(check.reacquire_distance_m >= 0.0) || !std::isfinite(check.reacquire_distance_m)) {
     throw InputError(
         "navigator: fields 'max_correction_m', 'correction_per_vo_m' (>= 0), "
-        "'max_correction_deg', 'correction_per_vo_deg' (>= 0) and 'reacquire_tolerance_m' (>= 0) "
-        "must be finite");
+        "'max_correction_deg', 'correction_per_vo_deg' (>= 0), 'reacquire_tolerance_m' (>= 0) "
+        "and 'reacquire_distance_m' (>= 0) must be finite");
   }
 }
 
@@ -67,6 +68,7 @@ void Navigator::Start(const Pose3& T_map_vehicle) {
   state_ = Relate(T_map_vehicle);
   ever_localized_ = false;
   refused_.reset();
+  vo_distance_m_ = 0.0;
 }
 
 double Navigator::HeadingAt(double distance_m) const {
@@ -122,6 +124,7 @@ PathState Navigator::Relate(const Pose3& T_map_vehicle) const {
 NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
   NavigatorUpdate update;
   state_.vo_distance_since_localization_m += vo.T_previous_live.translation().norm();
+  vo_distance_m_ += vo.T_previous_live.translation().norm();
 
   // A live keyframe: move the keyframe estimate with VO, then localize it against the path.
   if (vo.keyframe) {
@@ -133,21 +136,28 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
     ++state_.attempts;
     const Pose3 T_map_estimate =
         localizer_.T_map_vertices()[result.vertex.index] * result.T_vertex_live;
-    // Before the first success the prior is only the start guess: nothing to check against.
-    bool refused = result.success && ever_localized_ && !AgreesWithPrior(T_map_estimate);
+    // Before the first success the prior is only the start guess: nothing to check against, so
+    // the first is taken as it comes, or, with a confirmation distance, waits for one.
+    const double confirm_m = config_.prior_check.reacquire_distance_m;
+    bool refused =
+        result.success && (ever_localized_ ? !AgreesWithPrior(T_map_estimate) : confirm_m > 0.0);
     if (refused) {
-      // Taken after all when the previous refused localization, moved by VO's motion since,
-      // lands on this one.
-      if (refused_ &&
-          WithinTolerance(refused_->first * refused_->second.inverse() * T_map_keyframe_,
-                          T_map_estimate)) {
+      // Taken after all when the waiting refused localization, moved by VO's motion since, lands
+      // on this one, and VO has driven confirm_m since it.
+      const bool agrees =
+          refused_ && WithinTolerance(refused_->T_map_estimate * refused_->T_map_prior.inverse() *
+                                          T_map_keyframe_,
+                                      T_map_estimate);
+      if (agrees && vo_distance_m_ - refused_->vo_m >= confirm_m) {
         refused = false;
         refused_.reset();
-      } else {
-        refused_.emplace(T_map_estimate, T_map_keyframe_);
+      } else if (!agrees) {
+        refused_ = Candidate{T_map_estimate, T_map_keyframe_, vo_distance_m_};
       }
     } else {
-      refused_.reset();  // taken, or a plain failure: "in a row" starts again
+      // Taken: the wait ends. A plain failure ends it too ("in a row"), unless confirmations are
+      // over a distance, along which failures come and go.
+      if (result.success || confirm_m == 0.0) refused_.reset();
     }
     if (refused) {
       ++state_.refused;  // the search stays around the last vertex

@@ -71,8 +71,14 @@ class Navigator {
   Pose3 T_map_keyframe_ = Pose3::Identity();
   PathState state_;
   bool ever_localized_ = false;
-  /// The last refused localization and the prior it was refused against (for re-acquisition).
-  std::optional<std::pair<Pose3, Pose3>> refused_;
+  /// A refused localization waiting to be confirmed by a later one (re-acquisition).
+  struct Candidate {
+    Pose3 T_map_estimate;  ///< what it said
+    Pose3 T_map_prior;     ///< the VO-propagated pose it was refused against
+    double vo_m;           ///< vo_distance_m_ then
+  };
+  std::optional<Candidate> refused_;
+  double vo_distance_m_ = 0.0;  ///< VO travel since Start
 
   double HeadingAt(double distance_m) const;
   /// Whether a localized keyframe pose is within the correction bound of the VO-propagated one.

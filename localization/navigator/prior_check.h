@@ -9,7 +9,11 @@ namespace vtrb::localization {
 /// by places that look alike must not move the estimate. Two refused localizations in a row that
 /// agree with each other (their relative pose within reacquire_tolerance_m and 2 deg of VO's motion
 /// between them) are taken: the prior, not the localization, was wrong (VO misled by flare, say).
-/// Negative max_correction_m: no check.
+/// Localizations of nearby keyframes see nearly the same image and can repeat the same wrong
+/// answer (in fog, 8 cm apart); reacquire_distance_m > 0 asks more: a refused localization is
+/// taken only when a later one agrees with it after at least that much travel on VO (those that
+/// disagree start the wait again), and so is the first localization of a repeat, which has no
+/// prior to be checked against. Negative max_correction_m: no check.
 struct PriorCheckConfig {
   double max_correction_m = 0.3;
   double correction_per_vo_m = 0.05;
@@ -18,6 +22,9 @@ struct PriorCheckConfig {
   /// over tens of metres); 0: a fixed bound.
   double correction_per_vo_deg = 0.0;
   double reacquire_tolerance_m = 0.1;
+  /// Travel on VO over which a refused (or the first) localization must be confirmed, metres; 0:
+  /// the next agreeing refused one confirms it, and the first is taken unconfirmed.
+  double reacquire_distance_m = 0.0;
 };
 
 }  // namespace vtrb::localization

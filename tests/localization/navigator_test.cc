@@ -212,6 +212,60 @@ TEST(Navigator, RefusesALocalizationFarFromTheVoPrior) {
   EXPECT_NEAR(update.state.distance_along_m, 1.7, 1e-6);
 }
 
+TEST(Navigator, AConfirmationDistanceMakesTheFirstAndRefusedLocalizationsWaitForAgreement) {
+  const PoseGraph map = TenVertexMap();
+  Navigator navigator(map, robot::StereoRig({}), {.prior_check = {.reacquire_distance_m = 0.5}});
+  navigator.Start(Pose3::Identity());
+  auto keyframe = [&](int index, int vertex, const Pose3& T_scene_live) {
+    return KeyframeOn(navigator, index, 10 + vertex, T_scene_live);
+  };
+
+  // The first localization waits: one 0.3 m on agrees but is not far enough; 0.6 m on is taken.
+  NavigatorUpdate update = keyframe(1, 1, PlanarPose(0.3, 0.05, 0.0));
+  ASSERT_TRUE(update.localization && update.localization->success);
+  EXPECT_TRUE(update.refused);
+  EXPECT_FALSE(update.state.localized);
+  EXPECT_NEAR(update.state.lateral_error_m, 0.0, 1e-9);  // still the start guess moved by VO
+  update = keyframe(2, 2, PlanarPose(0.6, 0.05, 0.0));
+  EXPECT_TRUE(update.refused);
+  update = keyframe(3, 3, PlanarPose(0.9, 0.05, 0.0));
+  EXPECT_FALSE(update.refused);
+  EXPECT_TRUE(update.state.localized);
+  EXPECT_NEAR(update.state.lateral_error_m, 0.05, 1e-6);
+  EXPECT_EQ(update.state.refused, 2);
+
+  // A far one (VO wrong now) is refused and waits, through a plain failure, until one 0.6 m on
+  // agrees with it.
+  update = keyframe(4, 7, PlanarPose(2.1, 0.05, 0.0));
+  EXPECT_TRUE(update.refused);
+  update = KeyframeOn(navigator, 5, 99, Pose3::Identity());
+  ASSERT_TRUE(update.localization);
+  EXPECT_FALSE(update.localization->success);
+  update = keyframe(6, 9, PlanarPose(2.7, 0.05, 0.0));
+  EXPECT_FALSE(update.refused);
+  EXPECT_TRUE(update.state.localized);
+  EXPECT_NEAR(update.state.T_map_vehicle.translation().x(), 2.7, 1e-6);
+  EXPECT_EQ(update.state.refused, 3);
+
+  // A first localization that later ones contradict is never taken: the wait starts again.
+  Navigator second(map, robot::StereoRig({}), {.prior_check = {.reacquire_distance_m = 0.5}});
+  second.Start(Pose3::Identity());
+  EXPECT_TRUE(KeyframeOn(second, 1, 14, PlanarPose(1.2, 0.0, 0.0)).refused);  // wrong: VO 0.3 m
+  EXPECT_TRUE(KeyframeOn(second, 2, 12, PlanarPose(0.6, 0.0, 0.0)).refused);  // disagrees
+  EXPECT_TRUE(KeyframeOn(second, 3, 13, PlanarPose(0.9, 0.0, 0.0)).refused);  // 0.3 m on
+  update = KeyframeOn(second, 4, 14, PlanarPose(1.2, 0.0, 0.0));              // 0.6 m on
+  EXPECT_FALSE(update.refused);
+  EXPECT_NEAR(update.state.distance_along_m, 1.2, 1e-6);
+
+  // Without it, the first is taken as it comes, and a plain failure ends the wait.
+  Navigator plain(map, robot::StereoRig({}), {});
+  plain.Start(Pose3::Identity());
+  EXPECT_FALSE(KeyframeOn(plain, 1, 11, PlanarPose(0.3, 0.05, 0.0)).refused);
+  EXPECT_TRUE(KeyframeOn(plain, 2, 15, PlanarPose(1.5, 0.0, 0.0)).refused);  // VO: 0.6 m
+  EXPECT_FALSE(KeyframeOn(plain, 3, 99, Pose3::Identity()).localization->success);
+  EXPECT_TRUE(KeyframeOn(plain, 4, 17, PlanarPose(2.1, 0.0, 0.0)).refused);  // agrees, too late
+}
+
 TEST(Navigator, AllowsMoreTurnTheLongerItDroveOnVo) {
   const PoseGraph map = TenVertexMap();
   // Localized at vertex 1, then six keyframes of an unknown scene (1.8 m on VO, which says

@@ -76,7 +76,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "controller: {type: geometric, "
                           "lateral_gain: 2, horizon_steps: 12}\n"
                           "lighting: {fog_density_per_m: 0.02}\n"
-                          "prior_check: {max_correction_m: -1, correction_per_vo_deg: 0.5}\n"));
+                          "prior_check: {max_correction_m: -1, correction_per_vo_deg: 0.5, "
+                          "reacquire_distance_m: 0.5}\n"));
   const Scenario b = LoadScenario(Write("b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.features, "orb");
@@ -94,6 +95,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_DOUBLE_EQ(b.prior_check.max_correction_m, -1.0);
   EXPECT_DOUBLE_EQ(b.prior_check.max_correction_deg, 5.0);
   EXPECT_DOUBLE_EQ(b.prior_check.correction_per_vo_deg, 0.5);
+  EXPECT_DOUBLE_EQ(b.prior_check.reacquire_distance_m, 0.5);
 }
 
 TEST(Scenario, ErrorsNameFileLineColumnAndField) {
@@ -107,6 +109,10 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   message = ErrorOf(std::string(kMinimal) + "learned_keypoint_window: 32\n");
   EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
   EXPECT_NE(message.find("learned_keypoint_window"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "prior_check: {reacquire_distance_m: -1}\n");
+  EXPECT_NE(message.find("reacquire_distance_m"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "keypoints_with_depth: maybe\n");
+  EXPECT_NE(message.find("keypoints_with_depth"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "corridor_m: wide\n");
   EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
   EXPECT_NE(message.find("corridor_m"), std::string::npos) << message;

@@ -210,6 +210,8 @@ TEST(Sweep, ShippedSweepsLoad) {
             std::string::npos);
   EXPECT_NE(learned.runs.front().scenario_yaml.find("keypoints_with_depth: true"),
             std::string::npos);
+  EXPECT_NE(learned.runs.front().scenario_yaml.find("reacquire_distance_m: 0.5"),
+            std::string::npos);
   const Sweep learned_paper = LoadSweep(dir / "sweep_paper_lighting_change_learned.yaml");
   ASSERT_EQ(learned_paper.runs.size(), 40u);
   EXPECT_EQ(learned_paper.runs.back().params.at("localization_features"), "learned");
