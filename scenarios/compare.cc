@@ -191,7 +191,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
 
   // Repeat drives: every keyframe localized against every teach map, unguided.
   std::map<std::string, std::vector<std::vector<std::vector<int>>>> inliers;  // [f][t][r]
-  // Descriptor matches at the chosen vertex, [f][t][r], and live keypoints with a depth, [f][r].
+  // Descriptor matches of a keyframe (the pooled window's, or the chosen vertex's), [f][t][r], and
+  // its live keypoints with a depth, [f][r].
   std::map<std::string, std::vector<std::vector<std::vector<int>>>> matches;
   std::map<std::string, std::vector<std::vector<int>>> live_features;
   std::map<std::string, std::vector<std::vector<int>>> wrong;  // localized, pose off; [f][t][r]

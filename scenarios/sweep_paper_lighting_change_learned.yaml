@@ -2,9 +2,9 @@
 # 40 repeat times; sweep_paper_lighting_change.yaml) with the learned features for the map and
 # localization and SIFT for VO, in the settings of sweep_paper_quick_learned.yaml: the shipped
 # model on the full image, keypoints from 4x4 windows where stereo gives a depth, corrections
-# over 0.15 m refused. About 40 x 12 simulated minutes, more than SIFT's wall time (learned
-# extraction and match refinement on every keyframe): run it on a cluster
-# (tools/slurm/submit_sweep.sh) or over a night or two here.
+# over 0.15 m refused and confirmed over 0.5 m. About 40 x 12 simulated minutes, more than
+# SIFT's wall time (learned extraction and match refinement on every keyframe): run it on a
+# cluster (tools/slurm/submit_sweep.sh) or over a night or two here.
 #   vtrbench sweep scenarios/sweep_paper_lighting_change_learned.yaml --out out/paper_learned --jobs 2
 #   vtrbench report out/paper_learned
 name: paper_lighting_change_learned

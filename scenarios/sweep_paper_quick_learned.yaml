@@ -4,7 +4,8 @@
 # its 1000 best-scored keypoints of one per 4x4 window (learned_keypoint_window 4) among those
 # where stereo gives a depth (keypoints_with_depth, for SIFT VO too), and the prior
 # check refuses corrections over 0.15 m, half the keyframe spacing, so that "no motion since the
-# last keyframe" answers are refused (README).
+# last keyframe" answers are refused; refused localizations, and the first, are taken only when
+# one 0.5 m further on agrees (reacquire_distance_m; README).
 #   vtrbench sweep scenarios/sweep_paper_quick_learned.yaml --out out/paper_quick_learned --jobs 2
 #   vtrbench report out/paper_quick_learned
 name: paper_quick_learned

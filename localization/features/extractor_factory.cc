@@ -62,6 +62,7 @@ class SiftExtractor : public FeatureExtractor {
       // within the mask, keep the strongest, then describe them.
       sift_all_->detect(input, keypoints, mask);
       cv::KeyPointsFilter::retainBest(keypoints, config_.max_features);
+      if (keypoints.empty()) return ToFeatures("sift", {}, cv::Mat(0, 128, CV_32F));
       sift_->compute(input, keypoints, descriptors);
     }
     // OpenCV may keep a few more than asked for when responses tie at the cut.
@@ -95,7 +96,7 @@ class OrbExtractor : public FeatureExtractor {
     std::vector<cv::KeyPoint> keypoints;
     cv::Mat descriptors;
     // ORB applies the mask on each pyramid level before it keeps that level's strongest (an
-    // empty mask is none).
+    // empty mask is none); the few keypoints that land outside it are dropped below.
     orb_->detectAndCompute(input, mask, keypoints, descriptors);
 
     // FAST corners sit on the pixel grid of their pyramid level: refine them on the full image.
@@ -111,6 +112,24 @@ class OrbExtractor : public FeatureExtractor {
         const cv::Point2f shift = corners[i] - detected[i];
         if (shift.dot(shift) < 1.0f) keypoints[i].pt = corners[i];
       }
+    }
+    // ORB masks each level in its own pixels and the refinement moves corners: keep only the
+    // keypoints whose nearest full-image pixel is in the mask, with their descriptor rows.
+    if (!mask.empty()) {
+      std::vector<cv::KeyPoint> inside;
+      cv::Mat rows(0, descriptors.cols, descriptors.type());
+      for (std::size_t i = 0; i < keypoints.size(); ++i) {
+        const long col = std::lround(keypoints[i].pt.x);
+        const long row = std::lround(keypoints[i].pt.y);
+        if (col < 0 || row < 0 || col >= mask.cols || row >= mask.rows ||
+            mask.at<std::uint8_t>(static_cast<int>(row), static_cast<int>(col)) == 0) {
+          continue;
+        }
+        inside.push_back(keypoints[i]);
+        rows.push_back(descriptors.row(static_cast<int>(i)));
+      }
+      keypoints = std::move(inside);
+      descriptors = rows;
     }
     return ToFeatures("orb", keypoints, descriptors);
   }

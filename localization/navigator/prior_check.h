@@ -13,7 +13,8 @@ namespace vtrb::localization {
 /// answer (in fog, 8 cm apart); reacquire_distance_m > 0 asks more: a refused localization is
 /// taken only when a later one agrees with it after at least that much travel on VO (those that
 /// disagree start the wait again), and so is the first localization of a repeat, which has no
-/// prior to be checked against. Negative max_correction_m: no check.
+/// prior to be checked against. A localization that waits counts as refused (PathState::refused,
+/// `localization_refused` in summaries), the first ones too. Negative max_correction_m: no check.
 struct PriorCheckConfig {
   double max_correction_m = 0.3;
   double correction_per_vo_m = 0.05;

@@ -90,8 +90,9 @@ TEST_P(ExtractorTest, AMaskKeepsKeypointsInsideItAndSpendsTheBudgetThere) {
   for (const Eigen::Vector2f& p : masked.keypoints) {
     EXPECT_GT(mask.at<std::uint8_t>(std::lround(p.y()), std::lround(p.x())), 0) << p.transpose();
   }
-  // An empty mask is no mask.
-  EXPECT_EQ(extractor->Extract(image, cv::Mat()).keypoints, all.keypoints);
+  // A mask that allows everything gives the unmasked keypoints.
+  EXPECT_EQ(extractor->Extract(image, cv::Mat(384, 512, CV_8UC1, cv::Scalar(255))).keypoints,
+            all.keypoints);
 }
 
 TEST_P(ExtractorTest, AMaskOfTheWrongSizeOrTypeIsAnError) {
