@@ -1,5 +1,6 @@
 #include "localization/navigator/navigator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -67,7 +68,7 @@ void Navigator::Start(const Pose3& T_map_vehicle) {
   state_ = PathState{};
   state_ = Relate(T_map_vehicle);
   ever_localized_ = false;
-  refused_.reset();
+  waiting_.clear();
   vo_distance_m_ = 0.0;
 }
 
@@ -142,22 +143,26 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
     bool refused =
         result.success && (ever_localized_ ? !AgreesWithPrior(T_map_estimate) : confirm_m > 0.0);
     if (refused) {
-      // Taken after all when the waiting refused localization, moved by VO's motion since, lands
-      // on this one, and VO has driven confirm_m since it.
-      const bool agrees =
-          refused_ && WithinTolerance(refused_->T_map_estimate * refused_->T_map_prior.inverse() *
-                                          T_map_keyframe_,
-                                      T_map_estimate);
-      if (agrees && vo_distance_m_ - refused_->vo_m >= confirm_m) {
+      // Taken after all when a waiting refused localization, moved by VO's motion since, lands on
+      // this one: the one just before (confirm_m 0), or one confirm_m to 4 confirm_m of VO travel
+      // back.
+      const bool confirmed = std::ranges::any_of(waiting_, [&](const Candidate& c) {
+        return vo_distance_m_ - c.vo_m >= confirm_m &&
+               WithinTolerance(c.T_map_estimate * c.T_map_prior.inverse() * T_map_keyframe_,
+                               T_map_estimate);
+      });
+      if (confirmed) {
         refused = false;
-        refused_.reset();
-      } else if (!agrees) {
-        refused_ = Candidate{T_map_estimate, T_map_keyframe_, vo_distance_m_};
+        waiting_.clear();
+      } else {
+        if (confirm_m == 0.0) waiting_.clear();  // only the one just before counts
+        waiting_.push_back({T_map_estimate, T_map_keyframe_, vo_distance_m_});
+        while (vo_distance_m_ - waiting_.front().vo_m > 4.0 * confirm_m) waiting_.pop_front();
       }
-    } else {
+    } else if (result.success || confirm_m == 0.0) {
       // Taken: the wait ends. A plain failure ends it too ("in a row"), unless confirmations are
       // over a distance, along which failures come and go.
-      if (result.success || confirm_m == 0.0) refused_.reset();
+      waiting_.clear();
     }
     if (refused) {
       ++state_.refused;  // the search stays around the last vertex

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <deque>
 #include <optional>
 #include <vector>
 
@@ -77,7 +78,9 @@ class Navigator {
     Pose3 T_map_prior;     ///< the VO-propagated pose it was refused against
     double vo_m;           ///< vo_distance_m_ then
   };
-  std::optional<Candidate> refused_;
+  /// The refused localizations waiting, oldest first: the last one (reacquire_distance_m 0), or
+  /// those of the last 4 reacquire_distance_m of VO travel.
+  std::deque<Candidate> waiting_;
   double vo_distance_m_ = 0.0;  ///< VO travel since Start
 
   double HeadingAt(double distance_m) const;

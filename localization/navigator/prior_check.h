@@ -10,10 +10,10 @@ namespace vtrb::localization {
 /// agree with each other (their relative pose within reacquire_tolerance_m and 2 deg of VO's motion
 /// between them) are taken: the prior, not the localization, was wrong (VO misled by flare, say).
 /// Localizations of nearby keyframes see nearly the same image and can repeat the same wrong
-/// answer (in fog, 8 cm apart); reacquire_distance_m > 0 asks more: a refused localization is
-/// taken only when a later one agrees with it after at least that much travel on VO (those that
-/// disagree start the wait again), and so is the first localization of a repeat, which has no
-/// prior to be checked against. A localization that waits counts as refused (PathState::refused,
+/// answer (in fog, 8 cm apart); reacquire_distance_m = d > 0 asks more: a refused localization is
+/// taken only when it agrees with an earlier refused one from d to 4 d of VO travel back (wrong
+/// ones in between do not end the wait), and so is the first localization of a repeat, which has
+/// no prior to be checked against. A localization that waits counts as refused (PathState::refused,
 /// `localization_refused` in summaries), the first ones too. Negative max_correction_m: no check.
 struct PriorCheckConfig {
   double max_correction_m = 0.3;

@@ -247,7 +247,7 @@ TEST(Navigator, AConfirmationDistanceMakesTheFirstAndRefusedLocalizationsWaitFor
   EXPECT_NEAR(update.state.T_map_vehicle.translation().x(), 2.7, 1e-6);
   EXPECT_EQ(update.state.refused, 3);
 
-  // A first localization that later ones contradict is never taken: the wait starts again.
+  // A first localization that later ones contradict is never taken.
   Navigator second(map, robot::StereoRig({}), {.prior_check = {.reacquire_distance_m = 0.5}});
   second.Start(Pose3::Identity());
   EXPECT_TRUE(KeyframeOn(second, 1, 14, PlanarPose(1.2, 0.0, 0.0)).refused);  // wrong: VO 0.3 m
@@ -256,6 +256,15 @@ TEST(Navigator, AConfirmationDistanceMakesTheFirstAndRefusedLocalizationsWaitFor
   update = KeyframeOn(second, 4, 14, PlanarPose(1.2, 0.0, 0.0));              // 0.6 m on
   EXPECT_FALSE(update.refused);
   EXPECT_NEAR(update.state.distance_along_m, 1.2, 1e-6);
+
+  // A wrong one in between does not end the wait: the right one 0.6 m on confirms the first.
+  Navigator noisy(map, robot::StereoRig({}), {.prior_check = {.reacquire_distance_m = 0.5}});
+  noisy.Start(Pose3::Identity());
+  EXPECT_TRUE(KeyframeOn(noisy, 1, 11, PlanarPose(0.3, 0.05, 0.0)).refused);
+  EXPECT_TRUE(KeyframeOn(noisy, 2, 15, PlanarPose(1.5, 0.0, 0.0)).refused);  // wrong: VO 0.6 m
+  update = KeyframeOn(noisy, 3, 13, PlanarPose(0.9, 0.05, 0.0));
+  EXPECT_FALSE(update.refused);
+  EXPECT_NEAR(update.state.distance_along_m, 0.9, 1e-6);
 
   // Without it, the first is taken as it comes, and a plain failure ends the wait.
   Navigator plain(map, robot::StereoRig({}), {});
