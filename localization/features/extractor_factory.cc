@@ -119,12 +119,7 @@ class OrbExtractor : public FeatureExtractor {
       std::vector<cv::KeyPoint> inside;
       cv::Mat rows(0, descriptors.cols, descriptors.type());
       for (std::size_t i = 0; i < keypoints.size(); ++i) {
-        const long col = std::lround(keypoints[i].pt.x);
-        const long row = std::lround(keypoints[i].pt.y);
-        if (col < 0 || row < 0 || col >= mask.cols || row >= mask.rows ||
-            mask.at<std::uint8_t>(static_cast<int>(row), static_cast<int>(col)) == 0) {
-          continue;
-        }
+        if (!InKeypointMask(mask, keypoints[i].pt.x, keypoints[i].pt.y)) continue;
         inside.push_back(keypoints[i]);
         rows.push_back(descriptors.row(static_cast<int>(i)));
       }
@@ -150,6 +145,14 @@ void CheckKeypointMask(const robot::RgbImage& image, const cv::Mat& mask) {
                      " pixels (got " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows) +
                      ", type " + std::to_string(mask.type()) + ")");
   }
+}
+
+bool InKeypointMask(const cv::Mat& mask, double u, double v) {
+  if (mask.empty()) return true;
+  const long col = std::lround(u);
+  const long row = std::lround(v);
+  return col >= 0 && row >= 0 && col < mask.cols && row < mask.rows &&
+         mask.at<std::uint8_t>(static_cast<int>(row), static_cast<int>(col)) != 0;
 }
 
 cv::Mat GreyImage(const robot::RgbImage& image) {

@@ -75,4 +75,8 @@ class FeatureExtractor {
 /// Throws vtrb::InputError unless `mask` is empty or CV_8U of `image`'s size.
 void CheckKeypointMask(const robot::RgbImage& image, const cv::Mat& mask);
 
+/// Whether a keypoint at (u, v) (pixels) is allowed by `mask`: its nearest pixel is inside the
+/// mask and non-zero there; an empty mask allows every keypoint.
+bool InKeypointMask(const cv::Mat& mask, double u, double v);
+
 }  // namespace vtrb::localization

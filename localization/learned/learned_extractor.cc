@@ -131,12 +131,10 @@ class LearnedExtractor : public FeatureExtractor {
     order.reserve(count);
     const float* network_uv = keypoints.data_ptr<float>();
     for (int i = 0; i < count; ++i) {
-      if (!mask.empty()) {
-        const long col = std::lround(network_uv[2 * i] * divisor + 0.5 * (divisor - 1));
-        const long row = std::lround(network_uv[2 * i + 1] * divisor + 0.5 * (divisor - 1));
-        if (mask.at<std::uint8_t>(static_cast<int>(row), static_cast<int>(col)) == 0) continue;
+      if (InKeypointMask(mask, network_uv[2 * i] * divisor + 0.5 * (divisor - 1),
+                         network_uv[2 * i + 1] * divisor + 0.5 * (divisor - 1))) {
+        order.push_back(i);
       }
-      order.push_back(i);
     }
     const float* score = scores.data_ptr<float>();
     Features features;
