@@ -4,6 +4,7 @@ add_library(vtrb_robot
   atomic_file.cc
   grizzly.cc
   stereo_rig.cc
+  wheel_odometry.cc
 )
 add_library(vtrbench::robot ALIAS vtrb_robot)
 target_link_libraries(vtrb_robot

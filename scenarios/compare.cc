@@ -7,6 +7,8 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
 
 #include "localization/features/extractor_factory.h"
 #include "localization/map/pose_graph.h"
@@ -223,6 +225,9 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
       localizers[t][f] = std::make_unique<localization::Localizer>(maps[t].at(f), rig, config);
     }
   }
+  // keyframes.csv: one row per repeat keyframe, teach condition and feature type.
+  std::ostringstream keyframe_rows;
+  keyframe_rows << "features,teach,repeat,keyframe,matches,inliers,success,error_m,error_deg\n";
   for (std::size_t r = 0; r < c.repeat.size(); ++r) {
     // Each keyframe localized as it is made, while it has its per-pixel lookups.
     auto localize = [&](const Keyframe& keyframe) {
@@ -244,6 +249,9 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
               localizers[t].at(f)->Localize(keyframe.features.at(f), prior, std::nullopt, false);
           inliers[f][t][r].push_back(result.inliers);
           matches[f][t][r].push_back(result.matches);
+          keyframe_rows << f << "," << c.teach[t] << "," << c.repeat[r] << ","
+                        << live_features[f][r].size() - 1 << "," << result.matches << ","
+                        << result.inliers << "," << (result.success ? 1 : 0) << ",";
           if (result.success) {
             const Pose3 truth =
                 T_world_vertex[t].at(result.vertex.index).inverse() * keyframe.T_world_vehicle;
@@ -254,6 +262,9 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
             if (position_error > kWrongPoseM || yaw > kWrongPoseRad) {
               ++wrong[f][t][r];
             }
+            keyframe_rows << position_error << "," << yaw * 180.0 / std::numbers::pi << "\n";
+          } else {
+            keyframe_rows << ",\n";
           }
         }
       }
@@ -330,6 +341,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                                  {"route_length_m", route.Length()},
                                  {"median_nearest_vertex_m", median_offsets},
                                  {"features", features}};
+  WriteFileAtomically(out / "keyframes.csv", keyframe_rows.str());
   WriteFileAtomically(out / "compare.json", result.dump(2) + "\n");
   if (progress) progress(1.0, "done");
   return result;

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -19,6 +21,7 @@
 #include "localization/vo/visual_odometry.h"
 #include "robot/atomic_file.h"
 #include "robot/input_error.h"
+#include "robot/wheel_odometry.h"
 #include "scenarios/capture.h"
 #include "scenarios/image_io.h"
 #include "scenarios/render_job.h"
@@ -41,6 +44,22 @@ localization::VisualOdometry::Config VoConfig(const Scenario& scenario) {
   localization::VisualOdometry::Config config;
   config.matcher = localization::MatcherConfigFor(scenario.features);
   return config;
+}
+
+/// Advances the world by `duration_ns`, adding each physics step's wheel speeds to `odometry`.
+void StepWithOdometry(sim::World& world, std::int64_t duration_ns, robot::WheelOdometry& odometry) {
+  const std::int64_t step_ns = world.config().timestep_ns;
+  const std::int64_t end = world.t_ns() + duration_ns;
+  while (world.t_ns() + step_ns <= end) {
+    world.Step();
+    odometry.Add(world.WheelSpeeds(), step_ns * 1e-9);
+  }
+}
+
+/// The wheels' motion since the last frame for VO's predictions, when the scenario asks for it.
+std::optional<Pose3> OdometryForVo(const Scenario& scenario, robot::WheelOdometry& odometry) {
+  const Pose3 motion = odometry.TakeMotion();
+  return scenario.wheel_odometry ? std::optional(motion) : std::nullopt;
 }
 
 /// The perception front end: SGBM disparity, then features and landmarks for VO on every frame
@@ -150,10 +169,12 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   world.PlaceVehicle(start.x(), start.y(), route.HeadingAt(0.0));
   TeachDriver driver(route, {.speed_mps = scenario.teach_speed_mps, .seed = scenario.teach_seed});
   localization::VisualOdometry teach_vo(VoConfig(scenario));
+  robot::WheelOdometry teach_odometry(world.config().grizzly);
   localization::PoseGraph map;
   std::vector<Eigen::Vector2d> taught_gt;  // ground-truth teach path, world x, y
   Pose3 T_world_map = Pose3::Identity();
   int teach_keyframes = 0;
+  std::vector<Pose3> T_world_vertex;  // ground truth of the teach keyframes (the map's vertices)
   const sim::SceneLighting scene_lighting =
       MakeSceneLighting(scenario.place, scenario.headlights, scenario.fog_density_per_m);
   const sim::LocalDateTime teach_start = sim::ParseLocalDateTime(scenario.teach_datetime);
@@ -163,9 +184,11 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     const Pose3 T_world_vehicle = world.T_world_vehicle();
     const robot::StereoFrame frame =
         Capture(world, renderer, scene_lighting, teach_start, world.t_ns(), teach_camera);
-    localization::VoUpdate vo = teach_vo.Track(world.t_ns(), front_end.Process(frame));
+    localization::VoUpdate vo = teach_vo.Track(world.t_ns(), front_end.Process(frame),
+                                               OdometryForVo(scenario, teach_odometry));
     if (vo.keyframe) {
       if (teach_keyframes == 0) T_world_map = T_world_vehicle;
+      T_world_vertex.push_back(T_world_vehicle);
       // The map holds the localization features (the VO features when of the same type).
       map.AddKeyframe(localization::PoseGraph::kTeachRun, vo.keyframe->t_ns,
                       front_end.ForLocalization(frame, std::move(vo.keyframe->features)),
@@ -177,7 +200,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       taught_gt.push_back(T_world_vehicle.translation().head<2>());
     }
     world.SetTwist(driver.Update(T_world_vehicle, dt_s));
-    world.StepFor(frame_ns);
+    StepWithOdometry(world, frame_ns, teach_odometry);
     report(driver.progress_m() / route.Length() / total_work, "teach");
   }
   if (!driver.finished() || teach_keyframes < 2) {
@@ -224,9 +247,11 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
         start + offset * Eigen::Vector2d(-std::sin(heading), std::cos(heading));
     world.PlaceVehicle(p0.x(), p0.y(), heading);
     localization::VisualOdometry vo(VoConfig(scenario));
+    robot::WheelOdometry odometry(world.config().grizzly);
     localization::Navigator::Config navigator_config;
     navigator_config.localizer.matcher =
         localization::MatcherConfigFor(scenario.localization_features);
+    navigator_config.localizer.ransac.min_inliers = scenario.localization_min_inliers;
     navigator_config.prior_check = scenario.prior_check;
     localization::Navigator navigator(map, rig, navigator_config);
     navigator.Start(Pose3::Identity());
@@ -237,6 +262,10 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     std::ostringstream frames;
     frames << "t_s,distance_along_m,lateral_estimated_m,lateral_true_m,localized,vo_inliers,"
               "localization_inliers,linear_mps,angular_radps\n";
+    // One row per localization attempt: what it gave and what the prior was, against the truth.
+    std::ostringstream localizations;
+    localizations << "t_s,vertex,inliers,success,taken,refused,error_m,error_deg,prior_error_m,"
+                     "prior_error_deg\n";
     std::string tum_estimated;
     std::string tum_true;
     std::vector<int> inliers;
@@ -257,13 +286,38 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       const Pose3 T_world_true = world.T_world_vehicle();
       const robot::StereoFrame frame =
           Capture(world, renderer, scene_lighting, repeat_start, world.t_ns(), camera);
-      localization::VoUpdate update = vo.Track(world.t_ns(), front_end.Process(frame));
+      localization::VoUpdate update =
+          vo.Track(world.t_ns(), front_end.Process(frame), OdometryForVo(scenario, odometry));
       if (update.keyframe) {
         update.keyframe->features =
             front_end.ForLocalization(frame, std::move(update.keyframe->features));
       }
       const localization::NavigatorUpdate nav = navigator.Update(update);
-      if (nav.localization) inliers.push_back(nav.localization->inliers);
+      if (nav.localization) {
+        inliers.push_back(nav.localization->inliers);
+        // Errors relative to the vertex it localized against, as the localizer sees it: the
+        // taught map's own VO drift is not the localization's.
+        const Pose3& T_vertex_live = nav.localization->T_vertex_live;
+        const Pose3 T_map_vertex = nav.T_map_localized * T_vertex_live.inverse();
+        const Pose3 T_vertex_true =
+            T_world_vertex.at(nav.localization->vertex.index).inverse() * T_world_true;
+        const auto planar_error = [&](const Pose3& T_vertex_estimate) {
+          return (T_vertex_estimate.translation() - T_vertex_true.translation()).head<2>().norm();
+        };
+        const auto yaw_error_deg = [&](const Pose3& T_vertex_estimate) {
+          return std::abs(std::remainder(YawOf(T_vertex_estimate) - YawOf(T_vertex_true),
+                                         2.0 * std::numbers::pi)) *
+                 180.0 / std::numbers::pi;
+        };
+        const Pose3 T_vertex_prior = T_map_vertex.inverse() * nav.T_map_prior;
+        const bool success = nav.localization->success;
+        localizations << t_s << "," << nav.localization->vertex.index << ","
+                      << nav.localization->inliers << "," << (success ? 1 : 0) << ","
+                      << (success && !nav.refused ? 1 : 0) << "," << (nav.refused ? 1 : 0) << ","
+                      << planar_error(T_vertex_live) << "," << yaw_error_deg(T_vertex_live) << ","
+                      << planar_error(T_vertex_prior) << "," << yaw_error_deg(T_vertex_prior)
+                      << "\n";
+      }
 
       // Control on the estimate (or on ground truth in oracle mode).
       const controller::LocalPath path =
@@ -308,7 +362,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
         break;
       }
       world.SetTwist(twist);
-      world.StepFor(frame_ns);
+      StepWithOdometry(world, frame_ns, odometry);
       report((1.0 + r + along) / total_work, "repeat " + spec.label);
     }
 
@@ -320,6 +374,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
 
     // Outputs of the repeat.
     WriteFileAtomically(dir / "frames.csv", frames.str());
+    WriteFileAtomically(dir / "localizations.csv", localizations.str());
     WriteFileAtomically(dir / "trajectory_estimated.tum", tum_estimated);
     WriteFileAtomically(dir / "trajectory_true.tum", tum_true);
     const localization::PathState& state = navigator.state();

@@ -89,6 +89,10 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Check(localization::IsLearnedKeypointWindow(s.learned_keypoint_window),
              "learned_keypoint_window", "16, 8, 4 or 2");
   root.Optional("keypoints_with_depth", s.keypoints_with_depth);
+  root.Optional("wheel_odometry", s.wheel_odometry);
+  root.Optional("localization_min_inliers", s.localization_min_inliers);
+  root.Check(s.localization_min_inliers >= 3 && s.localization_min_inliers <= 1000,
+             "localization_min_inliers", "3 to 1000");
   yaml::MapReader control = root.Child("controller");
   control.Optional("type", s.controller.type);
   control.Check(s.controller.type == "mpc" || s.controller.type == "geometric", "type",
@@ -190,6 +194,8 @@ std::string ScenarioYaml(const Scenario& s) {
       << "\nlearned_input_divisor: " << s.learned_input_divisor
       << "\nlearned_keypoint_window: " << s.learned_keypoint_window
       << "\nkeypoints_with_depth: " << (s.keypoints_with_depth ? "true" : "false")
+      << "\nwheel_odometry: " << (s.wheel_odometry ? "true" : "false")
+      << "\nlocalization_min_inliers: " << s.localization_min_inliers
       << "\ncontroller: {type: " << s.controller.type
       << ", max_speed_mps: " << MjcfNumber(s.controller.mpc.speed.max_speed_mps)
       << ", lateral_gain: " << MjcfNumber(s.controller.geometric.lateral_gain)

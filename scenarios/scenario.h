@@ -41,6 +41,13 @@ struct Scenario {
   /// Keypoints only where stereo gives a depth (StereoMatcher::DepthMask): every kind's
   /// keypoint budget is spent on keypoints that get a landmark.
   bool keypoints_with_depth = false;
+  /// VO predicts with wheel odometry (robot::WheelOdometry), not at constant velocity, on the
+  /// frames it cannot track.
+  bool wheel_odometry = false;
+  /// Live keypoints among the RANSAC inliers a localization needs to succeed, >= 3. The learned
+  /// features' many mutual matches let RANSAC find chance consensus sets of tens of matches in
+  /// dense fog (README, "Learned features"), so their sweeps ask for more than the default.
+  int localization_min_inliers = 6;
   controller::TrackerConfig controller;
   double teach_speed_mps = 0.8;
   double corridor_m = 1.5;          ///< a repeat leaving this lateral error is not autonomous

@@ -193,6 +193,16 @@ robot::TwistCommand World::VehicleTwist() const {
   return {.linear_mps = linear_vehicle.x(), .angular_radps = angular_world.z()};
 }
 
+robot::WheelSpeeds World::WheelSpeeds() const {
+  // The velocity actuators' own velocities: the hinge speeds times the gear, in the commands' sign.
+  const mjData* d = impl_->data.get();
+  const auto speed = [&](std::size_t i) { return d->actuator_velocity[wheel_actuators_[i]]; };
+  return {.front_left = speed(0),
+          .front_right = speed(1),
+          .rear_left = speed(2),
+          .rear_right = speed(3)};
+}
+
 double World::GroundHeight(double x, double y) const {
   // Cast down from high above, ignoring the robot (body exclusion) and non-colliding visuals.
   const mjModel* m = impl_->model.get();

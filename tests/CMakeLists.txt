@@ -28,6 +28,7 @@ endfunction()
 
 vtrb_add_test(robot_stereo_rig_test robot/stereo_rig_test.cc LIBS vtrbench::robot)
 vtrb_add_test(robot_grizzly_test robot/grizzly_test.cc LIBS vtrbench::robot)
+vtrb_add_test(robot_wheel_odometry_test robot/wheel_odometry_test.cc LIBS vtrbench::robot)
 vtrb_add_test(scenes_textures_test scenes/textures_test.cc LIBS vtrbench::scenes)
 vtrb_add_test(scenes_world_test scenes/world_test.cc LIBS vtrbench::scenes)
 vtrb_add_test(sim_sun_test sim/sun_test.cc LIBS vtrbench::sim)

@@ -130,6 +130,7 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
   // A live keyframe: move the keyframe estimate with VO, then localize it against the path.
   if (vo.keyframe) {
     T_map_keyframe_ = T_map_keyframe_ * vo.keyframe->T_previous_keyframe;
+    const Pose3 T_map_prior = T_map_keyframe_;
     const LocalizationResult result =
         localizer_.Localize(vo.keyframe->features, T_map_keyframe_,
                             ever_localized_ ? std::optional(state_.vertex.index) : std::nullopt,
@@ -180,6 +181,8 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
     }
     update.localization = result;
     update.refused = refused;
+    update.T_map_prior = T_map_prior;
+    update.T_map_localized = T_map_estimate;
   }
 
   // The live estimate and its relation to the path.

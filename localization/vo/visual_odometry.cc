@@ -50,7 +50,8 @@ VoUpdate VisualOdometry::MakeKeyframe(VoUpdate update, const StereoFeatures& liv
   return update;
 }
 
-VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live) {
+VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live,
+                               const std::optional<Pose3>& T_previous_live_odometry) {
   VoUpdate update;
   update.t_ns = t_ns;
 
@@ -76,11 +77,14 @@ VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live) {
   update.matches = static_cast<int>(matches.size());
   update.inliers = estimate.success ? estimate.inlier_count : 0;
 
-  // Too few inliers: predict at constant velocity and restart from this frame as a keyframe.
+  // Too few inliers: predict (wheel odometry, else constant velocity) and restart from this
+  // frame as a keyframe.
   if (update.inliers < config_.failure_inliers) {
     ++failures_;
     update.tracked = false;
-    update.T_previous_live = ScaleMotion(T_previous_live_velocity_, previous_dt_ns_, dt_ns);
+    update.T_previous_live = T_previous_live_odometry
+                                 ? *T_previous_live_odometry
+                                 : ScaleMotion(T_previous_live_velocity_, previous_dt_ns_, dt_ns);
     const Pose3 T_keyframe_live = T_keyframe_previous_ * update.T_previous_live;
     previous_t_ns_ = t_ns;
     previous_dt_ns_ = dt_ns;

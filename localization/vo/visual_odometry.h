@@ -38,8 +38,9 @@ struct VoUpdate {
 /// keyframe's by descriptor and aligned by RANSAC + SVD (vehicle frames). A new keyframe is made
 /// when the live frame has moved more than `keyframe_translation_m` or `keyframe_rotation_deg`
 /// from the keyframe, or has fewer than `keyframe_inliers` inliers. With fewer than
-/// `failure_inliers` the frame is not tracked: the motion is predicted at constant velocity, the
-/// frame becomes the new keyframe (so that tracking restarts from it), and both are flagged.
+/// `failure_inliers` the frame is not tracked: the motion is predicted, from wheel odometry when
+/// the caller gives it, else at constant velocity; the frame becomes the new keyframe (so that
+/// tracking restarts from it), and both are flagged.
 class VisualOdometry {
  public:
   struct Config {
@@ -59,7 +60,10 @@ class VisualOdometry {
   explicit VisualOdometry(const Config& config);
 
   /// Tracks one frame (times strictly increasing). The first frame becomes keyframe 0.
-  VoUpdate Track(std::int64_t t_ns, const StereoFeatures& live);
+  /// `T_previous_live_odometry`, the wheels' motion since the previous frame, is the prediction
+  /// when the frame cannot be tracked (without it: constant velocity).
+  VoUpdate Track(std::int64_t t_ns, const StereoFeatures& live,
+                 const std::optional<Pose3>& T_previous_live_odometry = std::nullopt);
 
   /// Number of frames not tracked so far.
   int failures() const { return failures_; }

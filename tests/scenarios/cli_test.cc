@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/scenarios/shell.h"
 
@@ -214,6 +216,27 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
         "repeat_0/trajectory_true.tum", "repeat_0/left_0.png"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
+  // localizations.csv: a row per attempt, each taken, its pose within 10 cm and 1 deg of the
+  // truth at noon.
+  std::ifstream csv(out / "repeat_0" / "localizations.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line,
+            "t_s,vertex,inliers,success,taken,refused,error_m,error_deg,prior_error_m,"
+            "prior_error_deg");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::stringstream fields(line);
+    for (std::string field; std::getline(fields, field, ',');) v.push_back(std::stod(field));
+    ASSERT_EQ(v.size(), 10u) << line;
+    EXPECT_EQ(v[3], 1.0) << line;
+    EXPECT_EQ(v[4], 1.0) << line;
+    EXPECT_LT(v[6], 0.10) << line;
+    EXPECT_LT(v[7], 1.0) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, repeat.at("localization_attempts").get<int>());
 }
 
 TEST(Cli, RunWithOtherLocalizationFeaturesMapsAndLocalizesWithThem) {

@@ -72,6 +72,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "learned_input_divisor: 1\n"
                           "learned_keypoint_window: 8\n"
                           "keypoints_with_depth: true\n"
+                          "wheel_odometry: true\n"
+                          "localization_min_inliers: 25\n"
                           "corridor_m: 1.2\n"
                           "controller: {type: geometric, "
                           "lateral_gain: 2, horizon_steps: 12}\n"
@@ -86,6 +88,10 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_EQ(b.learned_keypoint_window, 8);
   EXPECT_TRUE(b.keypoints_with_depth);
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).keypoints_with_depth);
+  EXPECT_TRUE(b.wheel_odometry);
+  EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).wheel_odometry);
+  EXPECT_EQ(b.localization_min_inliers, 25);
+  EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).localization_min_inliers, 6);
   EXPECT_DOUBLE_EQ(b.corridor_m, 1.2);
   EXPECT_EQ(b.controller.type, "geometric");
   EXPECT_DOUBLE_EQ(b.controller.geometric.lateral_gain, 2.0);
@@ -113,6 +119,10 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   EXPECT_NE(message.find("reacquire_distance_m"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "keypoints_with_depth: maybe\n");
   EXPECT_NE(message.find("keypoints_with_depth"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "wheel_odometry: 1.5\n");
+  EXPECT_NE(message.find("wheel_odometry"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "localization_min_inliers: 2\n");
+  EXPECT_NE(message.find("localization_min_inliers"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "corridor_m: wide\n");
   EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
   EXPECT_NE(message.find("corridor_m"), std::string::npos) << message;

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "robot/input_error.h"
+#include "robot/wheel_odometry.h"
 #include "tests/sim/sim_test_util.h"
 
 namespace vtrb::sim {
@@ -99,6 +100,35 @@ TEST_F(WorldTest, SkidSteerFollowsTheCommandedTwist) {
             << m.yaw_rate_radps << " rad/s\n";
   EXPECT_NEAR(m.speed_mps, command.linear_mps, 0.05 * command.linear_mps);
   EXPECT_NEAR(m.yaw_rate_radps, command.angular_radps, 0.10 * command.angular_radps);
+}
+
+TEST_F(WorldTest, WheelEncodersFollowTheCommandAndDeadReckonTheDrive) {
+  World& world = MakeWorld();
+  const robot::GrizzlyParams& params = world.config().grizzly;
+  const robot::TwistCommand command{.linear_mps = 0.8, .angular_radps = 0.3};
+  world.PlaceVehicle(0, 0, 0);
+  world.SetTwist(command);
+  world.StepFor(2'000'000'000);
+  // The encoders read the wheels as the motors drive them: the twist they imply is the commanded
+  // one, within the skid-steer calibration (the scrub drags the inner front wheel off its speed).
+  const robot::TwistCommand read = robot::SkidSteerTwist(world.WheelSpeeds(), params);
+  EXPECT_NEAR(read.linear_mps, command.linear_mps, 0.05 * command.linear_mps);
+  EXPECT_NEAR(read.angular_radps, command.angular_radps, 0.15 * command.angular_radps);
+  EXPECT_GT(world.WheelSpeeds().rear_right, world.WheelSpeeds().rear_left);  // turning left
+
+  // Dead reckoning over 5 s of the turn: within the calibration's 15% of the true turn, and
+  // within 5% of the distance (the tyres slip little along their rolling direction).
+  const Pose3 start = world.T_world_vehicle();
+  robot::WheelOdometry odometry(params);
+  for (int i = 0; i < 2500; ++i) {
+    world.Step();
+    odometry.Add(world.WheelSpeeds(), world.config().timestep_ns * 1e-9);
+  }
+  const Pose3 truth = start.inverse() * world.T_world_vehicle();
+  const Pose3 dead_reckoned = odometry.TakeMotion();
+  EXPECT_NEAR(YawOf(dead_reckoned), YawOf(truth), 0.15 * std::abs(YawOf(truth)));
+  EXPECT_NEAR(dead_reckoned.translation().head<2>().norm(), truth.translation().head<2>().norm(),
+              0.05 * truth.translation().head<2>().norm());
 }
 
 TEST_F(WorldTest, StaysUprightOverTwentyMetres) {

@@ -1,0 +1,25 @@
+#include "robot/wheel_odometry.h"
+
+#include <cmath>
+
+#include "robot/check.h"
+
+namespace vtrb::robot {
+
+void WheelOdometry::Add(const WheelSpeeds& wheels, double dt_s) {
+  VTRB_CHECK(dt_s > 0.0);
+  const TwistCommand twist = SkidSteerTwist(wheels, params_);
+  // Midpoint rule on the heading: exact for a constant twist to second order in the step.
+  const double mid_yaw = yaw_rad_ + 0.5 * twist.angular_radps * dt_s;
+  x_m_ += twist.linear_mps * dt_s * std::cos(mid_yaw);
+  y_m_ += twist.linear_mps * dt_s * std::sin(mid_yaw);
+  yaw_rad_ += twist.angular_radps * dt_s;
+}
+
+Pose3 WheelOdometry::TakeMotion() {
+  const Pose3 motion = PlanarPose(x_m_, y_m_, yaw_rad_);
+  x_m_ = y_m_ = yaw_rad_ = 0.0;
+  return motion;
+}
+
+}  // namespace vtrb::robot
