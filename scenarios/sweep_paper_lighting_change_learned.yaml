@@ -2,7 +2,8 @@
 # 40 repeat times; sweep_paper_lighting_change.yaml) with the learned features for the map and
 # localization and SIFT for VO, in the settings of sweep_paper_quick_learned.yaml: the shipped
 # model on the full image, keypoints from 4x4 windows where stereo gives a depth, corrections
-# over 0.15 m refused and confirmed over 0.5 m. About 40 x 12 simulated minutes, more than
+# over 0.15 m refused and confirmed over 0.5 m, 25 live inliers a localization, VO's untracked
+# frames predicted from the wheels. About 40 x 12 simulated minutes, more than
 # SIFT's wall time (learned extraction and match refinement on every keyframe): run it on a
 # cluster (tools/slurm/submit_sweep.sh) or over a night or two here.
 #   vtrbench sweep scenarios/sweep_paper_lighting_change_learned.yaml --out out/paper_learned --jobs 2
@@ -17,3 +18,5 @@ grid:
   keypoints_with_depth: [true]
   prior_check.max_correction_m: [0.15]
   prior_check.reacquire_distance_m: [0.5]
+  localization_min_inliers: [25]
+  wheel_odometry: [true]

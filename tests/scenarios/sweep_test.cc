@@ -212,10 +212,15 @@ TEST(Sweep, ShippedSweepsLoad) {
             std::string::npos);
   EXPECT_NE(learned.runs.front().scenario_yaml.find("reacquire_distance_m: 0.5"),
             std::string::npos);
+  EXPECT_NE(learned.runs.front().scenario_yaml.find("localization_min_inliers: 25"),
+            std::string::npos);
+  EXPECT_NE(learned.runs.front().scenario_yaml.find("wheel_odometry: true"), std::string::npos);
   const Sweep learned_paper = LoadSweep(dir / "sweep_paper_lighting_change_learned.yaml");
   ASSERT_EQ(learned_paper.runs.size(), 40u);
   EXPECT_EQ(learned_paper.runs.back().params.at("localization_features"), "learned");
   EXPECT_EQ(learned_paper.runs.back().params.at("repeat"), "2021-08-03 22:18");
+  EXPECT_NE(learned_paper.runs.back().scenario_yaml.find("wheel_odometry: true"),
+            std::string::npos);
 }
 
 }  // namespace
