@@ -9,7 +9,8 @@ namespace vtrb::robot {
 void WheelOdometry::Add(const WheelSpeeds& wheels, double dt_s) {
   VTRB_CHECK(dt_s > 0.0);
   const TwistCommand twist = SkidSteerTwist(wheels, params_);
-  // Midpoint rule on the heading: exact for a constant twist to second order in the step.
+  // Midpoint rule on the heading (second-order accurate; the chord of a step's arc is shorter
+  // than v dt by a relative (omega dt)^2 / 24, 1e-8 at the physics step).
   const double mid_yaw = yaw_rad_ + 0.5 * twist.angular_radps * dt_s;
   x_m_ += twist.linear_mps * dt_s * std::cos(mid_yaw);
   y_m_ += twist.linear_mps * dt_s * std::sin(mid_yaw);

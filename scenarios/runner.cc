@@ -313,9 +313,13 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
         const bool success = nav.localization->success;
         localizations << t_s << "," << nav.localization->vertex.index << ","
                       << nav.localization->inliers << "," << (success ? 1 : 0) << ","
-                      << (success && !nav.refused ? 1 : 0) << "," << (nav.refused ? 1 : 0) << ","
-                      << planar_error(T_vertex_live) << "," << yaw_error_deg(T_vertex_live) << ","
-                      << planar_error(T_vertex_prior) << "," << yaw_error_deg(T_vertex_prior)
+                      << (success && !nav.refused ? 1 : 0) << "," << (nav.refused ? 1 : 0) << ",";
+        if (success) {
+          localizations << planar_error(T_vertex_live) << "," << yaw_error_deg(T_vertex_live);
+        } else {
+          localizations << ",";  // a failed attempt gives no pose
+        }
+        localizations << "," << planar_error(T_vertex_prior) << "," << yaw_error_deg(T_vertex_prior)
                       << "\n";
       }
 

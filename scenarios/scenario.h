@@ -44,9 +44,9 @@ struct Scenario {
   /// VO predicts with wheel odometry (robot::WheelOdometry), not at constant velocity, on the
   /// frames it cannot track.
   bool wheel_odometry = false;
-  /// Live keypoints among the RANSAC inliers a localization needs to succeed, >= 3. The learned
-  /// features' many mutual matches let RANSAC find chance consensus sets of tens of matches in
-  /// dense fog (README, "Learned features"), so their sweeps ask for more than the default.
+  /// Live keypoints among the RANSAC inliers a localization needs to succeed, 3 to 1000. The
+  /// learned features' many mutual matches let RANSAC find chance consensus sets of tens of matches
+  /// in dense fog (README, "Learned features"), so their sweeps ask for more than the default.
   int localization_min_inliers = 6;
   controller::TrackerConfig controller;
   double teach_speed_mps = 0.8;

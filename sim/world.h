@@ -68,8 +68,8 @@ class World {
   /// Ground-truth velocity of the vehicle in its own frame: forward speed (m/s) and yaw rate
   /// (rad/s).
   robot::TwistCommand VehicleTwist() const;
-  /// The wheel encoders: each wheel's angular speed now, radians per second, positive rolling
-  /// forward (the sign of the commanded speeds).
+  /// The wheel encoders: each wheel's angular speed, radians per second, positive rolling forward
+  /// (the sign of the commanded speeds), as of the start of the last physics step (one step old).
   robot::WheelSpeeds WheelSpeeds() const;
   /// Height of the ground below (x, y), metres, by a ray cast against the static world.
   double GroundHeight(double x, double y) const;

@@ -74,28 +74,41 @@ TEST(VisualOdometry, MakesKeyframesByDistanceAndHandlesFailureAtConstantVelocity
   EXPECT_NEAR(update.keyframe->T_previous_keyframe.translation().x(), 0.1, 1e-9);
   EXPECT_EQ(vo.failures(), 1);
 
-  // Given the wheels' motion, a frame it cannot track is predicted with it instead.
-  const Pose3 wheels = PlanarPose(0.07, 0.01, 0.05);
-  update = vo.Track(6 * dt, blank, wheels);
-  EXPECT_FALSE(update.tracked);
-  EXPECT_TRUE(update.T_previous_live.isApprox(wheels, 1e-12));
-  ASSERT_TRUE(update.keyframe);
-  EXPECT_TRUE(update.keyframe->T_previous_keyframe.isApprox(wheels, 1e-12));
-  EXPECT_EQ(vo.failures(), 2);
-  // A frame it tracks keeps its own measured motion.
-  StereoFeatures keyframe = Landmarks(200);
-  VisualOdometry tracked({});
-  tracked.Track(0, keyframe);
-  update = tracked.Track(dt, Moved(keyframe, PlanarPose(0.1, 0, 0)), wheels);
-  EXPECT_TRUE(update.tracked);
-  EXPECT_NEAR(update.T_previous_live.translation().x(), 0.1, 1e-9);
-  EXPECT_NEAR(YawOf(update.T_previous_live), 0.0, 1e-9);
-
   // A rotation over 3 degrees makes a keyframe too.
   VisualOdometry turning({});
   turning.Track(0, scene);
   EXPECT_FALSE(turning.Track(dt, Moved(scene, PlanarPose(0, 0, 0.04))).keyframe);
   EXPECT_TRUE(turning.Track(2 * dt, Moved(scene, PlanarPose(0, 0, 0.06))).keyframe);
+}
+
+TEST(VisualOdometry, PredictsAnUntrackedFrameWithTheWheelsMotionWhenGiven) {
+  const StereoFeatures scene = Landmarks(200);
+  StereoFeatures blank = Landmarks(200);
+  blank.features.descriptors.setTo(cv::Scalar(0.0f));
+  const std::int64_t dt = 100'000'000;
+  const Pose3 wheels = PlanarPose(0.07, 0.01, 0.05);
+
+  // A frame with nothing to match, the wheels' motion given: it is the prediction, not the
+  // constant-velocity 0.1 m.
+  VisualOdometry vo({});
+  vo.Track(0, scene);
+  vo.Track(dt, Moved(scene, PlanarPose(0.1, 0, 0)), wheels);
+  VoUpdate update = vo.Track(2 * dt, blank, wheels);
+  EXPECT_FALSE(update.tracked);
+  EXPECT_TRUE(update.T_previous_live.isApprox(wheels, 1e-12));
+  ASSERT_TRUE(update.keyframe);
+  EXPECT_TRUE(update.keyframe->after_failure);
+  // The new keyframe sits where the wheels moved it on from the last tracked frame.
+  EXPECT_TRUE(update.keyframe->T_previous_keyframe.isApprox(PlanarPose(0.1, 0, 0) * wheels, 1e-9));
+  EXPECT_EQ(vo.failures(), 1);
+
+  // A frame it tracks keeps its own measured motion.
+  VisualOdometry tracked({});
+  tracked.Track(0, scene);
+  update = tracked.Track(dt, Moved(scene, PlanarPose(0.1, 0, 0)), wheels);
+  EXPECT_TRUE(update.tracked);
+  EXPECT_NEAR(update.T_previous_live.translation().x(), 0.1, 1e-9);
+  EXPECT_NEAR(YawOf(update.T_previous_live), 0.0, 1e-9);
 }
 
 TEST(VisualOdometry, RejectsBadSettingsNamingTheField) {

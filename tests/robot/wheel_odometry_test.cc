@@ -8,7 +8,7 @@
 namespace vtrb::robot {
 namespace {
 
-/// The wheel speeds that give `twist` without saturation.
+/// The wheel speeds that give `twist` (well below the wheel speed limit here).
 WheelSpeeds For(const TwistCommand& twist, const GrizzlyParams& params) {
   return SkidSteerWheelSpeeds(twist, params);
 }
@@ -31,6 +31,7 @@ TEST(WheelOdometry, FollowsAnArcAndRestartsAfterEachTake) {
   const double duration_s = 0.5 * std::numbers::pi / 0.4;
   const int steps = static_cast<int>(std::round(duration_s / 0.002));
   for (int i = 0; i < steps; ++i) odometry.Add(For(twist, params), duration_s / steps);
+  // (Steps of 2 ms: the midpoint rule's error is far below the tolerance.)
   const Pose3 quarter = odometry.TakeMotion();
   EXPECT_NEAR(quarter.translation().x(), 2.0, 1e-5);
   EXPECT_NEAR(quarter.translation().y(), 2.0, 1e-5);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -228,7 +229,9 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
   while (std::getline(csv, line)) {
     std::vector<double> v;
     std::stringstream fields(line);
-    for (std::string field; std::getline(fields, field, ',');) v.push_back(std::stod(field));
+    for (std::string field; std::getline(fields, field, ',');) {
+      v.push_back(field.empty() ? std::nan("") : std::stod(field));  // empty: no pose
+    }
     ASSERT_EQ(v.size(), 10u) << line;
     EXPECT_EQ(v[3], 1.0) << line;
     EXPECT_EQ(v[4], 1.0) << line;

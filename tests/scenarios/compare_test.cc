@@ -4,6 +4,9 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "robot/input_error.h"
 
@@ -51,6 +54,30 @@ TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {
   EXPECT_LT(orb.at("median_error_m")[0][0].get<double>(), 0.03);
   EXPECT_TRUE(orb.at("joint_window").get<bool>());
   EXPECT_TRUE(orb.at("refine_matches").get<bool>());
+  // keyframes.csv: a row per repeat keyframe, every noon one localized.
+  std::ifstream csv(dir / "out" / "keyframes.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line, "features,teach,repeat,keyframe,matches,inliers,success,error_m,error_deg");
+  int noon_rows = 0;
+  int night_rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    if (line.rfind("orb,12:00,12:00,", 0) == 0) {
+      ASSERT_EQ(fields.size(), 9u) << line;
+      EXPECT_EQ(fields[6], "1") << line;
+      EXPECT_LT(std::stod(fields[7]), 0.1) << line;
+      ++noon_rows;
+    } else if (line.rfind("orb,12:00,03:00,", 0) == 0) {
+      ++night_rows;
+    } else {
+      ADD_FAILURE() << line;
+    }
+  }
+  EXPECT_EQ(noon_rows, orb.at("keyframes")[0][0].get<int>());
+  EXPECT_EQ(night_rows, orb.at("keyframes")[0][1].get<int>());
 }
 
 TEST(Compare, RefinedLearnedMatchesMeasureThePoseAtNoon) {

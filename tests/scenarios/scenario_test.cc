@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "localization/navigator/localizer.h"
 #include "robot/input_error.h"
 
 namespace vtrb::scenarios {
@@ -91,7 +92,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_TRUE(b.wheel_odometry);
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).wheel_odometry);
   EXPECT_EQ(b.localization_min_inliers, 25);
-  EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).localization_min_inliers, 6);
+  EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).localization_min_inliers,
+            localization::Localizer::Config{}.ransac.min_inliers);
   EXPECT_DOUBLE_EQ(b.corridor_m, 1.2);
   EXPECT_EQ(b.controller.type, "geometric");
   EXPECT_DOUBLE_EQ(b.controller.geometric.lateral_gain, 2.0);

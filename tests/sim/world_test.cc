@@ -120,7 +120,8 @@ TEST_F(WorldTest, WheelEncodersFollowTheCommandAndDeadReckonTheDrive) {
   // within 5% of the distance (the tyres slip little along their rolling direction).
   const Pose3 start = world.T_world_vehicle();
   robot::WheelOdometry odometry(params);
-  for (int i = 0; i < 2500; ++i) {
+  const std::int64_t steps = 5'000'000'000 / world.config().timestep_ns;
+  for (std::int64_t i = 0; i < steps; ++i) {
     world.Step();
     odometry.Add(world.WheelSpeeds(), world.config().timestep_ns * 1e-9);
   }
