@@ -10,6 +10,7 @@
 #include <optional>
 #include <random>
 #include <sstream>
+#include <utility>
 
 #include "controller/local_path.h"
 #include "controller/tracker_factory.h"
@@ -48,12 +49,8 @@ localization::VisualOdometry::Config VoConfig(const Scenario& scenario) {
 
 /// Advances the world by `duration_ns`, adding each physics step's wheel speeds to `odometry`.
 void StepWithOdometry(sim::World& world, std::int64_t duration_ns, robot::WheelOdometry& odometry) {
-  const std::int64_t step_ns = world.config().timestep_ns;
-  const std::int64_t end = world.t_ns() + duration_ns;
-  while (world.t_ns() + step_ns <= end) {
-    world.Step();
-    odometry.Add(world.WheelSpeeds(), step_ns * 1e-9);
-  }
+  const double step_s = world.config().timestep_ns * 1e-9;
+  world.StepFor(duration_ns, [&] { odometry.Add(world.WheelSpeeds(), step_s); });
 }
 
 /// The wheels' motion since the last frame for VO's predictions, when the scenario asks for it.
@@ -297,30 +294,26 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
         inliers.push_back(nav.localization->inliers);
         // Errors relative to the vertex it localized against, as the localizer sees it: the
         // taught map's own VO drift is not the localization's.
-        const Pose3& T_vertex_live = nav.localization->T_vertex_live;
-        const Pose3 T_map_vertex = nav.T_map_localized * T_vertex_live.inverse();
         const Pose3 T_vertex_true =
             T_world_vertex.at(nav.localization->vertex.index).inverse() * T_world_true;
-        const auto planar_error = [&](const Pose3& T_vertex_estimate) {
-          return (T_vertex_estimate.translation() - T_vertex_true.translation()).head<2>().norm();
+        const auto error_of = [&](const Pose3& T_vertex_estimate) {
+          const Pose3 error = T_vertex_true.inverse() * T_vertex_estimate;
+          const double yaw = std::atan2(error.linear()(1, 0), error.linear()(0, 0));
+          return std::pair(error.translation().head<2>().norm(),
+                           std::abs(yaw) * 180.0 / std::numbers::pi);
         };
-        const auto yaw_error_deg = [&](const Pose3& T_vertex_estimate) {
-          return std::abs(std::remainder(YawOf(T_vertex_estimate) - YawOf(T_vertex_true),
-                                         2.0 * std::numbers::pi)) *
-                 180.0 / std::numbers::pi;
-        };
-        const Pose3 T_vertex_prior = T_map_vertex.inverse() * nav.T_map_prior;
+        const auto [prior_m, prior_deg] = error_of(nav.T_vertex_prior);
         const bool success = nav.localization->success;
         localizations << t_s << "," << nav.localization->vertex.index << ","
                       << nav.localization->inliers << "," << (success ? 1 : 0) << ","
                       << (success && !nav.refused ? 1 : 0) << "," << (nav.refused ? 1 : 0) << ",";
         if (success) {
-          localizations << planar_error(T_vertex_live) << "," << yaw_error_deg(T_vertex_live);
+          const auto [error_m, error_deg] = error_of(nav.localization->T_vertex_live);
+          localizations << error_m << "," << error_deg;
         } else {
           localizations << ",";  // a failed attempt gives no pose
         }
-        localizations << "," << planar_error(T_vertex_prior) << "," << yaw_error_deg(T_vertex_prior)
-                      << "\n";
+        localizations << "," << prior_m << "," << prior_deg << "\n";
       }
 
       // Control on the estimate (or on ground truth in oracle mode).

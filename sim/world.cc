@@ -167,9 +167,12 @@ void World::Step() {
   t_ns_ += config_.timestep_ns;
 }
 
-void World::StepFor(std::int64_t duration_ns) {
+void World::StepFor(std::int64_t duration_ns, const std::function<void()>& after_step) {
   const std::int64_t end = t_ns_ + duration_ns;
-  while (t_ns_ + config_.timestep_ns <= end) Step();
+  while (t_ns_ + config_.timestep_ns <= end) {
+    Step();
+    if (after_step) after_step();
+  }
 }
 
 Pose3 World::T_world_vehicle() const {

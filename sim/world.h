@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -59,7 +60,8 @@ class World {
   /// Advances physics by one time step.
   void Step();
   /// Advances physics by whole time steps until `duration_ns` has passed.
-  void StepFor(std::int64_t duration_ns);
+  /// `after_step`, when given, is called after each of them (to read sensors at the physics rate).
+  void StepFor(std::int64_t duration_ns, const std::function<void()>& after_step = {});
   /// Simulated time since the last placement, nanoseconds.
   std::int64_t t_ns() const { return t_ns_; }
 

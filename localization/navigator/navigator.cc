@@ -181,8 +181,8 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
     }
     update.localization = result;
     update.refused = refused;
-    update.T_map_prior = T_map_prior;
-    update.T_map_localized = T_map_estimate;
+    update.T_vertex_prior =
+        localizer_.T_map_vertices()[result.vertex.index].inverse() * T_map_prior;
   }
 
   // The live estimate and its relation to the path.

@@ -33,10 +33,9 @@ struct NavigatorUpdate {
   PathState state;
   std::optional<LocalizationResult> localization;  ///< set at a live keyframe
   bool refused = false;  ///< the localization succeeded but was refused by the prior check
-  /// At a live keyframe: its VO-propagated pose before the localization (the prior), and the pose
-  /// the localization gave it (meaningful when it succeeded), map frame.
-  Pose3 T_map_prior = Pose3::Identity();
-  Pose3 T_map_localized = Pose3::Identity();
+  /// At a live keyframe: its VO-propagated pose before the localization (the prior), in the frame
+  /// of the vertex it was localized against (`localization->vertex`), as `T_vertex_live` is.
+  Pose3 T_vertex_prior = Pose3::Identity();
 };
 
 /// The repeat-mode estimator: propagates the estimate with VO, localizes each new live keyframe
