@@ -90,6 +90,9 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Optional("matcher_mutual", c.matcher_mutual);
   root.Optional("joint_window", c.joint_window);
   root.Optional("refine_matches", c.refine_matches);
+  root.Optional("rematch_radius_px", c.rematch_radius_px);
+  root.Check(c.rematch_radius_px >= 0 && c.rematch_radius_px <= 200, "rematch_radius_px",
+             "0 (off) or a radius up to 200 px");
   root.Optional("learned_input_divisor", c.learned_input_divisor);
   root.Check(localization::IsLearnedInputDivisor(c.learned_input_divisor), "learned_input_divisor",
              "0 (the model's), 1 or 2");
@@ -222,6 +225,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
       config.matcher.mutual = c.matcher_mutual;
       config.joint_window = c.joint_window;
       if (!c.refine_matches) config.refinement.radius_px = 0.0;
+      config.rematch_radius_px = c.rematch_radius_px;
       localizers[t][f] = std::make_unique<localization::Localizer>(maps[t].at(f), rig, config);
     }
   }
@@ -325,6 +329,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                      {"mutual", c.matcher_mutual}}},
                    {"joint_window", c.joint_window},
                    {"refine_matches", c.refine_matches},
+                   {"rematch_radius_px", c.rematch_radius_px},
                    {"learned_input_divisor", c.learned_input_divisor},
                    {"learned_keypoint_window", c.learned_keypoint_window},
                    {"keypoints_with_depth", c.keypoints_with_depth}};

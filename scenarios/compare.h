@@ -33,6 +33,9 @@ struct Comparison {
   bool joint_window = true;
   /// Refinement of learned matches off the keypoint grid (Localizer::Config::refinement).
   bool refine_matches = true;
+  /// A second, guided pass from each successful estimate (Localizer::Config::rematch_radius_px;
+  /// pixels, 0: off).
+  double rematch_radius_px = 0.0;
   /// The learned network's input is the image divided by this: 1 or 2, 0 the model's own
   /// (LearnedExtractorConfig::input_divisor).
   int learned_input_divisor = 0;

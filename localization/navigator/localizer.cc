@@ -21,6 +21,9 @@ Localizer::Localizer(const PoseGraph& map, const robot::StereoRig& rig, const Co
   if (!(config.guided_radius_px > 0.0)) {
     throw InputError("localizer: field 'guided_radius_px' must be > 0");
   }
+  if (!(config.rematch_radius_px >= 0.0)) {
+    throw InputError("localizer: field 'rematch_radius_px' must be >= 0");
+  }
   CheckMatchRefinementConfig(config.refinement);
   if (T_map_vertex_.empty()) throw InputError("localizer: the map has no teach run");
 }
@@ -51,7 +54,7 @@ std::uint32_t Localizer::NearestVertex(const Eigen::Vector3d& position_map,
 }
 
 Matches Localizer::MatchVertex(const StereoFeatures& live, const Pose3& T_map_live_prior, int index,
-                               bool guided) const {
+                               bool guided, double radius_px) const {
   const StereoFeatures& taught =
       map_.vertex({PoseGraph::kTeachRun, static_cast<std::uint32_t>(index)}).features;
   if (!guided) return matcher_.Match(live.features, taught.features);
@@ -62,11 +65,26 @@ Matches Localizer::MatchVertex(const StereoFeatures& live, const Pose3& T_map_li
     const auto pixel = rig_.ProjectVehicle(T_live_vertex * taught.landmarks_vehicle[j]);
     if (pixel) predicted[j] = Eigen::Vector2f(pixel->u, pixel->v);
   }
-  return matcher_.MatchGuided(live.features, taught.features, predicted, config_.guided_radius_px);
+  return matcher_.MatchGuided(live.features, taught.features, predicted, radius_px);
 }
 
 LocalizationResult Localizer::Localize(const StereoFeatures& live, const Pose3& T_map_live_prior,
                                        std::optional<std::uint32_t> near_index, bool guided) const {
+  const LocalizationResult first =
+      Pass(live, T_map_live_prior, near_index, guided, config_.guided_radius_px);
+  if (!(config_.rematch_radius_px > 0.0) || !first.success) return first;
+  // The second pass, guided by the first's estimate, around the vertex it was reported from.
+  const Pose3 T_map_estimate = T_map_vertex_[first.vertex.index] * first.T_vertex_live;
+  LocalizationResult second =
+      Pass(live, T_map_estimate, first.vertex.index, true, config_.rematch_radius_px);
+  if (!second.success || second.inliers <= first.inliers) return first;
+  second.candidates += first.candidates;
+  return second;
+}
+
+LocalizationResult Localizer::Pass(const StereoFeatures& live, const Pose3& T_map_live_prior,
+                                   std::optional<std::uint32_t> near_index, bool guided,
+                                   double radius_px) const {
   const int count = static_cast<int>(T_map_vertex_.size());
   const int nearest = static_cast<int>(NearestVertex(T_map_live_prior.translation(), near_index));
 
@@ -92,7 +110,7 @@ LocalizationResult Localizer::Localize(const StereoFeatures& live, const Pose3& 
   };
   std::vector<Matches> matches;
   for (const int index : order)
-    matches.push_back(MatchVertex(live, T_map_live_prior, index, guided));
+    matches.push_back(MatchVertex(live, T_map_live_prior, index, guided, radius_px));
   const bool refine = config_.refinement.radius_px > 0.0 && live.features.field &&
                       live.landmark_at && live.features.descriptors.type() == CV_32F;
   std::vector<std::optional<RefinedMatch>> refined;  // all vertices' matches, in order

@@ -33,12 +33,18 @@ struct LocalizationResult {
 /// that carry a descriptor field (learned) have their matches refined before the alignment
 /// (match_refinement.h): each match's live point moves to the pixel near the matched keypoint
 /// whose descriptor agrees best with the taught one, and its landmark is read from stereo there.
+/// With `rematch_radius_px` > 0, a successful estimate is used as the prior of a second, guided
+/// pass (each taught landmark matched among the live keypoints near where the estimate puts it),
+/// and the pass with more inliers is reported: the first pass competes every live keypoint with
+/// every taught one, the second only the few that the estimate leaves near each other.
 class Localizer {
  public:
   struct Config {
     int search_vertices = 3;         ///< candidates this many vertices ahead and behind, >= 0
     double guided_radius_px = 40.0;  ///< guided matching radius, pixels, > 0
     bool joint_window = true;        ///< one RANSAC on the window's pooled matches
+    /// > 0: a second pass guided by the first's estimate within this radius (pixels); 0: off.
+    double rematch_radius_px = 0.0;
     /// Refinement of the matches of live features with a descriptor field; radius 0: off.
     MatchRefinementConfig refinement;
     DescriptorMatcher::Config matcher;
@@ -68,9 +74,13 @@ class Localizer {
   const Config& config() const { return config_; }
 
  private:
+  /// One pass: match (guided within `radius_px`, or unguided), refine, align.
+  LocalizationResult Pass(const StereoFeatures& live, const Pose3& T_map_live_prior,
+                          std::optional<std::uint32_t> near_index, bool guided,
+                          double radius_px) const;
   /// Matches of the live features to the features of taught vertex `index`.
   Matches MatchVertex(const StereoFeatures& live, const Pose3& T_map_live_prior, int index,
-                      bool guided) const;
+                      bool guided, double radius_px) const;
 
   const PoseGraph& map_;
   robot::StereoRig rig_;

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "localization/vo/visual_odometry.h"
+#include "robot/input_error.h"
 
 namespace vtrb::localization {
 namespace {
@@ -129,6 +130,38 @@ TEST(Localizer, GuidedMatchingFindsThePoseFromAPriorOffByHalfAMetre) {
   EXPECT_LE(result.inliers, 60);
   const Pose3 estimate = localizer.T_map_vertices()[result.vertex.index] * result.T_vertex_live;
   EXPECT_LT(PlanarError(estimate, T_map_live), 1e-3);
+}
+
+TEST(Localizer, RematchGuidedByTheFirstEstimateRecoversRepeatedTexture) {
+  // 40 distinct points, and 20 pairs of twins: two places with the same descriptor, which the
+  // ratio test refuses when every live keypoint competes with every taught one.
+  std::vector<Point> world = RandomPoints(80, 6);
+  for (int i = 40; i < 80; i += 2) world[i + 1].descriptor = world[i].descriptor;
+  const PoseGraph map = Map(world, {});
+  const Pose3 T_map_live = PlanarPose(1.2, 0.1, 0.02);
+  const StereoFeatures live = Seen(world, {}, T_map_live);
+  const robot::StereoRig rig({});
+  const Pose3 prior = PlanarPose(1.5, 0.0, 0.0);
+
+  const LocalizationResult once =
+      Localizer(map, rig, {}).Localize(live, prior, std::nullopt, false);
+  ASSERT_TRUE(once.success);
+  EXPECT_EQ(once.inliers, 40);  // the distinct points only
+
+  Localizer::Config config;
+  config.rematch_radius_px = 20.0;
+  const Localizer localizer(map, rig, config);
+  const LocalizationResult twice = localizer.Localize(live, prior, std::nullopt, false);
+  ASSERT_TRUE(twice.success);
+  // Near where the first estimate puts it, a twin has one candidate, unless the other lands
+  // within the radius too (one pair here).
+  EXPECT_EQ(twice.inliers, 78);
+  EXPECT_EQ(twice.candidates, 13);  // 0 to 6 around vertex 3, then 0 to 5 around vertex 2
+  const Pose3 estimate = localizer.T_map_vertices()[twice.vertex.index] * twice.T_vertex_live;
+  EXPECT_LT(PlanarError(estimate, T_map_live), 1e-3);
+
+  config.rematch_radius_px = -1.0;
+  EXPECT_THROW(Localizer(map, rig, config), InputError);
 }
 
 TEST(Localizer, FailsOnAnUnknownSceneAndKeepsThePrior) {

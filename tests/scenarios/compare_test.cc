@@ -137,6 +137,11 @@ TEST(Compare, MatcherSettingsAreReadAndChecked) {
   EXPECT_TRUE(LoadComparison(dir / "with_depth.yaml").keypoints_with_depth);
   std::ofstream(dir / "bad_depth.yaml") << head << "keypoints_with_depth: sometimes\n";
   EXPECT_THROW(LoadComparison(dir / "bad_depth.yaml"), InputError);
+  EXPECT_EQ(set.rematch_radius_px, 0.0);
+  std::ofstream(dir / "rematch.yaml") << head << "rematch_radius_px: 20\n";
+  EXPECT_EQ(LoadComparison(dir / "rematch.yaml").rematch_radius_px, 20.0);
+  std::ofstream(dir / "bad_rematch.yaml") << head << "rematch_radius_px: -5\n";
+  EXPECT_THROW(LoadComparison(dir / "bad_rematch.yaml"), InputError);
   std::ofstream(dir / "bad.yaml") << head << "matcher_ratio: 1.5\n";
   try {
     LoadComparison(dir / "bad.yaml");
