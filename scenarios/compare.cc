@@ -100,6 +100,8 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Check(localization::IsLearnedKeypointWindow(c.learned_keypoint_window),
              "learned_keypoint_window", "16, 8, 4 or 2");
   root.Optional("keypoints_with_depth", c.keypoints_with_depth);
+  root.Optional("max_features", c.max_features);
+  root.Check(c.max_features >= 1 && c.max_features <= 10000, "max_features", "1 to 10000");
   int seed = static_cast<int>(c.seed);
   root.Optional("seed", seed);
   root.Check(seed >= 0, "seed", ">= 0");
@@ -122,6 +124,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   for (const std::string& f : c.features) {
     extractors[f] =
         localization::MakeFeatureExtractor({.kind = f,
+                                            .max_features = c.max_features,
                                             .learned_input_divisor = c.learned_input_divisor,
                                             .learned_keypoint_window = c.learned_keypoint_window});
   }
@@ -332,7 +335,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                    {"rematch_radius_px", c.rematch_radius_px},
                    {"learned_input_divisor", c.learned_input_divisor},
                    {"learned_keypoint_window", c.learned_keypoint_window},
-                   {"keypoints_with_depth", c.keypoints_with_depth}};
+                   {"keypoints_with_depth", c.keypoints_with_depth},
+                   {"max_features", c.max_features}};
   }
   nlohmann::json median_offsets = nlohmann::json::array();
   for (std::size_t t = 0; t < c.teach.size(); ++t) {

@@ -44,7 +44,8 @@ struct Comparison {
   /// Keypoints only where stereo gives a depth (StereoMatcher::DepthMask): every kind's
   /// keypoint budget is spent on keypoints that get a landmark.
   bool keypoints_with_depth = false;
-  std::uint64_t seed = 1;  ///< driver variation; each drive adds its index
+  int max_features = 1000;  ///< every kind's keypoint budget (ExtractorConfig::max_features)
+  std::uint64_t seed = 1;   ///< driver variation; each drive adds its index
 };
 
 /// Reads a comparison file. Bad input throws vtrb::InputError with file:line:col and the field.

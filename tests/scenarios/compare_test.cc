@@ -54,6 +54,10 @@ TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {
   EXPECT_LT(orb.at("median_error_m")[0][0].get<double>(), 0.03);
   EXPECT_TRUE(orb.at("joint_window").get<bool>());
   EXPECT_TRUE(orb.at("refine_matches").get<bool>());
+  EXPECT_DOUBLE_EQ(orb.at("rematch_radius_px").get<double>(), 0.0);
+  EXPECT_EQ(orb.at("max_features").get<int>(), 1000);
+  // No keyframe keeps more than the budget.
+  EXPECT_LE(orb.at("median_live_features")[0].get<double>(), 1000.0);
   // keyframes.csv: a row per repeat keyframe, every noon one localized.
   std::ifstream csv(dir / "out" / "keyframes.csv");
   std::string line;
@@ -142,6 +146,11 @@ TEST(Compare, MatcherSettingsAreReadAndChecked) {
   EXPECT_EQ(LoadComparison(dir / "rematch.yaml").rematch_radius_px, 20.0);
   std::ofstream(dir / "bad_rematch.yaml") << head << "rematch_radius_px: -5\n";
   EXPECT_THROW(LoadComparison(dir / "bad_rematch.yaml"), InputError);
+  EXPECT_EQ(set.max_features, 1000);
+  std::ofstream(dir / "budget.yaml") << head << "max_features: 2000\n";
+  EXPECT_EQ(LoadComparison(dir / "budget.yaml").max_features, 2000);
+  std::ofstream(dir / "bad_budget.yaml") << head << "max_features: 0\n";
+  EXPECT_THROW(LoadComparison(dir / "bad_budget.yaml"), InputError);
   std::ofstream(dir / "bad.yaml") << head << "matcher_ratio: 1.5\n";
   try {
     LoadComparison(dir / "bad.yaml");
