@@ -3,6 +3,7 @@ add_library(vtrb_robot
   allocator.cc
   atomic_file.cc
   grizzly.cc
+  gyro.cc
   stereo_rig.cc
   wheel_odometry.cc
 )

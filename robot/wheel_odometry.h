@@ -1,5 +1,7 @@
 #pragma once
 
+#include <optional>
+
 #include "robot/grizzly.h"
 #include "robot/pose.h"
 
@@ -13,8 +15,10 @@ class WheelOdometry {
  public:
   explicit WheelOdometry(const GrizzlyParams& params) : params_(params) {}
 
-  /// Adds `dt_s` seconds (> 0) driven at the wheel speeds `wheels`.
-  void Add(const WheelSpeeds& wheels, double dt_s);
+  /// Adds `dt_s` seconds (> 0) driven at the wheel speeds `wheels`. With `yaw_rate_radps` (a
+  /// gyro's), the heading follows it instead of the wheels' difference, which slip corrupts.
+  void Add(const WheelSpeeds& wheels, double dt_s,
+           std::optional<double> yaw_rate_radps = std::nullopt);
   /// The planar motion since the last call (or construction), in the vehicle frame of then:
   /// T_then_now. Restarts the integration from here.
   Pose3 TakeMotion();

@@ -21,6 +21,7 @@
 #include "localization/stereo/stereo_matcher.h"
 #include "localization/vo/visual_odometry.h"
 #include "robot/atomic_file.h"
+#include "robot/gyro.h"
 #include "robot/input_error.h"
 #include "robot/wheel_odometry.h"
 #include "scenarios/capture.h"
@@ -47,10 +48,24 @@ localization::VisualOdometry::Config VoConfig(const Scenario& scenario) {
   return config;
 }
 
-/// Advances the world by `duration_ns`, adding each physics step's wheel speeds to `odometry`.
-void StepWithOdometry(sim::World& world, std::int64_t duration_ns, robot::WheelOdometry& odometry) {
+/// Advances the world by `duration_ns`, adding each physics step's wheel speeds (and, with a
+/// gyro, its yaw rate) to `odometry`.
+void StepWithOdometry(sim::World& world, std::int64_t duration_ns, robot::WheelOdometry& odometry,
+                      std::optional<robot::Gyro>& gyro) {
   const double step_s = world.config().timestep_ns * 1e-9;
-  world.StepFor(duration_ns, [&] { odometry.Add(world.WheelSpeeds(), step_s); });
+  world.StepFor(duration_ns, [&] {
+    const std::optional<double> yaw_rate =
+        gyro ? std::optional(gyro->Measure(world.VehicleTwist().angular_radps, step_s))
+             : std::nullopt;
+    odometry.Add(world.WheelSpeeds(), step_s, yaw_rate);
+  });
+}
+
+/// The scenario's gyro for a drive (`drive`: 0 the teach, r + 1 repeat r), if it has one.
+std::optional<robot::Gyro> GyroFor(const Scenario& scenario, std::uint64_t drive) {
+  if (!scenario.gyro) return std::nullopt;
+  // Its own stream, apart from the camera noise seeded by the same number.
+  return robot::Gyro({.seed = (scenario.noise_seed + drive) ^ 0x67797230ULL});
 }
 
 /// The wheels' motion since the last frame for VO's predictions, when the scenario asks for it.
@@ -167,6 +182,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   TeachDriver driver(route, {.speed_mps = scenario.teach_speed_mps, .seed = scenario.teach_seed});
   localization::VisualOdometry teach_vo(VoConfig(scenario));
   robot::WheelOdometry teach_odometry(world.config().grizzly);
+  std::optional<robot::Gyro> teach_gyro = GyroFor(scenario, 0);
   localization::PoseGraph map;
   std::vector<Eigen::Vector2d> taught_gt;  // ground-truth teach path, world x, y
   Pose3 T_world_map = Pose3::Identity();
@@ -197,7 +213,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       taught_gt.push_back(T_world_vehicle.translation().head<2>());
     }
     world.SetTwist(driver.Update(T_world_vehicle, dt_s));
-    StepWithOdometry(world, frame_ns, teach_odometry);
+    StepWithOdometry(world, frame_ns, teach_odometry, teach_gyro);
     report(driver.progress_m() / route.Length() / total_work, "teach");
   }
   if (!driver.finished() || teach_keyframes < 2) {
@@ -245,6 +261,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     world.PlaceVehicle(p0.x(), p0.y(), heading);
     localization::VisualOdometry vo(VoConfig(scenario));
     robot::WheelOdometry odometry(world.config().grizzly);
+    std::optional<robot::Gyro> gyro = GyroFor(scenario, r + 1);
     localization::Navigator::Config navigator_config;
     navigator_config.localizer.matcher =
         localization::MatcherConfigFor(scenario.localization_features);
@@ -359,7 +376,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
         break;
       }
       world.SetTwist(twist);
-      StepWithOdometry(world, frame_ns, odometry);
+      StepWithOdometry(world, frame_ns, odometry, gyro);
       report((1.0 + r + along) / total_work, "repeat " + spec.label);
     }
 

@@ -90,6 +90,8 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
              "learned_keypoint_window", "16, 8, 4 or 2");
   root.Optional("keypoints_with_depth", s.keypoints_with_depth);
   root.Optional("wheel_odometry", s.wheel_odometry);
+  root.Optional("gyro", s.gyro);
+  root.Check(!s.gyro || s.wheel_odometry, "gyro", "false, or true with wheel_odometry: true");
   root.Optional("localization_min_inliers", s.localization_min_inliers);
   root.Check(s.localization_min_inliers >= 3 && s.localization_min_inliers <= 1000,
              "localization_min_inliers", "3 to 1000");
@@ -195,6 +197,7 @@ std::string ScenarioYaml(const Scenario& s) {
       << "\nlearned_keypoint_window: " << s.learned_keypoint_window
       << "\nkeypoints_with_depth: " << (s.keypoints_with_depth ? "true" : "false")
       << "\nwheel_odometry: " << (s.wheel_odometry ? "true" : "false")
+      << "\ngyro: " << (s.gyro ? "true" : "false")
       << "\nlocalization_min_inliers: " << s.localization_min_inliers
       << "\ncontroller: {type: " << s.controller.type
       << ", max_speed_mps: " << MjcfNumber(s.controller.mpc.speed.max_speed_mps)

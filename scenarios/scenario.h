@@ -44,6 +44,9 @@ struct Scenario {
   /// VO predicts with wheel odometry (robot::WheelOdometry), not at constant velocity, on the
   /// frames it cannot track.
   bool wheel_odometry = false;
+  /// The wheel odometry's heading follows a yaw-rate gyro (robot::Gyro, its default noise, seeded
+  /// from noise_seed) instead of the wheels' difference; only with wheel_odometry.
+  bool gyro = false;
   /// Live keypoints among the RANSAC inliers a localization needs to succeed, 3 to 1000. The
   /// learned features' many mutual matches let RANSAC find chance consensus sets of tens of matches
   /// in dense fog (README, "Learned features"), so their sweeps ask for more than the default.

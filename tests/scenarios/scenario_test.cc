@@ -74,6 +74,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "learned_keypoint_window: 8\n"
                           "keypoints_with_depth: true\n"
                           "wheel_odometry: true\n"
+                          "gyro: true\n"
                           "localization_min_inliers: 25\n"
                           "corridor_m: 1.2\n"
                           "controller: {type: geometric, "
@@ -91,6 +92,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).keypoints_with_depth);
   EXPECT_TRUE(b.wheel_odometry);
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).wheel_odometry);
+  EXPECT_TRUE(b.gyro);
+  EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).gyro);
   EXPECT_EQ(b.localization_min_inliers, 25);
   EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).localization_min_inliers,
             localization::Localizer::Config{}.ransac.min_inliers);
@@ -123,6 +126,8 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   EXPECT_NE(message.find("keypoints_with_depth"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "wheel_odometry: 1.5\n");
   EXPECT_NE(message.find("wheel_odometry"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "gyro: true\n");  // without wheel odometry
+  EXPECT_NE(message.find("gyro"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "localization_min_inliers: 2\n");
   EXPECT_NE(message.find("localization_min_inliers"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "corridor_m: wide\n");
