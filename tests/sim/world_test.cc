@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "robot/gyro.h"
 #include "robot/input_error.h"
 #include "robot/wheel_odometry.h"
 #include "tests/sim/sim_test_util.h"
@@ -120,15 +121,28 @@ TEST_F(WorldTest, WheelEncodersFollowTheCommandAndDeadReckonTheDrive) {
   // within 5% of the distance (the tyres slip little along their rolling direction).
   const Pose3 start = world.T_world_vehicle();
   robot::WheelOdometry odometry(params);
+  // The same with the heading from a gyro at the body's yaw rate.
+  robot::WheelOdometry with_gyro(params);
+  robot::Gyro gyro({});
+  const double step_s = world.config().timestep_ns * 1e-9;
   const std::int64_t steps = 5'000'000'000 / world.config().timestep_ns;
   for (std::int64_t i = 0; i < steps; ++i) {
     world.Step();
-    odometry.Add(world.WheelSpeeds(), world.config().timestep_ns * 1e-9);
+    odometry.Add(world.WheelSpeeds(), step_s);
+    with_gyro.Add(world.WheelSpeeds(), step_s,
+                  gyro.Measure(world.VehicleTwist().angular_radps, step_s));
   }
   const Pose3 truth = start.inverse() * world.T_world_vehicle();
   const Pose3 dead_reckoned = odometry.TakeMotion();
   EXPECT_NEAR(YawOf(dead_reckoned), YawOf(truth), 0.15 * std::abs(YawOf(truth)));
   EXPECT_NEAR(dead_reckoned.translation().head<2>().norm(), truth.translation().head<2>().norm(),
+              0.05 * truth.translation().head<2>().norm());
+  // With the gyro the turn is within 1% (its bias and noise over 5 s: under 0.1 deg), the
+  // distance within 5%. (Neither knows the sideways slip of a skid-steer turn: the vehicle
+  // frame's chord points some 5 deg outside the odometry's.)
+  const Pose3 gyro_reckoned = with_gyro.TakeMotion();
+  EXPECT_NEAR(YawOf(gyro_reckoned), YawOf(truth), 0.01 * std::abs(YawOf(truth)));
+  EXPECT_NEAR(gyro_reckoned.translation().head<2>().norm(), truth.translation().head<2>().norm(),
               0.05 * truth.translation().head<2>().norm());
 }
 
