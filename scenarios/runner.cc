@@ -45,6 +45,10 @@ double SecondsSince(Clock::time_point start) {
 localization::VisualOdometry::Config VoConfig(const Scenario& scenario) {
   localization::VisualOdometry::Config config;
   config.matcher = localization::MatcherConfigFor(scenario.features);
+  if (scenario.vo_wheel_check) {
+    config.odometry_check_m = 0.05;
+    config.odometry_check_deg = 1.5;
+  }
   return config;
 }
 

@@ -92,6 +92,9 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Optional("wheel_odometry", s.wheel_odometry);
   root.Optional("gyro", s.gyro);
   root.Check(!s.gyro || s.wheel_odometry, "gyro", "false, or true with wheel_odometry: true");
+  root.Optional("vo_wheel_check", s.vo_wheel_check);
+  root.Check(!s.vo_wheel_check || s.wheel_odometry, "vo_wheel_check",
+             "false, or true with wheel_odometry: true");
   root.Optional("localization_min_inliers", s.localization_min_inliers);
   root.Check(s.localization_min_inliers >= 3 && s.localization_min_inliers <= 1000,
              "localization_min_inliers", "3 to 1000");
@@ -198,6 +201,7 @@ std::string ScenarioYaml(const Scenario& s) {
       << "\nkeypoints_with_depth: " << (s.keypoints_with_depth ? "true" : "false")
       << "\nwheel_odometry: " << (s.wheel_odometry ? "true" : "false")
       << "\ngyro: " << (s.gyro ? "true" : "false")
+      << "\nvo_wheel_check: " << (s.vo_wheel_check ? "true" : "false")
       << "\nlocalization_min_inliers: " << s.localization_min_inliers
       << "\ncontroller: {type: " << s.controller.type
       << ", max_speed_mps: " << MjcfNumber(s.controller.mpc.speed.max_speed_mps)

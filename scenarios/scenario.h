@@ -47,6 +47,9 @@ struct Scenario {
   /// The wheel odometry's heading follows a yaw-rate gyro (robot::Gyro, its default noise, seeded
   /// from noise_seed) instead of the wheels' difference; only with wheel_odometry.
   bool gyro = false;
+  /// VO takes a tracked frame whose motion differs from the wheels' by more than 5 cm or 1.5 deg
+  /// as not tracked (VisualOdometry::Config::odometry_check_m, _deg); only with wheel_odometry.
+  bool vo_wheel_check = false;
   /// Live keypoints among the RANSAC inliers a localization needs to succeed, 3 to 1000. The
   /// learned features' many mutual matches let RANSAC find chance consensus sets of tens of matches
   /// in dense fog (README, "Learned features"), so their sweeps ask for more than the default.

@@ -35,6 +35,8 @@ VisualOdometry::VisualOdometry(const Config& config)
           ">= ransac.min_inliers");
   require(config.keyframe_inliers >= config.failure_inliers, "keyframe_inliers",
           ">= failure_inliers");
+  require(config.odometry_check_m >= 0.0, "odometry_check_m", ">= 0");
+  require(config.odometry_check_deg >= 0.0, "odometry_check_deg", ">= 0");
 }
 
 VoUpdate VisualOdometry::MakeKeyframe(VoUpdate update, const StereoFeatures& live,
@@ -77,9 +79,19 @@ VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live,
   update.matches = static_cast<int>(matches.size());
   update.inliers = estimate.success ? estimate.inlier_count : 0;
 
-  // Too few inliers: predict (wheel odometry, else constant velocity) and restart from this
-  // frame as a keyframe.
-  if (update.inliers < config_.failure_inliers) {
+  // Too few inliers, or a motion the wheels contradict: predict (wheel odometry, else constant
+  // velocity) and restart from this frame as a keyframe.
+  const bool contradicted = [&] {
+    if (!T_previous_live_odometry || update.inliers < config_.failure_inliers) return false;
+    const Pose3 motion = T_keyframe_previous_.inverse() * estimate.T_target_source;
+    const Pose3 difference = T_previous_live_odometry->inverse() * motion;
+    const double rotation_deg =
+        Eigen::AngleAxisd(difference.linear()).angle() * 180.0 / std::numbers::pi;
+    return (config_.odometry_check_m > 0.0 &&
+            difference.translation().norm() > config_.odometry_check_m) ||
+           (config_.odometry_check_deg > 0.0 && rotation_deg > config_.odometry_check_deg);
+  }();
+  if (update.inliers < config_.failure_inliers || contradicted) {
     ++failures_;
     update.tracked = false;
     update.T_previous_live = T_previous_live_odometry

@@ -40,7 +40,8 @@ struct VoUpdate {
 /// from the keyframe, or has fewer than `keyframe_inliers` inliers. With fewer than
 /// `failure_inliers` the frame is not tracked: the motion is predicted, from wheel odometry when
 /// the caller gives it, else at constant velocity; the frame becomes the new keyframe (so that
-/// tracking restarts from it), and both are flagged.
+/// tracking restarts from it), and both are flagged. With the odometry check on, so is a frame
+/// whose tracked motion disagrees with the wheels'.
 class VisualOdometry {
  public:
   struct Config {
@@ -48,6 +49,11 @@ class VisualOdometry {
     double keyframe_rotation_deg = 3.0;
     int keyframe_inliers = 50;
     int failure_inliers = 15;
+    /// With the wheels' motion given: a tracked frame whose motion since the previous frame
+    /// differs from the wheels' by more than this (metres, or degrees of rotation) is taken as
+    /// not tracked; 0: no check. A few chance inliers in fog can align landmarks a metre off.
+    double odometry_check_m = 0.0;
+    double odometry_check_deg = 0.0;
     DescriptorMatcher::Config matcher;
     RansacPoseEstimator::Config ransac{.iterations = 300,
                                        .inlier_tolerance_m = 0.15,

@@ -111,12 +111,51 @@ TEST(VisualOdometry, PredictsAnUntrackedFrameWithTheWheelsMotionWhenGiven) {
   EXPECT_NEAR(YawOf(update.T_previous_live), 0.0, 1e-9);
 }
 
+TEST(VisualOdometry, TakesATrackedFrameTheWheelsContradictAsNotTracked) {
+  const StereoFeatures scene = Landmarks(200);
+  const std::int64_t dt = 100'000'000;
+  VisualOdometry::Config config;
+  config.odometry_check_m = 0.05;
+  config.odometry_check_deg = 1.5;
+
+  // The landmarks say 0.1 m; the wheels agree within 2 cm and 1 deg: tracked, VO's motion.
+  VisualOdometry vo(config);
+  vo.Track(0, scene);
+  const Pose3 near = PlanarPose(0.085, 0.01, 0.015);
+  VoUpdate update = vo.Track(dt, Moved(scene, PlanarPose(0.1, 0, 0)), near);
+  EXPECT_TRUE(update.tracked);
+  EXPECT_NEAR(update.T_previous_live.translation().x(), 0.1, 1e-9);
+
+  // The landmarks say 0.5 m more; the wheels 0.08 m: the wheels' motion, a new keyframe.
+  const Pose3 wheels = PlanarPose(0.08, 0.0, 0.0);
+  update = vo.Track(2 * dt, Moved(scene, PlanarPose(0.6, 0, 0)), wheels);
+  EXPECT_FALSE(update.tracked);
+  EXPECT_TRUE(update.T_previous_live.isApprox(wheels, 1e-12));
+  ASSERT_TRUE(update.keyframe);
+  EXPECT_TRUE(update.keyframe->after_failure);
+  EXPECT_EQ(vo.failures(), 1);
+
+  // A turn of 3 deg the wheels do not see is contradicted too; without the check it is kept.
+  for (const bool check : {true, false}) {
+    VisualOdometry turning(check ? config : VisualOdometry::Config{});
+    turning.Track(0, scene);
+    update = turning.Track(dt, Moved(scene, PlanarPose(0.08, 0, 0.05)), wheels);
+    EXPECT_EQ(update.tracked, !check);
+  }
+}
+
 TEST(VisualOdometry, RejectsBadSettingsNamingTheField) {
   try {
     VisualOdometry({.failure_inliers = 60});
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("keyframe_inliers"), std::string::npos);
+  }
+  try {
+    VisualOdometry({.odometry_check_m = -0.1});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("odometry_check_m"), std::string::npos);
   }
 }
 

@@ -75,6 +75,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "keypoints_with_depth: true\n"
                           "wheel_odometry: true\n"
                           "gyro: true\n"
+                          "vo_wheel_check: true\n"
                           "localization_min_inliers: 25\n"
                           "corridor_m: 1.2\n"
                           "controller: {type: geometric, "
@@ -94,6 +95,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).wheel_odometry);
   EXPECT_TRUE(b.gyro);
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).gyro);
+  EXPECT_TRUE(b.vo_wheel_check);
+  EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).vo_wheel_check);
   EXPECT_EQ(b.localization_min_inliers, 25);
   EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).localization_min_inliers,
             localization::Localizer::Config{}.ransac.min_inliers);
@@ -128,6 +131,8 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   EXPECT_NE(message.find("wheel_odometry"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "gyro: true\n");  // without wheel odometry
   EXPECT_NE(message.find("gyro"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "vo_wheel_check: true\n");
+  EXPECT_NE(message.find("vo_wheel_check"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "localization_min_inliers: 2\n");
   EXPECT_NE(message.find("localization_min_inliers"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "corridor_m: wide\n");
