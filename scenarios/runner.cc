@@ -53,15 +53,20 @@ localization::VisualOdometry::Config VoConfig(const Scenario& scenario) {
 }
 
 /// Advances the world by `duration_ns`, adding each physics step's wheel speeds (and, with a
-/// gyro, its yaw rate) to `odometry`.
-void StepWithOdometry(sim::World& world, std::int64_t duration_ns, robot::WheelOdometry& odometry,
+/// gyro, its yaw rate) to `odometry`, when the scenario has it.
+void StepWithOdometry(sim::World& world, std::int64_t duration_ns,
+                      std::optional<robot::WheelOdometry>& odometry,
                       std::optional<robot::Gyro>& gyro) {
+  if (!odometry) {
+    world.StepFor(duration_ns);
+    return;
+  }
   const double step_s = world.config().timestep_ns * 1e-9;
   world.StepFor(duration_ns, [&] {
     const std::optional<double> yaw_rate =
         gyro ? std::optional(gyro->Measure(world.VehicleTwist().angular_radps, step_s))
              : std::nullopt;
-    odometry.Add(world.WheelSpeeds(), step_s, yaw_rate);
+    odometry->Add(world.WheelSpeeds(), step_s, yaw_rate);
   });
 }
 
@@ -72,10 +77,16 @@ std::optional<robot::Gyro> GyroFor(const Scenario& scenario, std::uint64_t drive
   return robot::Gyro({.seed = (scenario.noise_seed + drive) ^ 0x67797230ULL});
 }
 
-/// The wheels' motion since the last frame for VO's predictions, when the scenario asks for it.
-std::optional<Pose3> OdometryForVo(const Scenario& scenario, robot::WheelOdometry& odometry) {
-  const Pose3 motion = odometry.TakeMotion();
-  return scenario.wheel_odometry ? std::optional(motion) : std::nullopt;
+/// The scenario's wheel odometry for a drive, if it has one.
+std::optional<robot::WheelOdometry> WheelOdometryFor(const Scenario& scenario,
+                                                     const sim::World& world) {
+  if (!scenario.wheel_odometry) return std::nullopt;
+  return robot::WheelOdometry(world.config().grizzly);
+}
+
+/// The wheels' motion since the last frame for VO's predictions, when there is wheel odometry.
+std::optional<Pose3> OdometryForVo(std::optional<robot::WheelOdometry>& odometry) {
+  return odometry ? std::optional(odometry->TakeMotion()) : std::nullopt;
 }
 
 /// The perception front end: SGBM disparity, then features and landmarks for VO on every frame
@@ -185,7 +196,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   world.PlaceVehicle(start.x(), start.y(), route.HeadingAt(0.0));
   TeachDriver driver(route, {.speed_mps = scenario.teach_speed_mps, .seed = scenario.teach_seed});
   localization::VisualOdometry teach_vo(VoConfig(scenario));
-  robot::WheelOdometry teach_odometry(world.config().grizzly);
+  std::optional<robot::WheelOdometry> teach_odometry = WheelOdometryFor(scenario, world);
   std::optional<robot::Gyro> teach_gyro = GyroFor(scenario, 0);
   localization::PoseGraph map;
   std::vector<Eigen::Vector2d> taught_gt;  // ground-truth teach path, world x, y
@@ -201,8 +212,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     const Pose3 T_world_vehicle = world.T_world_vehicle();
     const robot::StereoFrame frame =
         Capture(world, renderer, scene_lighting, teach_start, world.t_ns(), teach_camera);
-    localization::VoUpdate vo = teach_vo.Track(world.t_ns(), front_end.Process(frame),
-                                               OdometryForVo(scenario, teach_odometry));
+    localization::VoUpdate vo =
+        teach_vo.Track(world.t_ns(), front_end.Process(frame), OdometryForVo(teach_odometry));
     if (vo.keyframe) {
       if (teach_keyframes == 0) T_world_map = T_world_vehicle;
       T_world_vertex.push_back(T_world_vehicle);
@@ -264,7 +275,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
         start + offset * Eigen::Vector2d(-std::sin(heading), std::cos(heading));
     world.PlaceVehicle(p0.x(), p0.y(), heading);
     localization::VisualOdometry vo(VoConfig(scenario));
-    robot::WheelOdometry odometry(world.config().grizzly);
+    std::optional<robot::WheelOdometry> odometry = WheelOdometryFor(scenario, world);
     std::optional<robot::Gyro> gyro = GyroFor(scenario, r + 1);
     localization::Navigator::Config navigator_config;
     navigator_config.localizer.matcher =
@@ -305,7 +316,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       const robot::StereoFrame frame =
           Capture(world, renderer, scene_lighting, repeat_start, world.t_ns(), camera);
       localization::VoUpdate update =
-          vo.Track(world.t_ns(), front_end.Process(frame), OdometryForVo(scenario, odometry));
+          vo.Track(world.t_ns(), front_end.Process(frame), OdometryForVo(odometry));
       if (update.keyframe) {
         update.keyframe->features =
             front_end.ForLocalization(frame, std::move(update.keyframe->features));

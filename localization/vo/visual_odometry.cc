@@ -14,6 +14,13 @@ double RangeWeight(const Eigen::Vector3d& source, const Eigen::Vector3d& target)
   return 1.0 / (range * range);
 }
 
+namespace {
+/// The angle of a pose's rotation, degrees.
+double RotationDeg(const Pose3& T) {
+  return Eigen::AngleAxisd(T.linear()).angle() * 180.0 / std::numbers::pi;
+}
+}  // namespace
+
 Pose3 ScaleMotion(const Pose3& T, std::int64_t from_dt_ns, std::int64_t to_dt_ns) {
   if (from_dt_ns <= 0) return Pose3::Identity();
   const double scale = static_cast<double>(to_dt_ns) / static_cast<double>(from_dt_ns);
@@ -81,15 +88,14 @@ VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live,
 
   // Too few inliers, or a motion the wheels contradict: predict (wheel odometry, else constant
   // velocity) and restart from this frame as a keyframe.
+  const Pose3 T_previous_live_measured = T_keyframe_previous_.inverse() * estimate.T_target_source;
   const bool contradicted = [&] {
     if (!T_previous_live_odometry || update.inliers < config_.failure_inliers) return false;
-    const Pose3 motion = T_keyframe_previous_.inverse() * estimate.T_target_source;
-    const Pose3 difference = T_previous_live_odometry->inverse() * motion;
-    const double rotation_deg =
-        Eigen::AngleAxisd(difference.linear()).angle() * 180.0 / std::numbers::pi;
+    const Pose3 difference = T_previous_live_odometry->inverse() * T_previous_live_measured;
     return (config_.odometry_check_m > 0.0 &&
             difference.translation().norm() > config_.odometry_check_m) ||
-           (config_.odometry_check_deg > 0.0 && rotation_deg > config_.odometry_check_deg);
+           (config_.odometry_check_deg > 0.0 &&
+            RotationDeg(difference) > config_.odometry_check_deg);
   }();
   if (update.inliers < config_.failure_inliers || contradicted) {
     ++failures_;
@@ -106,7 +112,7 @@ VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live,
 
   // Tracked: keep the frame-to-frame motion for predictions.
   const Pose3 T_keyframe_live = estimate.T_target_source;
-  update.T_previous_live = T_keyframe_previous_.inverse() * T_keyframe_live;
+  update.T_previous_live = T_previous_live_measured;
   T_previous_live_velocity_ = update.T_previous_live;
   previous_dt_ns_ = dt_ns;
   previous_t_ns_ = t_ns;
@@ -115,10 +121,9 @@ VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live,
 
   // A new keyframe when far enough from the current one, or when tracking thins out.
   const double translation = T_keyframe_live.translation().norm();
-  const double rotation_deg =
-      Eigen::AngleAxisd(T_keyframe_live.linear()).angle() * 180.0 / std::numbers::pi;
   if (translation > config_.keyframe_translation_m ||
-      rotation_deg > config_.keyframe_rotation_deg || update.inliers < config_.keyframe_inliers) {
+      RotationDeg(T_keyframe_live) > config_.keyframe_rotation_deg ||
+      update.inliers < config_.keyframe_inliers) {
     return MakeKeyframe(update, live, T_keyframe_live, false);
   }
   return update;
