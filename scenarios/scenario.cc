@@ -177,6 +177,11 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   check.Optional("reacquire_distance_m", s.prior_check.reacquire_distance_m);
   check.Check(s.prior_check.reacquire_distance_m >= 0 && s.prior_check.reacquire_distance_m <= 10,
               "reacquire_distance_m", "in [0, 10] m");
+  check.Optional("reacquire_max_m", s.prior_check.reacquire_max_m);
+  check.Check(s.prior_check.reacquire_max_m <= 100, "reacquire_max_m", "<= 100 m (< 0: off)");
+  check.Optional("reacquire_max_deg", s.prior_check.reacquire_max_deg);
+  check.Check(s.prior_check.reacquire_max_deg > 0 && s.prior_check.reacquire_max_deg <= 180,
+              "reacquire_max_deg", "in (0, 180] deg");
   check.Finish();
   root.Optional("images_per_repeat", s.images_per_repeat);
   root.Check(s.images_per_repeat >= 0 && s.images_per_repeat <= 100, "images_per_repeat",
@@ -229,7 +234,9 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", max_correction_deg: " << MjcfNumber(s.prior_check.max_correction_deg)
       << ", correction_per_vo_deg: " << MjcfNumber(s.prior_check.correction_per_vo_deg)
       << ", reacquire_tolerance_m: " << MjcfNumber(s.prior_check.reacquire_tolerance_m)
-      << ", reacquire_distance_m: " << MjcfNumber(s.prior_check.reacquire_distance_m) << "}\n";
+      << ", reacquire_distance_m: " << MjcfNumber(s.prior_check.reacquire_distance_m)
+      << ", reacquire_max_m: " << MjcfNumber(s.prior_check.reacquire_max_m)
+      << ", reacquire_max_deg: " << MjcfNumber(s.prior_check.reacquire_max_deg) << "}\n";
   return out.str();
 }
 

@@ -37,11 +37,14 @@ Navigator::Navigator(const PoseGraph& map, const robot::StereoRig& rig, const Co
       !std::isfinite(check.correction_per_vo_m) || !std::isfinite(check.max_correction_deg) ||
       !(check.correction_per_vo_deg >= 0.0) || !std::isfinite(check.correction_per_vo_deg) ||
       !(check.reacquire_tolerance_m >= 0.0) || !std::isfinite(check.reacquire_tolerance_m) ||
-      !(check.reacquire_distance_m >= 0.0) || !std::isfinite(check.reacquire_distance_m)) {
+      !(check.reacquire_distance_m >= 0.0) || !std::isfinite(check.reacquire_distance_m) ||
+      !std::isfinite(check.reacquire_max_m) || !(check.reacquire_max_deg > 0.0) ||
+      !std::isfinite(check.reacquire_max_deg)) {
     throw InputError(
         "navigator: fields 'max_correction_m', 'correction_per_vo_m' (>= 0), "
-        "'max_correction_deg', 'correction_per_vo_deg' (>= 0), 'reacquire_tolerance_m' (>= 0) "
-        "and 'reacquire_distance_m' (>= 0) must be finite");
+        "'max_correction_deg', 'correction_per_vo_deg' (>= 0), 'reacquire_tolerance_m' (>= 0), "
+        "'reacquire_distance_m' (>= 0), 'reacquire_max_m' and 'reacquire_max_deg' (> 0) must be "
+        "finite");
   }
 }
 
@@ -51,16 +54,28 @@ bool Navigator::WithinTolerance(const Pose3& a, const Pose3& b) const {
          Eigen::AngleAxisd(difference.linear()).angle() <= 2.0 * std::numbers::pi / 180.0;
 }
 
-bool Navigator::AgreesWithPrior(const Pose3& T_map_estimate) const {
+bool Navigator::WithinCorrection(const Pose3& T_map_estimate, double base_m,
+                                 double base_deg) const {
   const PriorCheckConfig& check = config_.prior_check;
-  if (check.max_correction_m < 0.0 || check.max_correction_deg < 0.0) return true;
   const Pose3 correction = T_map_keyframe_.inverse() * T_map_estimate;
   const double on_vo_m = state_.vo_distance_since_localization_m;
-  const double bound_m = check.max_correction_m + check.correction_per_vo_m * on_vo_m;
-  const double bound_deg = check.max_correction_deg + check.correction_per_vo_deg * on_vo_m;
+  const double bound_m = base_m + check.correction_per_vo_m * on_vo_m;
+  const double bound_deg = base_deg + check.correction_per_vo_deg * on_vo_m;
   const double angle = Eigen::AngleAxisd(correction.linear()).angle();
   return correction.translation().norm() <= bound_m &&
          angle <= bound_deg * std::numbers::pi / 180.0;
+}
+
+bool Navigator::AgreesWithPrior(const Pose3& T_map_estimate) const {
+  const PriorCheckConfig& check = config_.prior_check;
+  if (check.max_correction_m < 0.0 || check.max_correction_deg < 0.0) return true;
+  return WithinCorrection(T_map_estimate, check.max_correction_m, check.max_correction_deg);
+}
+
+bool Navigator::MayReacquire(const Pose3& T_map_estimate) const {
+  const PriorCheckConfig& check = config_.prior_check;
+  if (!ever_localized_ || check.reacquire_max_m < 0.0) return true;
+  return WithinCorrection(T_map_estimate, check.reacquire_max_m, check.reacquire_max_deg);
 }
 
 void Navigator::Start(const Pose3& T_map_vehicle) {
@@ -146,12 +161,13 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
     if (refused) {
       // Taken after all when a waiting refused localization, moved by VO's motion since, lands on
       // this one: the one just before (confirm_m 0), or one confirm_m to 4 confirm_m of VO travel
-      // back.
-      const bool confirmed = std::ranges::any_of(waiting_, [&](const Candidate& c) {
-        return vo_distance_m_ - c.vo_m >= confirm_m &&
-               WithinTolerance(c.T_map_estimate * c.T_map_prior.inverse() * T_map_keyframe_,
-                               T_map_estimate);
-      });
+      // back; and, with a reacquisition bound, not far beyond what VO can have drifted.
+      const bool confirmed =
+          MayReacquire(T_map_estimate) && std::ranges::any_of(waiting_, [&](const Candidate& c) {
+            return vo_distance_m_ - c.vo_m >= confirm_m &&
+                   WithinTolerance(c.T_map_estimate * c.T_map_prior.inverse() * T_map_keyframe_,
+                                   T_map_estimate);
+          });
       if (confirmed) {
         refused = false;
         waiting_.clear();

@@ -87,8 +87,13 @@ class Navigator {
   double vo_distance_m_ = 0.0;  ///< VO travel since Start
 
   double HeadingAt(double distance_m) const;
+  /// Whether a localized keyframe pose moves the VO-propagated one by at most base_m and turns it
+  /// by at most base_deg, each widened by the check's per-metre-on-VO terms.
+  bool WithinCorrection(const Pose3& T_map_estimate, double base_m, double base_deg) const;
   /// Whether a localized keyframe pose is within the correction bound of the VO-propagated one.
   bool AgreesWithPrior(const Pose3& T_map_estimate) const;
+  /// Whether a refused localization may be taken as a reacquisition (the reacquisition bound).
+  bool MayReacquire(const Pose3& T_map_estimate) const;
   /// Whether two poses agree within reacquire_tolerance_m and 2 deg.
   bool WithinTolerance(const Pose3& a, const Pose3& b) const;
 };

@@ -15,6 +15,11 @@ namespace vtrb::localization {
 /// ones in between do not end the wait), and so is the first localization of a repeat, which has
 /// no prior to be checked against. A localization that waits counts as refused (PathState::refused,
 /// `localization_refused` in summaries), the first ones too. Negative max_correction_m: no check.
+/// A reacquisition is bounded too when reacquire_max_m >= 0: it may move the prior by at most
+/// reacquire_max_m + correction_per_vo_m x d and turn it by at most reacquire_max_deg +
+/// correction_per_vo_deg x d. Far beyond what VO and the wheels can have drifted, a consistent
+/// answer is a place that looks alike (on a lawn at dusk, 6 m and 60 deg off after 10 m on VO),
+/// not a wrong prior. The first localization of a repeat is not bounded.
 struct PriorCheckConfig {
   double max_correction_m = 0.3;
   double correction_per_vo_m = 0.05;
@@ -26,6 +31,10 @@ struct PriorCheckConfig {
   /// Travel on VO over which a refused (or the first) localization must be confirmed, metres; 0:
   /// the next agreeing refused one confirms it, and the first is taken unconfirmed.
   double reacquire_distance_m = 0.0;
+  /// Bound of a reacquisition's correction at d = 0, metres; < 0: unbounded.
+  double reacquire_max_m = -1.0;
+  /// Bound of a reacquisition's turn at d = 0, degrees (with reacquire_max_m >= 0).
+  double reacquire_max_deg = 10.0;
 };
 
 }  // namespace vtrb::localization

@@ -275,6 +275,57 @@ TEST(Navigator, AConfirmationDistanceMakesTheFirstAndRefusedLocalizationsWaitFor
   EXPECT_TRUE(KeyframeOn(plain, 4, 17, PlanarPose(2.1, 0.0, 0.0)).refused);  // agrees, too late
 }
 
+TEST(Navigator, BoundsAReacquisitionByWhatVoCanHaveDrifted) {
+  const PoseGraph map = TenVertexMap();
+  // Localized at 0.6 m, then a keyframe of an unknown scene, then two keyframes that agree with
+  // each other through VO's 0.3 m but put the vehicle `ahead` metres in front of the prior,
+  // turned by `turn_deg`: the first is refused; what becomes of the second is returned.
+  auto drive = [&](const PriorCheckConfig& check, double ahead, double turn_deg) {
+    Navigator navigator(map, robot::StereoRig({}), {.prior_check = check});
+    navigator.Start(PlanarPose(0.3, 0, 0));
+    EXPECT_TRUE(KeyframeOn(navigator, 1, 12, PlanarPose(0.6, 0, 0)).state.localized);
+    EXPECT_FALSE(KeyframeOn(navigator, 2, 99, Pose3::Identity()).state.localized);
+    const double turn = turn_deg * std::numbers::pi / 180.0;
+    const Pose3 first = PlanarPose(1.2 + ahead, 0.0, turn);
+    const Pose3 second = first * PlanarPose(0.3, 0.0, 0.0);
+    const int vertex = static_cast<int>(std::lround((1.2 + ahead) / 0.3));
+    const NavigatorUpdate refused = KeyframeOn(navigator, 3, 10 + vertex, first);
+    EXPECT_TRUE(refused.localization && refused.localization->success);
+    EXPECT_TRUE(refused.refused);
+    return KeyframeOn(navigator, 4, 11 + vertex, second);
+  };
+  // 0.9 m ahead: a reacquisition without the bound; beyond 0.6 m + 5% of 0.9 m on VO with it,
+  // and within 1.0 m.
+  EXPECT_FALSE(drive({}, 0.9, 0.0).refused);
+  NavigatorUpdate update = drive({.reacquire_max_m = 0.6}, 0.9, 0.0);
+  ASSERT_TRUE(update.localization && update.localization->success);
+  EXPECT_TRUE(update.refused);
+  EXPECT_FALSE(update.state.localized);
+  update = drive({.reacquire_max_m = 1.0}, 0.9, 0.0);
+  EXPECT_FALSE(update.refused);
+  EXPECT_NEAR(update.state.T_map_vehicle.translation().x(), 2.4, 1e-6);
+  // Turned by 8 deg, 0.3 m ahead: beyond a 6 deg turn bound, within the default 10 deg.
+  EXPECT_FALSE(drive({}, 0.3, 8.0).refused);
+  EXPECT_TRUE(drive({.reacquire_max_m = 1.0, .reacquire_max_deg = 6.0}, 0.3, 8.0).refused);
+  update = drive({.reacquire_max_m = 1.0}, 0.3, 8.0);
+  EXPECT_FALSE(update.refused);
+  EXPECT_NEAR(update.state.heading_error_rad, 8.0 * std::numbers::pi / 180.0, 1e-3);
+  // The first localization of a repeat is not bounded: started 0.9 m behind, with a
+  // confirmation distance, it is taken once confirmed.
+  Navigator first(map, robot::StereoRig({}),
+                  {.prior_check = {.reacquire_distance_m = 0.5, .reacquire_max_m = 0.5}});
+  first.Start(Pose3::Identity());
+  EXPECT_TRUE(KeyframeOn(first, 1, 14, PlanarPose(1.2, 0, 0)).refused);
+  EXPECT_TRUE(KeyframeOn(first, 2, 15, PlanarPose(1.5, 0, 0)).refused);
+  update = KeyframeOn(first, 3, 16, PlanarPose(1.8, 0, 0));
+  EXPECT_FALSE(update.refused);
+  EXPECT_NEAR(update.state.distance_along_m, 1.8, 1e-6);
+  // A turn bound of 0 is refused when the navigator is made.
+  EXPECT_THROW(Navigator(map, robot::StereoRig({}),
+                         {.prior_check = {.reacquire_max_m = 1.0, .reacquire_max_deg = 0.0}}),
+               InputError);
+}
+
 TEST(Navigator, AllowsMoreTurnTheLongerItDroveOnVo) {
   const PoseGraph map = TenVertexMap();
   // Localized at vertex 1, then six keyframes of an unknown scene (1.8 m on VO, which says

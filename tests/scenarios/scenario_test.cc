@@ -82,7 +82,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "lateral_gain: 2, horizon_steps: 12}\n"
                           "lighting: {fog_density_per_m: 0.02}\n"
                           "prior_check: {max_correction_m: -1, correction_per_vo_deg: 0.5, "
-                          "reacquire_distance_m: 0.5}\n"));
+                          "reacquire_distance_m: 0.5, reacquire_max_m: 1, "
+                          "reacquire_max_deg: 12}\n"));
   const Scenario b = LoadScenario(Write("b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.features, "orb");
@@ -110,6 +111,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_DOUBLE_EQ(b.prior_check.max_correction_deg, 5.0);
   EXPECT_DOUBLE_EQ(b.prior_check.correction_per_vo_deg, 0.5);
   EXPECT_DOUBLE_EQ(b.prior_check.reacquire_distance_m, 0.5);
+  EXPECT_DOUBLE_EQ(b.prior_check.reacquire_max_m, 1.0);
+  EXPECT_DOUBLE_EQ(b.prior_check.reacquire_max_deg, 12.0);
 }
 
 TEST(Scenario, ErrorsNameFileLineColumnAndField) {
@@ -125,6 +128,8 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   EXPECT_NE(message.find("learned_keypoint_window"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "prior_check: {reacquire_distance_m: -1}\n");
   EXPECT_NE(message.find("reacquire_distance_m"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "prior_check: {reacquire_max_deg: 0}\n");
+  EXPECT_NE(message.find("prior_check.reacquire_max_deg"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "keypoints_with_depth: maybe\n");
   EXPECT_NE(message.find("keypoints_with_depth"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "wheel_odometry: 1.5\n");
