@@ -182,6 +182,7 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   check.Optional("reacquire_max_deg", s.prior_check.reacquire_max_deg);
   check.Check(s.prior_check.reacquire_max_deg > 0 && s.prior_check.reacquire_max_deg <= 180,
               "reacquire_max_deg", "in (0, 180] deg");
+  check.Optional("planar", s.prior_check.planar);
   check.Finish();
   root.Optional("images_per_repeat", s.images_per_repeat);
   root.Check(s.images_per_repeat >= 0 && s.images_per_repeat <= 100, "images_per_repeat",
@@ -236,7 +237,8 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", reacquire_tolerance_m: " << MjcfNumber(s.prior_check.reacquire_tolerance_m)
       << ", reacquire_distance_m: " << MjcfNumber(s.prior_check.reacquire_distance_m)
       << ", reacquire_max_m: " << MjcfNumber(s.prior_check.reacquire_max_m)
-      << ", reacquire_max_deg: " << MjcfNumber(s.prior_check.reacquire_max_deg) << "}\n";
+      << ", reacquire_max_deg: " << MjcfNumber(s.prior_check.reacquire_max_deg)
+      << ", planar: " << (s.prior_check.planar ? "true" : "false") << "}\n";
   return out.str();
 }
 

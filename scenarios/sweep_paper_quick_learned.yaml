@@ -5,10 +5,13 @@
 # where stereo gives a depth (keypoints_with_depth, for SIFT VO too), and the prior
 # check refuses corrections over 0.15 m, half the keyframe spacing, so that "no motion since the
 # last keyframe" answers are refused; refused localizations, and the first, are taken only when
-# one 0.5 m further on agrees (reacquire_distance_m; README). A localization needs 25 live
-# inliers (localization_min_inliers): in dense fog the learned features' many mutual matches give
-# chance consensus sets of 15 to 23. VO predicts the frames it cannot track from the wheels
-# (wheel_odometry), so that the estimate turns with the robot where the fog hides everything.
+# one 1.5 m further on agrees (reacquire_distance_m; README: at 0.5 m a repeated wrong answer on
+# the whole loop's lawn at dusk was taken). A localization needs 25 live inliers
+# (localization_min_inliers): in dense fog the learned features' many mutual matches give chance
+# consensus sets of 15 to 23. VO predicts the frames it cannot track from the wheels
+# (wheel_odometry), with the heading from a yaw-rate gyro (gyro), so that the estimate turns with
+# the robot where the fog hides everything, and treats as untracked the frames whose motion the
+# wheels contradict (vo_wheel_check).
 #   vtrbench sweep scenarios/sweep_paper_quick_learned.yaml --out out/paper_quick_learned --jobs 2
 #   vtrbench report out/paper_quick_learned
 name: paper_quick_learned
@@ -24,6 +27,8 @@ grid:
   learned_keypoint_window: [4]
   keypoints_with_depth: [true]
   prior_check.max_correction_m: [0.15]
-  prior_check.reacquire_distance_m: [0.5]
+  prior_check.reacquire_distance_m: [1.5]
   localization_min_inliers: [25]
   wheel_odometry: [true]
+  gyro: [true]
+  vo_wheel_check: [true]

@@ -57,13 +57,20 @@ bool Navigator::WithinTolerance(const Pose3& a, const Pose3& b) const {
 bool Navigator::WithinCorrection(const Pose3& T_map_estimate, double base_m,
                                  double base_deg) const {
   const PriorCheckConfig& check = config_.prior_check;
-  const Pose3 correction = T_map_keyframe_.inverse() * T_map_estimate;
+  double move_m = 0.0;
+  double angle = 0.0;
+  if (check.planar) {
+    move_m = (T_map_estimate.translation() - T_map_keyframe_.translation()).head<2>().norm();
+    angle = std::abs(WrapAngle(YawOf(T_map_estimate) - YawOf(T_map_keyframe_)));
+  } else {
+    const Pose3 correction = T_map_keyframe_.inverse() * T_map_estimate;
+    move_m = correction.translation().norm();
+    angle = Eigen::AngleAxisd(correction.linear()).angle();
+  }
   const double on_vo_m = state_.vo_distance_since_localization_m;
   const double bound_m = base_m + check.correction_per_vo_m * on_vo_m;
   const double bound_deg = base_deg + check.correction_per_vo_deg * on_vo_m;
-  const double angle = Eigen::AngleAxisd(correction.linear()).angle();
-  return correction.translation().norm() <= bound_m &&
-         angle <= bound_deg * std::numbers::pi / 180.0;
+  return move_m <= bound_m && angle <= bound_deg * std::numbers::pi / 180.0;
 }
 
 bool Navigator::AgreesWithPrior(const Pose3& T_map_estimate) const {

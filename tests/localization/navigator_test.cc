@@ -326,6 +326,38 @@ TEST(Navigator, BoundsAReacquisitionByWhatVoCanHaveDrifted) {
                InputError);
 }
 
+TEST(Navigator, APlanarCheckIgnoresTheDriftOfRollPitchAndHeight) {
+  const PoseGraph map = TenVertexMap();
+  // Localized at 0.6 m, then a keyframe of an unknown scene; VO then reports the next 0.3 m
+  // pitched up by 8 deg (its drift), and the features put the vehicle, level, where it truly
+  // is: the full check sees an 8 deg turn.
+  auto drive = [&](bool planar) {
+    Navigator navigator(map, robot::StereoRig({}), {.prior_check = {.planar = planar}});
+    navigator.Start(PlanarPose(0.3, 0, 0));
+    EXPECT_TRUE(KeyframeOn(navigator, 1, 12, PlanarPose(0.6, 0, 0)).state.localized);
+    EXPECT_FALSE(KeyframeOn(navigator, 2, 99, Pose3::Identity()).state.localized);
+    Pose3 pitched = PlanarPose(0.3, 0, 0);
+    pitched.rotate(Eigen::AngleAxisd(-8.0 * std::numbers::pi / 180.0, Eigen::Vector3d::UnitY()));
+    VoUpdate vo;
+    vo.T_previous_live = pitched;
+    vo.keyframe = KeyframeEvent{.index = 3,
+                                .T_previous_keyframe = pitched,
+                                .features = SceneFeatures(200, 14, PlanarPose(1.2, 0, 0))};
+    return navigator.Update(vo);
+  };
+  NavigatorUpdate update = drive(false);
+  ASSERT_TRUE(update.localization && update.localization->success);
+  EXPECT_TRUE(update.refused);
+  update = drive(true);
+  ASSERT_TRUE(update.localization && update.localization->success);
+  EXPECT_FALSE(update.refused);
+  EXPECT_TRUE(update.state.localized);
+  // The estimate is level again.
+  const Eigen::Vector3d up = update.state.T_map_vehicle.linear() * Eigen::Vector3d::UnitZ();
+  EXPECT_GT(up.z(), std::cos(0.5 * std::numbers::pi / 180.0));
+  EXPECT_NEAR(update.state.T_map_vehicle.translation().x(), 1.2, 1e-6);
+}
+
 TEST(Navigator, AllowsMoreTurnTheLongerItDroveOnVo) {
   const PoseGraph map = TenVertexMap();
   // Localized at vertex 1, then six keyframes of an unknown scene (1.8 m on VO, which says

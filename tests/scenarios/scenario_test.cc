@@ -83,7 +83,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "lighting: {fog_density_per_m: 0.02}\n"
                           "prior_check: {max_correction_m: -1, correction_per_vo_deg: 0.5, "
                           "reacquire_distance_m: 0.5, reacquire_max_m: 1, "
-                          "reacquire_max_deg: 12}\n"));
+                          "reacquire_max_deg: 12, planar: true}\n"));
   const Scenario b = LoadScenario(Write("b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.features, "orb");
@@ -113,6 +113,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_DOUBLE_EQ(b.prior_check.reacquire_distance_m, 0.5);
   EXPECT_DOUBLE_EQ(b.prior_check.reacquire_max_m, 1.0);
   EXPECT_DOUBLE_EQ(b.prior_check.reacquire_max_deg, 12.0);
+  EXPECT_TRUE(b.prior_check.planar);
+  EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.planar);
 }
 
 TEST(Scenario, ErrorsNameFileLineColumnAndField) {

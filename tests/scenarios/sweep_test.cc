@@ -210,11 +210,13 @@ TEST(Sweep, ShippedSweepsLoad) {
             std::string::npos);
   EXPECT_NE(learned.runs.front().scenario_yaml.find("keypoints_with_depth: true"),
             std::string::npos);
-  EXPECT_NE(learned.runs.front().scenario_yaml.find("reacquire_distance_m: 0.5"),
+  EXPECT_NE(learned.runs.front().scenario_yaml.find("reacquire_distance_m: 1.5"),
             std::string::npos);
   EXPECT_NE(learned.runs.front().scenario_yaml.find("localization_min_inliers: 25"),
             std::string::npos);
   EXPECT_NE(learned.runs.front().scenario_yaml.find("wheel_odometry: true"), std::string::npos);
+  EXPECT_NE(learned.runs.front().scenario_yaml.find("gyro: true"), std::string::npos);
+  EXPECT_NE(learned.runs.front().scenario_yaml.find("vo_wheel_check: true"), std::string::npos);
   const Sweep learned_paper = LoadSweep(dir / "sweep_paper_lighting_change_learned.yaml");
   ASSERT_EQ(learned_paper.runs.size(), 40u);
   EXPECT_EQ(learned_paper.runs.back().params.at("localization_features"), "learned");
