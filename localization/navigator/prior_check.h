@@ -37,7 +37,7 @@ struct PriorCheckConfig {
   double reacquire_max_deg = 10.0;
   /// Measure corrections in the ground plane: the horizontal move and the change of heading,
   /// instead of the full 3D move and rotation. On VO and the wheels the estimate's roll, pitch
-  /// and height drift (on flat ground at dusk: 6 deg, 9 deg and 2 m over 60 m), and a correct
+  /// and height drift (on flat ground at dusk: up to 6 deg, 9 deg and 2 m), and a correct
   /// localization, which restores them, would be refused for it.
   bool planar = false;
 };
