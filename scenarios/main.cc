@@ -159,12 +159,16 @@ int Main(int argc, char** argv) {
   std::string scenario_file;
   std::string run_out;
   bool oracle = false;
+  std::string teach_dir;
   CLI::App* run_cmd = app.add_subcommand(
       "run", "Teach a route once, then repeat it at each condition, closed loop");
   run_cmd->add_option("scenario", scenario_file, "Scenario YAML file")->required();
   run_cmd->add_option("--out", run_out, "Output directory")->required();
   run_cmd->add_flag("--oracle", oracle,
                     "Hand the controller the ground-truth pose (isolates the controller)");
+  run_cmd->add_option("--teach", teach_dir,
+                      "Teach folder to share between runs: load the teach saved there, or teach "
+                      "and save it there");
 
   // compare
   std::string compare_file;
@@ -270,10 +274,13 @@ int Main(int argc, char** argv) {
     }
   } else if (run_cmd->parsed()) {
     const vtrb::scenarios::Scenario scenario = vtrb::scenarios::LoadScenario(scenario_file);
-    vtrb::scenarios::RunOptions options{.out = run_out, .oracle = oracle};
+    vtrb::scenarios::RunOptions options{.out = run_out, .oracle = oracle, .teach_dir = teach_dir};
     options.progress = MakeProgress();
     const auto summary = vtrb::scenarios::RunScenario(scenario, options);
     PrintSummary(summary);
+    if (summary.at("teach").at("loaded").get<bool>()) {
+      std::cout << "the teach was loaded from " << teach_dir << "\n";
+    }
     std::cout << "wrote " << (std::filesystem::path(run_out) / "summary.json").string() << "\n";
   } else if (compare_cmd->parsed()) {
     const auto comparison = vtrb::scenarios::LoadComparison(compare_file);

@@ -1,5 +1,9 @@
 #include "scenarios/runner.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -139,6 +143,11 @@ class FrontEnd {
   cv::Mat mask_;  // keypoints only where non-zero (empty: anywhere), of the frame last processed
 };
 
+/// The camera (and control) period.
+std::int64_t FrameNs(const Scenario& scenario) {
+  return static_cast<std::int64_t>(std::llround(1e9 / scenario.camera_rate_hz));
+}
+
 /// One TUM trajectory line: t x y z qx qy qz qw.
 std::string TumLine(double t_s, const Pose3& T) {
   const Eigen::Quaterniond q(T.linear());
@@ -166,13 +175,220 @@ nlohmann::json Quartiles(std::vector<int> values) {
           {"max", values.back()}};
 }
 
+std::string ReadFileBytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot read");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+/// What a teach leaves for the repeats: the map and the ground truth to score them against.
+struct Taught {
+  localization::PoseGraph map;
+  std::vector<Eigen::Vector2d> path_gt;   ///< ground-truth teach path, world x, y every 5 cm
+  Pose3 T_world_map = Pose3::Identity();  ///< ground truth of the first keyframe
+  std::vector<Pose3> T_world_vertex;      ///< ground truth of the keyframes (the map's vertices)
+  double distance_m = 0.0;                ///< driven, on ground truth
+  int keyframes = 0;
+};
+
+/// Teaches the route: the scripted driver follows it on ground truth while VO makes keyframes,
+/// which become the map's teach run; the ground-truth trajectory is the taught path for the
+/// metrics. `progress` gets the fraction of the route driven.
+Taught Teach(const Scenario& scenario, const scenes::Route& route, sim::World& world,
+             sim::StereoRenderer& renderer, const sim::SceneLighting& scene_lighting,
+             FrontEnd& front_end, const std::function<void(double)>& progress) {
+  const auto frame_ns = FrameNs(scenario);
+  const double dt_s = frame_ns * 1e-9;
+  const Eigen::Vector2d start = route.PointAt(0.0);
+  world.PlaceVehicle(start.x(), start.y(), route.HeadingAt(0.0));
+  TeachDriver driver(route, {.speed_mps = scenario.teach_speed_mps, .seed = scenario.teach_seed});
+  localization::VisualOdometry teach_vo(VoConfig(scenario));
+  std::optional<robot::WheelOdometry> teach_odometry = WheelOdometryFor(scenario, world);
+  std::optional<robot::Gyro> teach_gyro = GyroFor(scenario, 0);
+  Taught taught;
+  const sim::LocalDateTime teach_start = sim::ParseLocalDateTime(scenario.teach_datetime);
+  sim::CameraEffects teach_camera = MakeCameraEffects(scenario.noise_seed, scenario.camera_effects);
+  const double teach_limit_s = 3.0 * route.Length() / scenario.teach_speed_mps + 30.0;
+  while (!driver.finished() && world.t_ns() * 1e-9 < teach_limit_s) {
+    const Pose3 T_world_vehicle = world.T_world_vehicle();
+    const robot::StereoFrame frame =
+        Capture(world, renderer, scene_lighting, teach_start, world.t_ns(), teach_camera);
+    localization::VoUpdate vo =
+        teach_vo.Track(world.t_ns(), front_end.Process(frame), OdometryForVo(teach_odometry));
+    if (vo.keyframe) {
+      if (taught.keyframes == 0) taught.T_world_map = T_world_vehicle;
+      taught.T_world_vertex.push_back(T_world_vehicle);
+      // The map holds the localization features (the VO features when of the same type).
+      taught.map.AddKeyframe(localization::PoseGraph::kTeachRun, vo.keyframe->t_ns,
+                             front_end.ForLocalization(frame, std::move(vo.keyframe->features)),
+                             vo.keyframe->T_previous_keyframe);
+      ++taught.keyframes;
+    }
+    if (taught.path_gt.empty() ||
+        (T_world_vehicle.translation().head<2>() - taught.path_gt.back()).norm() > 0.05) {
+      taught.path_gt.push_back(T_world_vehicle.translation().head<2>());
+    }
+    world.SetTwist(driver.Update(T_world_vehicle, dt_s));
+    StepWithOdometry(world, frame_ns, teach_odometry, teach_gyro);
+    progress(driver.progress_m() / route.Length());
+  }
+  if (!driver.finished() || taught.keyframes < 2) {
+    throw std::runtime_error("teach did not reach the route's end");
+  }
+  for (std::size_t i = 1; i < taught.path_gt.size(); ++i) {
+    taught.distance_m += (taught.path_gt[i] - taught.path_gt[i - 1]).norm();
+  }
+  return taught;
+}
+
+/// The file of a teach folder written last: the teach's settings and ground truth.
+constexpr const char* kTeachFile = "teach.json";
+
+nlohmann::json PoseJson(const Pose3& T) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) out.push_back(T.matrix()(r, c));
+  }
+  return out;
+}
+
+Pose3 PoseFromJson(const nlohmann::json& values) {
+  if (!values.is_array() || values.size() != 12) throw std::runtime_error("a pose is 12 numbers");
+  Pose3 T = Pose3::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) T.matrix()(r, c) = values.at(4 * r + c).get<double>();
+  }
+  return T;
+}
+
+/// Saves a teach into `dir`: the map, then teach.json (settings, ground truth; JSON numbers
+/// round-trip doubles exactly), each atomically; teach.json's presence marks a complete teach.
+void SaveTaught(const Taught& taught, const std::string& settings,
+                const std::filesystem::path& dir) {
+  localization::SavePoseGraph(taught.map, dir / "map.vtrbmap");
+  nlohmann::json vertices = nlohmann::json::array();
+  for (const Pose3& T : taught.T_world_vertex) vertices.push_back(PoseJson(T));
+  nlohmann::json path = nlohmann::json::array();
+  for (const Eigen::Vector2d& p : taught.path_gt) path.push_back({p.x(), p.y()});
+  const nlohmann::json file = {
+      {"format", "vtrbench teach"},    {"version", 1},
+      {"settings", settings},          {"distance_m", taught.distance_m},
+      {"keyframes", taught.keyframes}, {"T_world_map", PoseJson(taught.T_world_map)},
+      {"T_world_vertex", vertices},    {"path_gt", path}};
+  WriteFileAtomically(dir / kTeachFile, file.dump() + "\n");
+}
+
+/// The teach saved in `dir` when it has one. Throws vtrb::InputError naming the file when it is
+/// unreadable, or holds the teach of other settings than `settings`.
+std::optional<Taught> LoadTaught(const std::string& settings, const std::filesystem::path& dir) {
+  const std::filesystem::path file = dir / kTeachFile;
+  if (!std::filesystem::exists(file)) return std::nullopt;
+  const nlohmann::json json = nlohmann::json::parse(ReadFileBytes(file), nullptr, false);
+  const auto text_of = [&](const char* key) {
+    const auto it = json.find(key);
+    return it != json.end() && it->is_string() ? it->get<std::string>() : std::string();
+  };
+  if (!json.is_object() || text_of("format") != "vtrbench teach") {
+    throw InputError(file.string() + ": not a vtrbench teach file");
+  }
+  if (json.value("version", nlohmann::json()) != 1) {
+    throw InputError(file.string() + ": teach file version " +
+                     json.value("version", nlohmann::json()).dump() +
+                     ", this build reads version 1");
+  }
+  if (text_of("settings") != settings) {
+    throw InputError(file.string() +
+                     ": holds the teach of other settings (world, route, teach time, features, "
+                     "sensors or seeds differ); give this scenario another teach folder");
+  }
+  Taught taught;
+  try {
+    taught.distance_m = json.at("distance_m").get<double>();
+    taught.keyframes = json.at("keyframes").get<int>();
+    taught.T_world_map = PoseFromJson(json.at("T_world_map"));
+    for (const auto& T : json.at("T_world_vertex")) {
+      taught.T_world_vertex.push_back(PoseFromJson(T));
+    }
+    for (const auto& p : json.at("path_gt")) {
+      taught.path_gt.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+    }
+  } catch (const std::exception& e) {
+    throw InputError(file.string() + ": malformed teach file (" + e.what() + ")");
+  }
+  taught.map = localization::LoadPoseGraph(dir / "map.vtrbmap");
+  if (taught.path_gt.size() < 2 || taught.keyframes < 2 ||
+      static_cast<std::size_t>(taught.keyframes) != taught.T_world_vertex.size() ||
+      taught.map.RunSize(localization::PoseGraph::kTeachRun) != taught.T_world_vertex.size()) {
+    throw InputError(file.string() + ": its keyframes do not match " +
+                     (dir / "map.vtrbmap").string());
+  }
+  return taught;
+}
+
+/// An exclusive lock on a teach folder, held while it is read or taught, so that runs sharing
+/// it teach once: the others wait, then load.
+class TeachLock {
+ public:
+  explicit TeachLock(const std::filesystem::path& dir) {
+    std::filesystem::create_directories(dir);
+    const std::filesystem::path file = dir / "lock";
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(file.string() + ": cannot open");
+    while (::flock(fd_, LOCK_EX) != 0) {
+      if (errno != EINTR) {
+        ::close(fd_);
+        throw std::runtime_error(file.string() + ": cannot lock");
+      }
+    }
+  }
+  ~TeachLock() { ::close(fd_); }
+  TeachLock(const TeachLock&) = delete;
+  TeachLock& operator=(const TeachLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace
+
+std::string TeachSettingsYaml(const Scenario& scenario) {
+  // The fields only repeats read, at their defaults; everything else can change the teach.
+  Scenario teach = scenario;
+  const Scenario defaults;
+  teach.name = "teach";
+  teach.repeats.clear();
+  teach.localization_min_inliers = defaults.localization_min_inliers;
+  teach.controller = defaults.controller;
+  teach.corridor_m = defaults.corridor_m;
+  teach.start_offset_m = defaults.start_offset_m;
+  teach.repeat_seed = defaults.repeat_seed;
+  teach.images_per_repeat = defaults.images_per_repeat;
+  teach.prior_check = defaults.prior_check;
+  std::string yaml = ScenarioYaml(teach);
+  // A world file's contents, not only its name.
+  if (scenario.world.ends_with(".yaml") && std::filesystem::exists(scenario.world)) {
+    yaml += "# world file:\n" + ReadFileBytes(scenario.world);
+  }
+  return yaml;
+}
 
 nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) {
   const auto wall_start = Clock::now();
   auto report = [&](double fraction, const std::string& status) {
     if (options.progress) options.progress(fraction, status);
   };
+
+  // A shared teach folder: locked until the teach is loaded from it or saved into it, so that
+  // runs sharing it teach once.
+  const std::string teach_settings = TeachSettingsYaml(scenario);
+  std::optional<TeachLock> teach_lock;
+  std::optional<Taught> loaded;
+  if (!options.teach_dir.empty()) {
+    teach_lock.emplace(options.teach_dir);
+    loaded = LoadTaught(teach_settings, options.teach_dir);
+  }
 
   // The world, the part of its route to teach, the simulator and the renderer.
   std::filesystem::create_directories(options.out);
@@ -184,61 +400,27 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   sim::StereoRenderer renderer(world, {});
   const robot::StereoRig& rig = world.rig();
   FrontEnd front_end(rig, scenario);
-  const auto frame_ns = static_cast<std::int64_t>(std::llround(1e9 / scenario.camera_rate_hz));
+  const auto frame_ns = FrameNs(scenario);
   const double dt_s = frame_ns * 1e-9;
   WriteFileAtomically(options.out / "scenario.yaml", ScenarioYaml(scenario));
   const double total_work = 1.0 + scenario.repeats.size();
 
-  // Teach: the scripted driver follows the route on ground truth while VO makes keyframes, which
-  // become the map's teach run; the ground-truth trajectory is the taught path for the metrics.
+  // The teach: loaded from the teach folder when it holds this teach, otherwise driven (and saved
+  // there).
   report(0.0, "teach");
   const Eigen::Vector2d start = route.PointAt(0.0);
-  world.PlaceVehicle(start.x(), start.y(), route.HeadingAt(0.0));
-  TeachDriver driver(route, {.speed_mps = scenario.teach_speed_mps, .seed = scenario.teach_seed});
-  localization::VisualOdometry teach_vo(VoConfig(scenario));
-  std::optional<robot::WheelOdometry> teach_odometry = WheelOdometryFor(scenario, world);
-  std::optional<robot::Gyro> teach_gyro = GyroFor(scenario, 0);
-  localization::PoseGraph map;
-  std::vector<Eigen::Vector2d> taught_gt;  // ground-truth teach path, world x, y
-  Pose3 T_world_map = Pose3::Identity();
-  int teach_keyframes = 0;
-  std::vector<Pose3> T_world_vertex;  // ground truth of the teach keyframes (the map's vertices)
   const sim::SceneLighting scene_lighting =
       MakeSceneLighting(scenario.place, scenario.headlights, scenario.fog_density_per_m);
-  const sim::LocalDateTime teach_start = sim::ParseLocalDateTime(scenario.teach_datetime);
-  sim::CameraEffects teach_camera = MakeCameraEffects(scenario.noise_seed, scenario.camera_effects);
-  const double teach_limit_s = 3.0 * route.Length() / scenario.teach_speed_mps + 30.0;
-  while (!driver.finished() && world.t_ns() * 1e-9 < teach_limit_s) {
-    const Pose3 T_world_vehicle = world.T_world_vehicle();
-    const robot::StereoFrame frame =
-        Capture(world, renderer, scene_lighting, teach_start, world.t_ns(), teach_camera);
-    localization::VoUpdate vo =
-        teach_vo.Track(world.t_ns(), front_end.Process(frame), OdometryForVo(teach_odometry));
-    if (vo.keyframe) {
-      if (teach_keyframes == 0) T_world_map = T_world_vehicle;
-      T_world_vertex.push_back(T_world_vehicle);
-      // The map holds the localization features (the VO features when of the same type).
-      map.AddKeyframe(localization::PoseGraph::kTeachRun, vo.keyframe->t_ns,
-                      front_end.ForLocalization(frame, std::move(vo.keyframe->features)),
-                      vo.keyframe->T_previous_keyframe);
-      ++teach_keyframes;
-    }
-    if (taught_gt.empty() ||
-        (T_world_vehicle.translation().head<2>() - taught_gt.back()).norm() > 0.05) {
-      taught_gt.push_back(T_world_vehicle.translation().head<2>());
-    }
-    world.SetTwist(driver.Update(T_world_vehicle, dt_s));
-    StepWithOdometry(world, frame_ns, teach_odometry, teach_gyro);
-    report(driver.progress_m() / route.Length() / total_work, "teach");
-  }
-  if (!driver.finished() || teach_keyframes < 2) {
-    throw std::runtime_error("teach did not reach the route's end");
-  }
+  const bool teach_loaded = loaded.has_value();
+  const Taught taught =
+      teach_loaded ? std::move(*loaded)
+                   : Teach(scenario, route, world, renderer, scene_lighting, front_end,
+                           [&](double fraction) { report(fraction / total_work, "teach"); });
+  if (!teach_loaded && teach_lock) SaveTaught(taught, teach_settings, options.teach_dir);
+  teach_lock.reset();
+  const localization::PoseGraph& map = taught.map;
+  const std::vector<Eigen::Vector2d>& taught_gt = taught.path_gt;
   localization::SavePoseGraph(map, options.out / "map.vtrbmap");
-  double teach_distance = 0.0;
-  for (std::size_t i = 1; i < taught_gt.size(); ++i) {
-    teach_distance += (taught_gt[i] - taught_gt[i - 1]).norm();
-  }
   // The ground-truth taught path, for maps in reports: world x, y every 5 cm.
   std::ostringstream teach_path;
   teach_path << "x_m,y_m\n";
@@ -327,7 +509,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
         // Errors relative to the vertex it localized against, as the localizer sees it: the
         // taught map's own VO drift is not the localization's.
         const Pose3 T_vertex_true =
-            T_world_vertex.at(nav.localization->vertex.index).inverse() * T_world_true;
+            taught.T_world_vertex.at(nav.localization->vertex.index).inverse() * T_world_true;
         const auto error_of = [&](const Pose3& T_vertex_estimate) {
           const Pose3 error = T_vertex_true.inverse() * T_vertex_estimate;
           const double yaw = std::atan2(error.linear()(1, 0), error.linear()(0, 0));
@@ -367,7 +549,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
              << error << "," << (nav.state.localized ? 1 : 0) << "," << update.inliers << ","
              << (nav.localization ? nav.localization->inliers : -1) << "," << twist.linear_mps
              << "," << twist.angular_radps << "\n";
-      tum_estimated += TumLine(t_s, T_world_map * nav.state.T_map_vehicle);
+      tum_estimated += TumLine(t_s, taught.T_world_map * nav.state.T_map_vehicle);
       tum_true += TumLine(t_s, T_world_true);
       const double along = local_path.progress_m() / taught_path.length_m();
       if (scenario.images_per_repeat > 0 &&
@@ -437,8 +619,9 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
                             {"teach",
                              {{"datetime", scenario.teach_datetime.substr(0, 10) + "T" +
                                                scenario.teach_datetime.substr(11, 5)},
-                              {"distance_m", teach_distance},
-                              {"keyframes", teach_keyframes}}},
+                              {"distance_m", taught.distance_m},
+                              {"keyframes", taught.keyframes},
+                              {"loaded", teach_loaded}}},
                             {"repeats", repeats},
                             {"wall_s", SecondsSince(wall_start)}};
   WriteFileAtomically(options.out / "summary.json", summary.dump(2) + "\n");

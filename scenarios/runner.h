@@ -15,16 +15,28 @@ struct RunOptions {
   /// Hands the controller the ground-truth pose instead of the navigator's estimate (a test mode
   /// that isolates the controller; localization still runs and is counted).
   bool oracle = false;
+  /// A teach folder, which runs of the same teach settings (TeachSettingsYaml) can share: a run
+  /// loads the teach saved there, or teaches and saves it there when it has none. The folder is
+  /// locked meanwhile (flock), so that runs started together teach once. Empty: always teach.
+  std::filesystem::path teach_dir;
   /// Called with a progress fraction in [0, 1] and a short status (for a progress bar).
   std::function<void(double, const std::string&)> progress;
 };
 
+/// The settings a teach depends on: the scenario as YAML with the fields only repeats read
+/// (repeats, controller, prior check, localization inliers, corridor, start offsets and their
+/// seed, images) at their defaults, plus a world file's contents. Two scenarios with the same
+/// text teach the same map.
+std::string TeachSettingsYaml(const Scenario& scenario);
+
 /// Runs a scenario in lock step: teaches the route once with the scripted driver (building and
-/// saving the map), then drives every repeat autonomously from the route's start (with a small
-/// seeded lateral offset) on the navigator's estimate. Writes into `options.out`: scenario.yaml
-/// (the effective config), map.vtrbmap, summary.json and per repeat a folder with frames.csv,
-/// estimated and ground-truth trajectories (TUM format) and a few left camera images. Returns the
-/// summary. Throws vtrb::InputError on bad input (world, features) before writing results.
+/// saving the map; or loads the teach from `options.teach_dir`), then drives every repeat
+/// autonomously from the route's start (with a small seeded lateral offset) on the navigator's
+/// estimate. Writes into `options.out`: scenario.yaml (the effective config), map.vtrbmap,
+/// summary.json and per repeat a folder with frames.csv, estimated and ground-truth trajectories
+/// (TUM format) and a few left camera images. Returns the summary. Throws vtrb::InputError on bad
+/// input (world, features, a teach folder that is unreadable or holds another teach) before writing
+/// results.
 nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options);
 
 }  // namespace vtrb::scenarios

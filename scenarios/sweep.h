@@ -3,8 +3,9 @@
 // child processes and in shards, finished runs are skipped, and all runs merge into one sweep.json.
 //
 // A run is one teach plus its repeats (one `vtrbench run`). With `split_repeats`, every repeat
-// time becomes a run of its own that re-teaches (deterministic: the same teach each time), so that
-// the repeats of one study spread over jobs and shards.
+// time becomes a run of its own, so that the repeats of one study spread over jobs and shards.
+// Runs of the same teach settings share one teach (out/teaches/<teach id>): the first to need it
+// teaches, the others wait for it and load it.
 
 #include <cstddef>
 #include <filesystem>
@@ -22,6 +23,9 @@ struct SweepRun {
   std::string id;
   nlohmann::json params;      ///< grid field -> value, plus "repeat" -> date-time when split
   std::string scenario_yaml;  ///< the generated scenario (runs/<id>/run.yaml)
+  /// "teach-" plus 8 hex digits of a hash of the run's TeachSettingsYaml: runs with the same
+  /// teach id teach the same map.
+  std::string teach_id;
 };
 
 /// A sweep file, expanded (scenarios/sweep_*.yaml, tune_controller.yaml).
@@ -30,6 +34,7 @@ struct Sweep {
   std::string file;                    ///< the sweep file, for messages
   std::vector<std::string> grid_keys;  ///< dotted scenario fields, in file order
   bool split_repeats = false;
+  bool share_teach = true;     ///< runs of one teach id share out/teaches/<teach id>
   std::vector<SweepRun> runs;  ///< the grid's product in file order (first key outermost)
 };
 
@@ -73,11 +78,12 @@ struct SweepResult {
 };
 
 /// Runs the shard's unfinished runs, `jobs` at a time, each as `executable run run.yaml --out
-/// runs/<id>` with its output in runs/<id>/log.txt. A run is finished when runs/<id>/summary.json
-/// exists (the runner writes it atomically, last); a run directory is locked (flock) while its
-/// process lives, so a restarted or overlapping sweep never runs a run twice at once, and each
-/// start appends a line to runs/<id>/attempts.log. Children die with the sweep (PDEATHSIG). Writes
-/// out/plan.json (every run's id and parameters) and, when all runs are finished, out/sweep.json.
+/// runs/<id>` (plus `--teach teaches/<teach id>` when the sweep shares teaches) with its output in
+/// runs/<id>/log.txt. A run is finished when runs/<id>/summary.json exists (the runner writes it
+/// atomically, last); a run directory is locked (flock) while its process lives, so a restarted or
+/// overlapping sweep never runs a run twice at once, and each start appends a line to
+/// runs/<id>/attempts.log. Children die with the sweep (PDEATHSIG). Writes out/plan.json (every
+/// run's id and parameters) and, when all runs are finished, out/sweep.json.
 SweepResult RunSweep(const Sweep& sweep, const SweepOptions& options);
 
 /// Writes out/sweep.json: the sweep's name, grid keys, `complete`, the ids of `missing` runs and

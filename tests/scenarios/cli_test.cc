@@ -262,6 +262,89 @@ TEST(Cli, RunWithOtherLocalizationFeaturesMapsAndLocalizesWithThem) {
   EXPECT_GT(repeat.at("inliers").at("median").get<double>(), 50.0);
 }
 
+/// A summary without what differs between runs of one scenario: wall-clock times and whether
+/// the teach was loaded.
+nlohmann::json Comparable(nlohmann::json summary) {
+  summary.erase("wall_s");
+  summary.at("teach").erase("loaded");
+  for (auto& repeat : summary.at("repeats")) repeat.erase("wall_s");
+  return summary;
+}
+
+nlohmann::json SummaryOf(const std::filesystem::path& out) {
+  std::ifstream in(out / "summary.json");
+  return nlohmann::json::parse(in);
+}
+
+TEST(Cli, RunsSharingATeachFolderTeachOnceAndRepeatAsIfTheyHadTaught) {
+  const auto dir = TempDir("run_teach_folder");
+  const std::string tiny =
+      "world: proving_ground\n"
+      "repeats: {datetimes: [\"2021-08-03 12:00\", \"2021-08-03 19:57\"]}\n"
+      "route: {from_m: 0, length_m: 4}\nfeatures: orb\ncamera_rate_hz: 5\nimages_per_repeat: 0\n";
+  const std::string noon = "teach: \"2021-08-03 12:00\"\n";
+  std::ofstream(dir / "tiny.yaml") << "name: tiny\n" << noon << tiny;
+  // Another controller: only the repeats change.
+  std::ofstream(dir / "slow.yaml")
+      << "name: slow\n"
+      << noon << tiny << "controller: {type: mpc, max_speed_mps: 0.5}\n";
+  const auto run = [&](const std::string& scenario, const std::string& out,
+                       const std::string& teach) {
+    return RunCli("run " + (dir / scenario).string() + " --out " + (dir / out).string() +
+                  (teach.empty() ? "" : " --teach " + (dir / teach).string()));
+  };
+
+  const Result alone = run("tiny.yaml", "alone", "");
+  ASSERT_EQ(alone.exit_code, 0) << alone.output;
+  const Result first = run("tiny.yaml", "first", "teach");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "teach" / "teach.json"));
+  EXPECT_FALSE(SummaryOf(dir / "first").at("teach").at("loaded").get<bool>());
+  const Result again = run("tiny.yaml", "again", "teach");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("the teach was loaded from"), std::string::npos) << again.output;
+  EXPECT_TRUE(SummaryOf(dir / "again").at("teach").at("loaded").get<bool>());
+
+  // A loaded teach repeats exactly as a driven one: the same numbers, frames and map.
+  EXPECT_EQ(Comparable(SummaryOf(dir / "again")).dump(),
+            Comparable(SummaryOf(dir / "alone")).dump());
+  EXPECT_EQ(Comparable(SummaryOf(dir / "first")).dump(),
+            Comparable(SummaryOf(dir / "alone")).dump());
+  for (const char* file : {"map.vtrbmap", "teach_path.csv", "repeat_1/frames.csv",
+                           "repeat_1/localizations.csv", "repeat_1/trajectory_estimated.tum"}) {
+    const std::string bytes = vtrb::testing::ReadFile(dir / "alone" / file);
+    EXPECT_FALSE(bytes.empty()) << file;
+    EXPECT_EQ(vtrb::testing::ReadFile(dir / "again" / file), bytes) << file;
+  }
+
+  // Other repeat settings share the teach.
+  const Result slow = run("slow.yaml", "slow", "teach");
+  ASSERT_EQ(slow.exit_code, 0) << slow.output;
+  const nlohmann::json slow_summary = SummaryOf(dir / "slow");
+  EXPECT_TRUE(slow_summary.at("teach").at("loaded").get<bool>());
+  EXPECT_TRUE(slow_summary.at("repeats")[0].at("autonomous").get<bool>());
+  EXPECT_GT(slow_summary.at("repeats")[0].at("sim_s").get<double>(),
+            SummaryOf(dir / "alone").at("repeats")[0].at("sim_s").get<double>());
+
+  // Another teach time: the folder holds another teach, exit 2 naming its file.
+  std::ofstream(dir / "dusk.yaml") << "name: dusk\nteach: \"2021-08-03 19:57\"\n" << tiny;
+  const Result other = run("dusk.yaml", "dusk", "teach");
+  EXPECT_EQ(other.exit_code, 2) << other.output;
+  EXPECT_EQ(CountLines(other.output), 1) << other.output;
+  EXPECT_NE(other.output.find((dir / "teach" / "teach.json").string()), std::string::npos)
+      << other.output;
+  EXPECT_NE(other.output.find("other settings"), std::string::npos) << other.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "dusk" / "summary.json"));
+
+  // A damaged teach file: exit 2 naming it.
+  const std::string text = vtrb::testing::ReadFile(dir / "teach" / "teach.json");
+  std::ofstream(dir / "teach" / "teach.json") << text.substr(0, text.size() / 2);
+  const Result damaged = run("tiny.yaml", "damaged", "teach");
+  EXPECT_EQ(damaged.exit_code, 2) << damaged.output;
+  EXPECT_NE(damaged.output.find("teach.json: not a vtrbench teach file"), std::string::npos)
+      << damaged.output;
+}
+
 TEST(Cli, RunWithABadScenarioIsExitTwoNamingFileLineAndField) {
   const auto dir = TempDir("run_bad");
   const auto scenario = dir / "bad.yaml";

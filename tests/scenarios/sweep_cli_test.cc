@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -80,6 +81,16 @@ TEST(SweepCli, ParallelJobsFinishEveryRunThenARerunSkipsThemAndTheReportShowsThe
     EXPECT_EQ(Starts(dir), 1) << id;
     EXPECT_TRUE(fs::exists(dir / "repeat_0" / "frames.csv")) << id;
   }
+  // The two speeds share one teach: one run taught it while the other waited, then loaded it.
+  int loaded = 0;
+  for (const auto& run : merged.at("runs")) {
+    loaded += run["summary"]["teach"]["loaded"].get<bool>() ? 1 : 0;
+  }
+  EXPECT_EQ(loaded, 1);
+  const std::string teach_id =
+      nlohmann::json::parse(ReadFile(out / "plan.json"))["runs"][0]["teach"];
+  EXPECT_TRUE(fs::exists(out / "teaches" / teach_id / "teach.json")) << teach_id;
+  EXPECT_EQ(std::distance(fs::directory_iterator(out / "teaches"), fs::directory_iterator()), 1);
 
   // A rerun finds every run finished and starts none.
   const Result again = RunCli("sweep " + file.string() + " --out " + out.string() + " --jobs 2");

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "robot/input_error.h"
+#include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 
 namespace vtrb::scenarios {
@@ -120,6 +121,55 @@ grid:
   EXPECT_EQ(sweep.runs[3].params.at("features"), "orb");
   EXPECT_NE(sweep.runs[0].scenario_yaml.find("2021-08-03 03:00"), std::string::npos);
   EXPECT_EQ(sweep.runs[0].scenario_yaml.find("2021-08-03 04:00"), std::string::npos);
+}
+
+TEST(Sweep, RunsShareATeachExactlyWhenOnlyRepeatFieldsDiffer) {
+  // Split repeat times, controller gains, prior checks and repeat seeds leave the teach alone.
+  const Sweep shared = LoadSweep(WriteSweep("teach_shared", R"(name: shared
+scenario: base.yaml
+split_repeats: true
+grid:
+  controller.max_speed_mps: [0.5, 0.8]
+  prior_check.max_correction_m: [0.15, 0.5]
+  seeds.repeats: [1, 2]
+  localization_min_inliers: [6, 25]
+)"));
+  ASSERT_EQ(shared.runs.size(), 32u);
+  EXPECT_TRUE(shared.share_teach);
+  std::set<std::string> ids;
+  for (const SweepRun& run : shared.runs) ids.insert(run.teach_id);
+  EXPECT_EQ(ids.size(), 1u);
+  EXPECT_EQ(shared.runs[0].teach_id.rfind("teach-", 0), 0u);
+  EXPECT_EQ(shared.runs[0].teach_id.size(), 14u);
+
+  // The teach time, features, sensors, seeds and route each make another teach.
+  const Sweep apart = LoadSweep(WriteSweep("teach_apart", R"(name: apart
+scenario: base.yaml
+share_teach: false
+grid:
+  teach: ["2021-08-03 12:00", "2021-08-03 16:00"]
+  features: [orb, sift]
+  wheel_odometry: [false, true]
+  seeds.teach: [1, 2]
+  route.length_m: [4, 5]
+)"));
+  ASSERT_EQ(apart.runs.size(), 32u);
+  EXPECT_FALSE(apart.share_teach);
+  ids.clear();
+  for (const SweepRun& run : apart.runs) ids.insert(run.teach_id);
+  EXPECT_EQ(ids.size(), 32u);
+}
+
+TEST(Sweep, TeachSettingsFollowTheWorldFileContents) {
+  const fs::path dir = WriteSweep("teach_world", "name: w\nscenario: base.yaml\n").parent_path();
+  Scenario scenario;
+  scenario.world = (dir / "world.yaml").string();
+  std::ofstream(scenario.world) << "name: a\n";
+  const std::string a = TeachSettingsYaml(scenario);
+  std::ofstream(scenario.world) << "name: b\n";
+  EXPECT_NE(TeachSettingsYaml(scenario), a);
+  std::ofstream(scenario.world) << "name: a\n";
+  EXPECT_EQ(TeachSettingsYaml(scenario), a);
 }
 
 TEST(Sweep, InlineScenarioWithoutGridIsOneRun) {
