@@ -331,11 +331,14 @@ std::optional<Taught> LoadTaught(const std::string& settings, const std::filesys
 /// it teach once: the others wait, then load.
 class TeachLock {
  public:
-  explicit TeachLock(const std::filesystem::path& dir) {
+  /// Calls `on_wait` before it waits for another process.
+  TeachLock(const std::filesystem::path& dir, const std::function<void()>& on_wait) {
     std::filesystem::create_directories(dir);
     const std::filesystem::path file = dir / "lock";
     fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) throw std::runtime_error(file.string() + ": cannot open");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
+    on_wait();
     while (::flock(fd_, LOCK_EX) != 0) {
       if (errno != EINTR) {
         ::close(fd_);
@@ -386,7 +389,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   std::optional<TeachLock> teach_lock;
   std::optional<Taught> loaded;
   if (!options.teach_dir.empty()) {
-    teach_lock.emplace(options.teach_dir);
+    teach_lock.emplace(options.teach_dir, [&] { report(0.0, "waiting for the teach"); });
     loaded = LoadTaught(teach_settings, options.teach_dir);
   }
 

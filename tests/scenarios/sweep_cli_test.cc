@@ -87,6 +87,11 @@ TEST(SweepCli, ParallelJobsFinishEveryRunThenARerunSkipsThemAndTheReportShowsThe
     loaded += run["summary"]["teach"]["loaded"].get<bool>() ? 1 : 0;
   }
   EXPECT_EQ(loaded, 1);
+  int waited = 0;
+  for (const auto& [id, dir] : RunDirs(out)) {
+    waited += ReadFile(dir / "log.txt").find("waiting for the teach") != std::string::npos ? 1 : 0;
+  }
+  EXPECT_EQ(waited, 1);
   const std::string teach_id =
       nlohmann::json::parse(ReadFile(out / "plan.json"))["runs"][0]["teach"];
   EXPECT_TRUE(fs::exists(out / "teaches" / teach_id / "teach.json")) << teach_id;
