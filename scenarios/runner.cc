@@ -383,14 +383,15 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     if (options.progress) options.progress(fraction, status);
   };
 
-  // A shared teach folder: locked until the teach is loaded from it or saved into it, so that
-  // runs sharing it teach once.
+  // A shared teach folder: locked until the teach is loaded from it or taught and saved into it,
+  // so that runs sharing it teach once.
   const std::string teach_settings = TeachSettingsYaml(scenario);
   std::optional<TeachLock> teach_lock;
   std::optional<Taught> loaded;
   if (!options.teach_dir.empty()) {
     teach_lock.emplace(options.teach_dir, [&] { report(0.0, "waiting for the teach"); });
     loaded = LoadTaught(teach_settings, options.teach_dir);
+    if (loaded) teach_lock.reset();
   }
 
   // The world, the part of its route to teach, the simulator and the renderer.
@@ -410,11 +411,11 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
 
   // The teach: loaded from the teach folder when it holds this teach, otherwise driven (and saved
   // there).
-  report(0.0, "teach");
+  const bool teach_loaded = loaded.has_value();
+  report(0.0, teach_loaded ? "teach loaded" : "teach");
   const Eigen::Vector2d start = route.PointAt(0.0);
   const sim::SceneLighting scene_lighting =
       MakeSceneLighting(scenario.place, scenario.headlights, scenario.fog_density_per_m);
-  const bool teach_loaded = loaded.has_value();
   const Taught taught =
       teach_loaded ? std::move(*loaded)
                    : Teach(scenario, route, world, renderer, scene_lighting, front_end,
