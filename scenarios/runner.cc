@@ -327,6 +327,19 @@ std::optional<Taught> LoadTaught(const std::string& settings, const std::filesys
   return taught;
 }
 
+/// The run's map file: a hard link to the teach folder's map when there is one (a whole-loop map
+/// of learned features is about 0.9 GB), else written.
+void WriteRunMap(const localization::PoseGraph& map, const std::filesystem::path& teach_dir,
+                 const std::filesystem::path& file) {
+  if (!teach_dir.empty()) {
+    std::error_code error;
+    std::filesystem::remove(file, error);
+    std::filesystem::create_hard_link(teach_dir / "map.vtrbmap", file, error);
+    if (!error) return;  // else (another file system) a copy
+  }
+  localization::SavePoseGraph(map, file);
+}
+
 /// An exclusive lock on a teach folder, held while it is read or taught, so that runs sharing
 /// it teach once: the others wait, then load.
 class TeachLock {
@@ -424,7 +437,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   teach_lock.reset();
   const localization::PoseGraph& map = taught.map;
   const std::vector<Eigen::Vector2d>& taught_gt = taught.path_gt;
-  localization::SavePoseGraph(map, options.out / "map.vtrbmap");
+  WriteRunMap(map, options.teach_dir, options.out / "map.vtrbmap");
   // The ground-truth taught path, for maps in reports: world x, y every 5 cm.
   std::ostringstream teach_path;
   teach_path << "x_m,y_m\n";

@@ -317,6 +317,12 @@ TEST(Cli, RunsSharingATeachFolderTeachOnceAndRepeatAsIfTheyHadTaught) {
     EXPECT_EQ(vtrb::testing::ReadFile(dir / "again" / file), bytes) << file;
   }
 
+  // The runs' maps are the teach folder's, linked.
+  EXPECT_TRUE(
+      std::filesystem::equivalent(dir / "again" / "map.vtrbmap", dir / "teach" / "map.vtrbmap"));
+  EXPECT_FALSE(
+      std::filesystem::equivalent(dir / "alone" / "map.vtrbmap", dir / "teach" / "map.vtrbmap"));
+
   // Other repeat settings share the teach.
   const Result slow = run("slow.yaml", "slow", "teach");
   ASSERT_EQ(slow.exit_code, 0) << slow.output;
