@@ -5,8 +5,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -19,12 +21,14 @@
 #include "controller/local_path.h"
 #include "controller/tracker_factory.h"
 #include "localization/features/extractor_factory.h"
+#include "localization/learned/learned_extractor.h"
 #include "localization/map/pose_graph.h"
 #include "localization/navigator/navigator.h"
 #include "localization/stereo/stereo_features.h"
 #include "localization/stereo/stereo_matcher.h"
 #include "localization/vo/visual_odometry.h"
 #include "robot/atomic_file.h"
+#include "robot/fnv1a.h"
 #include "robot/gyro.h"
 #include "robot/input_error.h"
 #include "robot/wheel_odometry.h"
@@ -32,6 +36,7 @@
 #include "scenarios/image_io.h"
 #include "scenarios/render_job.h"
 #include "scenarios/teach_driver.h"
+#include "scenes/world.h"
 #include "sim/camera_effects.h"
 #include "sim/scene_lighting.h"
 #include "sim/stereo_renderer.h"
@@ -280,12 +285,31 @@ void SaveTaught(const Taught& taught, const std::string& settings,
   WriteFileAtomically(dir / kTeachFile, file.dump() + "\n");
 }
 
+/// The first line where two texts differ, as "'this' here, 'that' there".
+std::string FirstDifference(const std::string& here, const std::string& there) {
+  std::istringstream a(here);
+  std::istringstream b(there);
+  std::string line_a;
+  std::string line_b;
+  while (true) {
+    const bool more_a = static_cast<bool>(std::getline(a, line_a));
+    const bool more_b = static_cast<bool>(std::getline(b, line_b));
+    if (!more_a && !more_b) return "";
+    if (!more_a) line_a.clear();
+    if (!more_b) line_b.clear();
+    if (line_a != line_b) return "'" + line_a + "' here, '" + line_b + "' there";
+  }
+}
+
 /// The teach saved in `dir` when it has one. Throws vtrb::InputError naming the file when it is
-/// unreadable, or holds the teach of other settings than `settings`.
+/// unreadable, damaged, or holds the teach of other settings than `settings`.
 std::optional<Taught> LoadTaught(const std::string& settings, const std::filesystem::path& dir) {
   const std::filesystem::path file = dir / kTeachFile;
   if (!std::filesystem::exists(file)) return std::nullopt;
+
+  // The header: format, version and the settings it was taught with.
   const nlohmann::json json = nlohmann::json::parse(ReadFileBytes(file), nullptr, false);
+  if (json.is_discarded()) throw InputError(file.string() + ": not valid JSON (damaged?)");
   const auto text_of = [&](const char* key) {
     const auto it = json.find(key);
     return it != json.end() && it->is_string() ? it->get<std::string>() : std::string();
@@ -299,10 +323,12 @@ std::optional<Taught> LoadTaught(const std::string& settings, const std::filesys
                      ", this build reads version 1");
   }
   if (text_of("settings") != settings) {
-    throw InputError(file.string() +
-                     ": holds the teach of other settings (world, route, teach time, features, "
-                     "sensors or seeds differ); give this scenario another teach folder");
+    throw InputError(file.string() + ": holds the teach of other settings (" +
+                     FirstDifference(settings, text_of("settings")) +
+                     "); give this scenario another teach folder");
   }
+
+  // The ground truth, then the map, which must have a vertex per ground-truth keyframe.
   Taught taught;
   try {
     taught.distance_m = json.at("distance_m").get<double>();
@@ -340,8 +366,8 @@ void WriteRunMap(const localization::PoseGraph& map, const std::filesystem::path
   localization::SavePoseGraph(map, file);
 }
 
-/// An exclusive lock on a teach folder, held while it is read or taught, so that runs sharing
-/// it teach once: the others wait, then load.
+/// An exclusive lock on a teach folder, held while it is taught, so that runs sharing it teach
+/// once: the others wait, then load.
 class TeachLock {
  public:
   /// Calls `on_wait` before it waits for another process.
@@ -349,13 +375,14 @@ class TeachLock {
     std::filesystem::create_directories(dir);
     const std::filesystem::path file = dir / "lock";
     fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error(file.string() + ": cannot open");
+    if (fd_ < 0) throw InputError(file.string() + ": cannot open (" + std::strerror(errno) + ")");
     if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
-    on_wait();
+    if (errno == EWOULDBLOCK) on_wait();
     while (::flock(fd_, LOCK_EX) != 0) {
       if (errno != EINTR) {
+        const std::string reason = std::strerror(errno);
         ::close(fd_);
-        throw std::runtime_error(file.string() + ": cannot lock");
+        throw InputError(file.string() + ": cannot lock (" + reason + ")");
       }
     }
   }
@@ -383,9 +410,14 @@ std::string TeachSettingsYaml(const Scenario& scenario) {
   teach.images_per_repeat = defaults.images_per_repeat;
   teach.prior_check = defaults.prior_check;
   std::string yaml = ScenarioYaml(teach);
-  // A world file's contents, not only its name.
-  if (scenario.world.ends_with(".yaml") && std::filesystem::exists(scenario.world)) {
-    yaml += "# world file:\n" + ReadFileBytes(scenario.world);
+  // The contents of the world file and of a learned model, not only their names.
+  yaml += "# world file:\n" + ReadFileBytes(scenes::ResolveWorldFile(scenario.world));
+  if (scenario.features == "learned" || scenario.localization_features == "learned") {
+    const std::filesystem::path model = localization::DefaultLearnedModel();
+    char hash[32];
+    std::snprintf(hash, sizeof(hash), "%016llx",
+                  static_cast<unsigned long long>(Fnv1a64(ReadFileBytes(model))));
+    yaml += "\n# learned model FNV-1a 64: " + std::string(hash) + "\n";
   }
   return yaml;
 }
@@ -399,12 +431,16 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   // A shared teach folder: locked until the teach is loaded from it or taught and saved into it,
   // so that runs sharing it teach once.
   const std::string teach_settings = TeachSettingsYaml(scenario);
+  // A saved teach never changes (teach.json is written last, atomically), so it loads unlocked.
   std::optional<TeachLock> teach_lock;
   std::optional<Taught> loaded;
   if (!options.teach_dir.empty()) {
-    teach_lock.emplace(options.teach_dir, [&] { report(0.0, "waiting for the teach"); });
     loaded = LoadTaught(teach_settings, options.teach_dir);
-    if (loaded) teach_lock.reset();
+    if (!loaded) {
+      teach_lock.emplace(options.teach_dir, [&] { report(0.0, "waiting for the teach"); });
+      loaded = LoadTaught(teach_settings, options.teach_dir);  // taught while this waited
+      if (loaded) teach_lock.reset();
+    }
   }
 
   // The world, the part of its route to teach, the simulator and the renderer.

@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "robot/atomic_file.h"
+#include "robot/fnv1a.h"
 #include "robot/input_error.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
@@ -32,21 +33,11 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-/// FNV-1a, 64 bits.
-std::uint64_t Fnv1a(const std::string& text) {
-  std::uint64_t hash = 0xcbf29ce484222325ull;
-  for (const unsigned char c : text) {
-    hash ^= c;
-    hash *= 0x100000001b3ull;
-  }
-  return hash;
-}
-
 /// The low 32 bits of a text's FNV-1a hash, as 8 hex digits.
 std::string Hex8(const std::string& text) {
   char hex[16];
   std::snprintf(hex, sizeof(hex), "%08llx",
-                static_cast<unsigned long long>(Fnv1a(text) & 0xffffffffull));
+                static_cast<unsigned long long>(Fnv1a64(text) & 0xffffffffull));
   return hex;
 }
 

@@ -10,6 +10,7 @@
 
 #include "robot/atomic_file.h"
 #include "robot/check.h"
+#include "robot/fnv1a.h"
 #include "robot/input_error.h"
 
 namespace vtrb::localization {
@@ -19,16 +20,6 @@ static_assert(std::endian::native == std::endian::little, "map files are little-
 
 constexpr char kMagic[8] = {'V', 'T', 'R', 'B', 'M', 'A', 'P', '\0'};
 constexpr std::size_t kHeaderBytes = sizeof(kMagic) + 4 + 8;
-
-/// FNV-1a, 64 bit.
-std::uint64_t Fnv1a64(std::string_view bytes) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (const char c : bytes) {
-    hash ^= static_cast<std::uint8_t>(c);
-    hash *= 1099511628211ull;
-  }
-  return hash;
-}
 
 /// Appends plain values to a byte string.
 class Writer {

@@ -339,7 +339,10 @@ TEST(Cli, RunsSharingATeachFolderTeachOnceAndRepeatAsIfTheyHadTaught) {
   EXPECT_EQ(CountLines(other.output), 1) << other.output;
   EXPECT_NE(other.output.find((dir / "teach" / "teach.json").string()), std::string::npos)
       << other.output;
-  EXPECT_NE(other.output.find("other settings"), std::string::npos) << other.output;
+  EXPECT_NE(other.output.find("other settings ('teach: \"2021-08-03 19:57\"' here, 'teach: "
+                              "\"2021-08-03 12:00\"' there)"),
+            std::string::npos)
+      << other.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "dusk" / "summary.json"));
 
   // A damaged teach file: exit 2 naming it.
@@ -347,8 +350,7 @@ TEST(Cli, RunsSharingATeachFolderTeachOnceAndRepeatAsIfTheyHadTaught) {
   std::ofstream(dir / "teach" / "teach.json") << text.substr(0, text.size() / 2);
   const Result damaged = run("tiny.yaml", "damaged", "teach");
   EXPECT_EQ(damaged.exit_code, 2) << damaged.output;
-  EXPECT_NE(damaged.output.find("teach.json: not a vtrbench teach file"), std::string::npos)
-      << damaged.output;
+  EXPECT_NE(damaged.output.find("teach.json: not valid JSON"), std::string::npos) << damaged.output;
 }
 
 TEST(Cli, RunWithABadScenarioIsExitTwoNamingFileLineAndField) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -160,7 +161,7 @@ grid:
   EXPECT_EQ(ids.size(), 32u);
 }
 
-TEST(Sweep, TeachSettingsFollowTheWorldFileContents) {
+TEST(Sweep, TeachSettingsFollowTheWorldFileAndTheLearnedModel) {
   const fs::path dir = WriteSweep("teach_world", "name: w\nscenario: base.yaml\n").parent_path();
   Scenario scenario;
   scenario.world = (dir / "world.yaml").string();
@@ -170,6 +171,17 @@ TEST(Sweep, TeachSettingsFollowTheWorldFileContents) {
   EXPECT_NE(TeachSettingsYaml(scenario), a);
   std::ofstream(scenario.world) << "name: a\n";
   EXPECT_EQ(TeachSettingsYaml(scenario), a);
+
+  // The learned model's bytes count when either feature kind is learned.
+  const fs::path model = dir / "model.pt";
+  ::setenv("VTRB_LEARNED_MODEL", model.c_str(), 1);
+  std::ofstream(model) << "one";
+  EXPECT_EQ(TeachSettingsYaml(scenario), a);  // orb: no model
+  scenario.localization_features = "learned";
+  const std::string one = TeachSettingsYaml(scenario);
+  std::ofstream(model) << "two";
+  EXPECT_NE(TeachSettingsYaml(scenario), one);
+  ::unsetenv("VTRB_LEARNED_MODEL");
 }
 
 TEST(Sweep, InlineScenarioWithoutGridIsOneRun) {
