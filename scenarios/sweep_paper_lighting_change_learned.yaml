@@ -3,9 +3,9 @@
 # localization and SIFT for VO, in the settings of sweep_paper_quick_learned.yaml: the shipped
 # model on the full image, keypoints from 4x4 windows where stereo gives a depth, corrections
 # over 0.15 m refused and confirmed over 1.5 m, 25 live inliers a localization, VO's untracked
-# frames (and those the wheels contradict) predicted from the wheels with a gyro's heading. Each
-# repeat took 35 to 40 min here (two at a time on the 2 cores), so run it on a cluster
-# (tools/slurm/submit_sweep.sh) or over a night or two.
+# frames (and those the wheels contradict) predicted from the wheels with a gyro's heading. The
+# runs share one teach (about 13 min here); each repeat took about 30 min, two at a time on the 2
+# cores: about 10 h in all, so run it on a cluster (tools/slurm/submit_sweep.sh) or overnight.
 #   vtrbench sweep scenarios/sweep_paper_lighting_change_learned.yaml --out out/paper_learned --jobs 2
 #   vtrbench report out/paper_learned
 name: paper_lighting_change_learned
