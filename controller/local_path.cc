@@ -4,14 +4,12 @@
 #include <cmath>
 #include <string>
 
+#include "robot/angle.h"
 #include "robot/check.h"
 #include "robot/input_error.h"
 
 namespace vtrb::controller {
 namespace {
-
-/// Angle wrapped to [-pi, pi).
-double Wrap(double angle) { return std::remainder(angle, 2.0 * M_PI); }
 
 /// Unit tangent and left normal of a heading.
 Eigen::Vector2d Tangent(double heading) { return {std::cos(heading), std::sin(heading)}; }
@@ -87,7 +85,7 @@ PathProjection LocalPathGeometry::Project(const Eigen::Vector2d& p, int first_se
   const PathPoint& b = pts[i + 1];
   const double w = std::clamp(best_t, 0.0, 1.0);
   best.s_m = s_[i] + best_t * (s_[i + 1] - s_[i]);
-  best.heading_rad = a.heading_rad + w * Wrap(b.heading_rad - a.heading_rad);
+  best.heading_rad = a.heading_rad + w * WrapAngle(b.heading_rad - a.heading_rad);
   best.curvature_per_m = a.curvature_per_m + w * (b.curvature_per_m - a.curvature_per_m);
   best.lateral_m = Normal(best.heading_rad).dot(p - best.foot);
   // Beyond the last point the path is the ray along the segment: use its direction for the side.
@@ -103,7 +101,7 @@ VehicleOnPath LocateVehicle(const LocalPathGeometry& geometry) {
   const PathProjection at = geometry.Project(Eigen::Vector2d::Zero(), 0, 3.0);
   VehicleOnPath out;
   out.error.lateral_m = at.lateral_m;
-  out.error.heading_rad = Wrap(-at.heading_rad);
+  out.error.heading_rad = WrapAngle(-at.heading_rad);
   out.error.curvature_per_m = at.curvature_per_m;
   out.s_m = at.s_m;
   out.remaining_m = geometry.path().distance_to_end_m - at.s_m;
@@ -133,7 +131,8 @@ TaughtPath::TaughtPath(std::vector<Eigen::Vector2d> points_frame, const Config& 
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d d = points_[std::min(i + 1, n - 1)] - points_[i == 0 ? 0 : i - 1];
     heading_rad_[i] = std::atan2(d.y(), d.x());
-    if (i > 0) heading_rad_[i] = heading_rad_[i - 1] + Wrap(heading_rad_[i] - heading_rad_[i - 1]);
+    if (i > 0)
+      heading_rad_[i] = heading_rad_[i - 1] + WrapAngle(heading_rad_[i] - heading_rad_[i - 1]);
   }
 
   // Curvature: change of the segments' heading over a window of arc length centred on the vertex.
@@ -143,7 +142,7 @@ TaughtPath::TaughtPath(std::vector<Eigen::Vector2d> points_frame, const Config& 
     segment_heading[i] = std::atan2(d.y(), d.x());
     if (i > 0) {
       segment_heading[i] =
-          segment_heading[i - 1] + Wrap(segment_heading[i] - segment_heading[i - 1]);
+          segment_heading[i - 1] + WrapAngle(segment_heading[i] - segment_heading[i - 1]);
     }
   }
   const double half = 0.5 * config.curvature_window_m;
@@ -232,7 +231,7 @@ LocalPath LocalPathBuilder::Build(const Pose3& T_frame_vehicle) {
     const Eigen::Vector2d p = R_vehicle_frame * (Eigen::Vector2d(at.x_m, at.y_m) - p_vehicle);
     local.points.push_back({.x_m = p.x(),
                             .y_m = p.y(),
-                            .heading_rad = Wrap(at.heading_rad - yaw),
+                            .heading_rad = WrapAngle(at.heading_rad - yaw),
                             .curvature_per_m = at.curvature_per_m});
   }
   return local;

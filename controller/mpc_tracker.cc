@@ -4,13 +4,12 @@
 #include <cmath>
 #include <string>
 
+#include "robot/angle.h"
 #include "robot/check.h"
 #include "robot/input_error.h"
 
 namespace vtrb::controller {
 namespace {
-
-double Wrap(double angle) { return std::remainder(angle, 2.0 * M_PI); }
 
 void Require(bool ok, const char* field, const char* allowed) {
   if (!ok) throw InputError(std::string("mpc tracker: field '") + field + "' must be " + allowed);
@@ -192,7 +191,7 @@ void MpcTracker::Iterate(const LocalPathGeometry& geometry, const SpeedProfile& 
     H.noalias() += q_lat * lateral_row.transpose() * lateral_row;
     g.noalias() += q_lat * f.lateral_m * lateral_row.transpose();
     const double q_head = config_.heading_weight * scale;
-    const double heading_error = Wrap(x[k + 1].z() - f.heading_rad);
+    const double heading_error = WrapAngle(x[k + 1].z() - f.heading_rad);
     H.noalias() += q_head * G.row(2).transpose() * G.row(2);
     g.noalias() += q_head * heading_error * G.row(2).transpose();
   }

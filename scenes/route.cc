@@ -6,17 +6,11 @@
 #include <numbers>
 #include <string>
 
+#include "robot/angle.h"
 #include "robot/input_error.h"
 
 namespace vtrb::scenes {
 namespace {
-
-/// Angle wrapped to (-pi, pi].
-double WrapAngle(double a) {
-  while (a > std::numbers::pi) a -= 2.0 * std::numbers::pi;
-  while (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;
-  return a;
-}
 
 /// Appends points from `from` (excluded) to `to` (included) on a straight line, at most
 /// `spacing_m` apart. Takes its ends by value: `from` is often an element of `out`.

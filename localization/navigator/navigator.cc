@@ -5,17 +5,10 @@
 #include <limits>
 #include <numbers>
 
+#include "robot/angle.h"
 #include "robot/input_error.h"
 
 namespace vtrb::localization {
-namespace {
-
-double WrapAngle(double angle) {
-  angle = std::remainder(angle, 2.0 * std::numbers::pi);
-  return angle <= -std::numbers::pi ? angle + 2.0 * std::numbers::pi : angle;
-}
-
-}  // namespace
 
 Navigator::Navigator(const PoseGraph& map, const robot::StereoRig& rig, const Config& config)
     : config_(config), localizer_(map, rig, config.localizer) {
