@@ -11,6 +11,7 @@ add_library(vtrb_scenarios
   scenario.cc
   sweep.cc
   teach_driver.cc
+  teach_folder.cc
   train_job.cc
   world_job.cc
   yaml_fields.cc

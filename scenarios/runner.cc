@@ -1,14 +1,8 @@
 #include "scenarios/runner.h"
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -36,6 +30,7 @@
 #include "scenarios/image_io.h"
 #include "scenarios/render_job.h"
 #include "scenarios/teach_driver.h"
+#include "scenarios/teach_folder.h"
 #include "scenes/world.h"
 #include "sim/camera_effects.h"
 #include "sim/scene_lighting.h"
@@ -366,34 +361,6 @@ void WriteRunMap(const localization::PoseGraph& map, const std::filesystem::path
   localization::SavePoseGraph(map, file);
 }
 
-/// An exclusive lock on a teach folder, held while it is taught, so that runs sharing it teach
-/// once: the others wait, then load.
-class TeachLock {
- public:
-  /// Calls `on_wait` before it waits for another process.
-  TeachLock(const std::filesystem::path& dir, const std::function<void()>& on_wait) {
-    std::filesystem::create_directories(dir);
-    const std::filesystem::path file = dir / "lock";
-    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw InputError(file.string() + ": cannot open (" + std::strerror(errno) + ")");
-    if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
-    if (errno == EWOULDBLOCK) on_wait();
-    while (::flock(fd_, LOCK_EX) != 0) {
-      if (errno != EINTR) {
-        const std::string reason = std::strerror(errno);
-        ::close(fd_);
-        throw InputError(file.string() + ": cannot lock (" + reason + ")");
-      }
-    }
-  }
-  ~TeachLock() { ::close(fd_); }
-  TeachLock(const TeachLock&) = delete;
-  TeachLock& operator=(const TeachLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
-
 }  // namespace
 
 std::string TeachSettingsYaml(const Scenario& scenario) {
@@ -440,6 +407,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       teach_lock.emplace(options.teach_dir, [&] { report(0.0, "waiting for the teach"); });
       loaded = LoadTaught(teach_settings, options.teach_dir);  // taught while this waited
       if (loaded) teach_lock.reset();
+      // A teach that failed fails the same way again: the runs sharing it stop here.
+      if (!loaded) ThrowIfTeachFailed(options.teach_dir, teach_settings);
     }
   }
 
@@ -465,10 +434,16 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   const Eigen::Vector2d start = route.PointAt(0.0);
   const sim::SceneLighting scene_lighting =
       MakeSceneLighting(scenario.place, scenario.headlights, scenario.fog_density_per_m);
-  const Taught taught =
-      teach_loaded ? std::move(*loaded)
-                   : Teach(scenario, route, world, renderer, scene_lighting, front_end,
-                           [&](double fraction) { report(fraction / total_work, "teach"); });
+  const auto teach = [&] {
+    try {
+      return Teach(scenario, route, world, renderer, scene_lighting, front_end,
+                   [&](double fraction) { report(fraction / total_work, "teach"); });
+    } catch (const std::exception& e) {
+      if (teach_lock) RecordFailedTeach(options.teach_dir, teach_settings, e.what());
+      throw;
+    }
+  };
+  const Taught taught = teach_loaded ? std::move(*loaded) : teach();
   if (!teach_loaded && teach_lock) SaveTaught(taught, teach_settings, options.teach_dir);
   teach_lock.reset();
   const localization::PoseGraph& map = taught.map;

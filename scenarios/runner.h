@@ -17,7 +17,9 @@ struct RunOptions {
   bool oracle = false;
   /// A teach folder, which runs of the same teach settings (TeachSettingsYaml) can share: a run
   /// loads the teach saved there, or teaches and saves it there when it has none. The folder is
-  /// locked meanwhile (flock), so that runs started together teach once. Empty: always teach.
+  /// locked meanwhile (flock), so that runs started together teach once. A teach that fails is
+  /// recorded there (teach_failed.json), and the runs sharing it then fail at once with its error.
+  /// Empty: always teach.
   std::filesystem::path teach_dir;
   /// Called with a progress fraction in [0, 1] and a short status (for a progress bar).
   std::function<void(double, const std::string&)> progress;

@@ -96,6 +96,7 @@ vtrb_add_test(sim_camera_effects_test sim/camera_effects_test.cc LIBS vtrbench::
 vtrb_add_test(sim_scene_lighting_test sim/scene_lighting_test.cc LIBS vtrbench::sim)
 vtrb_add_test(sim_lighting_render_test sim/lighting_render_test.cc LIBS vtrbench::sim GL)
 vtrb_add_test(scenarios_scenario_test scenarios/scenario_test.cc LIBS vtrbench::scenarios)
+vtrb_add_test(scenarios_teach_folder_test scenarios/teach_folder_test.cc LIBS vtrbench::scenarios)
 vtrb_add_test(scenarios_runner_slow_test scenarios/runner_slow_test.cc LIBS vtrbench::scenarios
   LABELS slow GL)
 vtrb_add_test(scenarios_compare_test scenarios/compare_test.cc LIBS vtrbench::scenarios GL)

@@ -345,8 +345,26 @@ TEST(Cli, RunsSharingATeachFolderTeachOnceAndRepeatAsIfTheyHadTaught) {
       << other.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "dusk" / "summary.json"));
 
-  // A damaged teach file: exit 2 naming it.
+  // A folder that records this teach as failed: exit 1 at once, naming the record and the error,
+  // without teaching again.
   const std::string text = vtrb::testing::ReadFile(dir / "teach" / "teach.json");
+  std::filesystem::create_directories(dir / "failed");
+  std::ofstream(dir / "failed" / "teach_failed.json") << nlohmann::json{
+      {"format", "vtrbench failed teach"},
+      {"error", "teach did not reach the route's end"},
+      {"settings",
+       nlohmann::json::parse(text).at("settings")}}.dump();
+  const Result failed = run("tiny.yaml", "after_failure", "failed");
+  EXPECT_EQ(failed.exit_code, 1) << failed.output;
+  EXPECT_NE(failed.output.find((dir / "failed" / "teach_failed.json").string() +
+                               ": this teach failed in an earlier run (teach did not reach the "
+                               "route's end); delete the file to teach again"),
+            std::string::npos)
+      << failed.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "failed" / "teach.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "after_failure" / "summary.json"));
+
+  // A damaged teach file: exit 2 naming it.
   std::ofstream(dir / "teach" / "teach.json") << text.substr(0, text.size() / 2);
   const Result damaged = run("tiny.yaml", "damaged", "teach");
   EXPECT_EQ(damaged.exit_code, 2) << damaged.output;

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+namespace vtrb::scenarios {
+
+/// An exclusive lock (flock) on a teach folder, held while a run teaches into it, so that runs
+/// sharing the folder teach once: the others wait, then load. Creates the folder. The lock goes
+/// with the process, so a killed run leaves none behind.
+class TeachLock {
+ public:
+  /// Calls `on_wait` once before it waits for another holder.
+  TeachLock(const std::filesystem::path& dir, const std::function<void()>& on_wait);
+  ~TeachLock();
+  TeachLock(const TeachLock&) = delete;
+  TeachLock& operator=(const TeachLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+/// The file that records a failed teach in a teach folder.
+std::filesystem::path FailedTeachFile(const std::filesystem::path& dir);
+
+/// Records in `dir` that the teach of `settings` failed with `error`, so that the runs waiting for
+/// it, and later ones, fail at once instead of each driving the same failing teach again. Written
+/// atomically; a run that is killed records nothing, and the next one teaches.
+void RecordFailedTeach(const std::filesystem::path& dir, const std::string& settings,
+                       const std::string& error);
+
+/// Throws when `dir` records a failed teach: std::runtime_error naming the file and the teach's
+/// error when it was of `settings` (delete the file to teach again), vtrb::InputError when it was
+/// of other settings or the file is damaged. Does nothing when there is none.
+void ThrowIfTeachFailed(const std::filesystem::path& dir, const std::string& settings);
+
+}  // namespace vtrb::scenarios
