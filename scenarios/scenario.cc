@@ -183,6 +183,9 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   check.Check(s.prior_check.reacquire_max_deg > 0 && s.prior_check.reacquire_max_deg <= 180,
               "reacquire_max_deg", "in (0, 180] deg");
   check.Optional("planar", s.prior_check.planar);
+  check.Optional("guided_vo_m", s.prior_check.guided_vo_m);
+  check.Check(s.prior_check.guided_vo_m >= 0 && s.prior_check.guided_vo_m <= 100, "guided_vo_m",
+              "in [0, 100] m");
   check.Finish();
   root.Optional("images_per_repeat", s.images_per_repeat);
   root.Check(s.images_per_repeat >= 0 && s.images_per_repeat <= 100, "images_per_repeat",
@@ -238,7 +241,8 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", reacquire_distance_m: " << MjcfNumber(s.prior_check.reacquire_distance_m)
       << ", reacquire_max_m: " << MjcfNumber(s.prior_check.reacquire_max_m)
       << ", reacquire_max_deg: " << MjcfNumber(s.prior_check.reacquire_max_deg)
-      << ", planar: " << (s.prior_check.planar ? "true" : "false") << "}\n";
+      << ", planar: " << (s.prior_check.planar ? "true" : "false")
+      << ", guided_vo_m: " << MjcfNumber(s.prior_check.guided_vo_m) << "}\n";
   return out.str();
 }
 

@@ -32,12 +32,13 @@ Navigator::Navigator(const PoseGraph& map, const robot::StereoRig& rig, const Co
       !(check.reacquire_tolerance_m >= 0.0) || !std::isfinite(check.reacquire_tolerance_m) ||
       !(check.reacquire_distance_m >= 0.0) || !std::isfinite(check.reacquire_distance_m) ||
       !std::isfinite(check.reacquire_max_m) || !(check.reacquire_max_deg > 0.0) ||
-      !std::isfinite(check.reacquire_max_deg)) {
+      !std::isfinite(check.reacquire_max_deg) || !(check.guided_vo_m >= 0.0) ||
+      !std::isfinite(check.guided_vo_m)) {
     throw InputError(
         "navigator: fields 'max_correction_m', 'correction_per_vo_m' (>= 0), "
         "'max_correction_deg', 'correction_per_vo_deg' (>= 0), 'reacquire_tolerance_m' (>= 0), "
-        "'reacquire_distance_m' (>= 0), 'reacquire_max_m' and 'reacquire_max_deg' (> 0) must be "
-        "finite");
+        "'reacquire_distance_m' (>= 0), 'reacquire_max_m', 'reacquire_max_deg' (> 0) and "
+        "'guided_vo_m' (>= 0) must be finite");
   }
 }
 
@@ -146,10 +147,12 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
   if (vo.keyframe) {
     T_map_keyframe_ = T_map_keyframe_ * vo.keyframe->T_previous_keyframe;
     const Pose3 T_map_prior = T_map_keyframe_;
-    const LocalizationResult result =
-        localizer_.Localize(vo.keyframe->features, T_map_keyframe_,
-                            ever_localized_ ? std::optional(state_.vertex.index) : std::nullopt,
-                            ever_localized_ && state_.localized);
+    const bool guided = ever_localized_ &&
+                        (state_.localized ||
+                         state_.vo_distance_since_localization_m < config_.prior_check.guided_vo_m);
+    const LocalizationResult result = localizer_.Localize(
+        vo.keyframe->features, T_map_keyframe_,
+        ever_localized_ ? std::optional(state_.vertex.index) : std::nullopt, guided);
     ++state_.attempts;
     const Pose3 T_map_estimate =
         localizer_.T_map_vertices()[result.vertex.index] * result.T_vertex_live;

@@ -40,6 +40,15 @@ struct PriorCheckConfig {
   /// and height drift (on flat ground at dusk: up to 6 deg, 9 deg and 2 m), and a correct
   /// localization, which restores them, would be refused for it.
   bool planar = false;
+  /// Once localized, live features are matched guided by the VO-propagated prior (the taught
+  /// landmarks projected into the live image) while the last attempt was taken. With
+  /// guided_vo_m > 0 matching stays guided through failures and refusals until guided_vo_m of VO
+  /// travel since the last success; 0: unguided from the first failure on. Unguided matching
+  /// competes every live keypoint with every taught one and finds a repeated structure (a fence
+  /// post every 2.5 m) as readily as the right place, and its wrong answers agree with each
+  /// other, so a reacquisition confirms them; the prior, a few metres of VO old, still knows
+  /// which post is which.
+  double guided_vo_m = 0.0;
 };
 
 }  // namespace vtrb::localization

@@ -326,6 +326,60 @@ TEST(Navigator, BoundsAReacquisitionByWhatVoCanHaveDrifted) {
                InputError);
 }
 
+TEST(Navigator, StaysGuidedByThePriorThroughFailuresForGuidedVoM) {
+  const PoseGraph map = TenVertexMap();
+  // Localized at 0.6 m, then a keyframe of an unknown scene (a failure); on VO, 0.3 m a keyframe.
+  auto localized_then_failed = [&](Navigator& navigator) {
+    navigator.Start(PlanarPose(0.3, 0, 0));
+    EXPECT_TRUE(KeyframeOn(navigator, 1, 12, PlanarPose(0.6, 0, 0)).state.localized);
+    EXPECT_FALSE(KeyframeOn(navigator, 2, 99, Pose3::Identity()).localization->success);
+  };
+  // Places that look alike: the scenes of taught vertices seen 0.3 m beyond the prior and turned
+  // by 0.3 rad, consistently from one keyframe to the next.
+  const Pose3 alias = PlanarPose(1.5, 0.0, 0.3);
+  const Pose3 next_alias = alias * PlanarPose(0.3, 0.0, 0.0);
+
+  // Unguided after the failure (the default): the alias matches, is refused, and the next one,
+  // agreeing with it through VO, is taken as a reacquisition.
+  Navigator plain(map, robot::StereoRig({}), {});
+  localized_then_failed(plain);
+  NavigatorUpdate update = KeyframeOn(plain, 3, 14, alias);
+  ASSERT_TRUE(update.localization);
+  EXPECT_TRUE(update.localization->success);
+  EXPECT_TRUE(update.refused);
+  update = KeyframeOn(plain, 4, 15, next_alias);
+  EXPECT_TRUE(update.localization->success);
+  EXPECT_FALSE(update.refused);
+  EXPECT_NEAR(YawOf(update.state.T_map_vehicle), 0.3, 1e-6);
+
+  // Guided for 1.4 m of VO: the taught landmarks, projected from the prior, are nowhere near the
+  // aliases' keypoints, so they fail to match at 0.6 and 0.9 m on VO; the right scene localizes,
+  // guided, at 1.2 m.
+  Navigator guided(map, robot::StereoRig({}), {.prior_check = {.guided_vo_m = 1.4}});
+  localized_then_failed(guided);
+  EXPECT_FALSE(KeyframeOn(guided, 3, 14, alias).localization->success);
+  EXPECT_FALSE(KeyframeOn(guided, 4, 15, next_alias).localization->success);
+  update = KeyframeOn(guided, 5, 16, PlanarPose(1.8, 0.05, 0.0));
+  ASSERT_TRUE(update.localization && update.localization->success);
+  EXPECT_FALSE(update.refused);
+  EXPECT_NEAR(update.state.lateral_error_m, 0.05, 1e-6);
+  EXPECT_NEAR(YawOf(update.state.T_map_vehicle), 0.0, 1e-6);
+
+  // From 1.4 m on VO the search is unguided again, so that a wrong prior can be reacquired.
+  Navigator expired(map, robot::StereoRig({}), {.prior_check = {.guided_vo_m = 1.4}});
+  localized_then_failed(expired);
+  for (int k = 3; k <= 5; ++k) {
+    EXPECT_FALSE(KeyframeOn(expired, k, 99, Pose3::Identity()).localization->success);
+  }
+  update = KeyframeOn(expired, 6, 17, PlanarPose(2.4, 0.0, 0.3));  // 1.5 m on VO
+  ASSERT_TRUE(update.localization);
+  EXPECT_TRUE(update.localization->success);
+  EXPECT_TRUE(update.refused);
+
+  EXPECT_THROW(Navigator(map, robot::StereoRig({}), {.prior_check = {.guided_vo_m = -1.0}}),
+               InputError);
+}
+
 TEST(Navigator, APlanarCheckIgnoresTheDriftOfRollPitchAndHeight) {
   const PoseGraph map = TenVertexMap();
   // Localized at 0.6 m, then a keyframe of an unknown scene; VO then reports the next 0.3 m
