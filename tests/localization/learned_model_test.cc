@@ -255,7 +255,9 @@ TEST(LearnedExtractor, ASmallerKeypointWindowGivesMoreKeypointsAndKeepsTheBestSc
   };
   for (std::size_t i = 0; i < best.size(); ++i) {
     EXPECT_GE(best.scores[i], scores[49]) << i;
-    if (i > 0) EXPECT_GT(window_of(best.keypoints[i]), window_of(best.keypoints[i - 1])) << i;
+    if (i > 0) {
+      EXPECT_GT(window_of(best.keypoints[i]), window_of(best.keypoints[i - 1])) << i;
+    }
   }
   try {
     MakeFeatureExtractor({.kind = "learned", .learned_model = path, .learned_keypoint_window = 12});

@@ -343,14 +343,15 @@ TEST(Navigator, StaysGuidedByThePriorThroughFailuresForGuidedVoM) {
   // agreeing with it through VO, is taken as a reacquisition.
   Navigator plain(map, robot::StereoRig({}), {});
   localized_then_failed(plain);
-  NavigatorUpdate update = KeyframeOn(plain, 3, 14, alias);
-  ASSERT_TRUE(update.localization);
-  EXPECT_TRUE(update.localization->success);
-  EXPECT_TRUE(update.refused);
-  update = KeyframeOn(plain, 4, 15, next_alias);
-  EXPECT_TRUE(update.localization->success);
-  EXPECT_FALSE(update.refused);
-  EXPECT_NEAR(YawOf(update.state.T_map_vehicle), 0.3, 1e-6);
+  const NavigatorUpdate refused = KeyframeOn(plain, 3, 14, alias);
+  ASSERT_TRUE(refused.localization.has_value());
+  EXPECT_TRUE(refused.localization->success);
+  EXPECT_TRUE(refused.refused);
+  const NavigatorUpdate reacquired = KeyframeOn(plain, 4, 15, next_alias);
+  ASSERT_TRUE(reacquired.localization.has_value());
+  EXPECT_TRUE(reacquired.localization->success);
+  EXPECT_FALSE(reacquired.refused);
+  EXPECT_NEAR(YawOf(reacquired.state.T_map_vehicle), 0.3, 1e-6);
 
   // Guided for 1.4 m of VO: the taught landmarks, projected from the prior, are nowhere near the
   // aliases' keypoints, so they fail to match at 0.6 and 0.9 m on VO; the right scene localizes,
@@ -359,11 +360,12 @@ TEST(Navigator, StaysGuidedByThePriorThroughFailuresForGuidedVoM) {
   localized_then_failed(guided);
   EXPECT_FALSE(KeyframeOn(guided, 3, 14, alias).localization->success);
   EXPECT_FALSE(KeyframeOn(guided, 4, 15, next_alias).localization->success);
-  update = KeyframeOn(guided, 5, 16, PlanarPose(1.8, 0.05, 0.0));
-  ASSERT_TRUE(update.localization && update.localization->success);
-  EXPECT_FALSE(update.refused);
-  EXPECT_NEAR(update.state.lateral_error_m, 0.05, 1e-6);
-  EXPECT_NEAR(YawOf(update.state.T_map_vehicle), 0.0, 1e-6);
+  const NavigatorUpdate right = KeyframeOn(guided, 5, 16, PlanarPose(1.8, 0.05, 0.0));
+  ASSERT_TRUE(right.localization.has_value());
+  EXPECT_TRUE(right.localization->success);
+  EXPECT_FALSE(right.refused);
+  EXPECT_NEAR(right.state.lateral_error_m, 0.05, 1e-6);
+  EXPECT_NEAR(YawOf(right.state.T_map_vehicle), 0.0, 1e-6);
 
   // From 1.4 m on VO the search is unguided again, so that a wrong prior can be reacquired.
   Navigator expired(map, robot::StereoRig({}), {.prior_check = {.guided_vo_m = 1.4}});
@@ -371,10 +373,10 @@ TEST(Navigator, StaysGuidedByThePriorThroughFailuresForGuidedVoM) {
   for (int k = 3; k <= 5; ++k) {
     EXPECT_FALSE(KeyframeOn(expired, k, 99, Pose3::Identity()).localization->success);
   }
-  update = KeyframeOn(expired, 6, 17, PlanarPose(2.4, 0.0, 0.3));  // 1.5 m on VO
-  ASSERT_TRUE(update.localization);
-  EXPECT_TRUE(update.localization->success);
-  EXPECT_TRUE(update.refused);
+  const NavigatorUpdate unguided = KeyframeOn(expired, 6, 17, PlanarPose(2.4, 0.0, 0.3));
+  ASSERT_TRUE(unguided.localization.has_value());  // 1.5 m on VO
+  EXPECT_TRUE(unguided.localization->success);
+  EXPECT_TRUE(unguided.refused);
 
   EXPECT_THROW(Navigator(map, robot::StereoRig({}), {.prior_check = {.guided_vo_m = -1.0}}),
                InputError);
