@@ -285,6 +285,15 @@ TEST(Sweep, ShippedSweepsLoad) {
   EXPECT_EQ(learned_paper.runs.back().params.at("repeat"), "2021-08-03 22:18");
   EXPECT_NE(learned_paper.runs.back().scenario_yaml.find("wheel_odometry: true"),
             std::string::npos);
+  // The guided variant: the same 40 repeats, other runs, the same teach.
+  const Sweep guided = LoadSweep(dir / "sweep_paper_lighting_change_learned_guided.yaml");
+  ASSERT_EQ(guided.runs.size(), 40u);
+  for (std::size_t i = 0; i < guided.runs.size(); ++i) {
+    EXPECT_EQ(guided.runs[i].params.at("repeat"), learned_paper.runs[i].params.at("repeat"));
+    EXPECT_NE(guided.runs[i].scenario_yaml.find("guided_vo_m: 10"), std::string::npos);
+    EXPECT_NE(guided.runs[i].id, learned_paper.runs[i].id);
+    EXPECT_EQ(guided.runs[i].teach_id, learned_paper.runs[i].teach_id);
+  }
 }
 
 }  // namespace

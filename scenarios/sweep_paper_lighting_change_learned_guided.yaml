@@ -1,0 +1,23 @@
+# sweep_paper_lighting_change_learned_guided: sweep_paper_lighting_change_learned.yaml (the
+# paper's lighting-change study on the whole campus loop, 40 repeat times, learned features for
+# the map and localization, SIFT for VO) with localization matching kept guided by the VO prior
+# for 10 m of VO after a failure or a refusal (prior_check.guided_vo_m). The prior check is not
+# part of the teach, so these runs share the teach of sweep_paper_lighting_change_learned.yaml:
+# give both the same --out and it is taught once. About 30 min a repeat, two at a time here.
+#   vtrbench sweep scenarios/sweep_paper_lighting_change_learned_guided.yaml --out out/paper_learned --jobs 2
+#   vtrbench report out/paper_learned
+name: paper_lighting_change_learned_guided
+scenario: paper_lighting_change.yaml
+split_repeats: true
+grid:
+  localization_features: [learned]
+  learned_input_divisor: [1]
+  learned_keypoint_window: [4]
+  keypoints_with_depth: [true]
+  prior_check.max_correction_m: [0.15]
+  prior_check.reacquire_distance_m: [1.5]
+  localization_min_inliers: [25]
+  wheel_odometry: [true]
+  gyro: [true]
+  vo_wheel_check: [true]
+  prior_check.guided_vo_m: [10]
