@@ -285,11 +285,15 @@ TEST(Sweep, ShippedSweepsLoad) {
   EXPECT_EQ(learned_paper.runs.back().params.at("repeat"), "2021-08-03 22:18");
   EXPECT_NE(learned_paper.runs.back().scenario_yaml.find("wheel_odometry: true"),
             std::string::npos);
-  // The guided variant: the same 40 repeats, other runs, the same teach.
+  // The guided variant: the study's grid and 40 repeats plus guided_vo_m, other runs, the same
+  // teach.
   const Sweep guided = LoadSweep(dir / "sweep_paper_lighting_change_learned_guided.yaml");
   ASSERT_EQ(guided.runs.size(), 40u);
   for (std::size_t i = 0; i < guided.runs.size(); ++i) {
-    EXPECT_EQ(guided.runs[i].params.at("repeat"), learned_paper.runs[i].params.at("repeat"));
+    nlohmann::json params = guided.runs[i].params;
+    EXPECT_EQ(params.at("prior_check.guided_vo_m"), 10);
+    params.erase("prior_check.guided_vo_m");
+    EXPECT_EQ(params, learned_paper.runs[i].params);
     EXPECT_NE(guided.runs[i].scenario_yaml.find("guided_vo_m: 10"), std::string::npos);
     EXPECT_NE(guided.runs[i].id, learned_paper.runs[i].id);
     EXPECT_EQ(guided.runs[i].teach_id, learned_paper.runs[i].teach_id);
