@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <utility>
 
 namespace vtrb {
 
@@ -36,6 +37,35 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
     std::filesystem::remove(temporary, error);
     throw std::runtime_error(path.string() + ": cannot rename temporary file into place");
   }
+}
+
+StreamedFile::StreamedFile(std::filesystem::path path) : path_(std::move(path)) {
+  out_.open(partial_path(), std::ios::binary | std::ios::trunc);
+  if (!out_) throw std::runtime_error(partial_path().string() + ": cannot open for writing");
+}
+
+std::filesystem::path StreamedFile::partial_path() const {
+  std::filesystem::path partial = path_;
+  partial += ".partial";
+  return partial;
+}
+
+void StreamedFile::Flush() {
+  if (committed_) throw std::logic_error(path_.string() + ": flushed after it was committed");
+  out_.flush();
+  if (!out_) throw std::runtime_error(partial_path().string() + ": write failed");
+}
+
+void StreamedFile::Commit() {
+  // Everything on disk and the file closed, then moved over the destination in one step.
+  Flush();
+  out_.close();
+  if (!out_) throw std::runtime_error(partial_path().string() + ": close failed");
+  committed_ = true;
+  std::error_code error;
+  std::filesystem::rename(partial_path(), path_, error);
+  if (error)
+    throw std::runtime_error(path_.string() + ": cannot rename the partial file into place");
 }
 
 }  // namespace vtrb

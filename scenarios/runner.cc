@@ -497,16 +497,17 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     controller::LocalPathBuilder local_path(taught_path, {});
     std::unique_ptr<controller::PathTracker> tracker = controller::MakeTracker(scenario.controller);
 
-    // Lock-step loop: render, perceive, navigate, control, simulate.
-    std::ostringstream frames;
+    // The repeat's tables, written while it runs: FILE.partial grows frame by frame (a reader can
+    // follow the repeat, a crash keeps what it reached) and becomes FILE at the repeat's end.
+    StreamedFile frames(dir / "frames.csv");
     frames << "t_s,distance_along_m,lateral_estimated_m,lateral_true_m,localized,vo_inliers,"
               "localization_inliers,linear_mps,angular_radps\n";
     // One row per localization attempt: what it gave and what the prior was, against the truth.
-    std::ostringstream localizations;
+    StreamedFile localizations(dir / "localizations.csv");
     localizations << "t_s,vertex,inliers,success,taken,refused,error_m,error_deg,prior_error_m,"
                      "prior_error_deg\n";
-    std::string tum_estimated;
-    std::string tum_true;
+    StreamedFile tum_estimated(dir / "trajectory_estimated.tum");
+    StreamedFile tum_true(dir / "trajectory_true.tum");
     std::vector<int> inliers;
     double sum_sq = 0.0;
     double max_error = 0.0;
@@ -520,6 +521,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     int saved_images = 0;
     Eigen::Vector2d previous = world.T_world_vehicle().translation().head<2>();
     const double limit_s = 3.0 * route.Length() / scenario.teach_speed_mps + 60.0;
+    // Lock-step loop: render, perceive, navigate, control, simulate.
     while (world.t_ns() * 1e-9 < limit_s) {
       const double t_s = world.t_ns() * 1e-9;
       const Pose3 T_world_true = world.T_world_vehicle();
@@ -577,8 +579,9 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
              << error << "," << (nav.state.localized ? 1 : 0) << "," << update.inliers << ","
              << (nav.localization ? nav.localization->inliers : -1) << "," << twist.linear_mps
              << "," << twist.angular_radps << "\n";
-      tum_estimated += TumLine(t_s, taught.T_world_map * nav.state.T_map_vehicle);
-      tum_true += TumLine(t_s, T_world_true);
+      tum_estimated << TumLine(t_s, taught.T_world_map * nav.state.T_map_vehicle);
+      tum_true << TumLine(t_s, T_world_true);
+      for (StreamedFile* file : {&frames, &localizations, &tum_estimated, &tum_true}) file->Flush();
       const double along = local_path.progress_m() / taught_path.length_m();
       if (scenario.images_per_repeat > 0 &&
           along >= double(saved_images) / scenario.images_per_repeat) {
@@ -612,10 +615,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     const bool reached_end = completed && end_error_m <= scenario.corridor_m;
 
     // Outputs of the repeat.
-    WriteFileAtomically(dir / "frames.csv", frames.str());
-    WriteFileAtomically(dir / "localizations.csv", localizations.str());
-    WriteFileAtomically(dir / "trajectory_estimated.tum", tum_estimated);
-    WriteFileAtomically(dir / "trajectory_true.tum", tum_true);
+    for (StreamedFile* file : {&frames, &localizations, &tum_estimated, &tum_true}) file->Commit();
     const localization::PathState& state = navigator.state();
     repeats.push_back(
         {{"label", spec.label},

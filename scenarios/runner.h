@@ -36,9 +36,10 @@ std::string TeachSettingsYaml(const Scenario& scenario);
 /// autonomously from the route's start (with a small seeded lateral offset) on the navigator's
 /// estimate. Writes into `options.out`: scenario.yaml (the effective config), map.vtrbmap,
 /// summary.json and per repeat a folder with frames.csv, estimated and ground-truth trajectories
-/// (TUM format) and a few left camera images. Returns the summary. Throws vtrb::InputError on bad
-/// input (world, features, a teach folder that is unreadable or holds another teach) before writing
-/// results.
+/// (TUM format) and a few left camera images; the tables are streamed as FILE.partial while a
+/// repeat runs and renamed when it ends (StreamedFile). Returns the summary. Throws
+/// vtrb::InputError on bad input (world, features, a teach folder that is unreadable or holds
+/// another teach) before writing results.
 nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options);
 
 }  // namespace vtrb::scenarios

@@ -217,6 +217,10 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
         "repeat_0/trajectory_true.tum", "repeat_0/left_0.png"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
+  // The tables streamed while the repeat ran were renamed at its end: no partial file is left.
+  for (const auto& entry : std::filesystem::directory_iterator(out / "repeat_0")) {
+    EXPECT_NE(entry.path().extension(), ".partial") << entry.path();
+  }
   // localizations.csv: a row per attempt, each taken, its pose within 10 cm and 1 deg of the
   // truth at noon.
   std::ifstream csv(out / "repeat_0" / "localizations.csv");
