@@ -43,11 +43,13 @@ struct PriorCheckConfig {
   /// Once localized, live features are matched guided by the VO-propagated prior (the taught
   /// landmarks projected into the live image) while the last attempt was taken. With
   /// guided_vo_m > 0 matching stays guided through failures and refusals until guided_vo_m of VO
-  /// travel since the last success; 0: unguided from the first failure on. Unguided matching
-  /// competes every live keypoint with every taught one and finds a repeated structure (a fence
-  /// post every 2.5 m) as readily as the right place, and its wrong answers agree with each
+  /// travel since the last localization taken; 0: unguided from the first failure on. Unguided
+  /// matching competes every live keypoint with every taught one and finds a repeated structure (a
+  /// fence post every 2.5 m) as readily as the right place, and its wrong answers agree with each
   /// other, so a reacquisition confirms them; the prior, a few metres of VO old, still knows
-  /// which post is which.
+  /// which post is which. But a guided match lands near the prior that guides it: where most
+  /// localizations are refused and a few are taken, a drifting prior is followed, and the check
+  /// against it cannot tell.
   double guided_vo_m = 0.0;
 };
 
