@@ -7,7 +7,6 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <sstream>
 
 #include "localization/features/extractor_factory.h"
@@ -19,6 +18,7 @@
 #include "robot/atomic_file.h"
 #include "robot/check.h"
 #include "robot/input_error.h"
+#include "scenarios/pose_error.h"
 #include "scenarios/render_job.h"
 #include "scenarios/teach_driver.h"
 #include "scenarios/yaml_fields.h"
@@ -29,10 +29,6 @@
 
 namespace vtrb::scenarios {
 namespace {
-
-/// A successful localization whose pose is farther than this from the ground truth is wrong.
-constexpr double kWrongPoseM = 0.5;
-constexpr double kWrongPoseRad = 5.0 * M_PI / 180.0;
 
 /// A keyframe of one drive: its ground-truth pose and its stereo features per feature type.
 struct Keyframe {
@@ -262,14 +258,10 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
           if (result.success) {
             const Pose3 truth =
                 T_world_vertex[t].at(result.vertex.index).inverse() * keyframe.T_world_vehicle;
-            const Pose3 error = truth.inverse() * result.T_vertex_live;
-            const double yaw = std::abs(std::atan2(error.linear()(1, 0), error.linear()(0, 0)));
-            const double position_error = error.translation().head<2>().norm();
-            errors[f][t][r].push_back(position_error);
-            if (position_error > kWrongPoseM || yaw > kWrongPoseRad) {
-              ++wrong[f][t][r];
-            }
-            keyframe_rows << position_error << "," << yaw * 180.0 / std::numbers::pi << "\n";
+            const PlanarError error = PlanarErrorOf(truth, result.T_vertex_live);
+            errors[f][t][r].push_back(error.m);
+            if (IsWrongPose(error)) ++wrong[f][t][r];
+            keyframe_rows << error.m << "," << error.deg << "\n";
           } else {
             keyframe_rows << ",\n";
           }

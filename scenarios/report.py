@@ -333,18 +333,23 @@ def failure_table(repeats):
 def repeats_table(repeats):
     lines = ["<table class='small'><tr><th>setting</th><th>repeat</th><th>features</th>"
              "<th>autonomous</th><th>distance</th><th>RMSE</th><th>max error</th>"
-             "<th>failures / attempts</th><th>median inliers</th><th>sim / wall</th></tr>"]
+             "<th>failures / attempts</th><th>wrong localizations (taken)</th>"
+             "<th>median inliers</th><th>sim / wall</th></tr>"]
     for r in repeats:
         ok = r.get("autonomous")
+        # Summaries written before the wrong localizations were counted have no such field.
+        wrong = ("%d (%d)" % (r["wrong_localizations"], r.get("wrong_localizations_taken", 0))
+                 if "wrong_localizations" in r else "-")
         lines.append("<tr><td>%s</td><td>%s</td><td>%s</td><td class='%s'>%s</td>"
-                     "<td>%.1f m</td><td>%.3f m</td><td>%.3f m</td><td>%d / %d</td><td>%g</td>"
-                     "<td>%.0f / %.0f s</td></tr>"
+                     "<td>%.1f m</td><td>%.3f m</td><td>%.3f m</td><td>%d / %d</td><td>%s</td>"
+                     "<td>%g</td><td>%.0f / %.0f s</td></tr>"
                      % (html.escape(setting_label(r["setting"])), html.escape(r.get("datetime", "")),
                         html.escape(r.get("features", "")), "good" if ok else "bad",
                         "yes" if ok else "no", r.get("distance_m", 0), r.get("rmse_m", 0),
                         r.get("max_error_m", 0), r.get("localization_failures", 0),
-                        r.get("localization_attempts", 0), r.get("inliers", {}).get("median", 0),
-                        r.get("sim_s", 0), r.get("wall_s", 0)))
+                        r.get("localization_attempts", 0), wrong,
+                        r.get("inliers", {}).get("median", 0), r.get("sim_s", 0),
+                        r.get("wall_s", 0)))
     lines.append("</table>")
     return "\n".join(lines)
 

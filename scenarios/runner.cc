@@ -6,7 +6,6 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -28,6 +27,7 @@
 #include "robot/wheel_odometry.h"
 #include "scenarios/capture.h"
 #include "scenarios/image_io.h"
+#include "scenarios/pose_error.h"
 #include "scenarios/render_job.h"
 #include "scenarios/teach_driver.h"
 #include "scenarios/teach_folder.h"
@@ -509,6 +509,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     StreamedFile tum_estimated(dir / "trajectory_estimated.tum");
     StreamedFile tum_true(dir / "trajectory_true.tum");
     std::vector<int> inliers;
+    int wrong_localizations = 0;  // successes with a wrong pose (IsWrongPose), and of them taken
+    int wrong_localizations_taken = 0;
     double sum_sq = 0.0;
     double max_error = 0.0;
     int samples = 0;
@@ -540,24 +542,23 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
         // taught map's own VO drift is not the localization's.
         const Pose3 T_vertex_true =
             taught.T_world_vertex.at(nav.localization->vertex.index).inverse() * T_world_true;
-        const auto error_of = [&](const Pose3& T_vertex_estimate) {
-          const Pose3 error = T_vertex_true.inverse() * T_vertex_estimate;
-          const double yaw = std::atan2(error.linear()(1, 0), error.linear()(0, 0));
-          return std::pair(error.translation().head<2>().norm(),
-                           std::abs(yaw) * 180.0 / std::numbers::pi);
-        };
-        const auto [prior_m, prior_deg] = error_of(nav.T_vertex_prior);
+        const PlanarError prior = PlanarErrorOf(T_vertex_true, nav.T_vertex_prior);
         const bool success = nav.localization->success;
+        const bool taken = success && !nav.refused;
         localizations << t_s << "," << nav.localization->vertex.index << ","
                       << nav.localization->inliers << "," << (success ? 1 : 0) << ","
-                      << (success && !nav.refused ? 1 : 0) << "," << (nav.refused ? 1 : 0) << ",";
+                      << (taken ? 1 : 0) << "," << (nav.refused ? 1 : 0) << ",";
         if (success) {
-          const auto [error_m, error_deg] = error_of(nav.localization->T_vertex_live);
-          localizations << error_m << "," << error_deg;
+          const PlanarError error = PlanarErrorOf(T_vertex_true, nav.localization->T_vertex_live);
+          localizations << error.m << "," << error.deg;
+          if (IsWrongPose(error)) {
+            ++wrong_localizations;
+            if (taken) ++wrong_localizations_taken;
+          }
         } else {
           localizations << ",";  // a failed attempt gives no pose
         }
-        localizations << "," << prior_m << "," << prior_deg << "\n";
+        localizations << "," << prior.m << "," << prior.deg << "\n";
       }
 
       // Control on the estimate (or on ground truth in oracle mode).
@@ -634,6 +635,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
          {"localization_attempts", state.attempts},
          {"localization_failures", state.failures},
          {"localization_refused", state.refused},
+         {"wrong_localizations", wrong_localizations},
+         {"wrong_localizations_taken", wrong_localizations_taken},
          {"vo_distance_during_failures_m", vo_distance_failed},
          {"inliers", Quartiles(inliers)},
          {"sim_s", world.t_ns() * 1e-9},

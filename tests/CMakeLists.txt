@@ -98,6 +98,7 @@ vtrb_add_test(sim_scene_lighting_test sim/scene_lighting_test.cc LIBS vtrbench::
 vtrb_add_test(sim_lighting_render_test sim/lighting_render_test.cc LIBS vtrbench::sim GL)
 vtrb_add_test(scenarios_scenario_test scenarios/scenario_test.cc LIBS vtrbench::scenarios)
 vtrb_add_test(scenarios_teach_folder_test scenarios/teach_folder_test.cc LIBS vtrbench::scenarios)
+vtrb_add_test(scenarios_pose_error_test scenarios/pose_error_test.cc LIBS vtrbench::robot)
 vtrb_add_test(scenarios_runner_slow_test scenarios/runner_slow_test.cc LIBS vtrbench::scenarios
   LABELS slow GL)
 vtrb_add_test(scenarios_compare_test scenarios/compare_test.cc LIBS vtrbench::scenarios GL)
@@ -108,7 +109,7 @@ vtrb_add_test(scenarios_sweep_test scenarios/sweep_test.cc LIBS vtrbench::scenar
 vtrb_add_test(scenarios_sweep_cli_test scenarios/sweep_cli_test.cc
   LIBS nlohmann_json::nlohmann_json GL)
 add_dependencies(scenarios_sweep_cli_test vtrbench)
-vtrb_add_test(scenarios_report_test scenarios/report_test.cc GL)
+vtrb_add_test(scenarios_report_test scenarios/report_test.cc LIBS nlohmann_json::nlohmann_json GL)
 add_dependencies(scenarios_report_test vtrbench)
 vtrb_add_test(scenarios_slurm_test scenarios/slurm_test.cc LIBS nlohmann_json::nlohmann_json
   LABELS slurm GL)

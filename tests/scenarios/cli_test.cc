@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/scenarios/shell.h"
@@ -28,6 +30,27 @@ std::filesystem::path TempDir(const std::string& name) {
 
 int CountLines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+/// From a repeat's localizations.csv: the successful localizations more than 0.5 m or 5 deg off
+/// the truth, and how many of them were taken.
+std::pair<int, int> WrongLocalizationsIn(const std::filesystem::path& csv_path) {
+  std::ifstream csv(csv_path);
+  std::string line;
+  std::getline(csv, line);  // the header
+  int wrong = 0;
+  int wrong_taken = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    if (fields.size() < 8 || fields[3] != "1") continue;  // a failed attempt has no pose
+    if (std::stod(fields[6]) > 0.5 || std::stod(fields[7]) > 5.0) {
+      ++wrong;
+      if (fields[4] == "1") ++wrong_taken;
+    }
+  }
+  return {wrong, wrong_taken};
 }
 
 TEST(Cli, RenderWritesBothEyesPerTimeAndAContactSheet) {
@@ -244,6 +267,10 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
     ++rows;
   }
   EXPECT_EQ(rows, repeat.at("localization_attempts").get<int>());
+  // None of them is wrong (more than 0.5 m or 5 deg off), as the summary counts too.
+  EXPECT_EQ(WrongLocalizationsIn(out / "repeat_0" / "localizations.csv"), std::pair(0, 0));
+  EXPECT_EQ(repeat.at("wrong_localizations").get<int>(), 0);
+  EXPECT_EQ(repeat.at("wrong_localizations_taken").get<int>(), 0);
 }
 
 TEST(Cli, RunWithOtherLocalizationFeaturesMapsAndLocalizesWithThem) {
@@ -319,6 +346,16 @@ TEST(Cli, RunsSharingATeachFolderTeachOnceAndRepeatAsIfTheyHadTaught) {
     const std::string bytes = vtrb::testing::ReadFile(dir / "alone" / file);
     EXPECT_FALSE(bytes.empty()) << file;
     EXPECT_EQ(vtrb::testing::ReadFile(dir / "again" / file), bytes) << file;
+  }
+
+  // The summary counts the wrong localizations of localizations.csv, in each repeat.
+  const nlohmann::json alone_summary = SummaryOf(dir / "alone");
+  for (int r = 0; r < 2; ++r) {
+    const auto& repeat = alone_summary.at("repeats").at(r);
+    const auto [wrong, wrong_taken] =
+        WrongLocalizationsIn(dir / "alone" / ("repeat_" + std::to_string(r)) / "localizations.csv");
+    EXPECT_EQ(repeat.at("wrong_localizations").get<int>(), wrong) << r;
+    EXPECT_EQ(repeat.at("wrong_localizations_taken").get<int>(), wrong_taken) << r;
   }
 
   // The runs' maps are the teach folder's, linked.

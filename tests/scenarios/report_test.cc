@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -93,6 +94,15 @@ TEST_F(ReportTest, HtmlHoldsEverySectionWithEmbeddedFiguresAndThePngs) {
       << "low success rate not red";
   EXPECT_TRUE(std::regex_search(html, std::regex("background:#[0-4][0-9a-f]{5}'>140<br>")))
       << "full success rate not green";
+  // Every repeat's row shows its wrong localizations and how many were taken, from the summary.
+  EXPECT_NE(html.find("<th>wrong localizations (taken)</th>"), std::string::npos);
+  std::ifstream summary_file(out / "summary.json");
+  for (const auto& repeat : nlohmann::json::parse(summary_file).at("repeats")) {
+    const std::string cell =
+        "<td>" + std::to_string(repeat.at("wrong_localizations").get<int>()) + " (" +
+        std::to_string(repeat.at("wrong_localizations_taken").get<int>()) + ")</td>";
+    EXPECT_NE(html.find(cell), std::string::npos) << cell;
+  }
   for (const char* png : {"inliers_0.png", "error_0.png", "map.png", "conditions_0.png"}) {
     EXPECT_GT(fs::file_size(out / "report" / png), 5000u) << png;
   }
