@@ -35,8 +35,7 @@ class StreamedFile {
   /// committed, nothing more can be appended.
   void Commit();
 
-  /// The final path, and the path of the partial file while it is written.
-  const std::filesystem::path& path() const { return path_; }
+  /// The path of the partial file while it is written.
   std::filesystem::path partial_path() const;
 
  private:

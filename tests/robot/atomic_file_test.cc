@@ -3,13 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "tests/scenarios/shell.h"
+
 namespace vtrb {
+
+using vtrb::testing::ReadFile;
 namespace {
 
 std::filesystem::path TempDir(const std::string& name) {
@@ -17,11 +20,6 @@ std::filesystem::path TempDir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
-}
-
-std::string ReadAll(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 // The names in a folder, to see that no temporary file is left behind.
@@ -33,7 +31,7 @@ TEST(WriteFileAtomically, ReplacesTheFileAndLeavesNoTemporary) {
   const auto dir = TempDir("write");
   WriteFileAtomically(dir / "a.txt", "first");
   WriteFileAtomically(dir / "a.txt", "second, longer");
-  EXPECT_EQ(ReadAll(dir / "a.txt"), "second, longer");
+  EXPECT_EQ(ReadFile(dir / "a.txt"), "second, longer");
   EXPECT_EQ(FileCount(dir), 1u);
 }
 
@@ -54,7 +52,7 @@ TEST(StreamedFile, FlushedBytesAreInThePartialFileAndCommitRenamesIt) {
 
   file << "t_s,x\n" << 0.5 << "," << 3 << "\n";
   file.Flush();
-  EXPECT_EQ(ReadAll(dir / "frames.csv.partial"), "t_s,x\n0.5,3\n");
+  EXPECT_EQ(ReadFile(dir / "frames.csv.partial"), "t_s,x\n0.5,3\n");
   EXPECT_FALSE(std::filesystem::exists(dir / "frames.csv"));
 
   file << 1.0 / 3.0 << ",-2\n";
@@ -62,7 +60,7 @@ TEST(StreamedFile, FlushedBytesAreInThePartialFileAndCommitRenamesIt) {
   // Formatted as a default std::ostream formats.
   std::ostringstream expected;
   expected << "t_s,x\n" << 0.5 << "," << 3 << "\n" << 1.0 / 3.0 << ",-2\n";
-  EXPECT_EQ(ReadAll(dir / "frames.csv"), expected.str());
+  EXPECT_EQ(ReadFile(dir / "frames.csv"), expected.str());
   EXPECT_FALSE(std::filesystem::exists(dir / "frames.csv.partial"));
   EXPECT_THROW(file.Flush(), std::logic_error);
 }
@@ -76,8 +74,8 @@ TEST(StreamedFile, WithoutCommitThePartialFileStaysAndTheFinalNameIsNotTaken) {
     file.Flush();
     file << "row 2, never flushed by hand\n";
   }
-  EXPECT_EQ(ReadAll(dir / "frames.csv"), "an older run\n");
-  const std::string partial = ReadAll(dir / "frames.csv.partial");
+  EXPECT_EQ(ReadFile(dir / "frames.csv"), "an older run\n");
+  const std::string partial = ReadFile(dir / "frames.csv.partial");
   EXPECT_EQ(partial.substr(0, 6), "row 1\n");
 }
 

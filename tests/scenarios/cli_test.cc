@@ -41,9 +41,7 @@ std::pair<int, int> WrongLocalizationsIn(const std::filesystem::path& csv_path) 
   int wrong = 0;
   int wrong_taken = 0;
   while (std::getline(csv, line)) {
-    std::vector<std::string> fields;
-    std::stringstream row(line);
-    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    const std::vector<std::string> fields = vtrb::testing::CsvFields(line);
     if (fields.size() < 8 || fields[3] != "1") continue;  // a failed attempt has no pose
     if (std::stod(fields[6]) > 0.5 || std::stod(fields[7]) > 5.0) {
       ++wrong;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "robot/input_error.h"
+#include "tests/scenarios/shell.h"
 
 namespace vtrb::scenarios {
 namespace {
@@ -66,9 +67,7 @@ TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {
   int noon_rows = 0;
   int night_rows = 0;
   while (std::getline(csv, line)) {
-    std::vector<std::string> fields;
-    std::stringstream row(line);
-    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    const std::vector<std::string> fields = vtrb::testing::CsvFields(line);
     if (line.rfind("orb,12:00,12:00,", 0) == 0) {
       ASSERT_EQ(fields.size(), 9u) << line;
       EXPECT_EQ(fields[6], "1") << line;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace vtrb::testing {
 
@@ -34,6 +35,15 @@ inline Result Shell(const std::string& command) {
 inline Result RunCli(const std::string& arguments, const std::string& environment = "") {
   return Shell(std::string("env -u DISPLAY ") + environment + " " + VTRB_CLI_PATH + " " +
                arguments + " 2>&1");
+}
+
+/// The comma-separated fields of one CSV line (no quoting); empty fields are kept, except a
+/// trailing one.
+inline std::vector<std::string> CsvFields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream row(line);
+  for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+  return fields;
 }
 
 /// A whole file as text (empty when it cannot be read).
