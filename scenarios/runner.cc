@@ -465,8 +465,26 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   // the world frame instead (the map's path carries the teach run's VO drift).
   const controller::TaughtPath taught_path(options.oracle ? taught_gt : taught_map, {});
 
-  // Repeats.
+  // The summary: rewritten as summary.json.partial after each repeat (a run of many repeats that
+  // crashes keeps the rows of those it finished), summary.json once all are done.
   nlohmann::json repeats = nlohmann::json::array();
+  const auto summary_of = [&] {
+    return nlohmann::json{{"scenario", scenario.name},
+                          {"scene", generated.name},
+                          {"oracle", options.oracle},
+                          {"teach",
+                           {{"datetime", scenario.teach_datetime.substr(0, 10) + "T" +
+                                             scenario.teach_datetime.substr(11, 5)},
+                            {"distance_m", taught.distance_m},
+                            {"keyframes", taught.keyframes},
+                            {"loaded", teach_loaded}}},
+                          {"repeats", repeats},
+                          {"wall_s", SecondsSince(wall_start)}};
+  };
+  const std::filesystem::path partial_summary = options.out / "summary.json.partial";
+  std::filesystem::remove(partial_summary);  // of an earlier run into this folder
+
+  // Repeats.
   std::mt19937_64 offsets(scenario.repeat_seed);
   for (std::size_t r = 0; r < scenario.repeats.size(); ++r) {
     const RepeatSpec& spec = scenario.repeats[r];
@@ -641,21 +659,12 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
          {"inliers", Quartiles(inliers)},
          {"sim_s", world.t_ns() * 1e-9},
          {"wall_s", SecondsSince(repeat_wall)}});
+    WriteFileAtomically(partial_summary, summary_of().dump(2) + "\n");
   }
 
-  // The summary.
-  nlohmann::json summary = {{"scenario", scenario.name},
-                            {"scene", generated.name},
-                            {"oracle", options.oracle},
-                            {"teach",
-                             {{"datetime", scenario.teach_datetime.substr(0, 10) + "T" +
-                                               scenario.teach_datetime.substr(11, 5)},
-                              {"distance_m", taught.distance_m},
-                              {"keyframes", taught.keyframes},
-                              {"loaded", teach_loaded}}},
-                            {"repeats", repeats},
-                            {"wall_s", SecondsSince(wall_start)}};
+  const nlohmann::json summary = summary_of();
   WriteFileAtomically(options.out / "summary.json", summary.dump(2) + "\n");
+  std::filesystem::remove(partial_summary);
   report(1.0, "done");
   return summary;
 }

@@ -1,0 +1,85 @@
+// RunScenario's outputs when a run stops between repeats.
+#include "scenarios/runner.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace vtrb::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempDir(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / "vtrbench_tests" / ("runner_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+nlohmann::json JsonFile(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+/// A repeat's summary row without its wall-clock time.
+nlohmann::json WithoutWallTime(nlohmann::json repeat) {
+  repeat.erase("wall_s");
+  return repeat;
+}
+
+struct Stopped : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+TEST(Runner, ACrashKeepsTheSummaryOfTheRepeatsItFinished) {
+  const fs::path dir = TempDir("crash");
+  std::ofstream(dir / "tiny.yaml")
+      << "name: tiny\nworld: proving_ground\nteach: \"2021-08-03 12:00\"\n"
+         "repeats: {datetimes: [\"2021-08-03 12:00\", \"2021-08-03 19:57\"]}\n"
+         "route: {from_m: 0, length_m: 4}\nfeatures: orb\ncamera_rate_hz: 5\n"
+         "images_per_repeat: 0\n";
+  const Scenario scenario = LoadScenario(dir / "tiny.yaml");
+  ASSERT_EQ(scenario.repeats.size(), 2u);
+  const fs::path out = dir / "out";
+
+  // Stopped as the second repeat begins: the first repeat's row is kept, no summary.json yet.
+  const std::string second = "repeat " + scenario.repeats[1].label;
+  bool reached_second = false;
+  EXPECT_THROW(RunScenario(scenario, {.out = out,
+                                      .progress =
+                                          [&](double, const std::string& status) {
+                                            if (status != second) return;
+                                            reached_second = true;
+                                            throw Stopped("stopped");
+                                          }}),
+               Stopped);
+  ASSERT_TRUE(reached_second);
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  ASSERT_TRUE(fs::exists(out / "summary.json.partial"));
+  const nlohmann::json partial = JsonFile(out / "summary.json.partial");
+  ASSERT_EQ(partial.at("repeats").size(), 1u);
+  EXPECT_EQ(partial.at("repeats")[0].at("label"), scenario.repeats[0].label);
+  EXPECT_EQ(partial.at("scenario"), "tiny");
+  EXPECT_TRUE(fs::exists(out / "repeat_0" / "frames.csv"));
+  EXPECT_TRUE(fs::exists(out / "repeat_1" / "frames.csv.partial"));
+  EXPECT_FALSE(fs::exists(out / "repeat_1" / "frames.csv"));
+
+  // Run again into the same folder: summary.json with both repeats, the first one as before, and
+  // no partial summary left.
+  const nlohmann::json summary = RunScenario(scenario, {.out = out});
+  EXPECT_FALSE(fs::exists(out / "summary.json.partial"));
+  const nlohmann::json written = JsonFile(out / "summary.json");
+  EXPECT_EQ(written, summary);
+  ASSERT_EQ(written.at("repeats").size(), 2u);
+  EXPECT_EQ(WithoutWallTime(written.at("repeats")[0]).dump(),
+            WithoutWallTime(partial.at("repeats")[0]).dump());
+  EXPECT_TRUE(fs::exists(out / "repeat_1" / "frames.csv"));
+}
+
+}  // namespace
+}  // namespace vtrb::scenarios
