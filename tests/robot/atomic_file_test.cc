@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/fresh_dir.h"
 #include "tests/scenarios/shell.h"
 
 namespace vtrb {
@@ -16,10 +17,7 @@ using vtrb::testing::ReadFile;
 namespace {
 
 std::filesystem::path TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "vtrbench_tests" / ("atomic_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return vtrb::testing::FreshDir("atomic_" + name);
 }
 
 // The names in a folder, to see that no temporary file is left behind.

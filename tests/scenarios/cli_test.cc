@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "tests/fresh_dir.h"
 #include "tests/scenarios/shell.h"
 
 namespace {
@@ -22,10 +23,7 @@ using vtrb::testing::Result;
 using vtrb::testing::RunCli;
 
 std::filesystem::path TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "vtrbench_tests" / ("cli_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return vtrb::testing::FreshDir("cli_" + name);
 }
 
 int CountLines(const std::string& text) {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scenarios/runner.h"
+#include "tests/fresh_dir.h"
 
 namespace vtrb::scenarios {
 namespace {
@@ -13,9 +14,7 @@ std::filesystem::path Shipped(const std::string& name) {
 }
 
 std::filesystem::path OutDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "vtrbench_tests" / ("run_" + name);
-  std::filesystem::remove_all(dir);
-  return dir;
+  return vtrb::testing::FreshDir("run_" + name);
 }
 
 /// A summary without its wall-clock times.

@@ -9,17 +9,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/fresh_dir.h"
+
 namespace vtrb::scenarios {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / "vtrbench_tests" / ("runner_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path TempDir(const std::string& name) { return vtrb::testing::FreshDir("runner_" + name); }
 
 nlohmann::json JsonFile(const fs::path& file) {
   std::ifstream in(file);

@@ -12,15 +12,13 @@
 #include <thread>
 
 #include "robot/input_error.h"
+#include "tests/fresh_dir.h"
 
 namespace vtrb::scenarios {
 namespace {
 
 std::filesystem::path TempDir(const std::string& name) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / "vtrbench_tests" / ("teach_folder_" + name);
-  std::filesystem::remove_all(dir);
-  return dir;
+  return vtrb::testing::FreshDir("teach_folder_" + name);
 }
 
 /// The message `f` throws as E; fails the test when it throws nothing or another type.

@@ -9,15 +9,13 @@
 
 #include "robot/input_error.h"
 #include "scenes/drivability.h"
+#include "tests/fresh_dir.h"
 
 namespace vtrb::scenes {
 namespace {
 
 std::filesystem::path TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "vtrbench_tests" / ("scenes_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return vtrb::testing::FreshDir("scenes_" + name);
 }
 
 std::filesystem::path WriteFile(const std::filesystem::path& path, const std::string& text) {
