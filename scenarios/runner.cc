@@ -296,6 +296,15 @@ std::string FirstDifference(const std::string& here, const std::string& there) {
   }
 }
 
+/// Scenario YAML without its prior_check line. Only repeats check localizations, so the teach
+/// settings leave the line out, and fields added to the check change no teach. Teach files saved
+/// before have the line (at its defaults then), and are compared without it.
+std::string WithoutPriorCheckLine(std::string yaml) {
+  const std::size_t line = yaml.find("\nprior_check: {");
+  if (line != std::string::npos) yaml.erase(line + 1, yaml.find('\n', line + 1) - line);
+  return yaml;
+}
+
 /// The teach saved in `dir` when it has one. Throws vtrb::InputError naming the file when it is
 /// unreadable, damaged, or holds the teach of other settings than `settings`.
 std::optional<Taught> LoadTaught(const std::string& settings, const std::filesystem::path& dir) {
@@ -317,9 +326,10 @@ std::optional<Taught> LoadTaught(const std::string& settings, const std::filesys
                      json.value("version", nlohmann::json()).dump() +
                      ", this build reads version 1");
   }
-  if (text_of("settings") != settings) {
+  const std::string saved_settings = WithoutPriorCheckLine(text_of("settings"));
+  if (saved_settings != settings) {
     throw InputError(file.string() + ": holds the teach of other settings (" +
-                     FirstDifference(settings, text_of("settings")) +
+                     FirstDifference(settings, saved_settings) +
                      "); give this scenario another teach folder");
   }
 
@@ -375,8 +385,7 @@ std::string TeachSettingsYaml(const Scenario& scenario) {
   teach.start_offset_m = defaults.start_offset_m;
   teach.repeat_seed = defaults.repeat_seed;
   teach.images_per_repeat = defaults.images_per_repeat;
-  teach.prior_check = defaults.prior_check;
-  std::string yaml = ScenarioYaml(teach);
+  std::string yaml = WithoutPriorCheckLine(ScenarioYaml(teach));
   // The contents of the world file and of a learned model, not only their names.
   yaml += "# world file:\n" + ReadFileBytes(scenes::ResolveWorldFile(scenario.world));
   if (scenario.features == "learned" || scenario.localization_features == "learned") {
@@ -523,7 +532,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     // One row per localization attempt: what it gave and what the prior was, against the truth.
     StreamedFile localizations(dir / "localizations.csv");
     localizations << "t_s,vertex,inliers,success,taken,refused,error_m,error_deg,prior_error_m,"
-                     "prior_error_deg\n";
+                     "prior_error_deg,guided\n";
     StreamedFile tum_estimated(dir / "trajectory_estimated.tum");
     StreamedFile tum_true(dir / "trajectory_true.tum");
     std::vector<int> inliers;
@@ -576,7 +585,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
         } else {
           localizations << ",";  // a failed attempt gives no pose
         }
-        localizations << "," << prior.m << "," << prior.deg << "\n";
+        localizations << "," << prior.m << "," << prior.deg << "," << (nav.guided ? 1 : 0) << "\n";
       }
 
       // Control on the estimate (or on ground truth in oracle mode).

@@ -33,12 +33,13 @@ Navigator::Navigator(const PoseGraph& map, const robot::StereoRig& rig, const Co
       !(check.reacquire_distance_m >= 0.0) || !std::isfinite(check.reacquire_distance_m) ||
       !std::isfinite(check.reacquire_max_m) || !(check.reacquire_max_deg > 0.0) ||
       !std::isfinite(check.reacquire_max_deg) || !(check.guided_vo_m >= 0.0) ||
-      !std::isfinite(check.guided_vo_m)) {
+      !std::isfinite(check.guided_vo_m) || !(check.guided_retry_vo_m >= 0.0) ||
+      !std::isfinite(check.guided_retry_vo_m)) {
     throw InputError(
         "navigator: fields 'max_correction_m', 'correction_per_vo_m' (>= 0), "
         "'max_correction_deg', 'correction_per_vo_deg' (>= 0), 'reacquire_tolerance_m' (>= 0), "
-        "'reacquire_distance_m' (>= 0), 'reacquire_max_m', 'reacquire_max_deg' (> 0) and "
-        "'guided_vo_m' (>= 0) must be finite");
+        "'reacquire_distance_m' (>= 0), 'reacquire_max_m', 'reacquire_max_deg' (> 0), "
+        "'guided_vo_m' (>= 0) and 'guided_retry_vo_m' (>= 0) must be finite");
   }
 }
 
@@ -147,30 +148,49 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
   if (vo.keyframe) {
     T_map_keyframe_ = T_map_keyframe_ * vo.keyframe->T_previous_keyframe;
     const Pose3 T_map_prior = T_map_keyframe_;
-    const bool guided = ever_localized_ &&
-                        (state_.localized ||
-                         state_.vo_distance_since_localization_m < config_.prior_check.guided_vo_m);
-    const LocalizationResult result = localizer_.Localize(
-        vo.keyframe->features, T_map_keyframe_,
-        ever_localized_ ? std::optional(state_.vertex.index) : std::nullopt, guided);
+    bool guided = ever_localized_ && (state_.localized || state_.vo_distance_since_localization_m <
+                                                              config_.prior_check.guided_vo_m);
+    const auto localize = [&](bool guided_by_prior) {
+      return localizer_.Localize(
+          vo.keyframe->features, T_map_keyframe_,
+          ever_localized_ ? std::optional(state_.vertex.index) : std::nullopt, guided_by_prior);
+    };
+    LocalizationResult result = localize(guided);
     ++state_.attempts;
-    const Pose3 T_map_estimate =
-        localizer_.T_map_vertices()[result.vertex.index] * result.T_vertex_live;
+    const auto estimate_of = [&](const LocalizationResult& r) {
+      return localizer_.T_map_vertices()[r.vertex.index] * r.T_vertex_live;
+    };
+    Pose3 T_map_estimate = estimate_of(result);
     // Before the first success the prior is only the start guess: nothing to check against, so
     // the first is taken as it comes, or, with a confirmation distance, waits for one.
     const double confirm_m = config_.prior_check.reacquire_distance_m;
     bool refused =
         result.success && (ever_localized_ ? !AgreesWithPrior(T_map_estimate) : confirm_m > 0.0);
+    // A refused one is taken after all when a waiting refused localization, moved by VO's motion
+    // since, lands on it: the one just before (confirm_m 0), or one confirm_m to 4 confirm_m of VO
+    // travel back; and, with a reacquisition bound, not far beyond what VO can have drifted.
+    bool confirmed =
+        refused && MayReacquire(T_map_estimate) &&
+        std::ranges::any_of(waiting_, [&](const Candidate& c) {
+          return vo_distance_m_ - c.vo_m >= confirm_m &&
+                 WithinTolerance(c.T_map_estimate * c.T_map_prior.inverse() * T_map_keyframe_,
+                                 T_map_estimate);
+        });
+    // An unguided match that lost the place, near enough to the last localization taken: matched
+    // again guided by the prior, and taken if that answer agrees with it.
+    if (!guided && ever_localized_ && (!result.success || (refused && !confirmed)) &&
+        state_.vo_distance_since_localization_m < config_.prior_check.guided_retry_vo_m) {
+      const LocalizationResult retry = localize(true);
+      const Pose3 T_map_retry = estimate_of(retry);
+      if (retry.success && AgreesWithPrior(T_map_retry)) {
+        result = retry;
+        T_map_estimate = T_map_retry;
+        refused = false;
+        confirmed = false;
+        guided = true;
+      }
+    }
     if (refused) {
-      // Taken after all when a waiting refused localization, moved by VO's motion since, lands on
-      // this one: the one just before (confirm_m 0), or one confirm_m to 4 confirm_m of VO travel
-      // back; and, with a reacquisition bound, not far beyond what VO can have drifted.
-      const bool confirmed =
-          MayReacquire(T_map_estimate) && std::ranges::any_of(waiting_, [&](const Candidate& c) {
-            return vo_distance_m_ - c.vo_m >= confirm_m &&
-                   WithinTolerance(c.T_map_estimate * c.T_map_prior.inverse() * T_map_keyframe_,
-                                   T_map_estimate);
-          });
       if (confirmed) {
         refused = false;
         waiting_.clear();
@@ -200,6 +220,7 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
     }
     update.localization = result;
     update.refused = refused;
+    update.guided = guided;
     update.T_vertex_prior =
         localizer_.T_map_vertices()[result.vertex.index].inverse() * T_map_prior;
   }

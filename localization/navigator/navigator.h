@@ -33,6 +33,9 @@ struct NavigatorUpdate {
   PathState state;
   std::optional<LocalizationResult> localization;  ///< set at a live keyframe
   bool refused = false;  ///< the localization succeeded but was refused by the prior check
+  /// The localization reported was matched guided by the prior (PriorCheckConfig::guided_vo_m,
+  /// or a taken guided retry, guided_retry_vo_m).
+  bool guided = false;
   /// At a live keyframe: its VO-propagated pose before the localization (the prior), in the frame
   /// of the vertex it was localized against (`localization->vertex`), as `T_vertex_live` is.
   Pose3 T_vertex_prior = Pose3::Identity();

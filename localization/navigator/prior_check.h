@@ -51,6 +51,15 @@ struct PriorCheckConfig {
   /// localizations are refused and a few are taken, a drifting prior is followed, and the check
   /// against it cannot tell.
   double guided_vo_m = 0.0;
+  /// With guided_retry_vo_m = r > 0, a keyframe whose unguided match fails or is refused (and not
+  /// confirmed as a reacquisition), up to r of VO travel since the last localization taken, is
+  /// matched again guided by the prior, and the guided answer is taken when it passes the check
+  /// against the prior; otherwise the unguided outcome stands (a refused one waits for its
+  /// confirmation as before). Unlike guided_vo_m, every keyframe after a failure is matched
+  /// unguided first, so an unguided answer that agrees with the prior is still taken and a
+  /// drifting prior keeps meeting independent ones; the guided answer only fills the gaps where
+  /// unguided matching loses the place (a repeated structure, the night) or finds none.
+  double guided_retry_vo_m = 0.0;
 };
 
 }  // namespace vtrb::localization

@@ -382,6 +382,86 @@ TEST(Navigator, StaysGuidedByThePriorThroughFailuresForGuidedVoM) {
                InputError);
 }
 
+/// Two feature sets of one keyframe as one.
+StereoFeatures Joined(StereoFeatures a, const StereoFeatures& b) {
+  a.features.keypoints.insert(a.features.keypoints.end(), b.features.keypoints.begin(),
+                              b.features.keypoints.end());
+  a.features.scores.insert(a.features.scores.end(), b.features.scores.begin(),
+                           b.features.scores.end());
+  cv::vconcat(a.features.descriptors, b.features.descriptors, a.features.descriptors);
+  a.landmarks_vehicle.insert(a.landmarks_vehicle.end(), b.landmarks_vehicle.begin(),
+                             b.landmarks_vehicle.end());
+  return a;
+}
+
+TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
+  const PoseGraph map = TenVertexMap();
+  // Localized at 0.6 m, then a keyframe of an unknown scene (a failure); on VO, 0.3 m a keyframe.
+  auto localized_then_failed = [&](Navigator& navigator) {
+    navigator.Start(PlanarPose(0.3, 0, 0));
+    EXPECT_TRUE(KeyframeOn(navigator, 1, 12, PlanarPose(0.6, 0, 0)).state.localized);
+    EXPECT_FALSE(KeyframeOn(navigator, 2, 99, Pose3::Identity()).localization->success);
+  };
+  auto keyframe = [](Navigator& navigator, int index, const StereoFeatures& features) {
+    VoUpdate vo;
+    vo.T_previous_live = PlanarPose(0.3, 0, 0);
+    vo.keyframe = KeyframeEvent{
+        .index = index, .T_previous_keyframe = PlanarPose(0.3, 0, 0), .features = features};
+    return navigator.Update(vo);
+  };
+  // At 1.2 m, where VO puts it, the vehicle sees vertex 4's scene from 5 cm left of it, and a
+  // twin of that scene (a repeated structure) seen as from 0.3 m further on, turned by 0.3 rad,
+  // whose descriptors are the nearer ones: unguided, every taught landmark matches its twin.
+  StereoFeatures right = SceneFeatures(200, 14, PlanarPose(1.2, 0.05, 0.0));
+  right.features.descriptors += cv::Scalar(0.5);
+  const StereoFeatures twins = Joined(SceneFeatures(200, 14, PlanarPose(1.5, 0.0, 0.3)), right);
+
+  // Unguided after the failure (the default): the twin localizes and is refused.
+  Navigator plain(map, robot::StereoRig({}), {});
+  localized_then_failed(plain);
+  NavigatorUpdate update = keyframe(plain, 3, twins);
+  ASSERT_TRUE(update.localization.has_value());
+  EXPECT_TRUE(update.localization->success);
+  EXPECT_TRUE(update.refused);
+  EXPECT_FALSE(update.guided);
+
+  // With a guided retry up to 1.4 m of VO: matched again from the prior, where only the right
+  // scene's keypoints are, the answer agrees with the prior and is taken.
+  Navigator retry(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = 1.4}});
+  localized_then_failed(retry);
+  update = keyframe(retry, 3, twins);
+  ASSERT_TRUE(update.localization.has_value());
+  EXPECT_TRUE(update.localization->success);
+  EXPECT_FALSE(update.refused);
+  EXPECT_TRUE(update.guided);
+  EXPECT_TRUE(update.state.localized);
+  EXPECT_EQ(update.state.refused, 0);
+  EXPECT_EQ(update.state.failures, 1);
+  // Within millimetres: a few twins fall inside the guided radius too (the twin is 0.3 m and
+  // 0.3 rad off).
+  EXPECT_NEAR(update.state.lateral_error_m, 0.05, 0.005);
+  EXPECT_NEAR(YawOf(update.state.T_map_vehicle), 0.0, 1e-3);
+
+  // An unguided answer that agrees with the prior is taken as it is, with no retry: after the
+  // failure, the right scene alone.
+  Navigator agreeing(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = 1.4}});
+  localized_then_failed(agreeing);
+  update = keyframe(agreeing, 3, SceneFeatures(200, 14, PlanarPose(1.2, 0.05, 0.0)));
+  EXPECT_TRUE(update.state.localized);
+  EXPECT_FALSE(update.guided);
+
+  // Beyond the retry distance (0.6 m on VO here, the retry up to 0.5 m), the refusal stands.
+  Navigator expired(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = 0.5}});
+  localized_then_failed(expired);
+  update = keyframe(expired, 3, twins);
+  EXPECT_TRUE(update.refused);
+  EXPECT_FALSE(update.guided);
+  EXPECT_FALSE(update.state.localized);
+
+  EXPECT_THROW(Navigator(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = -1.0}}),
+               InputError);
+}
+
 TEST(Navigator, APlanarCheckIgnoresTheDriftOfRollPitchAndHeight) {
   const PoseGraph map = TenVertexMap();
   // Localized at 0.6 m, then a keyframe of an unknown scene; VO then reports the next 0.3 m

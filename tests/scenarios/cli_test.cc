@@ -247,7 +247,7 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
   ASSERT_TRUE(std::getline(csv, line));
   EXPECT_EQ(line,
             "t_s,vertex,inliers,success,taken,refused,error_m,error_deg,prior_error_m,"
-            "prior_error_deg");
+            "prior_error_deg,guided");
   int rows = 0;
   while (std::getline(csv, line)) {
     std::vector<double> v;
@@ -255,9 +255,11 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
     for (std::string field; std::getline(fields, field, ',');) {
       v.push_back(field.empty() ? std::nan("") : std::stod(field));  // empty: no pose
     }
-    ASSERT_EQ(v.size(), 10u) << line;
+    ASSERT_EQ(v.size(), 11u) << line;
     EXPECT_EQ(v[3], 1.0) << line;
     EXPECT_EQ(v[4], 1.0) << line;
+    // The first unguided, the rest guided by the prior of the one taken before.
+    EXPECT_EQ(v[10], rows == 0 ? 0.0 : 1.0) << line;
     EXPECT_LT(v[6], 0.10) << line;
     EXPECT_LT(v[7], 1.0) << line;
     ++rows;
@@ -353,6 +355,22 @@ TEST(Cli, RunsSharingATeachFolderTeachOnceAndRepeatAsIfTheyHadTaught) {
     EXPECT_EQ(repeat.at("wrong_localizations").get<int>(), wrong) << r;
     EXPECT_EQ(repeat.at("wrong_localizations_taken").get<int>(), wrong_taken) << r;
   }
+
+  // A teach saved when the teach settings still held the prior check's line (at its defaults)
+  // loads too, and repeats the same.
+  std::filesystem::copy(dir / "teach", dir / "legacy", std::filesystem::copy_options::recursive);
+  nlohmann::json legacy =
+      nlohmann::json::parse(vtrb::testing::ReadFile(dir / "teach" / "teach.json"));
+  std::string settings = legacy.at("settings").get<std::string>();
+  ASSERT_EQ(settings.find("prior_check"), std::string::npos);
+  settings.insert(settings.find('\n') + 1, "prior_check: {max_correction_m: 0.3, planar: false}\n");
+  legacy["settings"] = settings;
+  std::ofstream(dir / "legacy" / "teach.json") << legacy.dump();
+  const Result old_teach = run("tiny.yaml", "old_teach", "legacy");
+  ASSERT_EQ(old_teach.exit_code, 0) << old_teach.output;
+  EXPECT_TRUE(SummaryOf(dir / "old_teach").at("teach").at("loaded").get<bool>());
+  EXPECT_EQ(Comparable(SummaryOf(dir / "old_teach")).dump(),
+            Comparable(SummaryOf(dir / "alone")).dump());
 
   // The runs' maps are the teach folder's, linked.
   EXPECT_TRUE(

@@ -83,7 +83,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "lighting: {fog_density_per_m: 0.02}\n"
                           "prior_check: {max_correction_m: -1, correction_per_vo_deg: 0.5, "
                           "reacquire_distance_m: 0.5, reacquire_max_m: 1, "
-                          "reacquire_max_deg: 12, planar: true, guided_vo_m: 2.5}\n"));
+                          "reacquire_max_deg: 12, planar: true, guided_vo_m: 2.5, "
+                          "guided_retry_vo_m: 7}\n"));
   const Scenario b = LoadScenario(Write("b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.features, "orb");
@@ -117,6 +118,9 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.planar);
   EXPECT_DOUBLE_EQ(b.prior_check.guided_vo_m, 2.5);
   EXPECT_DOUBLE_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.guided_vo_m, 0.0);
+  EXPECT_DOUBLE_EQ(b.prior_check.guided_retry_vo_m, 7.0);
+  EXPECT_DOUBLE_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.guided_retry_vo_m,
+                   0.0);
 }
 
 TEST(Scenario, ErrorsNameFileLineColumnAndField) {
@@ -136,6 +140,8 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   EXPECT_NE(message.find("prior_check.reacquire_max_deg"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "prior_check: {guided_vo_m: -0.5}\n");
   EXPECT_NE(message.find("prior_check.guided_vo_m"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "prior_check: {guided_retry_vo_m: 101}\n");
+  EXPECT_NE(message.find("prior_check.guided_retry_vo_m"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "keypoints_with_depth: maybe\n");
   EXPECT_NE(message.find("keypoints_with_depth"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "wheel_odometry: 1.5\n");

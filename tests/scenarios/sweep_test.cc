@@ -184,6 +184,20 @@ TEST(Sweep, TeachSettingsFollowTheWorldFileAndTheLearnedModel) {
   ::unsetenv("VTRB_LEARNED_MODEL");
 }
 
+TEST(Sweep, TeachSettingsLeaveOutThePriorCheck) {
+  const fs::path dir = WriteSweep("teach_check", "name: c\nscenario: base.yaml\n").parent_path();
+  Scenario scenario;
+  scenario.world = (dir / "world.yaml").string();
+  std::ofstream(scenario.world) << "name: a\n";
+  const std::string settings = TeachSettingsYaml(scenario);
+  EXPECT_EQ(settings.find("prior_check"), std::string::npos) << settings;
+  EXPECT_NE(settings.find("\nlocalization_features: "), std::string::npos) << settings;
+  scenario.prior_check.max_correction_m = 0.15;
+  scenario.prior_check.guided_retry_vo_m = 10.0;
+  EXPECT_EQ(TeachSettingsYaml(scenario), settings);
+  EXPECT_NE(ScenarioYaml(scenario).find("guided_retry_vo_m: 10"), std::string::npos);
+}
+
 TEST(Sweep, InlineScenarioWithoutGridIsOneRun) {
   const Sweep sweep = LoadSweep(WriteSweep("inline", R"(name: inline
 scenario:
