@@ -296,15 +296,6 @@ std::string FirstDifference(const std::string& here, const std::string& there) {
   }
 }
 
-/// Scenario YAML without its prior_check line. Only repeats check localizations, so the teach
-/// settings leave the line out, and fields added to the check change no teach. Teach files saved
-/// before have the line (at its defaults then), and are compared without it.
-std::string WithoutPriorCheckLine(std::string yaml) {
-  const std::size_t line = yaml.find("\nprior_check: {");
-  if (line != std::string::npos) yaml.erase(line + 1, yaml.find('\n', line + 1) - line);
-  return yaml;
-}
-
 /// The teach saved in `dir` when it has one. Throws vtrb::InputError naming the file when it is
 /// unreadable, damaged, or holds the teach of other settings than `settings`.
 std::optional<Taught> LoadTaught(const std::string& settings, const std::filesystem::path& dir) {
@@ -423,6 +414,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
 
   // The world, the part of its route to teach, the simulator and the renderer.
   std::filesystem::create_directories(options.out);
+  std::filesystem::remove(options.out / "summary.json.partial");  // of an earlier run here
   const scenes::GeneratedWorld generated =
       LoadAndGenerateWorld(scenario.world, options.out / "world");
   const scenes::Route route =
@@ -491,7 +483,6 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
                           {"wall_s", SecondsSince(wall_start)}};
   };
   const std::filesystem::path partial_summary = options.out / "summary.json.partial";
-  std::filesystem::remove(partial_summary);  // of an earlier run into this folder
 
   // Repeats.
   std::mt19937_64 offsets(scenario.repeat_seed);
@@ -662,6 +653,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
          {"localization_attempts", state.attempts},
          {"localization_failures", state.failures},
          {"localization_refused", state.refused},
+         {"localization_guided_retries", state.guided_retries},
+         {"localization_guided_retries_taken", state.guided_retries_taken},
          {"wrong_localizations", wrong_localizations},
          {"wrong_localizations_taken", wrong_localizations_taken},
          {"vo_distance_during_failures_m", vo_distance_failed},

@@ -21,6 +21,12 @@ class TeachLock {
   int fd_ = -1;
 };
 
+/// Teach settings without the scenario's prior_check line. Only repeats check localizations, so
+/// the teach settings leave the line out, and fields added to the check change no teach; settings
+/// saved before (teach.json, teach_failed.json) have it, at its defaults then, and are compared
+/// without it. Only the scenario part is searched, not the world file appended after it.
+std::string WithoutPriorCheckLine(std::string settings);
+
 /// The file that records a failed teach in a teach folder.
 std::filesystem::path FailedTeachFile(const std::filesystem::path& dir);
 

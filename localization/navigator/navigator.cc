@@ -157,8 +157,8 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
     };
     LocalizationResult result = localize(guided);
     ++state_.attempts;
-    const auto estimate_of = [&](const LocalizationResult& r) {
-      return localizer_.T_map_vertices()[r.vertex.index] * r.T_vertex_live;
+    const auto estimate_of = [&](const LocalizationResult& localization) {
+      return localizer_.T_map_vertices()[localization.vertex.index] * localization.T_vertex_live;
     };
     Pose3 T_map_estimate = estimate_of(result);
     // Before the first success the prior is only the start guess: nothing to check against, so
@@ -182,7 +182,9 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
         state_.vo_distance_since_localization_m < config_.prior_check.guided_retry_vo_m) {
       const LocalizationResult retry = localize(true);
       const Pose3 T_map_retry = estimate_of(retry);
+      ++state_.guided_retries;
       if (retry.success && AgreesWithPrior(T_map_retry)) {
+        ++state_.guided_retries_taken;
         result = retry;
         T_map_estimate = T_map_retry;
         refused = false;

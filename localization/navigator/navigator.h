@@ -22,9 +22,11 @@ struct PathState {
   bool localized = false;        ///< the last localization attempt succeeded (false: driving on VO)
   double vo_distance_since_localization_m = 0.0;  ///< driven on VO since the last success
   int attempts = 0;                               ///< localization attempts (one per live keyframe)
-  int failures = 0;  ///< attempts with fewer than min_inliers, or refused by the prior check
-  int refused = 0;   ///< successful matches refused: too far from the VO-propagated prior
-  VertexId vertex;   ///< the taught vertex of the last localization attempt (not refused)
+  int failures = 0;        ///< attempts with fewer than min_inliers, or refused by the prior check
+  int refused = 0;         ///< successful matches refused: too far from the VO-propagated prior
+  int guided_retries = 0;  ///< guided retries of lost unguided matches (guided_retry_vo_m)
+  int guided_retries_taken = 0;  ///< of them, those taken
+  VertexId vertex;  ///< the taught vertex of the last localization attempt (not refused)
   Pose3 T_map_vehicle = Pose3::Identity();  ///< the estimate, map frame
 };
 

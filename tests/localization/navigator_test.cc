@@ -437,6 +437,8 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   EXPECT_TRUE(update.state.localized);
   EXPECT_EQ(update.state.refused, 0);
   EXPECT_EQ(update.state.failures, 1);
+  EXPECT_EQ(update.state.guided_retries, 1);
+  EXPECT_EQ(update.state.guided_retries_taken, 1);
   // Within millimetres: a few twins fall inside the guided radius too (the twin is 0.3 m and
   // 0.3 rad off).
   EXPECT_NEAR(update.state.lateral_error_m, 0.05, 0.005);
@@ -449,6 +451,40 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   update = keyframe(agreeing, 3, SceneFeatures(200, 14, PlanarPose(1.2, 0.05, 0.0)));
   EXPECT_TRUE(update.state.localized);
   EXPECT_FALSE(update.guided);
+  EXPECT_EQ(update.state.guided_retries, 0);
+
+  // An unguided match that finds nothing: the right scene, each descriptor also on a keypoint of
+  // a landmark that is nowhere (another seed's) and nearer to it, so that unguided every taught
+  // landmark matches the stray one and the pose fails; guided from the prior, the right one.
+  StereoFeatures strays = SceneFeatures(200, 77, PlanarPose(1.2, 0.0, 0.0));
+  SceneFeatures(200, 14, Pose3::Identity())
+      .features.descriptors.copyTo(strays.features.descriptors);
+  Navigator lost(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = 1.4}});
+  localized_then_failed(lost);
+  Navigator lost_plain(map, robot::StereoRig({}), {});
+  localized_then_failed(lost_plain);
+  EXPECT_FALSE(keyframe(lost_plain, 3, Joined(strays, right)).localization->success);
+  update = keyframe(lost, 3, Joined(strays, right));
+  EXPECT_TRUE(update.localization->success);
+  EXPECT_TRUE(update.guided);
+  EXPECT_TRUE(update.state.localized);
+  EXPECT_NEAR(update.state.lateral_error_m, 0.05, 0.005);
+
+  // A retry that finds nothing either leaves the refusal as it was, and the twin that follows,
+  // agreeing with it through VO, is still taken as a reacquisition.
+  const StereoFeatures twin = SceneFeatures(200, 14, PlanarPose(1.5, 0.0, 0.3));
+  Navigator failed_retry(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = 1.4}});
+  localized_then_failed(failed_retry);
+  update = keyframe(failed_retry, 3, twin);
+  EXPECT_TRUE(update.refused);
+  EXPECT_FALSE(update.guided);
+  EXPECT_EQ(update.state.guided_retries, 1);
+  EXPECT_EQ(update.state.guided_retries_taken, 0);
+  update = keyframe(failed_retry, 4,
+                    SceneFeatures(200, 15, PlanarPose(1.5, 0.0, 0.3) * PlanarPose(0.3, 0.0, 0.0)));
+  EXPECT_FALSE(update.refused);
+  EXPECT_TRUE(update.state.localized);
+  EXPECT_NEAR(YawOf(update.state.T_map_vehicle), 0.3, 1e-6);
 
   // Beyond the retry distance (0.6 m on VO here, the retry up to 0.5 m), the refusal stands.
   Navigator expired(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = 0.5}});

@@ -363,7 +363,9 @@ TEST(Cli, RunsSharingATeachFolderTeachOnceAndRepeatAsIfTheyHadTaught) {
       nlohmann::json::parse(vtrb::testing::ReadFile(dir / "teach" / "teach.json"));
   std::string settings = legacy.at("settings").get<std::string>();
   ASSERT_EQ(settings.find("prior_check"), std::string::npos);
-  settings.insert(settings.find('\n') + 1, "prior_check: {max_correction_m: 0.3, planar: false}\n");
+  // Where it was: the last line of the scenario, before the world file.
+  settings.insert(settings.find("# world file:"),
+                  "prior_check: {max_correction_m: 0.3, planar: false}\n");
   legacy["settings"] = settings;
   std::ofstream(dir / "legacy" / "teach.json") << legacy.dump();
   const Result old_teach = run("tiny.yaml", "old_teach", "legacy");

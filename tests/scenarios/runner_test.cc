@@ -48,6 +48,7 @@ TEST(Runner, ACrashKeepsTheSummaryOfTheRepeatsItFinished) {
   const std::string second = "repeat " + scenario.repeats[1].label;
   bool reached_second = false;
   EXPECT_THROW(RunScenario(scenario, {.out = out,
+                                      .teach_dir = dir / "teach",
                                       .progress =
                                           [&](double, const std::string& status) {
                                             if (status != second) return;
@@ -68,11 +69,12 @@ TEST(Runner, ACrashKeepsTheSummaryOfTheRepeatsItFinished) {
 
   // Run again into the same folder: summary.json with both repeats, the first one as before, and
   // no partial summary left.
-  const nlohmann::json summary = RunScenario(scenario, {.out = out});
+  const nlohmann::json summary = RunScenario(scenario, {.out = out, .teach_dir = dir / "teach"});
   EXPECT_FALSE(fs::exists(out / "summary.json.partial"));
   const nlohmann::json written = JsonFile(out / "summary.json");
   EXPECT_EQ(written, summary);
   ASSERT_EQ(written.at("repeats").size(), 2u);
+  EXPECT_TRUE(written.at("teach").at("loaded").get<bool>());  // saved by the first run
   EXPECT_EQ(WithoutWallTime(written.at("repeats")[0]).dump(),
             WithoutWallTime(partial.at("repeats")[0]).dump());
   EXPECT_TRUE(fs::exists(out / "repeat_1" / "frames.csv"));
