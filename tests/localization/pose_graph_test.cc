@@ -8,6 +8,7 @@
 
 #include "robot/check.h"
 #include "robot/input_error.h"
+#include "tests/fresh_dir.h"
 
 namespace vtrb::localization {
 namespace {
@@ -15,11 +16,7 @@ namespace {
 /// A fresh temporary directory for one test.
 std::filesystem::path TestDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vtrbench_tests" /
-                                    (std::string(info->test_suite_name()) + "." + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return vtrb::testing::FreshDir(std::string(info->test_suite_name()) + "." + info->name());
 }
 
 StereoFeatures RandomFeatures(int count, int type, std::mt19937_64& rng) {

@@ -9,16 +9,14 @@
 #include <vector>
 
 #include "robot/input_error.h"
+#include "tests/fresh_dir.h"
 #include "tests/scenarios/shell.h"
 
 namespace vtrb::scenarios {
 namespace {
 
 std::filesystem::path TestDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "vtrbench_tests" / ("compare_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return vtrb::testing::FreshDir("compare_" + name);
 }
 
 TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {

@@ -18,15 +18,13 @@
 #include "robot/pose.h"
 #include "robot/stereo_rig.h"
 #include "scenarios/train_job.h"
+#include "tests/fresh_dir.h"
 
 namespace vtrb::scenarios {
 namespace {
 
 std::filesystem::path TestDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "vtrbench_tests" / ("dataset_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return vtrb::testing::FreshDir("dataset_" + name);
 }
 
 std::filesystem::path TinyConfig() {

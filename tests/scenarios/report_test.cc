@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "tests/fresh_dir.h"
 #include "tests/scenarios/shell.h"
 
 namespace {
@@ -45,9 +46,7 @@ class ReportTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     // Per process: ctest runs each test in its own process, possibly two at a time.
-    dir_ = fs::temp_directory_path() / "vtrbench_tests" / ("report_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = vtrb::testing::FreshDir("report_" + std::to_string(::getpid()));
     std::ofstream(dir_ / "tiny.yaml") << R"(name: tiny_report
 world: proving_ground
 teach: "2021-08-03 12:00"

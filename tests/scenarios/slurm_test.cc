@@ -17,6 +17,7 @@
 #include <string>
 #include <thread>
 
+#include "tests/fresh_dir.h"
 #include "tests/scenarios/shell.h"
 
 namespace {
@@ -48,9 +49,7 @@ TEST(Slurm, JobArrayRunsTheShardsAndTheDependentJobMergesThem) {
   ASSERT_EQ(cluster.exit_code, 0) << cluster.output;
 
   // A sweep of two tiny runs, one per shard.
-  const fs::path dir = fs::temp_directory_path() / "vtrbench_tests" / "slurm";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = vtrb::testing::FreshDir("slurm");
   std::ofstream(dir / "tiny.yaml") << R"(name: tiny
 world: proving_ground
 teach: "2021-08-03 12:00"

@@ -18,6 +18,7 @@
 #include <string>
 #include <thread>
 
+#include "tests/fresh_dir.h"
 #include "tests/scenarios/shell.h"
 
 namespace {
@@ -48,9 +49,7 @@ std::map<std::string, fs::path> RunDirs(const fs::path& out) {
 
 /// A fresh directory with a tiny base scenario and a sweep over `grid` (YAML lines).
 fs::path WriteSweep(const std::string& name, const std::string& grid) {
-  const fs::path dir = fs::temp_directory_path() / "vtrbench_tests" / ("sweep_cli_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = vtrb::testing::FreshDir("sweep_cli_" + name);
   std::ofstream(dir / "tiny.yaml") << R"(name: tiny
 world: proving_ground
 teach: "2021-08-03 12:00"
@@ -163,9 +162,7 @@ TEST(SweepCli, BadSweepIsExitTwoWithOneLineNamingFileLineAndField) {
 }
 
 TEST(SweepCli, ReportOfADirectoryWithoutResultsIsExitTwo) {
-  const fs::path dir = fs::temp_directory_path() / "vtrbench_tests" / "sweep_cli_empty";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = vtrb::testing::FreshDir("sweep_cli_empty");
   const Result r = RunCli("report " + dir.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;

@@ -7,10 +7,12 @@
 #include <fstream>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "robot/input_error.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
+#include "tests/fresh_dir.h"
 
 namespace vtrb::scenarios {
 namespace {
@@ -29,9 +31,7 @@ images_per_repeat: 1
 
 /// A fresh directory with the base scenario and a sweep file of the given text.
 fs::path WriteSweep(const std::string& name, const std::string& sweep) {
-  const fs::path dir = fs::temp_directory_path() / "vtrbench_tests" / ("sweep_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = vtrb::testing::FreshDir("sweep_" + name);
   std::ofstream(dir / "base.yaml") << kBase;
   std::ofstream(dir / "sweep.yaml") << sweep;
   return dir / "sweep.yaml";
@@ -299,18 +299,23 @@ TEST(Sweep, ShippedSweepsLoad) {
   EXPECT_EQ(learned_paper.runs.back().params.at("repeat"), "2021-08-03 22:18");
   EXPECT_NE(learned_paper.runs.back().scenario_yaml.find("wheel_odometry: true"),
             std::string::npos);
-  // The guided variant: the study's grid and 40 repeats plus guided_vo_m, other runs, the same
+  // The guided variants: the study's grid and 40 repeats plus their field, other runs, the same
   // teach.
-  const Sweep guided = LoadSweep(dir / "sweep_paper_lighting_change_learned_guided.yaml");
-  ASSERT_EQ(guided.runs.size(), 40u);
-  for (std::size_t i = 0; i < guided.runs.size(); ++i) {
-    nlohmann::json params = guided.runs[i].params;
-    EXPECT_EQ(params.at("prior_check.guided_vo_m"), 10);
-    params.erase("prior_check.guided_vo_m");
-    EXPECT_EQ(params, learned_paper.runs[i].params);
-    EXPECT_NE(guided.runs[i].scenario_yaml.find("guided_vo_m: 10"), std::string::npos);
-    EXPECT_NE(guided.runs[i].id, learned_paper.runs[i].id);
-    EXPECT_EQ(guided.runs[i].teach_id, learned_paper.runs[i].teach_id);
+  const std::pair<std::string, std::string> variants[] = {{"guided", "guided_vo_m"},
+                                                          {"guided_retry", "guided_retry_vo_m"}};
+  for (const auto& [suffix, field] : variants) {
+    const std::string file = "sweep_paper_lighting_change_learned_" + suffix + ".yaml";
+    const Sweep guided = LoadSweep(dir / file);
+    ASSERT_EQ(guided.runs.size(), 40u) << file;
+    for (std::size_t i = 0; i < guided.runs.size(); ++i) {
+      nlohmann::json params = guided.runs[i].params;
+      EXPECT_EQ(params.at("prior_check." + field), 10) << file;
+      params.erase("prior_check." + field);
+      EXPECT_EQ(params, learned_paper.runs[i].params) << file;
+      EXPECT_NE(guided.runs[i].scenario_yaml.find(" " + field + ": 10"), std::string::npos) << file;
+      EXPECT_NE(guided.runs[i].id, learned_paper.runs[i].id) << file;
+      EXPECT_EQ(guided.runs[i].teach_id, learned_paper.runs[i].teach_id) << file;
+    }
   }
 }
 

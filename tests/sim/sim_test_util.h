@@ -8,17 +8,14 @@
 
 #include "scenes/world.h"
 #include "sim/world.h"
+#include "tests/fresh_dir.h"
 
 namespace vtrb::sim::testing {
 
 /// A fresh temporary directory for one test.
 inline std::filesystem::path TestDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vtrbench_tests" /
-                                    (std::string(info->test_suite_name()) + "." + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return vtrb::testing::FreshDir(std::string(info->test_suite_name()) + "." + info->name());
 }
 
 /// A flat grey plane with optional extra worldbody MJCF, and a straight 100 m route along +x.
