@@ -189,6 +189,9 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   check.Optional("guided_retry_vo_m", s.prior_check.guided_retry_vo_m);
   check.Check(s.prior_check.guided_retry_vo_m >= 0 && s.prior_check.guided_retry_vo_m <= 100,
               "guided_retry_vo_m", "in [0, 100] m");
+  check.Optional("correction_window_m", s.prior_check.correction_window_m);
+  check.Check(s.prior_check.correction_window_m >= 0 && s.prior_check.correction_window_m <= 100,
+              "correction_window_m", "in [0, 100] m");
   check.Finish();
   root.Optional("images_per_repeat", s.images_per_repeat);
   root.Check(s.images_per_repeat >= 0 && s.images_per_repeat <= 100, "images_per_repeat",
@@ -246,7 +249,8 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", reacquire_max_deg: " << MjcfNumber(s.prior_check.reacquire_max_deg)
       << ", planar: " << (s.prior_check.planar ? "true" : "false")
       << ", guided_vo_m: " << MjcfNumber(s.prior_check.guided_vo_m)
-      << ", guided_retry_vo_m: " << MjcfNumber(s.prior_check.guided_retry_vo_m) << "}\n";
+      << ", guided_retry_vo_m: " << MjcfNumber(s.prior_check.guided_retry_vo_m)
+      << ", correction_window_m: " << MjcfNumber(s.prior_check.correction_window_m) << "}\n";
   return out.str();
 }
 

@@ -34,12 +34,14 @@ Navigator::Navigator(const PoseGraph& map, const robot::StereoRig& rig, const Co
       !std::isfinite(check.reacquire_max_m) || !(check.reacquire_max_deg > 0.0) ||
       !std::isfinite(check.reacquire_max_deg) || !(check.guided_vo_m >= 0.0) ||
       !std::isfinite(check.guided_vo_m) || !(check.guided_retry_vo_m >= 0.0) ||
-      !std::isfinite(check.guided_retry_vo_m)) {
+      !std::isfinite(check.guided_retry_vo_m) || !(check.correction_window_m >= 0.0) ||
+      !std::isfinite(check.correction_window_m)) {
     throw InputError(
         "navigator: fields 'max_correction_m', 'correction_per_vo_m' (>= 0), "
         "'max_correction_deg', 'correction_per_vo_deg' (>= 0), 'reacquire_tolerance_m' (>= 0), "
         "'reacquire_distance_m' (>= 0), 'reacquire_max_m', 'reacquire_max_deg' (> 0), "
-        "'guided_vo_m' (>= 0) and 'guided_retry_vo_m' (>= 0) must be finite");
+        "'guided_vo_m' (>= 0), 'guided_retry_vo_m' (>= 0) and 'correction_window_m' (>= 0) must "
+        "be finite");
   }
 }
 
@@ -71,7 +73,22 @@ bool Navigator::WithinCorrection(const Pose3& T_map_estimate, double base_m,
 bool Navigator::AgreesWithPrior(const Pose3& T_map_estimate) const {
   const PriorCheckConfig& check = config_.prior_check;
   if (check.max_correction_m < 0.0 || check.max_correction_deg < 0.0) return true;
-  return WithinCorrection(T_map_estimate, check.max_correction_m, check.max_correction_deg);
+  return WithinCorrection(T_map_estimate, check.max_correction_m, check.max_correction_deg) &&
+         WithinWindow(T_map_estimate);
+}
+
+bool Navigator::WithinWindow(const Pose3& T_map_estimate) const {
+  const PriorCheckConfig& check = config_.prior_check;
+  if (check.correction_window_m <= 0.0) return true;
+  Eigen::Vector2d sum = (T_map_estimate.translation() - T_map_keyframe_.translation()).head<2>();
+  double bound_m =
+      check.max_correction_m + check.correction_per_vo_m * state_.vo_distance_since_localization_m;
+  for (const Correction& c : corrections_) {
+    if (vo_distance_m_ - c.vo_m > check.correction_window_m) continue;
+    sum += c.move;
+    bound_m += c.slack_m;
+  }
+  return sum.norm() <= bound_m;
 }
 
 bool Navigator::MayReacquire(const Pose3& T_map_estimate) const {
@@ -86,6 +103,7 @@ void Navigator::Start(const Pose3& T_map_vehicle) {
   state_ = Relate(T_map_vehicle);
   ever_localized_ = false;
   waiting_.clear();
+  corrections_.clear();
   vo_distance_m_ = 0.0;
 }
 
@@ -212,6 +230,18 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
       state_.vertex = result.vertex;
     }
     if (result.success && !refused) {
+      // The window of corrections: a reacquisition or the first localization starts a new one,
+      // without its own move (which no bound checked).
+      const double window_m = config_.prior_check.correction_window_m;
+      if (confirmed || !ever_localized_) {
+        corrections_.clear();
+      } else if (window_m > 0.0) {
+        corrections_.push_back(
+            {(T_map_estimate.translation() - T_map_keyframe_.translation()).head<2>(),
+             config_.prior_check.correction_per_vo_m * state_.vo_distance_since_localization_m,
+             vo_distance_m_});
+        while (vo_distance_m_ - corrections_.front().vo_m > window_m) corrections_.pop_front();
+      }
       T_map_keyframe_ = T_map_estimate;
       state_.localized = true;
       state_.vo_distance_since_localization_m = 0.0;

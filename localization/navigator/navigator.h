@@ -89,14 +89,25 @@ class Navigator {
   /// The refused localizations waiting, oldest first: the last one (reacquire_distance_m 0), or
   /// those of the last 4 reacquire_distance_m of VO travel.
   std::deque<Candidate> waiting_;
+  /// A correction taken, for the window check (correction_window_m).
+  struct Correction {
+    Eigen::Vector2d move;  ///< the estimate minus the prior, map x, y
+    double slack_m;        ///< its correction_per_vo_m x distance on VO then
+    double vo_m;           ///< vo_distance_m_ then
+  };
+  /// The corrections taken over the last correction_window_m of VO travel, oldest first.
+  std::deque<Correction> corrections_;
   double vo_distance_m_ = 0.0;  ///< VO travel since Start
 
   double HeadingAt(double distance_m) const;
   /// Whether a localized keyframe pose moves the VO-propagated one by at most base_m and turns it
   /// by at most base_deg, each widened by the check's per-metre-on-VO terms.
   bool WithinCorrection(const Pose3& T_map_estimate, double base_m, double base_deg) const;
-  /// Whether a localized keyframe pose is within the correction bound of the VO-propagated one.
+  /// Whether a localized keyframe pose is within the correction bound of the VO-propagated one,
+  /// alone and with the window's corrections.
   bool AgreesWithPrior(const Pose3& T_map_estimate) const;
+  /// Whether a correction to T_map_estimate keeps the window's sum within its bound.
+  bool WithinWindow(const Pose3& T_map_estimate) const;
   /// Whether a refused localization may be taken as a reacquisition (the reacquisition bound).
   bool MayReacquire(const Pose3& T_map_estimate) const;
   /// Whether two poses agree within reacquire_tolerance_m and 2 deg.

@@ -60,6 +60,15 @@ struct PriorCheckConfig {
   /// drifting prior keeps meeting independent ones; the guided answer only fills the gaps where
   /// unguided matching loses the place (a repeated structure, the night) or finds none.
   double guided_retry_vo_m = 0.0;
+  /// With correction_window_m = w > 0 the corrections taken over the last w metres of VO travel
+  /// are checked together too: their sum with this one (the planar moves, as vectors) must be
+  /// within max_correction_m plus each one's correction_per_vo_m x d. Each correction alone may
+  /// be within the bound while many in a row walk the estimate away: localizations that keep
+  /// answering the same place while the vehicle drives on (low sun ahead, 10 a second, 8 cm of
+  /// travel apart) held a repeat's estimate back by 1.6 m in 2.5 s, 0.08 m a localization. Correct
+  /// ones, each undoing the prior's error, sum to the change of the estimate's error and stay
+  /// small. A reacquisition, and the first localization of a repeat, start a new window.
+  double correction_window_m = 0.0;
 };
 
 }  // namespace vtrb::localization

@@ -498,6 +498,56 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
                InputError);
 }
 
+TEST(Navigator, AWindowOfCorrectionsStopsLocalizationsThatHoldTheEstimateBack) {
+  const PoseGraph map = TenVertexMap();
+  // Localized at 0.6 m; then VO drives 0.3 m a keyframe while every localization puts the
+  // vehicle 0.1 m behind the prior (at 0.8, 1.0, 1.2 m): each correction alone is within 0.15 m.
+  auto drive = [&](double window_m) {
+    Navigator navigator(
+        map, robot::StereoRig({}),
+        {.prior_check = {.max_correction_m = 0.15, .correction_window_m = window_m}});
+    navigator.Start(PlanarPose(0.3, 0, 0));
+    std::vector<NavigatorUpdate> updates;
+    updates.push_back(KeyframeOn(navigator, 1, 12, PlanarPose(0.6, 0, 0)));
+    for (int k = 2; k <= 4; ++k) {
+      updates.push_back(KeyframeOn(navigator, k, 11 + k, PlanarPose(0.4 + 0.2 * k, 0, 0)));
+    }
+    return updates;
+  };
+  // Without a window all are taken, and the estimate falls behind VO by 0.3 m.
+  std::vector<NavigatorUpdate> plain = drive(0.0);
+  for (const NavigatorUpdate& update : plain) EXPECT_FALSE(update.refused);
+  EXPECT_NEAR(plain.back().state.distance_along_m, 1.2, 0.005);
+  // With a 2 m window the first is taken; with the second the sum, 0.2 m, passes 0.15 m + 2 x
+  // 0.05 x 0.3 m, and the estimate goes on with VO from 0.8 m.
+  std::vector<NavigatorUpdate> windowed = drive(2.0);
+  EXPECT_FALSE(windowed[1].refused);
+  EXPECT_TRUE(windowed[2].refused);
+  EXPECT_NEAR(windowed[2].state.distance_along_m, 1.1, 0.005);
+  // With a window of 0.25 m of VO each correction is out of it at the next keyframe, 0.3 m on:
+  // all taken.
+  std::vector<NavigatorUpdate> short_window = drive(0.25);
+  EXPECT_FALSE(short_window[2].refused);
+  EXPECT_FALSE(short_window[3].refused);
+
+  // Corrections that undo each other (0.1 m behind, then on the prior's place again after VO's
+  // next 0.3 m) sum to little: all taken with the window.
+  Navigator jitter(map, robot::StereoRig({}),
+                   {.prior_check = {.max_correction_m = 0.15, .correction_window_m = 2.0}});
+  jitter.Start(PlanarPose(0.3, 0, 0));
+  EXPECT_TRUE(KeyframeOn(jitter, 1, 12, PlanarPose(0.6, 0, 0)).state.localized);
+  for (int k = 2; k <= 6; ++k) {
+    const double at = 0.3 * (k + 1) - (k % 2 == 0 ? 0.1 : 0.0);
+    const NavigatorUpdate update =
+        KeyframeOn(jitter, k, 10 + static_cast<int>(std::lround(at / 0.3)), PlanarPose(at, 0, 0));
+    EXPECT_FALSE(update.refused) << k;
+    EXPECT_NEAR(update.state.distance_along_m, at, 0.01) << k;
+  }
+
+  EXPECT_THROW(Navigator(map, robot::StereoRig({}), {.prior_check = {.correction_window_m = -1.0}}),
+               InputError);
+}
+
 TEST(Navigator, APlanarCheckIgnoresTheDriftOfRollPitchAndHeight) {
   const PoseGraph map = TenVertexMap();
   // Localized at 0.6 m, then a keyframe of an unknown scene; VO then reports the next 0.3 m
