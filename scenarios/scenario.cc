@@ -1,6 +1,7 @@
 #include "scenarios/scenario.h"
 
 #include <sstream>
+#include <utility>
 
 #include "localization/features/extractor_factory.h"
 #include "robot/input_error.h"
@@ -183,15 +184,14 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   check.Check(s.prior_check.reacquire_max_deg > 0 && s.prior_check.reacquire_max_deg <= 180,
               "reacquire_max_deg", "in (0, 180] deg");
   check.Optional("planar", s.prior_check.planar);
-  check.Optional("guided_vo_m", s.prior_check.guided_vo_m);
-  check.Check(s.prior_check.guided_vo_m >= 0 && s.prior_check.guided_vo_m <= 100, "guided_vo_m",
-              "in [0, 100] m");
-  check.Optional("guided_retry_vo_m", s.prior_check.guided_retry_vo_m);
-  check.Check(s.prior_check.guided_retry_vo_m >= 0 && s.prior_check.guided_retry_vo_m <= 100,
-              "guided_retry_vo_m", "in [0, 100] m");
-  check.Optional("correction_window_m", s.prior_check.correction_window_m);
-  check.Check(s.prior_check.correction_window_m >= 0 && s.prior_check.correction_window_m <= 100,
-              "correction_window_m", "in [0, 100] m");
+  // Distances of VO travel, in [0, 100] m.
+  for (auto [name, field] :
+       {std::pair{"guided_vo_m", &s.prior_check.guided_vo_m},
+        std::pair{"guided_retry_vo_m", &s.prior_check.guided_retry_vo_m},
+        std::pair{"correction_window_m", &s.prior_check.correction_window_m}}) {
+    check.Optional(name, *field);
+    check.Check(*field >= 0 && *field <= 100, name, "in [0, 100] m");
+  }
   check.Finish();
   root.Optional("images_per_repeat", s.images_per_repeat);
   root.Check(s.images_per_repeat >= 0 && s.images_per_repeat <= 100, "images_per_repeat",

@@ -51,13 +51,17 @@ bool Navigator::WithinTolerance(const Pose3& a, const Pose3& b) const {
          Eigen::AngleAxisd(difference.linear()).angle() <= 2.0 * std::numbers::pi / 180.0;
 }
 
+Eigen::Vector2d Navigator::PlanarMove(const Pose3& T_map_estimate) const {
+  return (T_map_estimate.translation() - T_map_keyframe_.translation()).head<2>();
+}
+
 bool Navigator::WithinCorrection(const Pose3& T_map_estimate, double base_m,
                                  double base_deg) const {
   const PriorCheckConfig& check = config_.prior_check;
   double move_m = 0.0;
   double angle = 0.0;
   if (check.planar) {
-    move_m = (T_map_estimate.translation() - T_map_keyframe_.translation()).head<2>().norm();
+    move_m = PlanarMove(T_map_estimate).norm();
     angle = std::abs(WrapAngle(YawOf(T_map_estimate) - YawOf(T_map_keyframe_)));
   } else {
     const Pose3 correction = T_map_keyframe_.inverse() * T_map_estimate;
@@ -80,7 +84,7 @@ bool Navigator::AgreesWithPrior(const Pose3& T_map_estimate) const {
 bool Navigator::WithinWindow(const Pose3& T_map_estimate) const {
   const PriorCheckConfig& check = config_.prior_check;
   if (check.correction_window_m <= 0.0) return true;
-  Eigen::Vector2d sum = (T_map_estimate.translation() - T_map_keyframe_.translation()).head<2>();
+  Eigen::Vector2d sum = PlanarMove(T_map_estimate);
   double bound_m =
       check.max_correction_m + check.correction_per_vo_m * state_.vo_distance_since_localization_m;
   for (const Correction& c : corrections_) {
@@ -237,7 +241,7 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
         corrections_.clear();
       } else if (window_m > 0.0) {
         corrections_.push_back(
-            {(T_map_estimate.translation() - T_map_keyframe_.translation()).head<2>(),
+            {PlanarMove(T_map_estimate),
              config_.prior_check.correction_per_vo_m * state_.vo_distance_since_localization_m,
              vo_distance_m_});
         while (vo_distance_m_ - corrections_.front().vo_m > window_m) corrections_.pop_front();

@@ -100,6 +100,8 @@ class Navigator {
   double vo_distance_m_ = 0.0;  ///< VO travel since Start
 
   double HeadingAt(double distance_m) const;
+  /// How far a localized keyframe pose moves the VO-propagated one in the ground plane (map x, y).
+  Eigen::Vector2d PlanarMove(const Pose3& T_map_estimate) const;
   /// Whether a localized keyframe pose moves the VO-propagated one by at most base_m and turns it
   /// by at most base_deg, each widened by the check's per-metre-on-VO terms.
   bool WithinCorrection(const Pose3& T_map_estimate, double base_m, double base_deg) const;

@@ -147,14 +147,26 @@ PoseGraph TenVertexMap() {
   return map;
 }
 
-/// A live keyframe that VO puts 0.3 m on, seeing scene `seed` from `T_scene_live`.
-NavigatorUpdate KeyframeOn(Navigator& navigator, int index, int seed, const Pose3& T_scene_live) {
+/// A live keyframe that VO puts 0.3 m on, with `features`.
+NavigatorUpdate KeyframeWith(Navigator& navigator, int index, const StereoFeatures& features) {
   VoUpdate vo;
   vo.T_previous_live = PlanarPose(0.3, 0, 0);
-  vo.keyframe = KeyframeEvent{.index = index,
-                              .T_previous_keyframe = PlanarPose(0.3, 0, 0),
-                              .features = SceneFeatures(200, seed, T_scene_live)};
+  vo.keyframe = KeyframeEvent{
+      .index = index, .T_previous_keyframe = PlanarPose(0.3, 0, 0), .features = features};
   return navigator.Update(vo);
+}
+
+/// A live keyframe that VO puts 0.3 m on, seeing scene `seed` from `T_scene_live`.
+NavigatorUpdate KeyframeOn(Navigator& navigator, int index, int seed, const Pose3& T_scene_live) {
+  return KeyframeWith(navigator, index, SceneFeatures(200, seed, T_scene_live));
+}
+
+/// Starts `navigator` at 0.3 m on TenVertexMap: localized at 0.6 m, then a keyframe of an unknown
+/// scene (a failure); on VO, 0.3 m a keyframe.
+void LocalizedThenFailed(Navigator& navigator) {
+  navigator.Start(PlanarPose(0.3, 0, 0));
+  EXPECT_TRUE(KeyframeOn(navigator, 1, 12, PlanarPose(0.6, 0, 0)).state.localized);
+  EXPECT_FALSE(KeyframeOn(navigator, 2, 99, Pose3::Identity()).localization->success);
 }
 
 TEST(Navigator, RefusesALocalizationFarFromTheVoPrior) {
@@ -328,12 +340,6 @@ TEST(Navigator, BoundsAReacquisitionByWhatVoCanHaveDrifted) {
 
 TEST(Navigator, StaysGuidedByThePriorThroughFailuresForGuidedVoM) {
   const PoseGraph map = TenVertexMap();
-  // Localized at 0.6 m, then a keyframe of an unknown scene (a failure); on VO, 0.3 m a keyframe.
-  auto localized_then_failed = [&](Navigator& navigator) {
-    navigator.Start(PlanarPose(0.3, 0, 0));
-    EXPECT_TRUE(KeyframeOn(navigator, 1, 12, PlanarPose(0.6, 0, 0)).state.localized);
-    EXPECT_FALSE(KeyframeOn(navigator, 2, 99, Pose3::Identity()).localization->success);
-  };
   // Places that look alike: the scenes of taught vertices seen 0.3 m beyond the prior and turned
   // by 0.3 rad, consistently from one keyframe to the next.
   const Pose3 alias = PlanarPose(1.5, 0.0, 0.3);
@@ -342,7 +348,7 @@ TEST(Navigator, StaysGuidedByThePriorThroughFailuresForGuidedVoM) {
   // Unguided after the failure (the default): the alias matches, is refused, and the next one,
   // agreeing with it through VO, is taken as a reacquisition.
   Navigator plain(map, robot::StereoRig({}), {});
-  localized_then_failed(plain);
+  LocalizedThenFailed(plain);
   const NavigatorUpdate refused = KeyframeOn(plain, 3, 14, alias);
   ASSERT_TRUE(refused.localization.has_value());
   EXPECT_TRUE(refused.localization->success);
@@ -357,7 +363,7 @@ TEST(Navigator, StaysGuidedByThePriorThroughFailuresForGuidedVoM) {
   // aliases' keypoints, so they fail to match at 0.6 and 0.9 m on VO; the right scene localizes,
   // guided, at 1.2 m.
   Navigator guided(map, robot::StereoRig({}), {.prior_check = {.guided_vo_m = 1.4}});
-  localized_then_failed(guided);
+  LocalizedThenFailed(guided);
   EXPECT_FALSE(KeyframeOn(guided, 3, 14, alias).localization->success);
   EXPECT_FALSE(KeyframeOn(guided, 4, 15, next_alias).localization->success);
   const NavigatorUpdate right = KeyframeOn(guided, 5, 16, PlanarPose(1.8, 0.05, 0.0));
@@ -369,7 +375,7 @@ TEST(Navigator, StaysGuidedByThePriorThroughFailuresForGuidedVoM) {
 
   // From 1.4 m on VO the search is unguided again, so that a wrong prior can be reacquired.
   Navigator expired(map, robot::StereoRig({}), {.prior_check = {.guided_vo_m = 1.4}});
-  localized_then_failed(expired);
+  LocalizedThenFailed(expired);
   for (int k = 3; k <= 5; ++k) {
     EXPECT_FALSE(KeyframeOn(expired, k, 99, Pose3::Identity()).localization->success);
   }
@@ -396,19 +402,6 @@ StereoFeatures Joined(StereoFeatures a, const StereoFeatures& b) {
 
 TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   const PoseGraph map = TenVertexMap();
-  // Localized at 0.6 m, then a keyframe of an unknown scene (a failure); on VO, 0.3 m a keyframe.
-  auto localized_then_failed = [&](Navigator& navigator) {
-    navigator.Start(PlanarPose(0.3, 0, 0));
-    EXPECT_TRUE(KeyframeOn(navigator, 1, 12, PlanarPose(0.6, 0, 0)).state.localized);
-    EXPECT_FALSE(KeyframeOn(navigator, 2, 99, Pose3::Identity()).localization->success);
-  };
-  auto keyframe = [](Navigator& navigator, int index, const StereoFeatures& features) {
-    VoUpdate vo;
-    vo.T_previous_live = PlanarPose(0.3, 0, 0);
-    vo.keyframe = KeyframeEvent{
-        .index = index, .T_previous_keyframe = PlanarPose(0.3, 0, 0), .features = features};
-    return navigator.Update(vo);
-  };
   // At 1.2 m, where VO puts it, the vehicle sees vertex 4's scene from 5 cm left of it, and a
   // twin of that scene (a repeated structure) seen as from 0.3 m further on, turned by 0.3 rad,
   // whose descriptors are the nearer ones: unguided, every taught landmark matches its twin.
@@ -418,8 +411,8 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
 
   // Unguided after the failure (the default): the twin localizes and is refused.
   Navigator plain(map, robot::StereoRig({}), {});
-  localized_then_failed(plain);
-  NavigatorUpdate update = keyframe(plain, 3, twins);
+  LocalizedThenFailed(plain);
+  NavigatorUpdate update = KeyframeWith(plain, 3, twins);
   ASSERT_TRUE(update.localization.has_value());
   EXPECT_TRUE(update.localization->success);
   EXPECT_TRUE(update.refused);
@@ -428,8 +421,8 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   // With a guided retry up to 1.4 m of VO: matched again from the prior, where only the right
   // scene's keypoints are, the answer agrees with the prior and is taken.
   Navigator retry(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = 1.4}});
-  localized_then_failed(retry);
-  update = keyframe(retry, 3, twins);
+  LocalizedThenFailed(retry);
+  update = KeyframeWith(retry, 3, twins);
   ASSERT_TRUE(update.localization.has_value());
   EXPECT_TRUE(update.localization->success);
   EXPECT_FALSE(update.refused);
@@ -447,8 +440,8 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   // An unguided answer that agrees with the prior is taken as it is, with no retry: after the
   // failure, the right scene alone.
   Navigator agreeing(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = 1.4}});
-  localized_then_failed(agreeing);
-  update = keyframe(agreeing, 3, SceneFeatures(200, 14, PlanarPose(1.2, 0.05, 0.0)));
+  LocalizedThenFailed(agreeing);
+  update = KeyframeWith(agreeing, 3, SceneFeatures(200, 14, PlanarPose(1.2, 0.05, 0.0)));
   EXPECT_TRUE(update.state.localized);
   EXPECT_FALSE(update.guided);
   EXPECT_EQ(update.state.guided_retries, 0);
@@ -460,11 +453,11 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   SceneFeatures(200, 14, Pose3::Identity())
       .features.descriptors.copyTo(strays.features.descriptors);
   Navigator lost(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = 1.4}});
-  localized_then_failed(lost);
+  LocalizedThenFailed(lost);
   Navigator lost_plain(map, robot::StereoRig({}), {});
-  localized_then_failed(lost_plain);
-  EXPECT_FALSE(keyframe(lost_plain, 3, Joined(strays, right)).localization->success);
-  update = keyframe(lost, 3, Joined(strays, right));
+  LocalizedThenFailed(lost_plain);
+  EXPECT_FALSE(KeyframeWith(lost_plain, 3, Joined(strays, right)).localization->success);
+  update = KeyframeWith(lost, 3, Joined(strays, right));
   EXPECT_TRUE(update.localization->success);
   EXPECT_TRUE(update.guided);
   EXPECT_TRUE(update.state.localized);
@@ -474,22 +467,23 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   // agreeing with it through VO, is still taken as a reacquisition.
   const StereoFeatures twin = SceneFeatures(200, 14, PlanarPose(1.5, 0.0, 0.3));
   Navigator failed_retry(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = 1.4}});
-  localized_then_failed(failed_retry);
-  update = keyframe(failed_retry, 3, twin);
+  LocalizedThenFailed(failed_retry);
+  update = KeyframeWith(failed_retry, 3, twin);
   EXPECT_TRUE(update.refused);
   EXPECT_FALSE(update.guided);
   EXPECT_EQ(update.state.guided_retries, 1);
   EXPECT_EQ(update.state.guided_retries_taken, 0);
-  update = keyframe(failed_retry, 4,
-                    SceneFeatures(200, 15, PlanarPose(1.5, 0.0, 0.3) * PlanarPose(0.3, 0.0, 0.0)));
+  update =
+      KeyframeWith(failed_retry, 4,
+                   SceneFeatures(200, 15, PlanarPose(1.5, 0.0, 0.3) * PlanarPose(0.3, 0.0, 0.0)));
   EXPECT_FALSE(update.refused);
   EXPECT_TRUE(update.state.localized);
   EXPECT_NEAR(YawOf(update.state.T_map_vehicle), 0.3, 1e-6);
 
   // Beyond the retry distance (0.6 m on VO here, the retry up to 0.5 m), the refusal stands.
   Navigator expired(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = 0.5}});
-  localized_then_failed(expired);
-  update = keyframe(expired, 3, twins);
+  LocalizedThenFailed(expired);
+  update = KeyframeWith(expired, 3, twins);
   EXPECT_TRUE(update.refused);
   EXPECT_FALSE(update.guided);
   EXPECT_FALSE(update.state.localized);
