@@ -523,7 +523,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     // One row per localization attempt: what it gave and what the prior was, against the truth.
     StreamedFile localizations(dir / "localizations.csv");
     localizations << "t_s,vertex,inliers,success,taken,refused,error_m,error_deg,prior_error_m,"
-                     "prior_error_deg,guided\n";
+                     "prior_error_deg,guided,retry,reacquired\n";
     StreamedFile tum_estimated(dir / "trajectory_estimated.tum");
     StreamedFile tum_true(dir / "trajectory_true.tum");
     std::vector<int> inliers;
@@ -576,7 +576,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
         } else {
           localizations << ",";  // a failed attempt gives no pose
         }
-        localizations << "," << prior.m << "," << prior.deg << "," << (nav.guided ? 1 : 0) << "\n";
+        localizations << "," << prior.m << "," << prior.deg << "," << (nav.guided ? 1 : 0) << ","
+                      << (nav.retry ? 1 : 0) << "," << (nav.reacquired ? 1 : 0) << "\n";
       }
 
       // Control on the estimate (or on ground truth in oracle mode).

@@ -212,6 +212,7 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
         refused = false;
         confirmed = false;
         guided = true;
+        update.retry = true;
       }
     }
     if (refused) {
@@ -257,6 +258,7 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
     update.localization = result;
     update.refused = refused;
     update.guided = guided;
+    update.reacquired = confirmed;
     update.T_vertex_prior =
         localizer_.T_map_vertices()[result.vertex.index].inverse() * T_map_prior;
   }

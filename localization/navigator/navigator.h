@@ -38,6 +38,8 @@ struct NavigatorUpdate {
   /// The localization reported was matched guided by the prior (PriorCheckConfig::guided_vo_m,
   /// or a taken guided retry, guided_retry_vo_m).
   bool guided = false;
+  bool retry = false;       ///< it is a taken guided retry (guided_retry_vo_m); guided is set too
+  bool reacquired = false;  ///< a refused one taken as confirmed by a waiting one (a reacquisition)
   /// At a live keyframe: its VO-propagated pose before the localization (the prior), in the frame
   /// of the vertex it was localized against (`localization->vertex`), as `T_vertex_live` is.
   Pose3 T_vertex_prior = Pose3::Identity();

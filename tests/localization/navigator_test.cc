@@ -357,6 +357,7 @@ TEST(Navigator, StaysGuidedByThePriorThroughFailuresForGuidedVoM) {
   ASSERT_TRUE(reacquired.localization.has_value());
   EXPECT_TRUE(reacquired.localization->success);
   EXPECT_FALSE(reacquired.refused);
+  EXPECT_TRUE(reacquired.reacquired);
   EXPECT_NEAR(YawOf(reacquired.state.T_map_vehicle), 0.3, 1e-6);
 
   // Guided for 1.4 m of VO: the taught landmarks, projected from the prior, are nowhere near the
@@ -417,6 +418,7 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   EXPECT_TRUE(update.localization->success);
   EXPECT_TRUE(update.refused);
   EXPECT_FALSE(update.guided);
+  EXPECT_FALSE(update.retry);
 
   // With a guided retry up to 1.4 m of VO: matched again from the prior, where only the right
   // scene's keypoints are, the answer agrees with the prior and is taken.
@@ -427,6 +429,8 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   EXPECT_TRUE(update.localization->success);
   EXPECT_FALSE(update.refused);
   EXPECT_TRUE(update.guided);
+  EXPECT_TRUE(update.retry);
+  EXPECT_FALSE(update.reacquired);
   EXPECT_TRUE(update.state.localized);
   EXPECT_EQ(update.state.refused, 0);
   EXPECT_EQ(update.state.failures, 1);
@@ -444,6 +448,7 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   update = KeyframeWith(agreeing, 3, SceneFeatures(200, 14, PlanarPose(1.2, 0.05, 0.0)));
   EXPECT_TRUE(update.state.localized);
   EXPECT_FALSE(update.guided);
+  EXPECT_FALSE(update.retry);
   EXPECT_EQ(update.state.guided_retries, 0);
 
   // An unguided match that finds nothing: the right scene, each descriptor also on a keypoint of
@@ -471,12 +476,15 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   update = KeyframeWith(failed_retry, 3, twin);
   EXPECT_TRUE(update.refused);
   EXPECT_FALSE(update.guided);
+  EXPECT_FALSE(update.retry);
+  EXPECT_FALSE(update.reacquired);
   EXPECT_EQ(update.state.guided_retries, 1);
   EXPECT_EQ(update.state.guided_retries_taken, 0);
   update =
       KeyframeWith(failed_retry, 4,
                    SceneFeatures(200, 15, PlanarPose(1.5, 0.0, 0.3) * PlanarPose(0.3, 0.0, 0.0)));
   EXPECT_FALSE(update.refused);
+  EXPECT_TRUE(update.reacquired);
   EXPECT_TRUE(update.state.localized);
   EXPECT_NEAR(YawOf(update.state.T_map_vehicle), 0.3, 1e-6);
 

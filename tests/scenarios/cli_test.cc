@@ -247,7 +247,7 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
   ASSERT_TRUE(std::getline(csv, line));
   EXPECT_EQ(line,
             "t_s,vertex,inliers,success,taken,refused,error_m,error_deg,prior_error_m,"
-            "prior_error_deg,guided");
+            "prior_error_deg,guided,retry,reacquired");
   int rows = 0;
   while (std::getline(csv, line)) {
     std::vector<double> v;
@@ -255,11 +255,14 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
     for (std::string field; std::getline(fields, field, ',');) {
       v.push_back(field.empty() ? std::nan("") : std::stod(field));  // empty: no pose
     }
-    ASSERT_EQ(v.size(), 11u) << line;
+    ASSERT_EQ(v.size(), 13u) << line;
     EXPECT_EQ(v[3], 1.0) << line;
     EXPECT_EQ(v[4], 1.0) << line;
-    // The first unguided, the rest guided by the prior of the one taken before.
+    // The first unguided, the rest guided by the prior of the one taken before; no retries (off)
+    // and no reacquisitions (none refused).
     EXPECT_EQ(v[10], rows == 0 ? 0.0 : 1.0) << line;
+    EXPECT_EQ(v[11], 0.0) << line;
+    EXPECT_EQ(v[12], 0.0) << line;
     EXPECT_LT(v[6], 0.10) << line;
     EXPECT_LT(v[7], 1.0) << line;
     ++rows;
