@@ -184,6 +184,7 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   check.Check(s.prior_check.reacquire_max_deg > 0 && s.prior_check.reacquire_max_deg <= 180,
               "reacquire_max_deg", "in (0, 180] deg");
   check.Optional("planar", s.prior_check.planar);
+  check.Optional("guided_retry_reacquires", s.prior_check.guided_retry_reacquires);
   // Distances of VO travel, in [0, 100] m.
   for (auto [name, field] :
        {std::pair{"guided_vo_m", &s.prior_check.guided_vo_m},
@@ -250,6 +251,7 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", planar: " << (s.prior_check.planar ? "true" : "false")
       << ", guided_vo_m: " << MjcfNumber(s.prior_check.guided_vo_m)
       << ", guided_retry_vo_m: " << MjcfNumber(s.prior_check.guided_retry_vo_m)
+      << ", guided_retry_reacquires: " << (s.prior_check.guided_retry_reacquires ? "true" : "false")
       << ", correction_window_m: " << MjcfNumber(s.prior_check.correction_window_m) << "}\n";
   return out.str();
 }

@@ -101,6 +101,15 @@ bool Navigator::MayReacquire(const Pose3& T_map_estimate) const {
   return WithinCorrection(T_map_estimate, check.reacquire_max_m, check.reacquire_max_deg);
 }
 
+bool Navigator::ConfirmedByWaiting(const Pose3& T_map_estimate) const {
+  const double confirm_m = config_.prior_check.reacquire_distance_m;
+  return MayReacquire(T_map_estimate) && std::ranges::any_of(waiting_, [&](const Candidate& c) {
+           return vo_distance_m_ - c.vo_m >= confirm_m &&
+                  WithinTolerance(c.T_map_estimate * c.T_map_prior.inverse() * T_map_keyframe_,
+                                  T_map_estimate);
+         });
+}
+
 void Navigator::Start(const Pose3& T_map_vehicle) {
   T_map_keyframe_ = T_map_vehicle;
   state_ = PathState{};
@@ -191,26 +200,21 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
     // A refused one is taken after all when a waiting refused localization, moved by VO's motion
     // since, lands on it: the one just before (confirm_m 0), or one confirm_m to 4 confirm_m of VO
     // travel back; and, with a reacquisition bound, not far beyond what VO can have drifted.
-    bool confirmed =
-        refused && MayReacquire(T_map_estimate) &&
-        std::ranges::any_of(waiting_, [&](const Candidate& c) {
-          return vo_distance_m_ - c.vo_m >= confirm_m &&
-                 WithinTolerance(c.T_map_estimate * c.T_map_prior.inverse() * T_map_keyframe_,
-                                 T_map_estimate);
-        });
+    bool confirmed = refused && ConfirmedByWaiting(T_map_estimate);
     // An unguided match that lost the place, near enough to the last localization taken: matched
-    // again guided by the prior, and taken if that answer agrees with it.
+    // again guided by the prior, and taken if that answer agrees with it; or, refused, standing
+    // for the keyframe in the reacquisition with guided_retry_reacquires.
     if (!guided && ever_localized_ && (!result.success || (refused && !confirmed)) &&
         state_.vo_distance_since_localization_m < config_.prior_check.guided_retry_vo_m) {
       const LocalizationResult retry = localize(true);
       const Pose3 T_map_retry = estimate_of(retry);
       ++state_.guided_retries;
-      if (retry.success && AgreesWithPrior(T_map_retry)) {
-        ++state_.guided_retries_taken;
+      const bool agrees = retry.success && AgreesWithPrior(T_map_retry);
+      if (agrees || (retry.success && config_.prior_check.guided_retry_reacquires)) {
         result = retry;
         T_map_estimate = T_map_retry;
-        refused = false;
-        confirmed = false;
+        refused = !agrees;
+        confirmed = refused && ConfirmedByWaiting(T_map_estimate);
         guided = true;
         update.retry = true;
       }
@@ -229,6 +233,7 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
       // over a distance, along which failures come and go.
       waiting_.clear();
     }
+    if (update.retry && !refused) ++state_.guided_retries_taken;
     if (refused) {
       ++state_.refused;  // the search stays around the last vertex
     } else {

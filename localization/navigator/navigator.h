@@ -38,7 +38,7 @@ struct NavigatorUpdate {
   /// The localization reported was matched guided by the prior (PriorCheckConfig::guided_vo_m,
   /// or a taken guided retry, guided_retry_vo_m).
   bool guided = false;
-  bool retry = false;       ///< it is a taken guided retry (guided_retry_vo_m); guided is set too
+  bool retry = false;  ///< it is a guided retry's answer (guided_retry_vo_m); guided is set too
   bool reacquired = false;  ///< a refused one taken as confirmed by a waiting one (a reacquisition)
   /// At a live keyframe: its VO-propagated pose before the localization (the prior), in the frame
   /// of the vertex it was localized against (`localization->vertex`), as `T_vertex_live` is.
@@ -114,6 +114,9 @@ class Navigator {
   bool WithinWindow(const Pose3& T_map_estimate) const;
   /// Whether a refused localization may be taken as a reacquisition (the reacquisition bound).
   bool MayReacquire(const Pose3& T_map_estimate) const;
+  /// A refused localization that a waiting one, moved by VO's motion since, lands on: a
+  /// reacquisition (and MayReacquire).
+  bool ConfirmedByWaiting(const Pose3& T_map_estimate) const;
   /// Whether two poses agree within reacquire_tolerance_m and 2 deg.
   bool WithinTolerance(const Pose3& a, const Pose3& b) const;
 };

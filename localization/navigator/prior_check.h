@@ -60,6 +60,12 @@ struct PriorCheckConfig {
   /// drifting prior keeps meeting independent ones; the guided answer only fills the gaps where
   /// unguided matching loses the place (a repeated structure, the night) or finds none.
   double guided_retry_vo_m = 0.0;
+  /// With guided_retry_reacquires, a guided retry that succeeds but is refused stands for the
+  /// keyframe instead of the unguided outcome: it waits, and is confirmed as a reacquisition, as
+  /// a refused guided match does within guided_vo_m. Where unguided matching finds nothing (the
+  /// night) the guided answers can then confirm each other; an unguided alias only waits where
+  /// its retry found nothing.
+  bool guided_retry_reacquires = false;
   /// With correction_window_m = w > 0 the corrections taken over the last w metres of VO travel
   /// are checked together too: their sum with this one (the planar moves, as vectors) must be
   /// within max_correction_m plus each one's correction_per_vo_m x d. Each correction alone may

@@ -500,6 +500,60 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
                InputError);
 }
 
+TEST(Navigator, RefusedGuidedRetriesConfirmEachOtherForGuidedRetryReacquires) {
+  const PoseGraph map = TenVertexMap();
+  // VO has drifted: the vehicle is 0.4 m left of the prior, beyond the 0.3 m (+ 5% of VO) bound.
+  // Unguided, every taught landmark matches a stray keypoint of a landmark that is nowhere (the
+  // same descriptor, nearer than the right keypoint's), and the pose fails; guided from the
+  // prior, the right keypoints are the ones near the taught landmarks' projections.
+  auto drifted = [](int vertex) {
+    const Pose3 T_scene_live = PlanarPose(0.3 * vertex, 0.4, 0.0);
+    StereoFeatures right = SceneFeatures(200, 10 + vertex, T_scene_live);
+    right.features.descriptors += cv::Scalar(0.5);
+    StereoFeatures strays = SceneFeatures(200, 70 + vertex, T_scene_live);
+    SceneFeatures(200, 10 + vertex, Pose3::Identity())
+        .features.descriptors.copyTo(strays.features.descriptors);
+    return Joined(strays, right);
+  };
+  const PriorCheckConfig retry{.guided_retry_vo_m = 5.0};
+
+  // Without it the retries are refused and the unguided failures stand: nothing waits.
+  Navigator plain(map, robot::StereoRig({}), {.prior_check = retry});
+  LocalizedThenFailed(plain);
+  for (int k = 3; k <= 4; ++k) {
+    const NavigatorUpdate update = KeyframeWith(plain, k, drifted(k + 1));
+    EXPECT_FALSE(update.localization->success);
+    EXPECT_FALSE(update.retry);
+    EXPECT_FALSE(update.state.localized);
+  }
+  EXPECT_EQ(plain.state().guided_retries, 2);
+  EXPECT_EQ(plain.state().guided_retries_taken, 0);
+
+  // With it the first refused retry waits, and the second, agreeing with it through VO, is taken
+  // as a reacquisition: the estimate moves the 0.4 m.
+  PriorCheckConfig reacquiring = retry;
+  reacquiring.guided_retry_reacquires = true;
+  Navigator navigator(map, robot::StereoRig({}), {.prior_check = reacquiring});
+  LocalizedThenFailed(navigator);
+  NavigatorUpdate update = KeyframeWith(navigator, 3, drifted(4));
+  ASSERT_TRUE(update.localization->success);
+  EXPECT_TRUE(update.refused);
+  EXPECT_TRUE(update.retry);
+  EXPECT_TRUE(update.guided);
+  EXPECT_FALSE(update.reacquired);
+  update = KeyframeWith(navigator, 4, drifted(5));
+  ASSERT_TRUE(update.localization->success);
+  EXPECT_FALSE(update.refused);
+  EXPECT_TRUE(update.retry);
+  EXPECT_TRUE(update.reacquired);
+  EXPECT_TRUE(update.state.localized);
+  EXPECT_NEAR(update.state.lateral_error_m, 0.4, 0.01);
+  EXPECT_NEAR(update.state.distance_along_m, 1.5, 0.01);
+  EXPECT_EQ(update.state.guided_retries, 2);
+  EXPECT_EQ(update.state.guided_retries_taken, 1);
+  EXPECT_EQ(update.state.refused, 1);
+}
+
 TEST(Navigator, AWindowOfCorrectionsStopsLocalizationsThatHoldTheEstimateBack) {
   const PoseGraph map = TenVertexMap();
   // Localized at 0.6 m; then VO drives 0.3 m a keyframe while every localization puts the

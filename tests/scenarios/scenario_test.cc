@@ -84,7 +84,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "prior_check: {max_correction_m: -1, correction_per_vo_deg: 0.5, "
                           "reacquire_distance_m: 0.5, reacquire_max_m: 1, "
                           "reacquire_max_deg: 12, planar: true, guided_vo_m: 2.5, "
-                          "guided_retry_vo_m: 7, correction_window_m: 2}\n"));
+                          "guided_retry_vo_m: 7, guided_retry_reacquires: true, "
+                          "correction_window_m: 2}\n"));
   const Scenario b = LoadScenario(Write("b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.features, "orb");
@@ -121,6 +122,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_DOUBLE_EQ(b.prior_check.guided_retry_vo_m, 7.0);
   EXPECT_DOUBLE_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.guided_retry_vo_m,
                    0.0);
+  EXPECT_TRUE(b.prior_check.guided_retry_reacquires);
+  EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.guided_retry_reacquires);
   EXPECT_DOUBLE_EQ(b.prior_check.correction_window_m, 2.0);
   EXPECT_DOUBLE_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.correction_window_m,
                    0.0);
