@@ -25,7 +25,7 @@ struct PathState {
   int failures = 0;        ///< attempts with fewer than min_inliers, or refused by the prior check
   int refused = 0;         ///< successful matches refused: too far from the VO-propagated prior
   int guided_retries = 0;  ///< guided retries of lost unguided matches (guided_retry_vo_m)
-  int guided_retries_taken = 0;  ///< of them, those taken
+  int guided_retries_taken = 0;  ///< of them, those taken (agreeing, or confirmed later)
   VertexId vertex;  ///< the taught vertex of the last localization attempt (not refused)
   Pose3 T_map_vehicle = Pose3::Identity();  ///< the estimate, map frame
 };
@@ -36,10 +36,12 @@ struct NavigatorUpdate {
   std::optional<LocalizationResult> localization;  ///< set at a live keyframe
   bool refused = false;  ///< the localization succeeded but was refused by the prior check
   /// The localization reported was matched guided by the prior (PriorCheckConfig::guided_vo_m,
-  /// or a taken guided retry, guided_retry_vo_m).
+  /// or a guided retry's answer, guided_retry_vo_m).
   bool guided = false;
   bool retry = false;  ///< it is a guided retry's answer (guided_retry_vo_m); guided is set too
-  bool reacquired = false;  ///< a refused one taken as confirmed by a waiting one (a reacquisition)
+  /// A refused one taken as confirmed by a waiting one: a reacquisition, or the first
+  /// localization of a repeat with PriorCheckConfig::reacquire_distance_m > 0.
+  bool reacquired = false;
   /// At a live keyframe: its VO-propagated pose before the localization (the prior), in the frame
   /// of the vertex it was localized against (`localization->vertex`), as `T_vertex_live` is.
   Pose3 T_vertex_prior = Pose3::Identity();

@@ -242,6 +242,7 @@ TEST(Navigator, AConfirmationDistanceMakesTheFirstAndRefusedLocalizationsWaitFor
   EXPECT_TRUE(update.refused);
   update = keyframe(3, 3, PlanarPose(0.9, 0.05, 0.0));
   EXPECT_FALSE(update.refused);
+  EXPECT_TRUE(update.reacquired);
   EXPECT_TRUE(update.state.localized);
   EXPECT_NEAR(update.state.lateral_error_m, 0.05, 1e-6);
   EXPECT_EQ(update.state.refused, 2);
@@ -255,6 +256,7 @@ TEST(Navigator, AConfirmationDistanceMakesTheFirstAndRefusedLocalizationsWaitFor
   EXPECT_FALSE(update.localization->success);
   update = keyframe(6, 9, PlanarPose(2.7, 0.05, 0.0));
   EXPECT_FALSE(update.refused);
+  EXPECT_TRUE(update.reacquired);
   EXPECT_TRUE(update.state.localized);
   EXPECT_NEAR(update.state.T_map_vehicle.translation().x(), 2.7, 1e-6);
   EXPECT_EQ(update.state.refused, 3);
