@@ -202,15 +202,17 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
     // travel back; and, with a reacquisition bound, not far beyond what VO can have drifted.
     bool confirmed = refused && ConfirmedByWaiting(T_map_estimate);
     // An unguided match that lost the place, near enough to the last localization taken: matched
-    // again guided by the prior, and taken if that answer agrees with it; or, refused, standing
-    // for the keyframe in the reacquisition with guided_retry_reacquires.
+    // again guided by the prior, and taken if that answer agrees with it; or, refused where the
+    // unguided match found nothing, standing for the keyframe with guided_retry_reacquires.
     if (!guided && ever_localized_ && (!result.success || (refused && !confirmed)) &&
         state_.vo_distance_since_localization_m < config_.prior_check.guided_retry_vo_m) {
+      const bool unguided_found_nothing = !result.success;
       const LocalizationResult retry = localize(true);
       const Pose3 T_map_retry = estimate_of(retry);
       ++state_.guided_retries;
       const bool agrees = retry.success && AgreesWithPrior(T_map_retry);
-      if (agrees || (retry.success && config_.prior_check.guided_retry_reacquires)) {
+      if (agrees || (retry.success && unguided_found_nothing &&
+                     config_.prior_check.guided_retry_reacquires)) {
         result = retry;
         T_map_estimate = T_map_retry;
         refused = !agrees;

@@ -60,11 +60,12 @@ struct PriorCheckConfig {
   /// drifting prior keeps meeting independent ones; the guided answer only fills the gaps where
   /// unguided matching loses the place (a repeated structure, the night) or finds none.
   double guided_retry_vo_m = 0.0;
-  /// With guided_retry_reacquires, a guided retry that succeeds but is refused stands for the
-  /// keyframe instead of the unguided outcome: it waits, and is confirmed as a reacquisition, as
-  /// a refused guided match does within guided_vo_m. Where unguided matching finds nothing (the
-  /// night) the guided answers can then confirm each other; an unguided alias only waits where
-  /// its retry found nothing.
+  /// With guided_retry_reacquires, a guided retry that succeeds but is refused, after an
+  /// unguided match that found nothing, stands for the keyframe instead of that failure: it
+  /// waits, and is confirmed as a reacquisition, as a refused guided match does within
+  /// guided_vo_m. Where unguided matching finds nothing (the night) the guided answers can then
+  /// confirm each other. Where it finds an answer, refused, that answer waits as before: an
+  /// independent one, where guided answers near a drifting prior follow it (low sun ahead).
   bool guided_retry_reacquires = false;
   /// With correction_window_m = w > 0 the corrections taken over the last w metres of VO travel
   /// are checked together too: their sum with this one (the planar moves, as vectors) must be

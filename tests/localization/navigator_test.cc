@@ -554,6 +554,22 @@ TEST(Navigator, RefusedGuidedRetriesConfirmEachOtherForGuidedRetryReacquires) {
   EXPECT_EQ(update.state.guided_retries, 2);
   EXPECT_EQ(update.state.guided_retries_taken, 1);
   EXPECT_EQ(update.state.refused, 1);
+
+  // Where the unguided match finds an answer, refused (a twin of the scene 0.3 m on and turned by
+  // 0.3 rad, whose descriptors are the nearer), that answer waits as before, though the retry
+  // found the right scene, refused too.
+  StereoFeatures right = SceneFeatures(200, 14, PlanarPose(1.2, 0.4, 0.0));
+  right.features.descriptors += cv::Scalar(0.5);
+  Navigator twinned(map, robot::StereoRig({}), {.prior_check = reacquiring});
+  LocalizedThenFailed(twinned);
+  update =
+      KeyframeWith(twinned, 3, Joined(SceneFeatures(200, 14, PlanarPose(1.5, 0.0, 0.3)), right));
+  ASSERT_TRUE(update.localization->success);
+  EXPECT_TRUE(update.refused);
+  EXPECT_FALSE(update.retry);
+  EXPECT_FALSE(update.guided);
+  EXPECT_EQ(update.state.guided_retries, 1);
+  EXPECT_NEAR(YawOf(update.localization->T_vertex_live), 0.3, 1e-3);
 }
 
 TEST(Navigator, AWindowOfCorrectionsStopsLocalizationsThatHoldTheEstimateBack) {
