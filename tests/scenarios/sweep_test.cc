@@ -299,22 +299,29 @@ TEST(Sweep, ShippedSweepsLoad) {
   EXPECT_EQ(learned_paper.runs.back().params.at("repeat"), "2021-08-03 22:18");
   EXPECT_NE(learned_paper.runs.back().scenario_yaml.find("wheel_odometry: true"),
             std::string::npos);
-  // The guided variants: the study's grid and 40 repeats plus their field, other runs, the same
-  // teach.
-  const std::pair<std::string, std::string> variants[] = {{"guided", "guided_vo_m"},
-                                                          {"guided_retry", "guided_retry_vo_m"}};
-  for (const auto& [suffix, field] : variants) {
+  // The prior-check variants: the study's grid and 40 repeats plus their fields, other runs, the
+  // same teach.
+  const std::pair<std::string, nlohmann::json> variants[] = {
+      {"guided", {{"guided_vo_m", 10}}},
+      {"guided_retry", {{"guided_retry_vo_m", 10}}},
+      {"retry_reacquire_window",
+       {{"guided_retry_vo_m", 10}, {"guided_retry_reacquires", true}, {"correction_window_m", 2}}}};
+  for (const auto& [suffix, fields] : variants) {
     const std::string file = "sweep_paper_lighting_change_learned_" + suffix + ".yaml";
-    const Sweep guided = LoadSweep(dir / file);
-    ASSERT_EQ(guided.runs.size(), 40u) << file;
-    for (std::size_t i = 0; i < guided.runs.size(); ++i) {
-      nlohmann::json params = guided.runs[i].params;
-      EXPECT_EQ(params.at("prior_check." + field), 10) << file;
-      params.erase("prior_check." + field);
+    const Sweep variant = LoadSweep(dir / file);
+    ASSERT_EQ(variant.runs.size(), 40u) << file;
+    for (std::size_t i = 0; i < variant.runs.size(); ++i) {
+      nlohmann::json params = variant.runs[i].params;
+      for (const auto& [field, value] : fields.items()) {
+        EXPECT_EQ(params.at("prior_check." + field), value) << file;
+        params.erase("prior_check." + field);
+        EXPECT_NE(variant.runs[i].scenario_yaml.find(" " + field + ": " + value.dump()),
+                  std::string::npos)
+            << file << " " << field;
+      }
       EXPECT_EQ(params, learned_paper.runs[i].params) << file;
-      EXPECT_NE(guided.runs[i].scenario_yaml.find(" " + field + ": 10"), std::string::npos) << file;
-      EXPECT_NE(guided.runs[i].id, learned_paper.runs[i].id) << file;
-      EXPECT_EQ(guided.runs[i].teach_id, learned_paper.runs[i].teach_id) << file;
+      EXPECT_NE(variant.runs[i].id, learned_paper.runs[i].id) << file;
+      EXPECT_EQ(variant.runs[i].teach_id, learned_paper.runs[i].teach_id) << file;
     }
   }
 }
