@@ -55,10 +55,11 @@ struct PriorCheckConfig {
   /// confirmed as a reacquisition), up to r of VO travel since the last localization taken, is
   /// matched again guided by the prior, and the guided answer is taken when it passes the check
   /// against the prior; otherwise the unguided outcome stands (a refused one waits for its
-  /// confirmation as before), unless guided_retry_reacquires. Unlike guided_vo_m, every keyframe after a failure is matched
-  /// unguided first, so an unguided answer that agrees with the prior is still taken and a
-  /// drifting prior keeps meeting independent ones; the guided answer only fills the gaps where
-  /// unguided matching loses the place (a repeated structure, the night) or finds none.
+  /// confirmation as before), unless guided_retry_reacquires. Unlike guided_vo_m, every keyframe
+  /// after a failure is matched unguided first, so an unguided answer that agrees with the prior is
+  /// still taken and a drifting prior keeps meeting independent ones; the guided answer only fills
+  /// the gaps where unguided matching loses the place (a repeated structure, the night) or finds
+  /// none.
   double guided_retry_vo_m = 0.0;
   /// With guided_retry_reacquires, a guided retry that succeeds but is refused, after an
   /// unguided match that found nothing, stands for the keyframe instead of that failure: it

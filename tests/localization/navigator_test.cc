@@ -403,6 +403,19 @@ StereoFeatures Joined(StereoFeatures a, const StereoFeatures& b) {
   return a;
 }
 
+/// Vertex `vertex`'s scene seen from `T_scene_live`, each descriptor also on a keypoint of a
+/// landmark that is nowhere (scene `stray_seed`'s) and nearer to it (the right ones are moved by
+/// 0.5): unguided, every taught landmark matches its stray and the pose fails; guided from a
+/// prior near the truth, the right keypoints are the ones near the landmarks' projections.
+StereoFeatures WithStrays(int vertex, std::uint64_t stray_seed, const Pose3& T_scene_live) {
+  StereoFeatures right = SceneFeatures(200, 10 + vertex, T_scene_live);
+  right.features.descriptors += cv::Scalar(0.5);
+  StereoFeatures strays = SceneFeatures(200, stray_seed, T_scene_live);
+  SceneFeatures(200, 10 + vertex, Pose3::Identity())
+      .features.descriptors.copyTo(strays.features.descriptors);
+  return Joined(strays, right);
+}
+
 TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   const PoseGraph map = TenVertexMap();
   // At 1.2 m, where VO puts it, the vehicle sees vertex 4's scene from 5 cm left of it, and a
@@ -453,18 +466,14 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
   EXPECT_FALSE(update.retry);
   EXPECT_EQ(update.state.guided_retries, 0);
 
-  // An unguided match that finds nothing: the right scene, each descriptor also on a keypoint of
-  // a landmark that is nowhere (another seed's) and nearer to it, so that unguided every taught
-  // landmark matches the stray one and the pose fails; guided from the prior, the right one.
-  StereoFeatures strays = SceneFeatures(200, 77, PlanarPose(1.2, 0.0, 0.0));
-  SceneFeatures(200, 14, Pose3::Identity())
-      .features.descriptors.copyTo(strays.features.descriptors);
+  // An unguided match that finds nothing (WithStrays); guided from the prior, the right scene.
+  const StereoFeatures lost_features = WithStrays(4, 77, PlanarPose(1.2, 0.05, 0.0));
   Navigator lost(map, robot::StereoRig({}), {.prior_check = {.guided_retry_vo_m = 1.4}});
   LocalizedThenFailed(lost);
   Navigator lost_plain(map, robot::StereoRig({}), {});
   LocalizedThenFailed(lost_plain);
-  EXPECT_FALSE(KeyframeWith(lost_plain, 3, Joined(strays, right)).localization->success);
-  update = KeyframeWith(lost, 3, Joined(strays, right));
+  EXPECT_FALSE(KeyframeWith(lost_plain, 3, lost_features).localization->success);
+  update = KeyframeWith(lost, 3, lost_features);
   EXPECT_TRUE(update.localization->success);
   EXPECT_TRUE(update.guided);
   EXPECT_TRUE(update.state.localized);
@@ -505,17 +514,9 @@ TEST(Navigator, RetriesGuidedWhereAnUnguidedMatchIsRefusedForGuidedRetryVoM) {
 TEST(Navigator, RefusedGuidedRetriesConfirmEachOtherForGuidedRetryReacquires) {
   const PoseGraph map = TenVertexMap();
   // VO has drifted: the vehicle is 0.4 m left of the prior, beyond the 0.3 m (+ 5% of VO) bound.
-  // Unguided, every taught landmark matches a stray keypoint of a landmark that is nowhere (the
-  // same descriptor, nearer than the right keypoint's), and the pose fails; guided from the
-  // prior, the right keypoints are the ones near the taught landmarks' projections.
+  // Unguided the pose fails on the strays (WithStrays); guided from the prior it is found.
   auto drifted = [](int vertex) {
-    const Pose3 T_scene_live = PlanarPose(0.3 * vertex, 0.4, 0.0);
-    StereoFeatures right = SceneFeatures(200, 10 + vertex, T_scene_live);
-    right.features.descriptors += cv::Scalar(0.5);
-    StereoFeatures strays = SceneFeatures(200, 70 + vertex, T_scene_live);
-    SceneFeatures(200, 10 + vertex, Pose3::Identity())
-        .features.descriptors.copyTo(strays.features.descriptors);
-    return Joined(strays, right);
+    return WithStrays(vertex, 70 + vertex, PlanarPose(0.3 * vertex, 0.4, 0.0));
   };
   const PriorCheckConfig retry{.guided_retry_vo_m = 5.0};
 
