@@ -7,6 +7,7 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -15,6 +16,7 @@
 #include <ctime>
 #include <deque>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -415,10 +417,23 @@ SweepResult RunSweep(const Sweep& sweep, const SweepOptions& given) {
   char host[256] = "?";
   ::gethostname(host, sizeof(host) - 1);
   int done = result.already_finished;
+  // A run whose teach one of this sweep's children is still teaching would only wait for it in
+  // its slot: while a run of another teach (or of a saved one) can take the slot, it stays queued.
+  const auto being_taught = [&](std::size_t run_index) {
+    const std::string& teach_id = sweep.runs[run_index].teach_id;
+    if (!sweep.share_teach || fs::exists(options.out / "teaches" / teach_id / "teach.json")) {
+      return false;
+    }
+    return std::ranges::any_of(active, [&](const auto& child) {
+      return sweep.runs[child.second.run].teach_id == teach_id;
+    });
+  };
   while (!queue.empty() || !active.empty()) {
     while (!queue.empty() && static_cast<int>(active.size()) < options.jobs) {
-      const std::size_t i = queue.front();
-      queue.pop_front();
+      auto next = std::ranges::find_if(queue, std::not_fn(being_taught));
+      if (next == queue.end()) next = queue.begin();
+      const std::size_t i = *next;
+      queue.erase(next);
       const SweepRun& run = sweep.runs[i];
       const fs::path dir = options.out / "runs" / run.id;
 

@@ -82,8 +82,10 @@ struct SweepResult {
 /// runs/<id>/log.txt. A run is finished when runs/<id>/summary.json exists (the runner writes it
 /// atomically, last); a run directory is locked (flock) while its process lives, so a restarted or
 /// overlapping sweep never runs a run twice at once, and each start appends a line to
-/// runs/<id>/attempts.log. Children die with the sweep (PDEATHSIG). Writes out/plan.json (every
-/// run's id and parameters) and, when all runs are finished, out/sweep.json.
+/// runs/<id>/attempts.log. Runs start in file order, except that a run whose teach another child
+/// is still teaching yields its slot to a later run of another (or a saved) teach, and takes it
+/// only when no such run is queued. Children die with the sweep (PDEATHSIG). Writes
+/// out/plan.json (every run's id and parameters) and, when all runs are finished, out/sweep.json.
 SweepResult RunSweep(const Sweep& sweep, const SweepOptions& options);
 
 /// Writes out/sweep.json: the sweep's name, grid keys, `complete`, the ids of `missing` runs and

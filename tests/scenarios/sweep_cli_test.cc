@@ -17,6 +17,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "tests/fresh_dir.h"
 #include "tests/scenarios/shell.h"
@@ -115,6 +116,43 @@ TEST(SweepCli, ParallelJobsFinishEveryRunThenARerunSkipsThemAndTheReportShowsThe
   const nlohmann::json tuning = nlohmann::json::parse(ReadFile(out / "report" / "tuning.json"));
   EXPECT_EQ(tuning.at("settings").size(), 2u);
   EXPECT_TRUE(tuning.at("best").contains("controller.max_speed_mps"));
+}
+
+TEST(SweepCli, ARunOfAnotherTeachTakesTheSlotBeforeOneThatWouldWaitForATeach) {
+  // Two teaches, two runs each, in file order A, A, B, B: the second slot goes to B's first run,
+  // which teaches B, rather than to A's second, which would only wait for A's teach.
+  const fs::path file = WriteSweep("teach_first",
+                                   "  teach: [\"2021-08-03 12:00\", \"2021-08-03 16:00\"]\n"
+                                   "  controller.max_speed_mps: [0.6, 0.8]\n");
+  const fs::path out = file.parent_path() / "out";
+  const Result r = RunCli("sweep " + file.string() + " --out " + out.string() + " --jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("ran 4, skipped 0"), std::string::npos) << r.output;
+
+  const nlohmann::json plan = nlohmann::json::parse(ReadFile(out / "plan.json"));
+  std::map<std::string, std::string> teach_of;
+  for (const auto& run : plan.at("runs")) {
+    teach_of[run.at("id").get<std::string>()] = run.at("teach").get<std::string>();
+  }
+  ASSERT_EQ(teach_of.size(), 4u);
+  std::vector<std::string> started;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("started ", 0) == 0) started.push_back(line.substr(8, line.find(" (pid") - 8));
+  }
+  ASSERT_EQ(started.size(), 4u) << r.output;
+  ASSERT_EQ(teach_of.count(started[0]) + teach_of.count(started[1]), 2u) << r.output;
+  EXPECT_NE(teach_of.at(started[0]), teach_of.at(started[1])) << r.output;
+
+  // Each teach taught once and loaded once.
+  const nlohmann::json merged = nlohmann::json::parse(ReadFile(out / "sweep.json"));
+  std::map<std::string, int> loaded;
+  for (const auto& run : merged.at("runs")) {
+    loaded[teach_of.at(run.at("id").get<std::string>())] +=
+        run["summary"]["teach"]["loaded"].get<bool>() ? 1 : 0;
+  }
+  ASSERT_EQ(loaded.size(), 2u);
+  for (const auto& [teach, count] : loaded) EXPECT_EQ(count, 1) << teach;
 }
 
 TEST(SweepCli, ShardsRunDisjointRunsAndTheLastOneMerges) {
