@@ -243,9 +243,6 @@ Taught Teach(const Scenario& scenario, const scenes::Route& route, sim::World& w
   return taught;
 }
 
-/// The file of a teach folder written last: the teach's settings and ground truth.
-constexpr const char* kTeachFile = "teach.json";
-
 nlohmann::json PoseJson(const Pose3& T) {
   nlohmann::json out = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) {
@@ -277,7 +274,7 @@ void SaveTaught(const Taught& taught, const std::string& settings,
       {"settings", settings},          {"distance_m", taught.distance_m},
       {"keyframes", taught.keyframes}, {"T_world_map", PoseJson(taught.T_world_map)},
       {"T_world_vertex", vertices},    {"path_gt", path}};
-  WriteFileAtomically(dir / kTeachFile, file.dump() + "\n");
+  WriteFileAtomically(SavedTeachFile(dir), file.dump() + "\n");
 }
 
 /// The first line where two texts differ, as "'this' here, 'that' there".
@@ -299,7 +296,7 @@ std::string FirstDifference(const std::string& here, const std::string& there) {
 /// The teach saved in `dir` when it has one. Throws vtrb::InputError naming the file when it is
 /// unreadable, damaged, or holds the teach of other settings than `settings`.
 std::optional<Taught> LoadTaught(const std::string& settings, const std::filesystem::path& dir) {
-  const std::filesystem::path file = dir / kTeachFile;
+  const std::filesystem::path file = SavedTeachFile(dir);
   if (!std::filesystem::exists(file)) return std::nullopt;
 
   // The header: format, version and the settings it was taught with.

@@ -27,6 +27,7 @@
 #include "robot/input_error.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
+#include "scenarios/teach_folder.h"
 #include "scenes/yaml_reader.h"
 
 namespace vtrb::scenarios {
@@ -421,12 +422,12 @@ SweepResult RunSweep(const Sweep& sweep, const SweepOptions& given) {
   // its slot: while a run of another teach (or of a saved one) can take the slot, it stays queued.
   const auto being_taught = [&](std::size_t run_index) {
     const std::string& teach_id = sweep.runs[run_index].teach_id;
-    if (!sweep.share_teach || fs::exists(options.out / "teaches" / teach_id / "teach.json")) {
-      return false;
-    }
-    return std::ranges::any_of(active, [&](const auto& child) {
-      return sweep.runs[child.second.run].teach_id == teach_id;
-    });
+    return sweep.share_teach &&
+           std::ranges::any_of(active,
+                               [&](const auto& child) {
+                                 return sweep.runs[child.second.run].teach_id == teach_id;
+                               }) &&
+           !fs::exists(SavedTeachFile(options.out / "teaches" / teach_id));
   };
   while (!queue.empty() || !active.empty()) {
     while (!queue.empty() && static_cast<int>(active.size()) < options.jobs) {

@@ -34,6 +34,10 @@ TeachLock::TeachLock(const std::filesystem::path& dir, const std::function<void(
 
 TeachLock::~TeachLock() { ::close(fd_); }
 
+std::filesystem::path SavedTeachFile(const std::filesystem::path& dir) {
+  return dir / "teach.json";
+}
+
 std::filesystem::path FailedTeachFile(const std::filesystem::path& dir) {
   return dir / "teach_failed.json";
 }

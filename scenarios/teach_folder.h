@@ -27,6 +27,10 @@ class TeachLock {
 /// without it. Only the scenario part is searched, not the world file appended after it.
 std::string WithoutPriorCheckLine(std::string settings);
 
+/// The file of a teach folder written last, atomically: the teach's settings and ground truth. A
+/// folder holds a complete teach exactly when it exists.
+std::filesystem::path SavedTeachFile(const std::filesystem::path& dir);
+
 /// The file that records a failed teach in a teach folder.
 std::filesystem::path FailedTeachFile(const std::filesystem::path& dir);
 

@@ -75,6 +75,7 @@ TEST(FailedTeach, ARecordStopsLaterRunsOfTheSameSettingsWithItsError) {
 
   RecordFailedTeach(dir, settings, "teach did not reach the route's end");
   EXPECT_EQ(FailedTeachFile(dir), dir / "teach_failed.json");
+  EXPECT_EQ(SavedTeachFile(dir), dir / "teach.json");
   const std::string same =
       MessageOf<std::runtime_error>([&] { ThrowIfTeachFailed(dir, settings); });
   EXPECT_EQ(same, (dir / "teach_failed.json").string() +
