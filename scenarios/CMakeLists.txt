@@ -5,6 +5,7 @@ add_library(vtrb_scenarios
   compare.cc
   dataset.cc
   image_io.cc
+  pose_error.cc
   render_job.cc
   report_job.cc
   runner.cc

@@ -243,6 +243,20 @@ Taught Teach(const Scenario& scenario, const scenes::Route& route, sim::World& w
   return taught;
 }
 
+/// Window of the taught map's drift in summaries: about the travel of a repeat on VO through a
+/// stretch where localization fails.
+constexpr double kMapDriftWindowM = 10.0;
+
+/// A map drift for summary.json; null when the taught path is shorter than a window.
+nlohmann::json MapDriftJson(const MapDrift& drift) {
+  if (drift.windows == 0) return nullptr;
+  return {{"window_m", drift.window_m},
+          {"max_percent", drift.max_percent},
+          {"max_m", drift.max_m},
+          {"at_m", drift.at_m},
+          {"median_percent", drift.median_percent}};
+}
+
 nlohmann::json PoseJson(const Pose3& T) {
   nlohmann::json out = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) {
@@ -445,6 +459,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   if (!teach_loaded && teach_lock) SaveTaught(taught, teach_settings, options.teach_dir);
   teach_lock.reset();
   const localization::PoseGraph& map = taught.map;
+  const MapDrift map_drift = MapDriftOf(map.RunPoses(localization::PoseGraph::kTeachRun),
+                                        taught.T_world_vertex, kMapDriftWindowM);
   const std::vector<Eigen::Vector2d>& taught_gt = taught.path_gt;
   WriteRunMap(map, options.teach_dir, options.out / "map.vtrbmap");
   // The ground-truth taught path, for maps in reports: world x, y every 5 cm.
@@ -475,7 +491,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
                                              scenario.teach_datetime.substr(11, 5)},
                             {"distance_m", taught.distance_m},
                             {"keyframes", taught.keyframes},
-                            {"loaded", teach_loaded}}},
+                            {"loaded", teach_loaded},
+                            {"map_drift", MapDriftJson(map_drift)}}},
                           {"repeats", repeats},
                           {"wall_s", SecondsSince(wall_start)}};
   };

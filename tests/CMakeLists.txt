@@ -98,7 +98,7 @@ vtrb_add_test(sim_scene_lighting_test sim/scene_lighting_test.cc LIBS vtrbench::
 vtrb_add_test(sim_lighting_render_test sim/lighting_render_test.cc LIBS vtrbench::sim GL)
 vtrb_add_test(scenarios_scenario_test scenarios/scenario_test.cc LIBS vtrbench::scenarios)
 vtrb_add_test(scenarios_teach_folder_test scenarios/teach_folder_test.cc LIBS vtrbench::scenarios)
-vtrb_add_test(scenarios_pose_error_test scenarios/pose_error_test.cc LIBS vtrbench::robot)
+vtrb_add_test(scenarios_pose_error_test scenarios/pose_error_test.cc LIBS vtrbench::scenarios)
 vtrb_add_test(scenarios_runner_test scenarios/runner_test.cc LIBS vtrbench::scenarios GL)
 vtrb_add_test(scenarios_runner_slow_test scenarios/runner_slow_test.cc LIBS vtrbench::scenarios
   LABELS slow GL)

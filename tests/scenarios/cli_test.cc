@@ -213,6 +213,15 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
   EXPECT_EQ(summary.at("scene"), "campus");
   EXPECT_NEAR(summary.at("teach").at("distance_m").get<double>(), 25.0, 1.0);
   EXPECT_GT(summary.at("teach").at("keyframes").get<int>(), 40);  // one per ~0.3 m
+  // The taught map's VO drift over 10 m windows: at noon on the track, within a few percent.
+  const auto& drift = summary.at("teach").at("map_drift");
+  EXPECT_EQ(drift.at("window_m").get<double>(), 10.0);
+  EXPECT_GT(drift.at("max_percent").get<double>(), 0.0);
+  EXPECT_LT(drift.at("max_percent").get<double>(), 3.0);
+  EXPECT_LE(drift.at("median_percent").get<double>(), drift.at("max_percent").get<double>());
+  EXPECT_NEAR(drift.at("max_m").get<double>(), drift.at("max_percent").get<double>() / 10.0, 0.02);
+  EXPECT_GE(drift.at("at_m").get<double>(), 0.0);
+  EXPECT_LE(drift.at("at_m").get<double>(), 15.0);  // a window starts at most 25 - 10 m in
   ASSERT_EQ(summary.at("repeats").size(), 1u);
   const auto& repeat = summary.at("repeats")[0];
   for (const char* key : {"label", "datetime", "features", "completed", "autonomous", "distance_m",

@@ -74,7 +74,8 @@ TEST(Runner, ACrashKeepsTheSummaryOfTheRepeatsItFinished) {
   const nlohmann::json written = JsonFile(out / "summary.json");
   EXPECT_EQ(written, summary);
   ASSERT_EQ(written.at("repeats").size(), 2u);
-  EXPECT_TRUE(written.at("teach").at("loaded").get<bool>());  // saved by the first run
+  EXPECT_TRUE(written.at("teach").at("loaded").get<bool>());   // saved by the first run
+  EXPECT_TRUE(written.at("teach").at("map_drift").is_null());  // 4 m: no 10 m window
   EXPECT_EQ(WithoutWallTime(written.at("repeats")[0]).dump(),
             WithoutWallTime(partial.at("repeats")[0]).dump());
   EXPECT_TRUE(fs::exists(out / "repeat_1" / "frames.csv"));
