@@ -49,6 +49,8 @@ double SecondsSince(Clock::time_point start) {
 localization::VisualOdometry::Config VoConfig(const Scenario& scenario) {
   localization::VisualOdometry::Config config;
   config.matcher = localization::MatcherConfigFor(scenario.features);
+  config.thinning_keyframe_m = scenario.vo_thinning_keyframe_m;
+  config.odometry_scale = scenario.vo_wheel_scale;
   if (scenario.vo_wheel_check) {
     config.odometry_check_m = 0.05;
     config.odometry_check_deg = 1.5;

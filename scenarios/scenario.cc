@@ -96,6 +96,12 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Optional("vo_wheel_check", s.vo_wheel_check);
   root.Check(!s.vo_wheel_check || s.wheel_odometry, "vo_wheel_check",
              "false, or true with wheel_odometry: true");
+  root.Optional("vo_wheel_scale", s.vo_wheel_scale);
+  root.Check(!s.vo_wheel_scale || s.wheel_odometry, "vo_wheel_scale",
+             "false, or true with wheel_odometry: true");
+  root.Optional("vo_thinning_keyframe_m", s.vo_thinning_keyframe_m);
+  root.Check(s.vo_thinning_keyframe_m >= 0.0 && s.vo_thinning_keyframe_m <= 10.0,
+             "vo_thinning_keyframe_m", "in [0, 10] metres");
   root.Optional("localization_min_inliers", s.localization_min_inliers);
   root.Check(s.localization_min_inliers >= 3 && s.localization_min_inliers <= 1000,
              "localization_min_inliers", "3 to 1000");
@@ -218,6 +224,8 @@ std::string ScenarioYaml(const Scenario& s) {
       << "\nwheel_odometry: " << (s.wheel_odometry ? "true" : "false")
       << "\ngyro: " << (s.gyro ? "true" : "false")
       << "\nvo_wheel_check: " << (s.vo_wheel_check ? "true" : "false")
+      << "\nvo_wheel_scale: " << (s.vo_wheel_scale ? "true" : "false")
+      << "\nvo_thinning_keyframe_m: " << MjcfNumber(s.vo_thinning_keyframe_m)
       << "\nlocalization_min_inliers: " << s.localization_min_inliers
       << "\ncontroller: {type: " << s.controller.type
       << ", max_speed_mps: " << MjcfNumber(s.controller.mpc.speed.max_speed_mps)

@@ -50,6 +50,13 @@ struct Scenario {
   /// VO takes a tracked frame whose motion differs from the wheels' by more than 5 cm or 1.5 deg
   /// as not tracked (VisualOdometry::Config::odometry_check_m, _deg); only with wheel_odometry.
   bool vo_wheel_check = false;
+  /// VO scales a tracked frame's travel from its keyframe to the wheels' (VisualOdometry::Config::
+  /// odometry_scale): the rotation and direction from VO, the distance from the wheels; only with
+  /// wheel_odometry.
+  bool vo_wheel_scale = false;
+  /// VO makes a keyframe because tracking thins out only this far from the last one, metres
+  /// (VisualOdometry::Config::thinning_keyframe_m); 0: at once, as by default.
+  double vo_thinning_keyframe_m = 0.0;
   /// Live keypoints among the RANSAC inliers a localization needs to succeed, 3 to 1000. The
   /// learned features' many mutual matches let RANSAC find chance consensus sets of tens of matches
   /// in dense fog (README, "Learned features"), so their sweeps ask for more than the default.

@@ -42,6 +42,7 @@ VisualOdometry::VisualOdometry(const Config& config)
           ">= ransac.min_inliers");
   require(config.keyframe_inliers >= config.failure_inliers, "keyframe_inliers",
           ">= failure_inliers");
+  require(config.thinning_keyframe_m >= 0.0, "thinning_keyframe_m", ">= 0");
   require(config.odometry_check_m >= 0.0, "odometry_check_m", ">= 0");
   require(config.odometry_check_deg >= 0.0, "odometry_check_deg", ">= 0");
 }
@@ -56,6 +57,7 @@ VoUpdate VisualOdometry::MakeKeyframe(VoUpdate update, const StereoFeatures& liv
   update.T_keyframe_live = Pose3::Identity();
   keyframe_ = live;
   T_keyframe_previous_ = Pose3::Identity();
+  T_keyframe_live_odometry_ = Pose3::Identity();
   return update;
 }
 
@@ -71,6 +73,8 @@ VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live,
   }
   if (t_ns <= previous_t_ns_) throw InputError("vo: frame times must increase");
   const std::int64_t dt_ns = t_ns - previous_t_ns_;
+  if (T_previous_live_odometry)
+    T_keyframe_live_odometry_ = T_keyframe_live_odometry_ * *T_previous_live_odometry;
 
   // Match the live frame to the keyframe and align their landmarks: T_keyframe_live.
   const Matches matches = matcher_.Match(live.features, keyframe_->features);
@@ -111,8 +115,14 @@ VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live,
   }
 
   // Tracked: keep the frame-to-frame motion for predictions.
-  const Pose3 T_keyframe_live = estimate.T_target_source;
-  update.T_previous_live = T_previous_live_measured;
+  Pose3 T_keyframe_live = estimate.T_target_source;
+  if (config_.odometry_scale && T_previous_live_odometry) {
+    const double vo_m = T_keyframe_live.translation().norm();
+    if (vo_m > 1e-6) {
+      T_keyframe_live.translation() *= T_keyframe_live_odometry_.translation().norm() / vo_m;
+    }
+  }
+  update.T_previous_live = T_keyframe_previous_.inverse() * T_keyframe_live;
   T_previous_live_velocity_ = update.T_previous_live;
   previous_dt_ns_ = dt_ns;
   previous_t_ns_ = t_ns;
@@ -123,7 +133,7 @@ VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live,
   const double translation = T_keyframe_live.translation().norm();
   if (translation > config_.keyframe_translation_m ||
       RotationDeg(T_keyframe_live) > config_.keyframe_rotation_deg ||
-      update.inliers < config_.keyframe_inliers) {
+      (update.inliers < config_.keyframe_inliers && translation >= config_.thinning_keyframe_m)) {
     return MakeKeyframe(update, live, T_keyframe_live, false);
   }
   return update;

@@ -37,23 +37,36 @@ struct VoUpdate {
 /// Stereo visual odometry, frame to keyframe: the live frame's landmarks are matched to the
 /// keyframe's by descriptor and aligned by RANSAC + SVD (vehicle frames). A new keyframe is made
 /// when the live frame has moved more than `keyframe_translation_m` or `keyframe_rotation_deg`
-/// from the keyframe, or has fewer than `keyframe_inliers` inliers. With fewer than
+/// from the keyframe, or has fewer than `keyframe_inliers` inliers (once it has moved
+/// `thinning_keyframe_m`). With fewer than
 /// `failure_inliers` the frame is not tracked: the motion is predicted, from wheel odometry when
 /// the caller gives it, else at constant velocity; the frame becomes the new keyframe (so that
 /// tracking restarts from it), and both are flagged. With the odometry check on, so is a frame
-/// whose tracked motion disagrees with the wheels'.
+/// whose tracked motion disagrees with the wheels'; with odometry scale, a tracked frame's
+/// distance from the keyframe is the wheels'.
 class VisualOdometry {
  public:
   struct Config {
     double keyframe_translation_m = 0.3;
     double keyframe_rotation_deg = 3.0;
     int keyframe_inliers = 50;
+    /// A keyframe for thinning tracking (fewer than keyframe_inliers) only once the live frame is
+    /// at least this far from the keyframe, metres; 0: at once. A motion shorter than the
+    /// inlier tolerance cannot be told from less motion: matches that moved less, or not at all,
+    /// are inliers of both and the estimate is pulled short. Keyframes made every frame (8 cm at
+    /// 0.8 m/s and 10 Hz, under the 0.15 m tolerance) where inliers are few, on a lawn, measured
+    /// the travel 4% short (up to 20% without camera noise).
+    double thinning_keyframe_m = 0.0;
     int failure_inliers = 15;
     /// With the wheels' motion given: a tracked frame whose motion since the previous frame
     /// differs from the wheels' by more than this (metres, or degrees of rotation) is taken as
     /// not tracked; 0: no check. A few chance inliers in fog can align landmarks a metre off.
     double odometry_check_m = 0.0;
     double odometry_check_deg = 0.0;
+    /// With the wheels' motion given: a tracked frame's translation from the keyframe is scaled
+    /// to the length the wheels drove since the keyframe. VO gives the rotation and the direction,
+    /// the wheels the distance: where inliers are few VO measures travel short (on a lawn, 4%).
+    bool odometry_scale = false;
     DescriptorMatcher::Config matcher;
     RansacPoseEstimator::Config ransac{.iterations = 300,
                                        .inlier_tolerance_m = 0.15,
@@ -85,6 +98,7 @@ class VisualOdometry {
   std::optional<StereoFeatures> keyframe_;
   int next_keyframe_index_ = 0;
   Pose3 T_keyframe_previous_ = Pose3::Identity();       ///< the previous frame in the keyframe
+  Pose3 T_keyframe_live_odometry_ = Pose3::Identity();  ///< the wheels' motion since the keyframe
   Pose3 T_previous_live_velocity_ = Pose3::Identity();  ///< last frame-to-frame motion
   std::int64_t previous_t_ns_ = 0;
   std::int64_t previous_dt_ns_ = 0;

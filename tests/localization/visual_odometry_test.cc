@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "robot/input_error.h"
 #include "tests/localization/vo_drift_util.h"
 
@@ -144,12 +146,94 @@ TEST(VisualOdometry, TakesATrackedFrameTheWheelsContradictAsNotTracked) {
   }
 }
 
+/// `scene` seen from T_first_live, but its last `still` landmarks stay where they were in the
+/// vehicle frame: features that do not move in the image as the vehicle drives.
+StereoFeatures MovedButStill(const StereoFeatures& scene, const Pose3& T_first_live, int still) {
+  StereoFeatures moved = Moved(scene, T_first_live);
+  const std::size_t first_still = scene.landmarks_vehicle.size() - still;
+  for (std::size_t i = first_still; i < scene.landmarks_vehicle.size(); ++i) {
+    moved.landmarks_vehicle[i] = scene.landmarks_vehicle[i];
+  }
+  return moved;
+}
+
+TEST(VisualOdometry, KeyframesForThinningTrackingOnlyPastAMinimumTravelMeasureItInFull) {
+  // 30 matches (thin: under keyframe_inliers) of which 10 stay put, 0.08 m steps. Each frame's
+  // 0.08 m is under RANSAC's 0.15 m tolerance of no motion, so all 30 are inliers and the
+  // estimate is pulled short; a keyframe every frame adds up the short steps. With keyframes for
+  // thinning only past 0.3 m, each is measured over 0.32 m, where the still ones are outliers.
+  const StereoFeatures scene = Landmarks(30);
+  const std::int64_t dt = 100'000'000;
+  for (const double thinning_m : {0.0, 0.3}) {
+    VisualOdometry vo({.thinning_keyframe_m = thinning_m});
+    vo.Track(0, scene);
+    double measured_m = 0.0;  // along the keyframes' edges
+    int keyframes = 0;
+    for (int step = 1; step <= 20; ++step) {
+      const VoUpdate update =
+          vo.Track(step * dt, MovedButStill(scene, PlanarPose(0.08 * step, 0, 0), 10));
+      ASSERT_TRUE(update.tracked) << step;
+      if (!update.keyframe) continue;
+      ++keyframes;
+      measured_m += update.keyframe->T_previous_keyframe.translation().x();
+    }
+    if (thinning_m == 0.0) {
+      EXPECT_EQ(keyframes, 20);
+      EXPECT_LT(measured_m, 0.85 * 1.6);  // of the 1.6 m driven
+    } else {
+      EXPECT_EQ(keyframes, 5);  // every 4 steps, 0.32 m
+      EXPECT_NEAR(measured_m, 1.6, 1e-6);
+    }
+  }
+}
+
+TEST(VisualOdometry, WithOdometryScaleTheWheelsGiveTheDistanceAndVoTheDirection) {
+  const StereoFeatures scene = Landmarks(30);
+  const std::int64_t dt = 100'000'000;
+  const Pose3 step = PlanarPose(0.08, 0, 0);  // what the wheels measure each frame
+  // With matches that stay put (above) VO's motion is off in length and direction; scaled to
+  // the wheels', the keyframes' lengths add up to the distance driven.
+  VisualOdometry vo({.odometry_scale = true});
+  vo.Track(0, scene, step);
+  double measured_m = 0.0;
+  for (int i = 1; i <= 20; ++i) {
+    const VoUpdate update =
+        vo.Track(i * dt, MovedButStill(scene, PlanarPose(0.08 * i, 0, 0), 10), step);
+    ASSERT_TRUE(update.tracked);
+    ASSERT_TRUE(update.keyframe);  // thin tracking: every frame
+    measured_m += update.keyframe->T_previous_keyframe.translation().norm();
+  }
+  EXPECT_NEAR(measured_m, 1.6, 1e-9);
+
+  // The direction is VO's: a sideways drift the wheels do not see is kept, at the wheels' length.
+  const StereoFeatures many = Landmarks(200);
+  VisualOdometry sideways({.odometry_scale = true});
+  sideways.Track(0, many, step);
+  const VoUpdate update = sideways.Track(dt, Moved(many, PlanarPose(0.06, 0.03, 0)), step);
+  ASSERT_TRUE(update.tracked);
+  const Eigen::Vector3d t = update.T_keyframe_live.translation();
+  EXPECT_NEAR(t.norm(), 0.08, 1e-9);
+  EXPECT_NEAR(t.y() / t.x(), 0.5, 1e-9);
+  // Without the wheels' motion, nothing to scale to: VO's own.
+  VisualOdometry alone({.odometry_scale = true});
+  alone.Track(0, many);
+  EXPECT_NEAR(
+      alone.Track(dt, Moved(many, PlanarPose(0.06, 0.03, 0))).T_keyframe_live.translation().norm(),
+      std::hypot(0.06, 0.03), 1e-9);
+}
+
 TEST(VisualOdometry, RejectsBadSettingsNamingTheField) {
   try {
     VisualOdometry({.failure_inliers = 60});
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("keyframe_inliers"), std::string::npos);
+  }
+  try {
+    VisualOdometry({.thinning_keyframe_m = -0.1});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("thinning_keyframe_m"), std::string::npos);
   }
   try {
     VisualOdometry({.odometry_check_m = -0.1});

@@ -76,6 +76,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "wheel_odometry: true\n"
                           "gyro: true\n"
                           "vo_wheel_check: true\n"
+                          "vo_wheel_scale: true\n"
+                          "vo_thinning_keyframe_m: 0.3\n"
                           "localization_min_inliers: 25\n"
                           "corridor_m: 1.2\n"
                           "controller: {type: geometric, "
@@ -100,6 +102,10 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).gyro);
   EXPECT_TRUE(b.vo_wheel_check);
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).vo_wheel_check);
+  EXPECT_TRUE(b.vo_wheel_scale);
+  EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).vo_wheel_scale);
+  EXPECT_EQ(b.vo_thinning_keyframe_m, 0.3);
+  EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).vo_thinning_keyframe_m, 0.0);
   EXPECT_EQ(b.localization_min_inliers, 25);
   EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).localization_min_inliers,
             localization::Localizer::Config{}.ransac.min_inliers);
@@ -158,6 +164,10 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   EXPECT_NE(message.find("gyro"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "vo_wheel_check: true\n");
   EXPECT_NE(message.find("vo_wheel_check"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "vo_wheel_scale: true\n");  // without the wheels
+  EXPECT_NE(message.find("vo_wheel_scale"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "vo_thinning_keyframe_m: -0.1\n");
+  EXPECT_NE(message.find("vo_thinning_keyframe_m"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "localization_min_inliers: 2\n");
   EXPECT_NE(message.find("localization_min_inliers"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "corridor_m: wide\n");
