@@ -324,6 +324,20 @@ TEST(Sweep, ShippedSweepsLoad) {
       EXPECT_EQ(variant.runs[i].teach_id, learned_paper.runs[i].teach_id) << file;
     }
   }
+  // VO scaled to the wheels: the last variant's runs with vo_wheel_scale, which changes the teach.
+  const Sweep window =
+      LoadSweep(dir / "sweep_paper_lighting_change_learned_retry_reacquire_window.yaml");
+  const Sweep scaled = LoadSweep(dir / "sweep_paper_lighting_change_learned_wheel_scale.yaml");
+  ASSERT_EQ(scaled.runs.size(), 40u);
+  for (std::size_t i = 0; i < scaled.runs.size(); ++i) {
+    nlohmann::json params = scaled.runs[i].params;
+    EXPECT_EQ(params.at("vo_wheel_scale"), true);
+    params.erase("vo_wheel_scale");
+    EXPECT_EQ(params, window.runs[i].params);
+    EXPECT_NE(scaled.runs[i].scenario_yaml.find("\nvo_wheel_scale: true\n"), std::string::npos);
+    EXPECT_NE(scaled.runs[i].teach_id, window.runs[i].teach_id);
+  }
+  EXPECT_EQ(scaled.runs.front().teach_id, scaled.runs.back().teach_id);  // taught once
 }
 
 }  // namespace
