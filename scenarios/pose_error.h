@@ -38,7 +38,7 @@ struct MapDrift {
   double max_percent = 0.0;     ///< the worst window: error / travel x 100
   double max_m = 0.0;           ///< its error
   double at_m = 0.0;            ///< where it starts, metres of true travel from the first vertex
-  double median_percent = 0.0;  ///< over all windows
+  double median_percent = 0.0;  ///< over all windows (the upper middle of an even count)
 };
 
 /// The drift of `T_map_vertex` (the map's vertex poses, any common frame) against

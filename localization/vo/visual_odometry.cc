@@ -58,6 +58,7 @@ VoUpdate VisualOdometry::MakeKeyframe(VoUpdate update, const StereoFeatures& liv
   keyframe_ = live;
   T_keyframe_previous_ = Pose3::Identity();
   T_keyframe_live_odometry_ = Pose3::Identity();
+  T_keyframe_previous_measured_ = Pose3::Identity();
   return update;
 }
 
@@ -92,7 +93,8 @@ VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live,
 
   // Too few inliers, or a motion the wheels contradict: predict (wheel odometry, else constant
   // velocity) and restart from this frame as a keyframe.
-  const Pose3 T_previous_live_measured = T_keyframe_previous_.inverse() * estimate.T_target_source;
+  const Pose3 T_previous_live_measured =
+      T_keyframe_previous_measured_.inverse() * estimate.T_target_source;
   const bool contradicted = [&] {
     if (!T_previous_live_odometry || update.inliers < config_.failure_inliers) return false;
     const Pose3 difference = T_previous_live_odometry->inverse() * T_previous_live_measured;
@@ -115,6 +117,7 @@ VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live,
   }
 
   // Tracked: keep the frame-to-frame motion for predictions.
+  T_keyframe_previous_measured_ = estimate.T_target_source;
   Pose3 T_keyframe_live = estimate.T_target_source;
   if (config_.odometry_scale && T_previous_live_odometry) {
     const double vo_m = T_keyframe_live.translation().norm();

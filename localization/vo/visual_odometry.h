@@ -51,11 +51,11 @@ class VisualOdometry {
     double keyframe_rotation_deg = 3.0;
     int keyframe_inliers = 50;
     /// A keyframe for thinning tracking (fewer than keyframe_inliers) only once the live frame is
-    /// at least this far from the keyframe, metres; 0: at once. A motion shorter than the
-    /// inlier tolerance cannot be told from less motion: matches that moved less, or not at all,
-    /// are inliers of both and the estimate is pulled short. Keyframes made every frame (8 cm at
-    /// 0.8 m/s and 10 Hz, under the 0.15 m tolerance) where inliers are few, on a lawn, measured
-    /// the travel 4% short (up to 20% without camera noise).
+    /// at least this far from the keyframe, metres; 0: at once. Under twice the inlier tolerance
+    /// one motion lies within it of the matches that moved and of those that moved less, or not
+    /// at all: all are inliers and the estimate is pulled short. Keyframes made every frame (8 cm
+    /// at 0.8 m/s and 10 Hz, against the 0.15 m tolerance) where inliers are few, on a lawn,
+    /// measured the travel 4% short (up to 20% without camera noise).
     double thinning_keyframe_m = 0.0;
     int failure_inliers = 15;
     /// With the wheels' motion given: a tracked frame whose motion since the previous frame
@@ -99,6 +99,9 @@ class VisualOdometry {
   int next_keyframe_index_ = 0;
   Pose3 T_keyframe_previous_ = Pose3::Identity();       ///< the previous frame in the keyframe
   Pose3 T_keyframe_live_odometry_ = Pose3::Identity();  ///< the wheels' motion since the keyframe
+  /// VO's own estimate of the previous frame in the keyframe (before odometry scale), against which
+  /// the odometry check measures this frame's motion.
+  Pose3 T_keyframe_previous_measured_ = Pose3::Identity();
   Pose3 T_previous_live_velocity_ = Pose3::Identity();  ///< last frame-to-frame motion
   std::int64_t previous_t_ns_ = 0;
   std::int64_t previous_dt_ns_ = 0;

@@ -159,13 +159,15 @@ StereoFeatures MovedButStill(const StereoFeatures& scene, const Pose3& T_first_l
 
 TEST(VisualOdometry, KeyframesForThinningTrackingOnlyPastAMinimumTravelMeasureItInFull) {
   // 30 matches (thin: under keyframe_inliers) of which 10 stay put, 0.08 m steps. Each frame's
-  // 0.08 m is under RANSAC's 0.15 m tolerance of no motion, so all 30 are inliers and the
-  // estimate is pulled short; a keyframe every frame adds up the short steps. With keyframes for
-  // thinning only past 0.3 m, each is measured over 0.32 m, where the still ones are outliers.
+  // 0.08 m is within twice RANSAC's 0.15 m tolerance, so one motion in between has all 30 as
+  // inliers and the estimate is pulled short; a keyframe every frame adds up the short steps.
+  // With keyframes for thinning only past 0.35 m, each is measured over 0.40 m, where the still
+  // ones are outliers of every motion near the true one.
   const StereoFeatures scene = Landmarks(30);
   const std::int64_t dt = 100'000'000;
-  for (const double thinning_m : {0.0, 0.3}) {
-    VisualOdometry vo({.thinning_keyframe_m = thinning_m});
+  for (const double thinning_m : {0.0, 0.35}) {
+    // No keyframes by distance here: only the thinning ones.
+    VisualOdometry vo({.keyframe_translation_m = 1.0, .thinning_keyframe_m = thinning_m});
     vo.Track(0, scene);
     double measured_m = 0.0;  // along the keyframes' edges
     int keyframes = 0;
@@ -181,7 +183,7 @@ TEST(VisualOdometry, KeyframesForThinningTrackingOnlyPastAMinimumTravelMeasureIt
       EXPECT_EQ(keyframes, 20);
       EXPECT_LT(measured_m, 0.85 * 1.6);  // of the 1.6 m driven
     } else {
-      EXPECT_EQ(keyframes, 5);  // every 4 steps, 0.32 m
+      EXPECT_EQ(keyframes, 4);  // every 5 steps, 0.40 m
       EXPECT_NEAR(measured_m, 1.6, 1e-6);
     }
   }
@@ -214,6 +216,31 @@ TEST(VisualOdometry, WithOdometryScaleTheWheelsGiveTheDistanceAndVoTheDirection)
   const Eigen::Vector3d t = update.T_keyframe_live.translation();
   EXPECT_NEAR(t.norm(), 0.08, 1e-9);
   EXPECT_NEAR(t.y() / t.x(), 0.5, 1e-9);
+  // Over frames that make no keyframe the wheels' motions compose since the keyframe, and a
+  // failure (a new keyframe) starts them again: the landmarks say 0.04 m a frame, the wheels
+  // 0.05 m and a turn of 0.1 rad.
+  const Pose3 wheel_step = PlanarPose(0.05, 0, 0.1);
+  VisualOdometry composing({.odometry_check_m = 0.2, .odometry_scale = true});
+  composing.Track(0, many, wheel_step);
+  Pose3 wheels = Pose3::Identity();
+  for (int i = 1; i <= 3; ++i) {
+    const VoUpdate tracked =
+        composing.Track(i * dt, Moved(many, PlanarPose(0.04 * i, 0, 0)), wheel_step);
+    ASSERT_TRUE(tracked.tracked);
+    ASSERT_FALSE(tracked.keyframe);
+    wheels = wheels * wheel_step;
+    EXPECT_NEAR(tracked.T_keyframe_live.translation().norm(), wheels.translation().norm(), 1e-9)
+        << i;
+  }
+  EXPECT_LT(wheels.translation().norm(), 0.1497);  // the chord of the turn, not 3 x 0.05
+  // A jump of 0.5 m the wheels contradict: a failure, and this frame the new keyframe.
+  const VoUpdate jump = composing.Track(4 * dt, Moved(many, PlanarPose(0.62, 0, 0)), wheel_step);
+  ASSERT_FALSE(jump.tracked);
+  ASSERT_TRUE(jump.keyframe);
+  const VoUpdate after = composing.Track(5 * dt, Moved(many, PlanarPose(0.66, 0, 0)), wheel_step);
+  ASSERT_TRUE(after.tracked);
+  EXPECT_NEAR(after.T_keyframe_live.translation().norm(), 0.05, 1e-9);  // one step since it
+
   // Without the wheels' motion, nothing to scale to: VO's own.
   VisualOdometry alone({.odometry_scale = true});
   alone.Track(0, many);
