@@ -21,9 +21,9 @@ MapDrift MapDriftOf(const std::vector<Pose3>& T_map_vertex,
   MapDrift drift;
   drift.window_m = window_m;
   std::vector<double> percents;
+  // The window's far end only moves forward: it is past its start after every window.
   std::size_t end = 0;
   for (std::size_t start = 0; start < travel.size(); ++start) {
-    end = std::max(end, start);
     while (end < travel.size() && travel[end] - travel[start] < window_m) ++end;
     if (end == travel.size()) break;
     const double length = travel[end] - travel[start];
