@@ -141,10 +141,13 @@ TEST(Train, AFewEpochsLowerTheLossAndResumeContinues) {
   EXPECT_EQ(second.epochs_run, 6);
   const std::vector<std::vector<double>> rows = ReadHistory(out);
   ASSERT_EQ(rows.size(), 6u);
-  // Training loss falls over the keypoint-only epochs, and again over the epochs with the pose
-  // loss (epochs 3 to 6 share one loss definition).
-  EXPECT_LT(rows[1][1], rows[0][1]);
-  EXPECT_LT(rows[5][1], rows[2][1]);
+  // The validation keypoint loss falls over the keypoint-only epochs, and the validation loss
+  // (keypoint and pose; epochs 3 to 6 share one definition) falls by more than half over the
+  // epochs with the pose loss. Validation, not the training loss: with two pairs a batch and
+  // random crops, an epoch's training loss moves with the crops it drew, and on one machine it
+  // was higher at epoch 6 than at epoch 3 while the validation loss fell twentyfold.
+  EXPECT_LT(rows[1][7], rows[0][7]);
+  EXPECT_LT(rows[5][2], 0.5 * rows[2][2]);
   // The validation pose error is below the pairs' motion (0.05 to 0.14 m) at the end.
   EXPECT_LT(rows[5][3], 0.05);
 
