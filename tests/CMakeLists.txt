@@ -49,7 +49,7 @@ vtrb_add_test(localization_learned_network_test localization/learned_network_tes
 vtrb_add_test(localization_learned_losses_test localization/learned_losses_test.cc
   LIBS vtrbench::localization ${TORCH_LIBRARIES})
 vtrb_add_test(localization_learned_training_test localization/learned_training_test.cc
-  LIBS vtrbench::localization opencv_imgcodecs opencv_imgproc)
+  LIBS vtrbench::localization opencv_imgcodecs opencv_imgproc ${TORCH_LIBRARIES})
 vtrb_add_test(localization_learned_model_test localization/learned_model_test.cc
   LIBS vtrbench::localization ${TORCH_LIBRARIES})
 vtrb_add_test(localization_stereo_features_test localization/stereo_features_test.cc

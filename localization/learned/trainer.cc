@@ -406,12 +406,12 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
     }
   } else if (!config.initial_model.empty()) {
     UNet initial = LoadModel(config.initial_model);
-    if (initial->width() != config.width || initial->input_divisor() != config.input_divisor) {
+    // The weights do not depend on the input scale: a model trained on shrunk images may be
+    // tuned on full-size ones (and the result records the run's divisor).
+    if (initial->width() != config.width) {
       throw InputError("train: initial_model '" + config.initial_model + "' has width " +
-                       std::to_string(initial->width()) + " and input divisor " +
-                       std::to_string(initial->input_divisor()) + ", the run " +
-                       std::to_string(config.width) + " and " +
-                       std::to_string(config.input_divisor));
+                       std::to_string(initial->width()) + ", the run " +
+                       std::to_string(config.width));
     }
     CopyWeights(*initial, *network);
     result.initialised_from = config.initial_model;

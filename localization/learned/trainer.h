@@ -51,7 +51,7 @@ struct TrainerConfig {
   std::uint64_t seed = 1;        ///< crops and pair order
   std::string device = "auto";   ///< "auto" (CUDA when LibTorch has it), "cpu" or "cuda"
   int threads = 0;               ///< CPU threads (0: LibTorch's default)
-  /// A model file (of the same width and input divisor) whose weights start a new run (fine
+  /// A model file of the same width (any input divisor) whose weights start a new run (fine
   /// tuning); empty: random initial weights. Ignored when resuming from a checkpoint.
   std::string initial_model;
   LossConfig loss;

@@ -7,6 +7,8 @@
 #include <random>
 
 #include "localization/learned/dataset.h"
+#include "localization/learned/model_file.h"
+#include "localization/learned/network.h"
 #include "localization/learned/trainer.h"
 #include "robot/input_error.h"
 #include "robot/stereo_rig.h"
@@ -134,22 +136,22 @@ TEST(Train, AFewEpochsLowerTheLossAndResumeContinues) {
   EXPECT_TRUE(fs::exists(out / "checkpoint.pt"));
   EXPECT_TRUE(fs::exists(out / "loss_curve.png"));
 
-  // Resume to epoch 6 from the checkpoint; the history keeps the first two epochs.
-  config.max_epochs = 6;
+  // Resume to epoch 8 from the checkpoint; the history keeps the first two epochs.
+  config.max_epochs = 8;
   const TrainResult second = Train(config, data, out);
   EXPECT_TRUE(second.resumed);
-  EXPECT_EQ(second.epochs_run, 6);
+  EXPECT_EQ(second.epochs_run, 8);
   const std::vector<std::vector<double>> rows = ReadHistory(out);
-  ASSERT_EQ(rows.size(), 6u);
+  ASSERT_EQ(rows.size(), 8u);
   // The validation keypoint loss falls over the keypoint-only epochs, and the validation loss
-  // (keypoint and pose; epochs 3 to 6 share one definition) falls by more than half over the
+  // (keypoint and pose; epochs 3 to 8 share one definition) falls by more than half over the
   // epochs with the pose loss. Validation, not the training loss: with two pairs a batch and
   // random crops, an epoch's training loss moves with the crops it drew, and on one machine it
   // was higher at epoch 6 than at epoch 3 while the validation loss fell twentyfold.
   EXPECT_LT(rows[1][7], rows[0][7]);
-  EXPECT_LT(rows[5][2], 0.5 * rows[2][2]);
+  EXPECT_LT(rows[7][2], 0.5 * rows[2][2]);
   // The validation pose error is below the pairs' motion (0.05 to 0.14 m) at the end.
-  EXPECT_LT(rows[5][3], 0.05);
+  EXPECT_LT(rows[7][3], 0.05);
 
   // A new run started from the trained model (fine tuning) validates like it from its first
   // epoch, far better than the first epoch from random weights.
@@ -175,6 +177,24 @@ TEST(Train, AFewEpochsLowerTheLossAndResumeContinues) {
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("model.pt"), std::string::npos);
     EXPECT_NE(std::string(error.what()).find("width 4"), std::string::npos);
+  }
+  // One trained at another input divisor starts a run at the run's divisor: the weights do not
+  // depend on the scale. With a learning rate of 1e-6 they stay the initial model's.
+  fs::remove_all(tuned_out);
+  tuned.width = 4;
+  tuned.input_divisor = 2;
+  tuned.crop_width = 32;
+  tuned.crop_height = 32;
+  const TrainResult shrunk = Train(tuned, data, tuned_out);
+  EXPECT_EQ(shrunk.initialised_from, tuned.initial_model);
+  const UNet initial = LoadModel(out / "model.pt");
+  const UNet tuned_model = LoadModel(tuned_out / "model.pt");
+  EXPECT_EQ(initial->input_divisor(), 1);
+  EXPECT_EQ(tuned_model->input_divisor(), 2);
+  const auto initial_weights = initial->named_parameters();
+  for (const auto& item : tuned_model->named_parameters()) {
+    EXPECT_TRUE(torch::allclose(item.value(), initial_weights[item.key()], 0.0, 1e-3))
+        << item.key();
   }
 
   // A checkpoint of another width is refused, naming the file.

@@ -311,6 +311,12 @@ TEST(TrainConfig, ShippedFileRoundTripsAndAnInitialModelIsRelativeToItsFile) {
       LoadTrainConfig(shipped.parent_path() / "train_learned_crops.yaml");
   EXPECT_TRUE(crops.independent_crops);
   EXPECT_TRUE(std::filesystem::equivalent(crops.initial_model, finetune.initial_model));
+  // The full-size file fine-tunes it at the scale the localizer runs it.
+  const localization::learned::TrainerConfig full =
+      LoadTrainConfig(shipped.parent_path() / "train_learned_full.yaml");
+  EXPECT_EQ(full.input_divisor, 1);
+  EXPECT_EQ(full.width, config.width);
+  EXPECT_TRUE(std::filesystem::equivalent(full.initial_model, finetune.initial_model));
 
   // A misspelt key is an error naming the file, line and key.
   std::ofstream(dir / "bad.yaml") << "width: 8\ninitial_modle: m.pt\n";
