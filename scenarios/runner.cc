@@ -51,6 +51,7 @@ localization::VisualOdometry::Config VoConfig(const Scenario& scenario) {
   config.matcher = localization::MatcherConfigFor(scenario.features);
   config.thinning_keyframe_m = scenario.vo_thinning_keyframe_m;
   config.odometry_scale = scenario.vo_wheel_scale;
+  config.odometry_yaw = scenario.vo_gyro_yaw;
   if (scenario.vo_wheel_check) {
     config.odometry_check_m = 0.05;
     config.odometry_check_deg = 1.5;

@@ -99,6 +99,8 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Optional("vo_wheel_scale", s.vo_wheel_scale);
   root.Check(!s.vo_wheel_scale || s.wheel_odometry, "vo_wheel_scale",
              "false, or true with wheel_odometry: true");
+  root.Optional("vo_gyro_yaw", s.vo_gyro_yaw);
+  root.Check(!s.vo_gyro_yaw || s.gyro, "vo_gyro_yaw", "false, or true with gyro: true");
   root.Optional("vo_thinning_keyframe_m", s.vo_thinning_keyframe_m);
   root.Check(s.vo_thinning_keyframe_m >= 0.0 && s.vo_thinning_keyframe_m <= 10.0,
              "vo_thinning_keyframe_m", "in [0, 10] metres");
@@ -223,8 +225,11 @@ std::string ScenarioYaml(const Scenario& s) {
       << "\nkeypoints_with_depth: " << (s.keypoints_with_depth ? "true" : "false")
       << "\nwheel_odometry: " << (s.wheel_odometry ? "true" : "false")
       << "\ngyro: " << (s.gyro ? "true" : "false")
-      << "\nvo_wheel_check: " << (s.vo_wheel_check ? "true" : "false")
-      << "\nvo_wheel_scale: " << (s.vo_wheel_scale ? "true" : "false")
+      << "\nvo_wheel_check: " << (s.vo_wheel_check ? "true" : "false") << "\nvo_wheel_scale: "
+      << (s.vo_wheel_scale ? "true" : "false")
+      // Written only when set, so that the files (and teach keys) of the scenarios before it stay
+      // as they were.
+      << (s.vo_gyro_yaw ? "\nvo_gyro_yaw: true" : "")
       << "\nvo_thinning_keyframe_m: " << MjcfNumber(s.vo_thinning_keyframe_m)
       << "\nlocalization_min_inliers: " << s.localization_min_inliers
       << "\ncontroller: {type: " << s.controller.type

@@ -54,6 +54,9 @@ struct Scenario {
   /// odometry_scale): the rotation and direction from VO, the distance from the wheels; only with
   /// wheel_odometry.
   bool vo_wheel_scale = false;
+  /// VO takes a tracked frame's heading from its keyframe from the gyro (VisualOdometry::Config::
+  /// odometry_yaw): the tilt and direction of travel from VO; only with gyro.
+  bool vo_gyro_yaw = false;
   /// VO makes a keyframe because tracking thins out only this far from the last one, metres
   /// (VisualOdometry::Config::thinning_keyframe_m); 0: at once, as by default.
   double vo_thinning_keyframe_m = 0.0;

@@ -119,6 +119,12 @@ VoUpdate VisualOdometry::Track(std::int64_t t_ns, const StereoFeatures& live,
   // Tracked: keep the frame-to-frame motion for predictions.
   T_keyframe_previous_measured_ = estimate.T_target_source;
   Pose3 T_keyframe_live = estimate.T_target_source;
+  if (config_.odometry_yaw && T_previous_live_odometry) {
+    const double correction = YawOf(T_keyframe_live_odometry_) - YawOf(T_keyframe_live);
+    T_keyframe_live.linear() =
+        Eigen::AngleAxisd(correction, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+        T_keyframe_live.linear();
+  }
   if (config_.odometry_scale && T_previous_live_odometry) {
     const double vo_m = T_keyframe_live.translation().norm();
     if (vo_m > 1e-6) {

@@ -67,6 +67,11 @@ class VisualOdometry {
     /// to the length the wheels drove since the keyframe. VO gives the rotation and the direction,
     /// the wheels the distance: where inliers are few VO measures travel short (on a lawn, 4%).
     bool odometry_scale = false;
+    /// With the wheels' motion given: a tracked frame's heading from the keyframe is the
+    /// odometry's (a gyro's, where one steers the wheel odometry); VO keeps the tilt and the
+    /// direction of travel. Where inliers are few VO's heading drifts: at dusk 1.8 deg over 30 m,
+    /// against a gyro's bias of 0.005 deg/s.
+    bool odometry_yaw = false;
     DescriptorMatcher::Config matcher;
     RansacPoseEstimator::Config ransac{.iterations = 300,
                                        .inlier_tolerance_m = 0.15,

@@ -249,6 +249,34 @@ TEST(VisualOdometry, WithOdometryScaleTheWheelsGiveTheDistanceAndVoTheDirection)
       std::hypot(0.06, 0.03), 1e-9);
 }
 
+TEST(VisualOdometry, WithOdometryYawTheHeadingIsTheOdometrysAndTheRestVos) {
+  const StereoFeatures many = Landmarks(200);
+  const std::int64_t dt = 100'000'000;
+  // The landmarks say 0.05 m ahead, 0.01 m left and a turn of 0.01 rad a frame with a small roll;
+  // the odometry (a gyro's heading) says 0.006 rad a frame.
+  Pose3 vo_step = PlanarPose(0.05, 0.01, 0.01);
+  vo_step.linear() = vo_step.linear() * Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX());
+  const Pose3 odometry_step = PlanarPose(0.05, 0.0, 0.006);
+  VisualOdometry vo({.odometry_yaw = true});
+  vo.Track(0, many, odometry_step);
+  Pose3 truth = Pose3::Identity();
+  for (int i = 1; i <= 3; ++i) {
+    truth = truth * vo_step;
+    const VoUpdate update = vo.Track(i * dt, Moved(many, truth), odometry_step);
+    ASSERT_TRUE(update.tracked);
+    ASSERT_FALSE(update.keyframe);
+    // The heading since the keyframe is the odometry's composed steps; position and tilt VO's.
+    EXPECT_NEAR(YawOf(update.T_keyframe_live), 0.006 * i, 1e-6) << i;
+    EXPECT_NEAR((update.T_keyframe_live.translation() - truth.translation()).norm(), 0.0, 1e-6);
+    const Eigen::Vector3d up = update.T_keyframe_live.linear().col(2);
+    EXPECT_NEAR(std::acos(up.z()), std::acos(truth.linear().col(2).z()), 1e-6) << i;
+  }
+  // Without the odometry's motion: VO's own heading.
+  VisualOdometry alone({.odometry_yaw = true});
+  alone.Track(0, many);
+  EXPECT_NEAR(YawOf(alone.Track(dt, Moved(many, vo_step)).T_keyframe_live), 0.01, 1e-6);
+}
+
 TEST(VisualOdometry, RejectsBadSettingsNamingTheField) {
   try {
     VisualOdometry({.failure_inliers = 60});

@@ -77,6 +77,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "gyro: true\n"
                           "vo_wheel_check: true\n"
                           "vo_wheel_scale: true\n"
+                          "vo_gyro_yaw: true\n"
                           "vo_thinning_keyframe_m: 0.3\n"
                           "localization_min_inliers: 25\n"
                           "corridor_m: 1.2\n"
@@ -104,6 +105,11 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).vo_wheel_check);
   EXPECT_TRUE(b.vo_wheel_scale);
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).vo_wheel_scale);
+  EXPECT_TRUE(b.vo_gyro_yaw);
+  EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).vo_gyro_yaw);
+  // Written only when set: a scenario without it keeps the file (and teach key) it had.
+  EXPECT_EQ(ScenarioYaml(LoadScenario(Write("minimal.yaml", kMinimal))).find("vo_gyro_yaw"),
+            std::string::npos);
   EXPECT_EQ(b.vo_thinning_keyframe_m, 0.3);
   EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).vo_thinning_keyframe_m, 0.0);
   EXPECT_EQ(b.localization_min_inliers, 25);
@@ -166,6 +172,8 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   EXPECT_NE(message.find("vo_wheel_check"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "vo_wheel_scale: true\n");  // without the wheels
   EXPECT_NE(message.find("vo_wheel_scale"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "wheel_odometry: true\nvo_gyro_yaw: true\n");
+  EXPECT_NE(message.find("vo_gyro_yaw"), std::string::npos) << message;  // without the gyro
   message = ErrorOf(std::string(kMinimal) + "vo_thinning_keyframe_m: -0.1\n");
   EXPECT_NE(message.find("vo_thinning_keyframe_m"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "localization_min_inliers: 2\n");
