@@ -338,6 +338,21 @@ TEST(Sweep, ShippedSweepsLoad) {
     EXPECT_NE(scaled.runs[i].teach_id, window.runs[i].teach_id);
   }
   EXPECT_EQ(scaled.runs.front().teach_id, scaled.runs.back().teach_id);  // taught once
+  // VO's heading from the gyro and bounded reacquisitions: another teach again.
+  const Sweep gyro = LoadSweep(dir / "sweep_paper_lighting_change_learned_gyro_yaw.yaml");
+  ASSERT_EQ(gyro.runs.size(), 40u);
+  for (std::size_t i = 0; i < gyro.runs.size(); ++i) {
+    nlohmann::json params = gyro.runs[i].params;
+    EXPECT_EQ(params.at("vo_gyro_yaw"), true);
+    EXPECT_EQ(params.at("prior_check.reacquire_max_m"), 0.3);
+    params.erase("vo_gyro_yaw");
+    params.erase("prior_check.reacquire_max_m");
+    EXPECT_EQ(params, scaled.runs[i].params);
+    EXPECT_NE(gyro.runs[i].scenario_yaml.find("\nvo_gyro_yaw: true\n"), std::string::npos);
+    EXPECT_NE(gyro.runs[i].scenario_yaml.find(" reacquire_max_m: 0.3"), std::string::npos);
+    EXPECT_NE(gyro.runs[i].teach_id, scaled.runs[i].teach_id);
+  }
+  EXPECT_EQ(gyro.runs.front().teach_id, gyro.runs.back().teach_id);
 }
 
 }  // namespace

@@ -1,0 +1,31 @@
+# sweep_paper_lighting_change_learned_gyro_yaw: sweep_paper_lighting_change_learned_wheel_scale.yaml
+# (the paper's lighting-change study on the whole campus loop, 40 repeat times, learned features
+# for the map and localization, SIFT for VO with the wheels' distance, guided retries that
+# reacquire and the window of corrections) with VO's heading from the gyro (vo_gyro_yaw), in the
+# teach and in the repeats, and reacquisitions bounded (prior_check.reacquire_max_m: 0.3 m plus
+# correction_per_vo_m per metre on VO). At dusk without localizations VO's heading drifted 1.6 deg
+# in 30 m, and confirmed wrong localizations, a metre off, reacquired an estimate that was right.
+# VO is part of the teach, so this sweep teaches its own.
+# Results: README, "Dusk, 20:51".
+#   vtrbench sweep scenarios/sweep_paper_lighting_change_learned_gyro_yaw.yaml --out out/paper_learned --jobs 2
+#   vtrbench report out/paper_learned
+name: paper_lighting_change_learned_gyro_yaw
+scenario: paper_lighting_change.yaml
+split_repeats: true
+grid:
+  localization_features: [learned]
+  learned_input_divisor: [1]
+  learned_keypoint_window: [4]
+  keypoints_with_depth: [true]
+  prior_check.max_correction_m: [0.15]
+  prior_check.reacquire_distance_m: [1.5]
+  localization_min_inliers: [25]
+  wheel_odometry: [true]
+  gyro: [true]
+  vo_wheel_check: [true]
+  vo_wheel_scale: [true]
+  vo_gyro_yaw: [true]
+  prior_check.reacquire_max_m: [0.3]
+  prior_check.guided_retry_vo_m: [10]
+  prior_check.guided_retry_reacquires: [true]
+  prior_check.correction_window_m: [2]
