@@ -3,8 +3,8 @@
 # regenerated scenarios/dataset_train.yaml (training worlds only):
 #   vtrbench dataset scenarios/dataset_train.yaml --out data/train
 #   vtrbench train scenarios/train_learned_full.yaml --data data/train --out full_out
-# The settings of train_learned_finetune.yaml with input_divisor 1: the 192x144 crops now cover a
-# quarter of the 512x384 image (at half size, 56%), at the same cost a step. The time limit counts
+# The settings of train_learned_finetune.yaml with input_divisor 1: the 192x144 crops now cover
+# 14% of the 512x384 image (at half size, 56%), at the same cost a step. The time limit counts
 # per invocation: run the same command again to continue.
 initial_model: ../localization/learned/model/unet_m8.pt
 width: 8
