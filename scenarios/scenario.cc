@@ -225,12 +225,12 @@ std::string ScenarioYaml(const Scenario& s) {
       << "\nkeypoints_with_depth: " << (s.keypoints_with_depth ? "true" : "false")
       << "\nwheel_odometry: " << (s.wheel_odometry ? "true" : "false")
       << "\ngyro: " << (s.gyro ? "true" : "false")
-      << "\nvo_wheel_check: " << (s.vo_wheel_check ? "true" : "false") << "\nvo_wheel_scale: "
-      << (s.vo_wheel_scale ? "true" : "false")
-      // Written only when set, so that the files (and teach keys) of the scenarios before it stay
-      // as they were.
-      << (s.vo_gyro_yaw ? "\nvo_gyro_yaw: true" : "")
-      << "\nvo_thinning_keyframe_m: " << MjcfNumber(s.vo_thinning_keyframe_m)
+      << "\nvo_wheel_check: " << (s.vo_wheel_check ? "true" : "false")
+      << "\nvo_wheel_scale: " << (s.vo_wheel_scale ? "true" : "false");
+  // Written only when set, so that the files (and teach keys) of the scenarios before it stay as
+  // they were.
+  if (s.vo_gyro_yaw) out << "\nvo_gyro_yaw: true";
+  out << "\nvo_thinning_keyframe_m: " << MjcfNumber(s.vo_thinning_keyframe_m)
       << "\nlocalization_min_inliers: " << s.localization_min_inliers
       << "\ncontroller: {type: " << s.controller.type
       << ", max_speed_mps: " << MjcfNumber(s.controller.mpc.speed.max_speed_mps)
