@@ -95,6 +95,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Optional("learned_keypoint_window", c.learned_keypoint_window);
   root.Check(localization::IsLearnedKeypointWindow(c.learned_keypoint_window),
              "learned_keypoint_window", "16, 8, 4 or 2");
+  root.Optional("learned_white_balance", c.learned_white_balance);
   root.Optional("keypoints_with_depth", c.keypoints_with_depth);
   root.Optional("max_features", c.max_features);
   root.Check(c.max_features >= 1 && c.max_features <= 10000, "max_features", "1 to 10000");
@@ -122,7 +123,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
         localization::MakeFeatureExtractor({.kind = f,
                                             .max_features = c.max_features,
                                             .learned_input_divisor = c.learned_input_divisor,
-                                            .learned_keypoint_window = c.learned_keypoint_window});
+                                            .learned_keypoint_window = c.learned_keypoint_window,
+                                            .learned_white_balance = c.learned_white_balance});
   }
   sim::SceneLighting::Config lighting_config;
   lighting_config.where = c.place;
@@ -327,6 +329,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                    {"rematch_radius_px", c.rematch_radius_px},
                    {"learned_input_divisor", c.learned_input_divisor},
                    {"learned_keypoint_window", c.learned_keypoint_window},
+                   {"learned_white_balance", c.learned_white_balance},
                    {"keypoints_with_depth", c.keypoints_with_depth},
                    {"max_features", c.max_features}};
   }

@@ -41,6 +41,9 @@ struct Comparison {
   int learned_input_divisor = 0;
   /// The learned keypoint block's window, 16, 8, 4 or 2 (LearnedExtractorConfig::keypoint_window).
   int learned_keypoint_window = 16;
+  /// Grey-world white balance of the learned network's input
+  /// (LearnedExtractorConfig::white_balance).
+  bool learned_white_balance = false;
   /// Keypoints only where stereo gives a depth (StereoMatcher::DepthMask): every kind's
   /// keypoint budget is spent on keypoints that get a landmark.
   bool keypoints_with_depth = false;

@@ -134,7 +134,8 @@ class FrontEnd {
     return localization::MakeFeatureExtractor(
         {.kind = kind,
          .learned_input_divisor = scenario.learned_input_divisor,
-         .learned_keypoint_window = scenario.learned_keypoint_window});
+         .learned_keypoint_window = scenario.learned_keypoint_window,
+         .learned_white_balance = scenario.learned_white_balance});
   }
 
   robot::StereoRig rig_;

@@ -89,6 +89,7 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Optional("learned_keypoint_window", s.learned_keypoint_window);
   root.Check(localization::IsLearnedKeypointWindow(s.learned_keypoint_window),
              "learned_keypoint_window", "16, 8, 4 or 2");
+  root.Optional("learned_white_balance", s.learned_white_balance);
   root.Optional("keypoints_with_depth", s.keypoints_with_depth);
   root.Optional("wheel_odometry", s.wheel_odometry);
   root.Optional("gyro", s.gyro);
@@ -221,14 +222,15 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", length_m: " << MjcfNumber(s.route_length_m) << "}\nfeatures: " << s.features
       << "\nlocalization_features: " << s.localization_features
       << "\nlearned_input_divisor: " << s.learned_input_divisor
-      << "\nlearned_keypoint_window: " << s.learned_keypoint_window
-      << "\nkeypoints_with_depth: " << (s.keypoints_with_depth ? "true" : "false")
+      << "\nlearned_keypoint_window: " << s.learned_keypoint_window;
+  // Written only when set, so that the files (and teach keys) of the scenarios before it stay as
+  // they were; so is vo_gyro_yaw below.
+  if (s.learned_white_balance) out << "\nlearned_white_balance: true";
+  out << "\nkeypoints_with_depth: " << (s.keypoints_with_depth ? "true" : "false")
       << "\nwheel_odometry: " << (s.wheel_odometry ? "true" : "false")
       << "\ngyro: " << (s.gyro ? "true" : "false")
       << "\nvo_wheel_check: " << (s.vo_wheel_check ? "true" : "false")
       << "\nvo_wheel_scale: " << (s.vo_wheel_scale ? "true" : "false");
-  // Written only when set, so that the files (and teach keys) of the scenarios before it stay as
-  // they were.
   if (s.vo_gyro_yaw) out << "\nvo_gyro_yaw: true";
   out << "\nvo_thinning_keyframe_m: " << MjcfNumber(s.vo_thinning_keyframe_m)
       << "\nlocalization_min_inliers: " << s.localization_min_inliers

@@ -209,7 +209,8 @@ std::unique_ptr<FeatureExtractor> MakeFeatureExtractor(const FeatureExtractorCon
     return MakeLearnedExtractor({.model = config.learned_model,
                                  .max_features = config.max_features,
                                  .input_divisor = config.learned_input_divisor,
-                                 .keypoint_window = config.learned_keypoint_window});
+                                 .keypoint_window = config.learned_keypoint_window,
+                                 .white_balance = config.learned_white_balance});
   }
   throw InputError("features: field 'kind' must be sift, orb or learned, not '" + config.kind +
                    "'");

@@ -30,6 +30,9 @@ struct FeatureExtractorConfig {
   /// The learned keypoint block's window in the network's pixels, 16, 8, 4 or 2
   /// (LearnedExtractorConfig::keypoint_window).
   int learned_keypoint_window = 16;
+  /// Grey-world white balance of the learned network's input
+  /// (LearnedExtractorConfig::white_balance).
+  bool learned_white_balance = false;
 
   /// SIFT settings (OpenCV's names and defaults).
   struct Sift {

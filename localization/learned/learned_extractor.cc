@@ -117,6 +117,7 @@ class LearnedExtractor : public FeatureExtractor {
       input = torch::nn::functional::avg_pool2d(
           input, torch::nn::functional::AvgPool2dFuncOptions(divisor));
     }
+    if (config_.white_balance) input = learned::GreyWorldBalanced(input);
 
     // Network, keypoints [1, N, 2] and their scores.
     const learned::NetworkOutput out = network_->forward(input);

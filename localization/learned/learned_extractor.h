@@ -22,6 +22,9 @@ struct LearnedExtractorConfig {
   /// (the network's own), 8, 4 or 2. Each halving gives 4 times the keypoints from the same
   /// keypoint logits, of which the `max_features` best-scored are kept.
   int keypoint_window = 16;
+  /// Grey-world white balance of each image before the network (learned::GreyWorldBalanced): the
+  /// blue of dusk or the yellow of sodium light taken out, for a model trained on other light.
+  bool white_balance = false;
 };
 
 /// The shipped model: $VTRB_LEARNED_MODEL when set, else the one in the source tree.

@@ -160,4 +160,12 @@ torch::Tensor ImageTensor(const unsigned char* rgb, int width, int height) {
   return bytes.permute({2, 0, 1}).unsqueeze(0).to(torch::kFloat32).div(255.0).contiguous();
 }
 
+torch::Tensor GreyWorldBalanced(const torch::Tensor& images) {
+  const torch::Tensor means = images.mean({2, 3}, /*keepdim=*/true);  // [B, 3, 1, 1]
+  const torch::Tensor grey = means.mean(1, /*keepdim=*/true);
+  const torch::Tensor gains = torch::where(
+      means >= 1.0 / 255.0, grey / means.clamp_min(1.0 / 255.0), torch::ones_like(means));
+  return (images * gains).clamp(0.0, 1.0);
+}
+
 }  // namespace vtrb::localization::learned

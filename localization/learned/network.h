@@ -104,4 +104,9 @@ torch::Tensor DenseDescriptors(const std::vector<torch::Tensor>& encoder, int im
 /// An 8-bit RGB image (H x W x 3, row-major) as a [1, 3, H, W] float tensor in [0, 1].
 torch::Tensor ImageTensor(const unsigned char* rgb, int width, int height);
 
+/// Grey-world white balance of images [B, 3, H, W] in [0, 1]: each image's channels scaled so that
+/// their means equal the mean of the three (the light taken as grey on average), clipped to
+/// [0, 1]. A channel with a mean below 1/255 keeps its scale, so a black image stays black.
+torch::Tensor GreyWorldBalanced(const torch::Tensor& images);
+
 }  // namespace vtrb::localization::learned

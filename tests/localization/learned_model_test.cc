@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <functional>
+#include <utility>
 
 #include "localization/features/extractor_factory.h"
 #include "localization/learned/learned_extractor.h"
@@ -160,6 +162,46 @@ TEST(LearnedExtractor, OneKeypointPerWindowWithNormalisedDescriptors) {
 
   robot::RgbImage odd(100, 96);
   EXPECT_THROW(extractor->Extract(odd), InputError);
+}
+
+TEST(LearnedExtractor, WhiteBalanceTakesATintOutBeforeTheNetwork) {
+  const fs::path path = fs::temp_directory_path() / "vtrb_model_white_balance.pt";
+  UNet network = TrainedLookingNetwork(4);
+  SaveModel(network, path);
+  // One texture seen grey (each channel 0.93 t) and through a blue tint (0.6 t, 0.9 t, 1.3 t).
+  robot::RgbImage grey(128, 96), tinted(128, 96);
+  const double tint[3] = {0.6, 0.9, 1.3};
+  for (int i = 0; i < 128 * 96; ++i) {
+    const double t = 40.0 + (i * 37 % 251) * 120.0 / 250.0;  // 40 to 160
+    for (int c = 0; c < 3; ++c) {
+      grey.pixels[3 * i + c] = static_cast<unsigned char>(std::lround(t * (2.8 / 3.0)));
+      tinted.pixels[3 * i + c] = static_cast<unsigned char>(std::lround(t * tint[c]));
+    }
+  }
+  const auto plain = MakeFeatureExtractor({.kind = "learned", .learned_model = path});
+  const auto balanced = MakeFeatureExtractor(
+      {.kind = "learned", .learned_model = path, .learned_white_balance = true});
+  const Features reference = plain->Extract(grey);
+  // The largest keypoint shift and descriptor difference from the grey image's features.
+  const auto distance = [&](const Features& f) {
+    EXPECT_EQ(f.size(), reference.size());
+    double shift = 0.0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      shift = std::max<double>(shift, (f.keypoints[i] - reference.keypoints[i]).norm());
+    }
+    return std::pair{shift, cv::norm(f.descriptors, reference.descriptors, cv::NORM_INF)};
+  };
+  const auto [balanced_shift, balanced_difference] = distance(balanced->Extract(tinted));
+  const double tinted_difference = distance(plain->Extract(tinted)).second;
+  // Balanced, the tinted image gives the grey image's features up to its 8-bit rounding; without
+  // the balance the tint moves them.
+  EXPECT_LT(balanced_shift, 0.01);
+  EXPECT_LT(balanced_difference, 0.01);
+  EXPECT_GT(tinted_difference, 10.0 * balanced_difference);
+  // A grey image is left as it is.
+  const auto [grey_shift, grey_difference] = distance(balanced->Extract(grey));
+  EXPECT_LT(grey_shift, 1e-4);
+  EXPECT_LT(grey_difference, 1e-4);
 }
 
 TEST(LearnedExtractor, AHalfSizeModelPutsKeypointsInTheFullImagesPixels) {

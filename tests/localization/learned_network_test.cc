@@ -84,6 +84,34 @@ TEST(NormaliseDescriptors, ZeroMeanUnitDeviationSoSelfZnccIsOne) {
   EXPECT_NEAR(self_zncc.max().item<float>(), 1.0, 1e-4);
 }
 
+TEST(GreyWorldBalanced, MakesTheChannelMeansEqualAndKeepsTheGreyAndTheBlack) {
+  // A bluish image: random texture seen through channel gains 0.5, 0.8, 1.2 (R, G, B).
+  torch::manual_seed(3);
+  const torch::Tensor texture = torch::rand({1, 1, 24, 32}) * 0.6 + 0.1;
+  const torch::Tensor tint = torch::tensor({0.5f, 0.8f, 1.2f}).view({1, 3, 1, 1});
+  const torch::Tensor balanced = GreyWorldBalanced(texture * tint);
+  const torch::Tensor means = balanced.mean({2, 3}).view({-1});
+  const double grey = (texture * tint).mean().item<double>();  // the mean of the three means
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(means[c].item<double>(), grey, 1e-5) << "channel " << c;
+  // With the tint taken out, every channel is the texture times one gain: the same image.
+  const double gain = grey / texture.mean().item<double>();
+  EXPECT_TRUE(torch::allclose(balanced, (texture * gain).expand({1, 3, 24, 32}), 1e-4, 1e-5));
+
+  // A grey image is left as it is; a black one stays black (no division by zero).
+  const torch::Tensor grey_image = texture.expand({1, 3, 24, 32});
+  EXPECT_TRUE(torch::allclose(GreyWorldBalanced(grey_image), grey_image, 1e-5, 1e-6));
+  EXPECT_EQ(GreyWorldBalanced(torch::zeros({1, 3, 8, 8})).abs().max().item<float>(), 0.0f);
+
+  // Gains that would push a bright pixel past 1 are clipped there; images are balanced each on
+  // its own.
+  torch::Tensor two = torch::full({2, 3, 4, 4}, 0.5f);
+  two[0][2].fill_(0.05f);  // image 0: a dim blue channel with one bright pixel, gained 4.6
+  two[0][2][0][0] = 0.5f;
+  const torch::Tensor out = GreyWorldBalanced(two);
+  EXPECT_FLOAT_EQ(out.max().item<float>(), 1.0f);
+  EXPECT_TRUE(torch::allclose(out[1], two[1]));
+}
+
 TEST(UNet, OutputShapesAndDescriptorLength) {
   UNet network(4);
   network->eval();

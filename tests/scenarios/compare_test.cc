@@ -133,6 +133,11 @@ TEST(Compare, MatcherSettingsAreReadAndChecked) {
   EXPECT_EQ(LoadComparison(dir / "window.yaml").learned_keypoint_window, 8);
   std::ofstream(dir / "bad_window.yaml") << head << "learned_keypoint_window: 12\n";
   EXPECT_THROW(LoadComparison(dir / "bad_window.yaml"), InputError);
+  EXPECT_FALSE(set.learned_white_balance);
+  std::ofstream(dir / "balanced.yaml") << head << "learned_white_balance: true\n";
+  EXPECT_TRUE(LoadComparison(dir / "balanced.yaml").learned_white_balance);
+  std::ofstream(dir / "bad_balance.yaml") << head << "learned_white_balance: grey\n";
+  EXPECT_THROW(LoadComparison(dir / "bad_balance.yaml"), InputError);
   EXPECT_FALSE(set.keypoints_with_depth);
   std::ofstream(dir / "with_depth.yaml") << head << "keypoints_with_depth: true\n";
   EXPECT_TRUE(LoadComparison(dir / "with_depth.yaml").keypoints_with_depth);

@@ -72,6 +72,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "features: orb\nlocalization_features: sift\n"
                           "learned_input_divisor: 1\n"
                           "learned_keypoint_window: 8\n"
+                          "learned_white_balance: true\n"
                           "keypoints_with_depth: true\n"
                           "wheel_odometry: true\n"
                           "gyro: true\n"
@@ -95,6 +96,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_EQ(b.localization_features, "sift");
   EXPECT_EQ(b.learned_input_divisor, 1);
   EXPECT_EQ(b.learned_keypoint_window, 8);
+  EXPECT_TRUE(b.learned_white_balance);
+  EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).learned_white_balance);
   EXPECT_TRUE(b.keypoints_with_depth);
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).keypoints_with_depth);
   EXPECT_TRUE(b.wheel_odometry);
@@ -109,6 +112,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).vo_gyro_yaw);
   // Written only when set: a scenario without it keeps the file (and teach key) it had.
   EXPECT_EQ(ScenarioYaml(LoadScenario(Write("minimal.yaml", kMinimal))).find("vo_gyro_yaw"),
+            std::string::npos);
+  EXPECT_EQ(ScenarioYaml(LoadScenario(Write("minimal.yaml", kMinimal))).find("white_balance"),
             std::string::npos);
   EXPECT_EQ(b.vo_thinning_keyframe_m, 0.3);
   EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).vo_thinning_keyframe_m, 0.0);
