@@ -192,6 +192,9 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   check.Optional("reacquire_max_deg", s.prior_check.reacquire_max_deg);
   check.Check(s.prior_check.reacquire_max_deg > 0 && s.prior_check.reacquire_max_deg <= 180,
               "reacquire_max_deg", "in (0, 180] deg");
+  check.Optional("heading_gain", s.prior_check.heading_gain);
+  check.Check(s.prior_check.heading_gain > 0 && s.prior_check.heading_gain <= 1, "heading_gain",
+              "in (0, 1]");
   check.Optional("planar", s.prior_check.planar);
   check.Optional("guided_retry_reacquires", s.prior_check.guided_retry_reacquires);
   // Distances of VO travel, in [0, 100] m.
@@ -267,7 +270,8 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", guided_vo_m: " << MjcfNumber(s.prior_check.guided_vo_m)
       << ", guided_retry_vo_m: " << MjcfNumber(s.prior_check.guided_retry_vo_m)
       << ", guided_retry_reacquires: " << (s.prior_check.guided_retry_reacquires ? "true" : "false")
-      << ", correction_window_m: " << MjcfNumber(s.prior_check.correction_window_m) << "}\n";
+      << ", correction_window_m: " << MjcfNumber(s.prior_check.correction_window_m)
+      << ", heading_gain: " << MjcfNumber(s.prior_check.heading_gain) << "}\n";
   return out.str();
 }
 

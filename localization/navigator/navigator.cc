@@ -43,6 +43,9 @@ Navigator::Navigator(const PoseGraph& map, const robot::StereoRig& rig, const Co
         "'guided_vo_m' (>= 0), 'guided_retry_vo_m' (>= 0) and 'correction_window_m' (>= 0) must "
         "be finite");
   }
+  if (!(check.heading_gain > 0.0 && check.heading_gain <= 1.0)) {
+    throw InputError("navigator: field 'heading_gain' must be in (0, 1]");
+  }
 }
 
 bool Navigator::WithinTolerance(const Pose3& a, const Pose3& b) const {
@@ -72,6 +75,17 @@ bool Navigator::WithinCorrection(const Pose3& T_map_estimate, double base_m,
   const double bound_m = base_m + check.correction_per_vo_m * on_vo_m;
   const double bound_deg = base_deg + check.correction_per_vo_deg * on_vo_m;
   return move_m <= bound_m && angle <= bound_deg * std::numbers::pi / 180.0;
+}
+
+Pose3 Navigator::WithHeadingBlended(const Pose3& T_map_prior, const Pose3& T_map_estimate) const {
+  // The part of the turn from the prior to the estimate that is not taken, undone about the map's
+  // vertical at the estimate's position: its tilt and position stay.
+  const double turn = WrapAngle(YawOf(T_map_estimate) - YawOf(T_map_prior));
+  const double undone = (1.0 - config_.prior_check.heading_gain) * turn;
+  Pose3 blended = T_map_estimate;
+  blended.linear() = Eigen::AngleAxisd(-undone, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                     T_map_estimate.linear();
+  return blended;
 }
 
 bool Navigator::AgreesWithPrior(const Pose3& T_map_estimate) const {
@@ -242,6 +256,9 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
       state_.vertex = result.vertex;
     }
     if (result.success && !refused) {
+      if (ever_localized_ && !confirmed && config_.prior_check.heading_gain < 1.0) {
+        T_map_estimate = WithHeadingBlended(T_map_prior, T_map_estimate);
+      }
       // The window of corrections: a reacquisition or the first localization starts a new one,
       // without its own move (which no bound checked).
       const double window_m = config_.prior_check.correction_window_m;

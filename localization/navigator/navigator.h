@@ -112,6 +112,8 @@ class Navigator {
   /// Whether a localized keyframe pose is within the correction bound of the VO-propagated one,
   /// alone and with the window's corrections.
   bool AgreesWithPrior(const Pose3& T_map_estimate) const;
+  /// T_map_estimate turned back towards the prior's heading, keeping heading_gain of the turn.
+  Pose3 WithHeadingBlended(const Pose3& T_map_prior, const Pose3& T_map_estimate) const;
   /// Whether a correction to T_map_estimate keeps the window's sum within its bound.
   bool WithinWindow(const Pose3& T_map_estimate) const;
   /// Whether a refused localization may be taken as a reacquisition (the reacquisition bound).

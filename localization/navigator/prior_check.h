@@ -77,6 +77,15 @@ struct PriorCheckConfig {
   /// ones, each undoing the prior's error, sum to the change of the estimate's error and stay
   /// small. A reacquisition, and the first localization of a repeat, start a new window.
   double correction_window_m = 0.0;
+  /// Share of a taken localization's change of heading that the estimate takes, in (0, 1]; the
+  /// position is taken whole. 1: the localization's heading. A localization's heading is noisy
+  /// (learned features at dusk and in fog: 1 to 4 deg, where its position is within 0.2 m), and
+  /// the estimate keeps the last one taken through a stretch without localizations: with the
+  /// heading from a gyro, which hardly drifts, for the whole stretch (1.6 deg held over 40 m:
+  /// 1.1 m of lateral error). With a gain g < 1 the estimate's heading is a running mean of the
+  /// localizations' over about 1 / g of them. Reacquisitions and the first localization of a
+  /// repeat, which correct a prior taken to be wrong, are taken whole.
+  double heading_gain = 1.0;
 };
 
 }  // namespace vtrb::localization

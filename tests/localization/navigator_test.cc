@@ -686,6 +686,44 @@ TEST(Navigator, AllowsMoreTurnTheLongerItDroveOnVo) {
                InputError);
 }
 
+TEST(Navigator, AHeadingGainTakesAShareOfALocalizationsTurnAndAllOfItsPosition) {
+  const PoseGraph map = TenVertexMap();
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  // The first localization sees the vehicle turned by 3 deg at 0.3 m; the next, 0.3 m on by VO
+  // along that heading, sees it 0.1 m to the left of the taught path and turned by -1 deg.
+  auto drive = [&](double gain) {
+    Navigator navigator(map, robot::StereoRig({}), {.prior_check = {.heading_gain = gain}});
+    navigator.Start(PlanarPose(0.3, 0, 0));
+    std::vector<NavigatorUpdate> updates;
+    updates.push_back(KeyframeOn(navigator, 1, 11, PlanarPose(0.3, 0.0, 3.0 * kDeg)));
+    updates.push_back(KeyframeOn(navigator, 2, 12, PlanarPose(0.6, 0.1, -1.0 * kDeg)));
+    return updates;
+  };
+  // Gain 1: each localization's heading.
+  std::vector<NavigatorUpdate> whole = drive(1.0);
+  ASSERT_TRUE(whole[1].state.localized);
+  EXPECT_NEAR(whole[0].state.heading_error_rad, 3.0 * kDeg, 1e-3);
+  EXPECT_NEAR(whole[1].state.heading_error_rad, -1.0 * kDeg, 1e-3);
+  // Gain 0.25: the first localization is taken whole (there is no prior yet); of the second's
+  // turn from the prior's 3 deg to -1 deg a quarter is taken, 3 - 1 = 2 deg, and all of its
+  // position.
+  std::vector<NavigatorUpdate> blended = drive(0.25);
+  ASSERT_TRUE(blended[1].state.localized);
+  EXPECT_FALSE(blended[1].refused);
+  EXPECT_NEAR(blended[0].state.heading_error_rad, 3.0 * kDeg, 1e-3);
+  EXPECT_NEAR(blended[1].state.heading_error_rad, 2.0 * kDeg, 1e-3);
+  EXPECT_NEAR(blended[1].state.T_map_vehicle.translation().x(), 0.6, 1e-3);
+  EXPECT_NEAR(blended[1].state.lateral_error_m, 0.1, 1e-3);
+  // The vehicle stays level.
+  const Eigen::Vector3d up = blended[1].state.T_map_vehicle.linear() * Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR(up.z(), 1.0, 1e-9);
+
+  EXPECT_THROW(Navigator(map, robot::StereoRig({}), {.prior_check = {.heading_gain = 0.0}}),
+               InputError);
+  EXPECT_THROW(Navigator(map, robot::StereoRig({}), {.prior_check = {.heading_gain = 1.5}}),
+               InputError);
+}
+
 /// Signed lateral distance (left positive) of `position` from the polyline `path` (x, y).
 double LateralOf(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& position) {
   double best = std::numeric_limits<double>::infinity();

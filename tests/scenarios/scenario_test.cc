@@ -89,7 +89,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "reacquire_distance_m: 0.5, reacquire_max_m: 1, "
                           "reacquire_max_deg: 12, planar: true, guided_vo_m: 2.5, "
                           "guided_retry_vo_m: 7, guided_retry_reacquires: true, "
-                          "correction_window_m: 2}\n"));
+                          "correction_window_m: 2, heading_gain: 0.2}\n"));
   const Scenario b = LoadScenario(Write("b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.features, "orb");
@@ -144,6 +144,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_DOUBLE_EQ(b.prior_check.correction_window_m, 2.0);
   EXPECT_DOUBLE_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.correction_window_m,
                    0.0);
+  EXPECT_DOUBLE_EQ(b.prior_check.heading_gain, 0.2);
+  EXPECT_DOUBLE_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.heading_gain, 1.0);
 }
 
 TEST(Scenario, ErrorsNameFileLineColumnAndField) {
@@ -167,6 +169,8 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   EXPECT_NE(message.find("prior_check.guided_retry_vo_m"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "prior_check: {correction_window_m: -1}\n");
   EXPECT_NE(message.find("prior_check.correction_window_m"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "prior_check: {heading_gain: 0}\n");
+  EXPECT_NE(message.find("prior_check.heading_gain"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "keypoints_with_depth: maybe\n");
   EXPECT_NE(message.find("keypoints_with_depth"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "wheel_odometry: 1.5\n");
