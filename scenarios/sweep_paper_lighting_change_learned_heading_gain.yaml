@@ -1,0 +1,32 @@
+# sweep_paper_lighting_change_learned_heading_gain: sweep_paper_lighting_change_learned_gyro_yaw.yaml
+# (the paper's lighting-change study on the whole campus loop, 40 repeat times, learned features
+# for the map and localization, SIFT for VO with the wheels' distance and the gyro's heading,
+# guided retries that reacquire, the window of corrections, bounded reacquisitions) with each
+# localization taken moving the estimate's heading a tenth of the way to its own
+# (prior_check.heading_gain: 0.1), its position whole. Learned localizations at dusk and in the fog
+# are 1 to 4 deg off in heading, and with the gyro the estimate kept the last one's error through
+# the stretches without localizations. The teach is the gyro_yaw sweep's (the same teach id).
+# Results: README, "Dusk, 20:51".
+#   vtrbench sweep scenarios/sweep_paper_lighting_change_learned_heading_gain.yaml --out out/paper_learned --jobs 2
+#   vtrbench report out/paper_learned
+name: paper_lighting_change_learned_heading_gain
+scenario: paper_lighting_change.yaml
+split_repeats: true
+grid:
+  localization_features: [learned]
+  learned_input_divisor: [1]
+  learned_keypoint_window: [4]
+  keypoints_with_depth: [true]
+  prior_check.max_correction_m: [0.15]
+  prior_check.reacquire_distance_m: [1.5]
+  localization_min_inliers: [25]
+  wheel_odometry: [true]
+  gyro: [true]
+  vo_wheel_check: [true]
+  vo_wheel_scale: [true]
+  vo_gyro_yaw: [true]
+  prior_check.reacquire_max_m: [0.3]
+  prior_check.heading_gain: [0.1]
+  prior_check.guided_retry_vo_m: [10]
+  prior_check.guided_retry_reacquires: [true]
+  prior_check.correction_window_m: [2]
