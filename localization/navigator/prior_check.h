@@ -82,9 +82,11 @@ struct PriorCheckConfig {
   /// (learned features at dusk and in fog: 1 to 4 deg, where its position is within 0.2 m), and
   /// the estimate keeps the last one taken through a stretch without localizations: with the
   /// heading from a gyro, which hardly drifts, for the whole stretch (1.6 deg held over 40 m:
-  /// 1.1 m of lateral error). With a gain g < 1 the estimate's heading is a running mean of the
-  /// localizations' over about 1 / g of them. Reacquisitions and the first localization of a
-  /// repeat, which correct a prior taken to be wrong, are taken whole.
+  /// 1.1 m of lateral error). With a gain g < 1 the estimate's heading is an exponential moving
+  /// average of the localizations', over about 1 / g of them, and a real heading error of the
+  /// prior takes about as many to undo. Reacquisitions and the first localization of a repeat,
+  /// which correct a prior taken to be wrong, are taken whole; with the check off
+  /// (max_correction_m < 0) there are no reacquisitions, and every later localization is blended.
   double heading_gain = 1.0;
 };
 

@@ -186,7 +186,7 @@ TEST(LearnedExtractor, WhiteBalanceTakesATintOutBeforeTheNetwork) {
   const auto distance = [&](const Features& f) {
     EXPECT_EQ(f.size(), reference.size());
     double shift = 0.0;
-    for (std::size_t i = 0; i < f.size(); ++i) {
+    for (std::size_t i = 0; i < std::min(f.size(), reference.size()); ++i) {
       shift = std::max<double>(shift, (f.keypoints[i] - reference.keypoints[i]).norm());
     }
     return std::pair{shift, cv::norm(f.descriptors, reference.descriptors, cv::NORM_INF)};

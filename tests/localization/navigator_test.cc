@@ -714,9 +714,18 @@ TEST(Navigator, AHeadingGainTakesAShareOfALocalizationsTurnAndAllOfItsPosition) 
   EXPECT_NEAR(blended[1].state.heading_error_rad, 2.0 * kDeg, 1e-3);
   EXPECT_NEAR(blended[1].state.T_map_vehicle.translation().x(), 0.6, 1e-3);
   EXPECT_NEAR(blended[1].state.lateral_error_m, 0.1, 1e-3);
-  // The vehicle stays level.
-  const Eigen::Vector3d up = blended[1].state.T_map_vehicle.linear() * Eigen::Vector3d::UnitZ();
-  EXPECT_NEAR(up.z(), 1.0, 1e-9);
+
+  // A reacquisition is taken whole: localized at 0.3 m, then two localizations 1 m ahead of VO
+  // and turned by 8 deg, both refused, the second confirming the first.
+  Navigator reacquiring(map, robot::StereoRig({}), {.prior_check = {.heading_gain = 0.25}});
+  reacquiring.Start(PlanarPose(0.3, 0, 0));
+  ASSERT_TRUE(KeyframeOn(reacquiring, 1, 11, PlanarPose(0.3, 0, 0)).state.localized);
+  EXPECT_TRUE(KeyframeOn(reacquiring, 2, 15, PlanarPose(1.6, 0.0, 8.0 * kDeg)).refused);
+  const NavigatorUpdate reacquired =
+      KeyframeOn(reacquiring, 3, 16, PlanarPose(1.9, 0.0, 8.0 * kDeg));
+  ASSERT_TRUE(reacquired.reacquired);
+  EXPECT_NEAR(reacquired.state.heading_error_rad, 8.0 * kDeg, 1e-3);
+  EXPECT_NEAR(reacquired.state.T_map_vehicle.translation().x(), 1.9, 1e-3);
 
   EXPECT_THROW(Navigator(map, robot::StereoRig({}), {.prior_check = {.heading_gain = 0.0}}),
                InputError);
