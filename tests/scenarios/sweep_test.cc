@@ -353,13 +353,16 @@ TEST(Sweep, ShippedSweepsLoad) {
     EXPECT_NE(gyro.runs[i].teach_id, scaled.runs[i].teach_id);
   }
   EXPECT_EQ(gyro.runs.front().teach_id, gyro.runs.back().teach_id);
-  // The heading of localizations blended with the prior's: the same teach.
+  // The heading of localizations blended with the prior's, the check in the ground plane: the
+  // same teach.
   const Sweep blended = LoadSweep(dir / "sweep_paper_lighting_change_learned_heading_gain.yaml");
   ASSERT_EQ(blended.runs.size(), 40u);
   for (std::size_t i = 0; i < blended.runs.size(); ++i) {
     nlohmann::json params = blended.runs[i].params;
     EXPECT_EQ(params.at("prior_check.heading_gain"), 0.1);
+    EXPECT_EQ(params.at("prior_check.planar"), true);
     params.erase("prior_check.heading_gain");
+    params.erase("prior_check.planar");
     EXPECT_EQ(params, gyro.runs[i].params);
     EXPECT_NE(blended.runs[i].scenario_yaml.find("\n  heading_gain: 0.1\n"), std::string::npos);
     EXPECT_EQ(blended.runs[i].teach_id, gyro.runs[i].teach_id);
