@@ -213,6 +213,7 @@ int Main(int argc, char** argv) {
   int sweep_jobs = 1;
   std::string sweep_shard = "0/1";
   bool sweep_merge = false;
+  std::vector<std::string> sweep_repeats;
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep", "Run a scenario over grids of its fields, in parallel processes and shards");
   sweep_cmd->add_option("sweep", sweep_file, "Sweep YAML file")->required();
@@ -222,8 +223,16 @@ int Main(int argc, char** argv) {
       ->capture_default_str();
   sweep_cmd->add_option("--shard", sweep_shard, "Run only shard I of N (0-based: runs i % N == I)")
       ->capture_default_str();
-  sweep_cmd->add_flag("--merge", sweep_merge,
-                      "Only merge the finished runs into DIR/sweep.json (runs nothing)");
+  CLI::Option* repeat_option =
+      sweep_cmd
+          ->add_option("--repeat", sweep_repeats,
+                       "Run only the runs of this repeat time, as the sweep writes it (repeatable; "
+                       "sweeps with split_repeats)")
+          ->allow_extra_args(false);
+  sweep_cmd
+      ->add_flag("--merge", sweep_merge,
+                 "Only merge the finished runs into DIR/sweep.json (runs nothing)")
+      ->excludes(repeat_option);
 
   // report
   vtrb::scenarios::ReportRequest report;
@@ -335,6 +344,7 @@ int Main(int argc, char** argv) {
         .out = sweep_out,
         .jobs = sweep_jobs,
         .shard = vtrb::scenarios::ParseShard(sweep_shard),
+        .repeats = sweep_repeats,
         .executable = std::filesystem::read_symlink("/proc/self/exe"),
         .log = [](const std::string& line) { std::cerr << line << std::endl; }};
     const auto result = vtrb::scenarios::RunSweep(sweep, options);

@@ -18,6 +18,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -375,6 +376,24 @@ SweepResult RunSweep(const Sweep& sweep, const SweepOptions& given) {
   SweepResult result;
   result.runs = static_cast<int>(sweep.runs.size());
 
+  // The chosen repeat times, each one the sweep repeats at.
+  const std::set<std::string> chosen(options.repeats.begin(), options.repeats.end());
+  if (!chosen.empty() && !sweep.split_repeats) {
+    throw InputError("--repeat: " + sweep.file +
+                     " does not split its repeats into runs (split_repeats: true)");
+  }
+  const auto repeat_of = [&](const SweepRun& run) {
+    return run.params.contains("repeat") ? run.params.at("repeat").get<std::string>() : "";
+  };
+  for (const std::string& repeat : chosen) {
+    if (std::ranges::none_of(sweep.runs,
+                             [&](const SweepRun& run) { return repeat_of(run) == repeat; })) {
+      throw InputError("--repeat: '" + repeat + "' is not a repeat time of " + sweep.file +
+                       " (from '" + repeat_of(sweep.runs.front()) + "' to '" +
+                       repeat_of(sweep.runs.back()) + "')");
+    }
+  }
+
   // The plan and every run's scenario (the same bytes on every call).
   fs::create_directories(options.out / "runs");
   nlohmann::json plan = {{"name", sweep.name}, {"grid_keys", sweep.grid_keys}};
@@ -387,6 +406,7 @@ SweepResult RunSweep(const Sweep& sweep, const SweepOptions& given) {
   std::deque<std::size_t> queue;
   for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
     if (!InShard(i, options.shard)) continue;
+    if (!chosen.empty() && !chosen.contains(repeat_of(sweep.runs[i]))) continue;
     ++result.in_shard;
     const fs::path dir = options.out / "runs" / sweep.runs[i].id;
     fs::create_directories(dir);
@@ -400,7 +420,8 @@ SweepResult RunSweep(const Sweep& sweep, const SweepOptions& given) {
     }
   }
   log("sweep " + sweep.name + ": " + std::to_string(result.runs) + " runs; shard " +
-      std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count) + ": " +
+      std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count) +
+      (chosen.empty() ? "" : ", " + std::to_string(chosen.size()) + " repeat times") + ": " +
       std::to_string(result.in_shard) + " runs, " + std::to_string(result.already_finished) +
       " finished, " + std::to_string(queue.size()) + " to run, " + std::to_string(options.jobs) +
       " at a time");

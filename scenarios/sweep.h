@@ -60,6 +60,11 @@ struct SweepOptions {
   std::filesystem::path out;
   int jobs = 1;  ///< runs at a time, each in its own process
   Shard shard;
+  /// Only the runs of these repeat times (each as written in the sweep's repeats, e.g. "2021-08-03
+  /// 20:51"), within the shard; empty: every repeat time. Only for sweeps that split their
+  /// repeats; a time the sweep does not repeat at is an error. The other runs are left for a later
+  /// call, so a study can be run a few repeats at a time into one output directory.
+  std::vector<std::string> repeats;
   /// The vtrbench executable whose `run` subcommand runs one run (usually /proc/self/exe).
   std::filesystem::path executable;
   /// One line per event (run started, finished, failed); may be empty.
@@ -69,7 +74,7 @@ struct SweepOptions {
 /// What a sweep call did.
 struct SweepResult {
   int runs = 0;                     ///< in the whole sweep
-  int in_shard = 0;                 ///< in this shard
+  int in_shard = 0;                 ///< in this shard (and of the chosen repeat times)
   int already_finished = 0;         ///< in this shard, finished before this call (skipped)
   int ran = 0;                      ///< finished by this call
   int busy = 0;                     ///< locked by another live process (skipped)

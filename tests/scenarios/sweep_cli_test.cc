@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -181,6 +182,65 @@ TEST(SweepCli, ShardsRunDisjointRunsAndTheLastOneMerges) {
     EXPECT_EQ(Starts(dir), 1) << id;
     EXPECT_NE(ReadFile(dir / "attempts.log").find("shard "), std::string::npos);
   }
+}
+
+// A study run a few repeat times at a time into one output directory: --repeat runs only those
+// times' runs, a later call the rest, and only then is the sweep merged.
+TEST(SweepCli, RepeatRunsOnlyThoseRepeatTimesAndALaterCallTheRest) {
+  const fs::path file = WriteSweep("repeat", "  seeds.repeats: [1]\n");
+  std::ofstream(file, std::ios::app)
+      << "split_repeats: true\nrepeats: {datetimes: [\"2021-08-03 12:00\", \"2021-08-03 "
+         "19:00\"]}\n";
+  const fs::path out = file.parent_path() / "out";
+  const std::string sweep = "sweep " + file.string() + " --out " + out.string();
+  // The repeats' labels (the time alone: the teach is of the same day).
+  const auto finished_repeats = [&] {
+    std::vector<std::string> labels;
+    for (const auto& [id, dir] : RunDirs(out)) {
+      if (!fs::exists(dir / "summary.json")) continue;
+      const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir / "summary.json"));
+      labels.push_back(summary.at("repeats").at(0).at("label").get<std::string>());
+    }
+    std::ranges::sort(labels);
+    return labels;
+  };
+
+  const Result first = RunCli(sweep + " --repeat '2021-08-03 19:00'");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("ran 1, skipped 0 finished, failed 0 (this shard: 1 of 2 runs)"),
+            std::string::npos)
+      << first.output;
+  EXPECT_EQ(finished_repeats(), std::vector<std::string>{"19:00"});
+  EXPECT_FALSE(fs::exists(out / "sweep.json"));  // 12:00 is still missing
+
+  // The whole sweep runs the one left and merges; both times again run nothing.
+  const Result rest = RunCli(sweep);
+  ASSERT_EQ(rest.exit_code, 0) << rest.output;
+  EXPECT_NE(rest.output.find("ran 1, skipped 1 finished"), std::string::npos) << rest.output;
+  EXPECT_EQ(finished_repeats(), (std::vector<std::string>{"12:00", "19:00"}));
+  EXPECT_TRUE(nlohmann::json::parse(ReadFile(out / "sweep.json")).at("complete").get<bool>());
+  const Result again = RunCli(sweep + " --repeat '2021-08-03 12:00' --repeat '2021-08-03 19:00'");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("ran 0, skipped 2 finished, failed 0 (this shard: 2 of 2 runs)"),
+            std::string::npos)
+      << again.output;
+  for (const auto& [id, dir] : RunDirs(out)) EXPECT_EQ(Starts(dir), 1) << id;
+
+  // A time the sweep does not repeat at, and --repeat where the repeats are not split: exit 2,
+  // one line naming the time or the reason.
+  const Result unknown = RunCli(sweep + " --repeat '2021-08-03 17:00'");
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_EQ(std::count(unknown.output.begin(), unknown.output.end(), '\n'), 1) << unknown.output;
+  EXPECT_NE(unknown.output.find("--repeat: '2021-08-03 17:00' is not a repeat time"),
+            std::string::npos)
+      << unknown.output;
+  const fs::path whole = WriteSweep("repeat_whole", "  seeds.repeats: [1]\n");
+  const Result not_split =
+      RunCli("sweep " + whole.string() + " --out " + (whole.parent_path() / "out").string() +
+             " --repeat '2021-08-03 12:00'");
+  EXPECT_EQ(not_split.exit_code, 2) << not_split.output;
+  EXPECT_NE(not_split.output.find("split_repeats"), std::string::npos) << not_split.output;
+  EXPECT_FALSE(fs::exists(whole.parent_path() / "out"));  // nothing written
 }
 
 TEST(SweepCli, BadSweepIsExitTwoWithOneLineNamingFileLineAndField) {
