@@ -17,6 +17,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 
 import matplotlib
 
@@ -176,6 +177,12 @@ def save_figure(fig, figures, name, saved):
     return data
 
 
+def wrapped(title, width_in):
+    """A title broken into lines that fit an axes about width_in inches wide (10 pt type): a
+    sweep's setting names every grid value and would otherwise widen the figure to fit it."""
+    return textwrap.fill(title, max(40, int(width_in * 13)))
+
+
 def inliers_box_plot(group, title):
     """Inliers per repeat time (min, quartiles, max), coloured by date, with the 6-inlier line."""
     dates = sorted({date_of(r) for r in group})
@@ -197,7 +204,7 @@ def inliers_box_plot(group, title):
         ax.plot([], [], color=colour[d], linewidth=6, label="repeat on %s" % d)
     ax.set_xlabel("Repeat time (hh:mm)")
     ax.set_ylabel("Number of inliers")
-    ax.set_title(title, fontsize=10)
+    ax.set_title(wrapped(title, 0.32 * len(stats) + 2.0), fontsize=10)
     ax.tick_params(axis="x", rotation=-70)
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(axis="y", alpha=0.3)
@@ -217,7 +224,7 @@ def error_figure(group, title):
                 color=cmap(0.9 * minutes / 1440.0), label=r.get("label", time_of_day(r)))
     ax.set_xlabel("Distance along the taught path (m, estimated)")
     ax.set_ylabel("Lateral error (m, ground truth)")
-    ax.set_title("Path-tracking error: " + title, fontsize=10)
+    ax.set_title(wrapped("Path-tracking error: " + title, 6.6), fontsize=10)
     ax.grid(alpha=0.3)
     if len(group) <= 12:
         ax.legend(fontsize=7, ncol=2)
@@ -249,7 +256,7 @@ def map_figure(runs, repeats, title):
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x east (m)")
     ax.set_ylabel("y north (m)")
-    ax.set_title(title, fontsize=10)
+    ax.set_title(wrapped(title, 6.5), fontsize=10)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     return fig

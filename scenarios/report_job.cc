@@ -49,6 +49,7 @@ ReportResult RunReport(const ReportRequest& request) {
   const fs::path html = request.out_html.empty() ? results / "report.html" : request.out_html;
   const fs::path figures = results / "report";
   fs::create_directories(figures);
+  if (html.has_parent_path()) fs::create_directories(html.parent_path());
 
   // The script, from the binary, into a temporary file.
   const fs::path script =

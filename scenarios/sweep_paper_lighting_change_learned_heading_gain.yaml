@@ -8,10 +8,12 @@
 # deg off in heading, and with the gyro the estimate kept the last one's error through the
 # stretches without localizations; after 150 m on VO in the fog the estimate's height and tilt
 # had drifted so far that the full 3D check refused correct localizations. The teach is the
-# gyro_yaw sweep's (the same teach id). 20:51 was run without planar, 05:50 with it.
-# Results: README, "Dusk, 20:51".
+# gyro_yaw sweep's (the same teach id). Results: README, "The whole loop at dusk" and "The
+# heading-gain study, repeat by repeat".
 #   vtrbench sweep scenarios/sweep_paper_lighting_change_learned_heading_gain.yaml --out out/paper_learned --jobs 2
 #   vtrbench report out/paper_learned
+# A few repeat times at a time into the same folder (a later call without --repeat runs the rest):
+#   vtrbench sweep scenarios/sweep_paper_lighting_change_learned_heading_gain.yaml --out out/paper_learned --repeat "2021-08-09 06:45" --repeat "2021-08-03 12:04" --jobs 2
 name: paper_lighting_change_learned_heading_gain
 scenario: paper_lighting_change.yaml
 split_repeats: true

@@ -109,6 +109,13 @@ TEST_F(ReportTest, HtmlHoldsEverySectionWithEmbeddedFiguresAndThePngs) {
   for (const auto& entry : fs::directory_iterator(out / "report")) {
     EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
   }
+
+  // --out in a folder that does not exist yet: the folder is made.
+  const fs::path elsewhere = dir_ / "elsewhere" / "new" / "tiny.html";
+  const Result moved = Shell(std::string(VTRB_CLI_PATH) + " report " + out.string() + " --out " +
+                             elsewhere.string() + " 2>&1");
+  ASSERT_EQ(moved.exit_code, 0) << moved.output;
+  EXPECT_NE(ReadFile(elsewhere).find("Path-tracking error"), std::string::npos);
 }
 
 TEST_F(ReportTest, HeadlessChromiumLoadsItWithoutErrorsAndShowsEveryImage) {
