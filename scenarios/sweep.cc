@@ -421,8 +421,10 @@ SweepResult RunSweep(const Sweep& sweep, const SweepOptions& given) {
   }
   log("sweep " + sweep.name + ": " + std::to_string(result.runs) + " runs; shard " +
       std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count) +
-      (chosen.empty() ? "" : ", " + std::to_string(chosen.size()) + " repeat times") + ": " +
-      std::to_string(result.in_shard) + " runs, " + std::to_string(result.already_finished) +
+      (chosen.empty() ? ""
+                      : ", " + std::to_string(chosen.size()) +
+                            (chosen.size() == 1 ? " repeat time" : " repeat times")) +
+      ": " + std::to_string(result.in_shard) + " runs, " + std::to_string(result.already_finished) +
       " finished, " + std::to_string(queue.size()) + " to run, " + std::to_string(options.jobs) +
       " at a time");
 

@@ -714,6 +714,9 @@ TEST(Navigator, AHeadingGainTakesAShareOfALocalizationsTurnAndAllOfItsPosition) 
   EXPECT_NEAR(blended[1].state.heading_error_rad, 2.0 * kDeg, 1e-3);
   EXPECT_NEAR(blended[1].state.T_map_vehicle.translation().x(), 0.6, 1e-3);
   EXPECT_NEAR(blended[1].state.lateral_error_m, 0.1, 1e-3);
+  // The vehicle stays level.
+  const Eigen::Vector3d up = blended[1].state.T_map_vehicle.linear() * Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR(up.z(), 1.0, 1e-9);
 
   // A reacquisition is taken whole: localized at 0.3 m, then two localizations 1 m ahead of VO
   // and turned by 8 deg, both refused, the second confirming the first.
