@@ -367,6 +367,18 @@ TEST(Sweep, ShippedSweepsLoad) {
     EXPECT_NE(blended.runs[i].scenario_yaml.find("\n  heading_gain: 0.1\n"), std::string::npos);
     EXPECT_EQ(blended.runs[i].teach_id, gyro.runs[i].teach_id);
   }
+  // Reacquisitions that may undo the localizations taken over 20 m: the same teach again.
+  const Sweep undo = LoadSweep(dir / "sweep_paper_lighting_change_learned_undo.yaml");
+  ASSERT_EQ(undo.runs.size(), 40u);
+  for (std::size_t i = 0; i < undo.runs.size(); ++i) {
+    nlohmann::json params = undo.runs[i].params;
+    EXPECT_EQ(params.at("prior_check.reacquire_undo_m"), 20);
+    params.erase("prior_check.reacquire_undo_m");
+    EXPECT_EQ(params, blended.runs[i].params);
+    EXPECT_NE(undo.runs[i].scenario_yaml.find("\n  reacquire_undo_m: 20\n"), std::string::npos);
+    EXPECT_NE(undo.runs[i].id, blended.runs[i].id);
+    EXPECT_EQ(undo.runs[i].teach_id, blended.runs[i].teach_id);
+  }
 }
 
 }  // namespace
