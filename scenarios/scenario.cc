@@ -196,12 +196,13 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   check.Check(s.prior_check.heading_gain > 0 && s.prior_check.heading_gain <= 1, "heading_gain",
               "in (0, 1]");
   check.Optional("planar", s.prior_check.planar);
+  check.Optional("reacquire_max_ignores_retries", s.prior_check.reacquire_max_ignores_retries);
   check.Optional("guided_retry_reacquires", s.prior_check.guided_retry_reacquires);
   // Distances of VO travel, in [0, 100] m.
-  for (auto [name, field] : {std::pair{"guided_vo_m", &s.prior_check.guided_vo_m},
-                             std::pair{"guided_retry_vo_m", &s.prior_check.guided_retry_vo_m},
-                             std::pair{"correction_window_m", &s.prior_check.correction_window_m},
-                             std::pair{"reacquire_undo_m", &s.prior_check.reacquire_undo_m}}) {
+  for (auto [name, field] :
+       {std::pair{"guided_vo_m", &s.prior_check.guided_vo_m},
+        std::pair{"guided_retry_vo_m", &s.prior_check.guided_retry_vo_m},
+        std::pair{"correction_window_m", &s.prior_check.correction_window_m}}) {
     check.Optional(name, *field);
     check.Check(*field >= 0 && *field <= 100, name, "in [0, 100] m");
   }
@@ -266,7 +267,8 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", reacquire_distance_m: " << MjcfNumber(s.prior_check.reacquire_distance_m)
       << ", reacquire_max_m: " << MjcfNumber(s.prior_check.reacquire_max_m)
       << ", reacquire_max_deg: " << MjcfNumber(s.prior_check.reacquire_max_deg)
-      << ", reacquire_undo_m: " << MjcfNumber(s.prior_check.reacquire_undo_m)
+      << ", reacquire_max_ignores_retries: "
+      << (s.prior_check.reacquire_max_ignores_retries ? "true" : "false")
       << ", planar: " << (s.prior_check.planar ? "true" : "false")
       << ", guided_vo_m: " << MjcfNumber(s.prior_check.guided_vo_m)
       << ", guided_retry_vo_m: " << MjcfNumber(s.prior_check.guided_retry_vo_m)

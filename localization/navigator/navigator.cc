@@ -35,14 +35,13 @@ Navigator::Navigator(const PoseGraph& map, const robot::StereoRig& rig, const Co
       !std::isfinite(check.reacquire_max_deg) || !(check.guided_vo_m >= 0.0) ||
       !std::isfinite(check.guided_vo_m) || !(check.guided_retry_vo_m >= 0.0) ||
       !std::isfinite(check.guided_retry_vo_m) || !(check.correction_window_m >= 0.0) ||
-      !std::isfinite(check.correction_window_m) || !(check.reacquire_undo_m >= 0.0) ||
-      !std::isfinite(check.reacquire_undo_m)) {
+      !std::isfinite(check.correction_window_m)) {
     throw InputError(
         "navigator: fields 'max_correction_m', 'correction_per_vo_m' (>= 0), "
         "'max_correction_deg', 'correction_per_vo_deg' (>= 0), 'reacquire_tolerance_m' (>= 0), "
         "'reacquire_distance_m' (>= 0), 'reacquire_max_m', 'reacquire_max_deg' (> 0), "
-        "'guided_vo_m' (>= 0), 'guided_retry_vo_m' (>= 0), 'correction_window_m' (>= 0) and "
-        "'reacquire_undo_m' (>= 0) must be finite");
+        "'guided_vo_m' (>= 0), 'guided_retry_vo_m' (>= 0) and 'correction_window_m' (>= 0) must "
+        "be finite");
   }
   if (!(check.heading_gain > 0.0 && check.heading_gain <= 1.0)) {
     throw InputError("navigator: field 'heading_gain' must be in (0, 1]");
@@ -59,23 +58,16 @@ Eigen::Vector2d Navigator::PlanarMove(const Pose3& T_map_estimate) const {
   return (T_map_estimate.translation() - T_map_keyframe_.translation()).head<2>();
 }
 
-bool Navigator::WithinCorrection(const Pose3& T_map_estimate, double base_m,
-                                 double base_deg) const {
-  return WithinCorrectionOf(T_map_keyframe_, state_.vo_distance_since_localization_m,
-                            T_map_estimate, base_m, base_deg);
-}
-
-bool Navigator::WithinCorrectionOf(const Pose3& T_map_reference, double on_vo_m,
-                                   const Pose3& T_map_estimate, double base_m,
-                                   double base_deg) const {
+bool Navigator::WithinCorrection(const Pose3& T_map_estimate, double base_m, double base_deg,
+                                 double on_vo_m) const {
   const PriorCheckConfig& check = config_.prior_check;
   double move_m = 0.0;
   double angle = 0.0;
   if (check.planar) {
-    move_m = (T_map_estimate.translation() - T_map_reference.translation()).head<2>().norm();
-    angle = std::abs(WrapAngle(YawOf(T_map_estimate) - YawOf(T_map_reference)));
+    move_m = PlanarMove(T_map_estimate).norm();
+    angle = std::abs(WrapAngle(YawOf(T_map_estimate) - YawOf(T_map_keyframe_)));
   } else {
-    const Pose3 correction = T_map_reference.inverse() * T_map_estimate;
+    const Pose3 correction = T_map_keyframe_.inverse() * T_map_estimate;
     move_m = correction.translation().norm();
     angle = Eigen::AngleAxisd(correction.linear()).angle();
   }
@@ -98,7 +90,8 @@ Pose3 Navigator::WithHeadingBlended(const Pose3& T_map_prior, const Pose3& T_map
 bool Navigator::AgreesWithPrior(const Pose3& T_map_estimate) const {
   const PriorCheckConfig& check = config_.prior_check;
   if (check.max_correction_m < 0.0 || check.max_correction_deg < 0.0) return true;
-  return WithinCorrection(T_map_estimate, check.max_correction_m, check.max_correction_deg) &&
+  return WithinCorrection(T_map_estimate, check.max_correction_m, check.max_correction_deg,
+                          state_.vo_distance_since_localization_m) &&
          WithinWindow(T_map_estimate);
 }
 
@@ -119,21 +112,18 @@ bool Navigator::WithinWindow(const Pose3& T_map_estimate) const {
 bool Navigator::MayReacquire(const Pose3& T_map_estimate) const {
   const PriorCheckConfig& check = config_.prior_check;
   if (!ever_localized_ || check.reacquire_max_m < 0.0) return true;
-  if (WithinCorrection(T_map_estimate, check.reacquire_max_m, check.reacquire_max_deg)) return true;
-  // Undoing the localizations taken since one of the window's: that one's prior, moved on by VO.
-  return std::ranges::any_of(taken_, [&](const Taken& t) {
-    return vo_distance_m_ - t.vo_m <= check.reacquire_undo_m &&
-           WithinCorrectionOf(t.T_map_prior * t.T_odom.inverse() * T_odom_,
-                              t.on_vo_m + vo_distance_m_ - t.vo_m, T_map_estimate,
-                              check.reacquire_max_m, check.reacquire_max_deg);
-  });
+  return WithinCorrection(T_map_estimate, check.reacquire_max_m, check.reacquire_max_deg,
+                          check.reacquire_max_ignores_retries
+                              ? vo_since_unretried_m_
+                              : state_.vo_distance_since_localization_m);
 }
 
 bool Navigator::ConfirmedByWaiting(const Pose3& T_map_estimate) const {
   const double confirm_m = config_.prior_check.reacquire_distance_m;
   return MayReacquire(T_map_estimate) && std::ranges::any_of(waiting_, [&](const Candidate& c) {
            return vo_distance_m_ - c.vo_m >= confirm_m &&
-                  WithinTolerance(c.T_map_estimate * c.T_odom.inverse() * T_odom_, T_map_estimate);
+                  WithinTolerance(c.T_map_estimate * c.T_map_prior.inverse() * T_map_keyframe_,
+                                  T_map_estimate);
          });
 }
 
@@ -144,9 +134,8 @@ void Navigator::Start(const Pose3& T_map_vehicle) {
   ever_localized_ = false;
   waiting_.clear();
   corrections_.clear();
-  taken_.clear();
   vo_distance_m_ = 0.0;
-  T_odom_ = Pose3::Identity();
+  vo_since_unretried_m_ = 0.0;
 }
 
 double Navigator::HeadingAt(double distance_m) const {
@@ -203,11 +192,11 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
   NavigatorUpdate update;
   state_.vo_distance_since_localization_m += vo.T_previous_live.translation().norm();
   vo_distance_m_ += vo.T_previous_live.translation().norm();
+  vo_since_unretried_m_ += vo.T_previous_live.translation().norm();
 
   // A live keyframe: move the keyframe estimate with VO, then localize it against the path.
   if (vo.keyframe) {
     T_map_keyframe_ = T_map_keyframe_ * vo.keyframe->T_previous_keyframe;
-    T_odom_ = T_odom_ * vo.keyframe->T_previous_keyframe;
     const Pose3 T_map_prior = T_map_keyframe_;
     bool guided = ever_localized_ && (state_.localized || state_.vo_distance_since_localization_m <
                                                               config_.prior_check.guided_vo_m);
@@ -225,7 +214,6 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
     // Before the first success the prior is only the start guess: nothing to check against, so
     // the first is taken as it comes, or, with a confirmation distance, waits for one.
     const double confirm_m = config_.prior_check.reacquire_distance_m;
-    const double undo_m = config_.prior_check.reacquire_undo_m;
     bool refused =
         result.success && (ever_localized_ ? !AgreesWithPrior(T_map_estimate) : confirm_m > 0.0);
     // A refused one is taken after all when a waiting refused localization, moved by VO's motion
@@ -258,14 +246,8 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
         waiting_.clear();
       } else {
         if (confirm_m == 0.0) waiting_.clear();  // only the one just before counts
-        waiting_.push_back({T_map_estimate, T_odom_, vo_distance_m_});
+        waiting_.push_back({T_map_estimate, T_map_keyframe_, vo_distance_m_});
         while (vo_distance_m_ - waiting_.front().vo_m > 4.0 * confirm_m) waiting_.pop_front();
-      }
-    } else if (result.success && undo_m > 0.0) {
-      // Taken, and the wait goes on (the one taken may be a wrong one), over the same distance.
-      while (confirm_m > 0.0 && !waiting_.empty() &&
-             vo_distance_m_ - waiting_.front().vo_m > 4.0 * confirm_m) {
-        waiting_.pop_front();
       }
     } else if (result.success || confirm_m == 0.0) {
       // Taken: the wait ends. A plain failure ends it too ("in a row"), unless confirmations are
@@ -294,12 +276,8 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
              vo_distance_m_});
         while (vo_distance_m_ - corrections_.front().vo_m > window_m) corrections_.pop_front();
       }
-      if (undo_m > 0.0 && ever_localized_) {  // the first had no prior to be checked against
-        taken_.push_back(
-            {T_map_prior, state_.vo_distance_since_localization_m, T_odom_, vo_distance_m_});
-        while (vo_distance_m_ - taken_.front().vo_m > undo_m) taken_.pop_front();
-      }
       T_map_keyframe_ = T_map_estimate;
+      if (!update.retry) vo_since_unretried_m_ = 0.0;
       state_.localized = true;
       state_.vo_distance_since_localization_m = 0.0;
       ever_localized_ = true;

@@ -87,7 +87,7 @@ class Navigator {
   /// A refused localization waiting to be confirmed by a later one (re-acquisition).
   struct Candidate {
     Pose3 T_map_estimate;  ///< what it said
-    Pose3 T_odom;          ///< T_odom_ then
+    Pose3 T_map_prior;     ///< the VO-propagated pose it was refused against
     double vo_m;           ///< vo_distance_m_ then
   };
   /// The refused localizations waiting, oldest first: the last one (reacquire_distance_m 0), or
@@ -101,28 +101,17 @@ class Navigator {
   };
   /// The corrections taken over the last correction_window_m of VO travel, oldest first.
   std::deque<Correction> corrections_;
-  /// A localization taken, for reacquisitions that undo it (reacquire_undo_m).
-  struct Taken {
-    Pose3 T_map_prior;  ///< the VO-propagated pose before it
-    double on_vo_m;     ///< VO travel of that prior since its last localization
-    Pose3 T_odom;       ///< T_odom_ then
-    double vo_m;        ///< vo_distance_m_ then
-  };
-  /// The localizations taken over the last reacquire_undo_m of VO travel, oldest first.
-  std::deque<Taken> taken_;
   double vo_distance_m_ = 0.0;  ///< VO travel since Start
-  /// The live keyframe's pose by VO alone since Start (the keyframes' motions chained).
-  Pose3 T_odom_ = Pose3::Identity();
+  /// VO travel since the last localization taken that was not a guided retry's answer.
+  double vo_since_unretried_m_ = 0.0;
 
   double HeadingAt(double distance_m) const;
   /// How far a localized keyframe pose moves the VO-propagated one in the ground plane (map x, y).
   Eigen::Vector2d PlanarMove(const Pose3& T_map_estimate) const;
   /// Whether a localized keyframe pose moves the VO-propagated one by at most base_m and turns it
-  /// by at most base_deg, each widened by the check's per-metre-on-VO terms.
-  bool WithinCorrection(const Pose3& T_map_estimate, double base_m, double base_deg) const;
-  /// The same against `T_map_reference`, a pose on VO for `on_vo_m`.
-  bool WithinCorrectionOf(const Pose3& T_map_reference, double on_vo_m, const Pose3& T_map_estimate,
-                          double base_m, double base_deg) const;
+  /// by at most base_deg, each widened by the check's per-metre-on-VO terms times on_vo_m.
+  bool WithinCorrection(const Pose3& T_map_estimate, double base_m, double base_deg,
+                        double on_vo_m) const;
   /// Whether a localized keyframe pose is within the correction bound of the VO-propagated one,
   /// alone and with the window's corrections.
   bool AgreesWithPrior(const Pose3& T_map_estimate) const;
@@ -130,8 +119,7 @@ class Navigator {
   Pose3 WithHeadingBlended(const Pose3& T_map_prior, const Pose3& T_map_estimate) const;
   /// Whether a correction to T_map_estimate keeps the window's sum within its bound.
   bool WithinWindow(const Pose3& T_map_estimate) const;
-  /// Whether a refused localization may be taken as a reacquisition (the reacquisition bound,
-  /// against the prior or, with reacquire_undo_m, against the pose before a localization taken).
+  /// Whether a refused localization may be taken as a reacquisition (the reacquisition bound).
   bool MayReacquire(const Pose3& T_map_estimate) const;
   /// A refused localization that a waiting one, moved by VO's motion since, lands on: a
   /// reacquisition (and MayReacquire).

@@ -35,18 +35,13 @@ struct PriorCheckConfig {
   double reacquire_max_m = -1.0;
   /// Bound of a reacquisition's turn at d = 0, degrees (with reacquire_max_m >= 0).
   double reacquire_max_deg = 10.0;
-  /// With reacquire_undo_m = u > 0 a reacquisition may undo the localizations taken over the last
-  /// u metres of VO travel: it passes the reacquisition bound when it is within it of the prior, or
-  /// of the pose the estimate would have without those taken since an earlier one (that one's
-  /// prior moved on by VO alone), its d then counting the VO travel since that prior's last
-  /// localization. And refused localizations keep waiting through localizations taken, a waiting
-  /// one moved by VO's own motion since. Wrong localizations that each move the estimate a little
-  /// (low sun ahead: each within a 0.15 m bound, 1.2 m off in all) are taken while the right
-  /// ones are refused against the prior they have walked away; each one taken keeps d short, so
-  /// the prior's own bound never grows wide enough to let the right ones back in, and ends their
-  /// wait for confirmation. 0: off, a reacquisition is bounded against the prior alone, and a
-  /// localization taken ends the wait.
-  double reacquire_undo_m = 0.0;
+  /// With reacquire_max_ignores_retries, d in the reacquisition bound is the distance on VO since
+  /// the last localization taken that was not a guided retry's answer (guided_retry_vo_m). A
+  /// guided retry lands near the prior that guides it, and taking one says little about where
+  /// the vehicle is: with the sun ahead, retries taken every few metres, each within 0.15 m of a
+  /// prior walking away (0.8 to 1.2 m off), kept d short, and the bound near reacquire_max_m,
+  /// while the right answers were refused against that prior.
+  bool reacquire_max_ignores_retries = false;
   /// Measure corrections in the ground plane: the horizontal move and the change of heading,
   /// instead of the full 3D move and rotation. On VO and the wheels the estimate's roll, pitch
   /// and height drift (on flat ground at dusk: up to 6 deg, 9 deg and 2 m), and a correct

@@ -340,51 +340,6 @@ TEST(Navigator, BoundsAReacquisitionByWhatVoCanHaveDrifted) {
                InputError);
 }
 
-TEST(Navigator, AReacquisitionMayUndoTheLocalizationsTakenOverReacquireUndoM) {
-  const PoseGraph map = TenVertexMap();
-  // VO is right, 0.3 m a keyframe. Localized at 0.6 m; then wrong localizations, each 0.12 m
-  // behind the prior (within 0.15 m + 5% of 0.3 m), walk the estimate back, while the right ones
-  // between them are refused: at 1.5 m against a prior of 1.26 m, at 2.1 m against 1.74 m. What
-  // becomes of the one at 2.1 m is returned.
-  auto drive = [&](double undo_m) {
-    Navigator navigator(
-        map, robot::StereoRig({}),
-        {.prior_check = {
-             .max_correction_m = 0.15, .reacquire_max_m = 0.15, .reacquire_undo_m = undo_m}});
-    navigator.Start(PlanarPose(0.3, 0, 0));
-    EXPECT_TRUE(KeyframeOn(navigator, 1, 12, PlanarPose(0.6, 0, 0)).state.localized);
-    EXPECT_FALSE(KeyframeOn(navigator, 2, 13, PlanarPose(0.78, 0, 0)).refused);
-    EXPECT_FALSE(KeyframeOn(navigator, 3, 13, PlanarPose(0.96, 0, 0)).refused);
-    EXPECT_TRUE(KeyframeOn(navigator, 4, 15, PlanarPose(1.5, 0, 0)).refused);
-    const NavigatorUpdate wrong = KeyframeOn(navigator, 5, 15, PlanarPose(1.44, 0, 0));
-    EXPECT_FALSE(wrong.refused);
-    EXPECT_NEAR(wrong.state.distance_along_m, 1.44, 1e-6);
-    return KeyframeOn(navigator, 6, 17, PlanarPose(2.1, 0, 0));
-  };
-  // Without it the wrong one taken at 1.44 m ended the wait of the one at 1.5 m, and the one at
-  // 2.1 m moves the prior 0.36 m, beyond the reacquisition bound (0.15 m + 5% of 0.3 m) anyway.
-  NavigatorUpdate update = drive(0.0);
-  ASSERT_TRUE(update.localization && update.localization->success);
-  EXPECT_TRUE(update.refused);
-  EXPECT_NEAR(update.state.distance_along_m, 1.74, 1e-6);
-  // With 2 m: the one at 1.5 m, moved by VO's 0.6 m since, confirms it, and undoing the
-  // localizations taken since the first wrong one, whose prior (0.9 m) VO puts at 2.1 m, it is
-  // within the bound (0.15 m + 5% of 1.5 m on VO): a reacquisition.
-  update = drive(2.0);
-  EXPECT_FALSE(update.refused);
-  EXPECT_TRUE(update.reacquired);
-  EXPECT_TRUE(update.state.localized);
-  EXPECT_NEAR(update.state.distance_along_m, 2.1, 1e-6);
-  // With 0.5 m only the last one taken can be undone: its prior (1.56 m), moved on by VO, is
-  // 0.24 m behind, beyond 0.15 m + 5% of 0.9 m. Confirmed, but not taken.
-  update = drive(0.5);
-  EXPECT_TRUE(update.refused);
-  EXPECT_FALSE(update.reacquired);
-
-  EXPECT_THROW(Navigator(map, robot::StereoRig({}), {.prior_check = {.reacquire_undo_m = -1.0}}),
-               InputError);
-}
-
 TEST(Navigator, StaysGuidedByThePriorThroughFailuresForGuidedVoM) {
   const PoseGraph map = TenVertexMap();
   // Places that look alike: the scenes of taught vertices seen 0.3 m beyond the prior and turned
@@ -616,6 +571,46 @@ TEST(Navigator, RefusedGuidedRetriesConfirmEachOtherForGuidedRetryReacquires) {
   EXPECT_FALSE(update.guided);
   EXPECT_EQ(update.state.guided_retries, 1);
   EXPECT_NEAR(YawOf(update.localization->T_vertex_live), 0.3, 1e-3);
+}
+
+TEST(Navigator, GuidedRetriesTakenNeedNotNarrowTheReacquisitionBound) {
+  const PoseGraph map = TenVertexMap();
+  // Localized at 0.6 m, a failure, then at 1.2 m a localization where the prior is (matched
+  // guided, `retried`, or unguided); then VO is 0.5 m short: two answers at 2.0 m and 2.3 m agree
+  // with each other, beyond the check (0.1 m + 50% of the distance on VO) and, 0.6 m on VO since
+  // 1.2 m, beyond the reacquisition bound (0.1 m + 50% of 0.6 m). What becomes of the second is
+  // returned.
+  auto drive = [&](bool ignore_retries, bool retried) {
+    Navigator navigator(map, robot::StereoRig({}),
+                        {.prior_check = {.max_correction_m = 0.1,
+                                         .correction_per_vo_m = 0.5,
+                                         .reacquire_max_m = 0.1,
+                                         .reacquire_max_ignores_retries = ignore_retries,
+                                         .guided_retry_vo_m = 5.0}});
+    LocalizedThenFailed(navigator);
+    const NavigatorUpdate at_prior =
+        KeyframeWith(navigator, 3,
+                     retried ? WithStrays(4, 74, PlanarPose(1.2, 0, 0))
+                             : SceneFeatures(200, 14, PlanarPose(1.2, 0, 0)));
+    EXPECT_TRUE(at_prior.state.localized);
+    EXPECT_EQ(at_prior.retry, retried);
+    EXPECT_TRUE(KeyframeOn(navigator, 4, 17, PlanarPose(2.0, 0, 0)).refused);
+    return KeyframeOn(navigator, 5, 18, PlanarPose(2.3, 0, 0));
+  };
+  // By default the retry taken at 1.2 m starts d again: refused.
+  NavigatorUpdate update = drive(false, true);
+  ASSERT_TRUE(update.localization && update.localization->success);
+  EXPECT_TRUE(update.refused);
+  EXPECT_NEAR(update.state.distance_along_m, 1.8, 0.005);  // a retry's answer: within millimetres
+  // Ignoring retries, d runs from 0.6 m: within 0.1 m + 50% of 1.2 m, a reacquisition.
+  update = drive(true, true);
+  EXPECT_FALSE(update.refused);
+  EXPECT_TRUE(update.reacquired);
+  EXPECT_NEAR(update.state.distance_along_m, 2.3, 1e-6);
+  // An unguided localization taken at 1.2 m starts it again all the same.
+  update = drive(true, false);
+  EXPECT_TRUE(update.refused);
+  EXPECT_FALSE(update.reacquired);
 }
 
 TEST(Navigator, AWindowOfCorrectionsStopsLocalizationsThatHoldTheEstimateBack) {

@@ -87,9 +87,10 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "lighting: {fog_density_per_m: 0.02}\n"
                           "prior_check: {max_correction_m: -1, correction_per_vo_deg: 0.5, "
                           "reacquire_distance_m: 0.5, reacquire_max_m: 1, "
-                          "reacquire_max_deg: 12, planar: true, guided_vo_m: 2.5, "
+                          "reacquire_max_deg: 12, reacquire_max_ignores_retries: true, "
+                          "planar: true, guided_vo_m: 2.5, "
                           "guided_retry_vo_m: 7, guided_retry_reacquires: true, "
-                          "correction_window_m: 2, heading_gain: 0.2, reacquire_undo_m: 20}\n"));
+                          "correction_window_m: 2, heading_gain: 0.2}\n"));
   const Scenario b = LoadScenario(Write("b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.features, "orb");
@@ -132,8 +133,9 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_DOUBLE_EQ(b.prior_check.reacquire_distance_m, 0.5);
   EXPECT_DOUBLE_EQ(b.prior_check.reacquire_max_m, 1.0);
   EXPECT_DOUBLE_EQ(b.prior_check.reacquire_max_deg, 12.0);
-  EXPECT_DOUBLE_EQ(b.prior_check.reacquire_undo_m, 20.0);
-  EXPECT_DOUBLE_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.reacquire_undo_m, 0.0);
+  EXPECT_TRUE(b.prior_check.reacquire_max_ignores_retries);
+  EXPECT_FALSE(
+      LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.reacquire_max_ignores_retries);
   EXPECT_TRUE(b.prior_check.planar);
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.planar);
   EXPECT_DOUBLE_EQ(b.prior_check.guided_vo_m, 2.5);

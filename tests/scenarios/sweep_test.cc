@@ -367,17 +367,19 @@ TEST(Sweep, ShippedSweepsLoad) {
     EXPECT_NE(blended.runs[i].scenario_yaml.find("\n  heading_gain: 0.1\n"), std::string::npos);
     EXPECT_EQ(blended.runs[i].teach_id, gyro.runs[i].teach_id);
   }
-  // Reacquisitions that may undo the localizations taken over 20 m: the same teach again.
-  const Sweep undo = LoadSweep(dir / "sweep_paper_lighting_change_learned_undo.yaml");
-  ASSERT_EQ(undo.runs.size(), 40u);
-  for (std::size_t i = 0; i < undo.runs.size(); ++i) {
-    nlohmann::json params = undo.runs[i].params;
-    EXPECT_EQ(params.at("prior_check.reacquire_undo_m"), 20);
-    params.erase("prior_check.reacquire_undo_m");
+  // The reacquisition bound past guided retries: the same teach again.
+  const Sweep past_retries =
+      LoadSweep(dir / "sweep_paper_lighting_change_learned_ignore_retries.yaml");
+  ASSERT_EQ(past_retries.runs.size(), 40u);
+  for (std::size_t i = 0; i < past_retries.runs.size(); ++i) {
+    nlohmann::json params = past_retries.runs[i].params;
+    EXPECT_EQ(params.at("prior_check.reacquire_max_ignores_retries"), true);
+    params.erase("prior_check.reacquire_max_ignores_retries");
     EXPECT_EQ(params, blended.runs[i].params);
-    EXPECT_NE(undo.runs[i].scenario_yaml.find("\n  reacquire_undo_m: 20\n"), std::string::npos);
-    EXPECT_NE(undo.runs[i].id, blended.runs[i].id);
-    EXPECT_EQ(undo.runs[i].teach_id, blended.runs[i].teach_id);
+    EXPECT_NE(past_retries.runs[i].scenario_yaml.find("\n  reacquire_max_ignores_retries: true\n"),
+              std::string::npos);
+    EXPECT_NE(past_retries.runs[i].id, blended.runs[i].id);
+    EXPECT_EQ(past_retries.runs[i].teach_id, blended.runs[i].teach_id);
   }
 }
 
