@@ -299,88 +299,56 @@ TEST(Sweep, ShippedSweepsLoad) {
   EXPECT_EQ(learned_paper.runs.back().params.at("repeat"), "2021-08-03 22:18");
   EXPECT_NE(learned_paper.runs.back().scenario_yaml.find("wheel_odometry: true"),
             std::string::npos);
-  // The prior-check variants: the study's grid and 40 repeats plus their fields, other runs, the
-  // same teach.
-  const std::pair<std::string, nlohmann::json> variants[] = {
-      {"guided", {{"guided_vo_m", 10}}},
-      {"guided_retry", {{"guided_retry_vo_m", 10}}},
-      {"retry_reacquire_window",
-       {{"guided_retry_vo_m", 10}, {"guided_retry_reacquires", true}, {"correction_window_m", 2}}}};
-  for (const auto& [suffix, fields] : variants) {
-    const std::string file = "sweep_paper_lighting_change_learned_" + suffix + ".yaml";
-    const Sweep variant = LoadSweep(dir / file);
-    ASSERT_EQ(variant.runs.size(), 40u) << file;
+  // A variant of `base`: its runs with `fields` (grid keys) set, in the params and the scenario
+  // file of each, other run ids, and the same teach or another.
+  const auto expect_variant = [](const Sweep& variant, const Sweep& base,
+                                 const nlohmann::json& fields, bool same_teach) {
+    ASSERT_EQ(variant.runs.size(), base.runs.size());
     for (std::size_t i = 0; i < variant.runs.size(); ++i) {
       nlohmann::json params = variant.runs[i].params;
-      for (const auto& [field, value] : fields.items()) {
-        EXPECT_EQ(params.at("prior_check." + field), value) << file;
-        params.erase("prior_check." + field);
-        EXPECT_NE(variant.runs[i].scenario_yaml.find(" " + field + ": " + value.dump()),
-                  std::string::npos)
-            << file << " " << field;
+      for (const auto& [key, value] : fields.items()) {
+        EXPECT_EQ(params.at(key), value) << key;
+        params.erase(key);
+        const std::size_t dot = key.find('.');
+        const std::string line = dot == std::string::npos
+                                     ? "\n" + key + ": " + value.dump() + "\n"
+                                     : "\n  " + key.substr(dot + 1) + ": " + value.dump() + "\n";
+        EXPECT_NE(variant.runs[i].scenario_yaml.find(line), std::string::npos) << key;
       }
-      EXPECT_EQ(params, learned_paper.runs[i].params) << file;
-      EXPECT_NE(variant.runs[i].id, learned_paper.runs[i].id) << file;
-      EXPECT_EQ(variant.runs[i].teach_id, learned_paper.runs[i].teach_id) << file;
+      EXPECT_EQ(params, base.runs[i].params);
+      EXPECT_NE(variant.runs[i].id, base.runs[i].id);
+      EXPECT_EQ(variant.runs[i].teach_id == base.runs[i].teach_id, same_teach);
     }
-  }
-  // VO scaled to the wheels: the last variant's runs with vo_wheel_scale, which changes the teach.
-  const Sweep window =
-      LoadSweep(dir / "sweep_paper_lighting_change_learned_retry_reacquire_window.yaml");
-  const Sweep scaled = LoadSweep(dir / "sweep_paper_lighting_change_learned_wheel_scale.yaml");
-  ASSERT_EQ(scaled.runs.size(), 40u);
-  for (std::size_t i = 0; i < scaled.runs.size(); ++i) {
-    nlohmann::json params = scaled.runs[i].params;
-    EXPECT_EQ(params.at("vo_wheel_scale"), true);
-    params.erase("vo_wheel_scale");
-    EXPECT_EQ(params, window.runs[i].params);
-    EXPECT_NE(scaled.runs[i].scenario_yaml.find("\nvo_wheel_scale: true\n"), std::string::npos);
-    EXPECT_NE(scaled.runs[i].teach_id, window.runs[i].teach_id);
-  }
-  EXPECT_EQ(scaled.runs.front().teach_id, scaled.runs.back().teach_id);  // taught once
+    EXPECT_EQ(variant.runs.front().teach_id, variant.runs.back().teach_id);  // taught once
+  };
+  const auto load = [&](const std::string& suffix) {
+    return LoadSweep(dir / ("sweep_paper_lighting_change_learned_" + suffix + ".yaml"));
+  };
+  // The prior-check variants of the study: the same teach.
+  expect_variant(load("guided"), learned_paper, {{"prior_check.guided_vo_m", 10}}, true);
+  expect_variant(load("guided_retry"), learned_paper, {{"prior_check.guided_retry_vo_m", 10}},
+                 true);
+  const Sweep window = load("retry_reacquire_window");
+  expect_variant(window, learned_paper,
+                 {{"prior_check.guided_retry_vo_m", 10},
+                  {"prior_check.guided_retry_reacquires", true},
+                  {"prior_check.correction_window_m", 2}},
+                 true);
+  // VO scaled to the wheels, which changes the teach.
+  const Sweep scaled = load("wheel_scale");
+  expect_variant(scaled, window, {{"vo_wheel_scale", true}}, false);
   // VO's heading from the gyro and bounded reacquisitions: another teach again.
-  const Sweep gyro = LoadSweep(dir / "sweep_paper_lighting_change_learned_gyro_yaw.yaml");
-  ASSERT_EQ(gyro.runs.size(), 40u);
-  for (std::size_t i = 0; i < gyro.runs.size(); ++i) {
-    nlohmann::json params = gyro.runs[i].params;
-    EXPECT_EQ(params.at("vo_gyro_yaw"), true);
-    EXPECT_EQ(params.at("prior_check.reacquire_max_m"), 0.3);
-    params.erase("vo_gyro_yaw");
-    params.erase("prior_check.reacquire_max_m");
-    EXPECT_EQ(params, scaled.runs[i].params);
-    EXPECT_NE(gyro.runs[i].scenario_yaml.find("\nvo_gyro_yaw: true\n"), std::string::npos);
-    EXPECT_NE(gyro.runs[i].scenario_yaml.find(" reacquire_max_m: 0.3"), std::string::npos);
-    EXPECT_NE(gyro.runs[i].teach_id, scaled.runs[i].teach_id);
-  }
-  EXPECT_EQ(gyro.runs.front().teach_id, gyro.runs.back().teach_id);
+  const Sweep gyro = load("gyro_yaw");
+  expect_variant(gyro, scaled, {{"vo_gyro_yaw", true}, {"prior_check.reacquire_max_m", 0.3}},
+                 false);
   // The heading of localizations blended with the prior's, the check in the ground plane: the
   // same teach.
-  const Sweep blended = LoadSweep(dir / "sweep_paper_lighting_change_learned_heading_gain.yaml");
-  ASSERT_EQ(blended.runs.size(), 40u);
-  for (std::size_t i = 0; i < blended.runs.size(); ++i) {
-    nlohmann::json params = blended.runs[i].params;
-    EXPECT_EQ(params.at("prior_check.heading_gain"), 0.1);
-    EXPECT_EQ(params.at("prior_check.planar"), true);
-    params.erase("prior_check.heading_gain");
-    params.erase("prior_check.planar");
-    EXPECT_EQ(params, gyro.runs[i].params);
-    EXPECT_NE(blended.runs[i].scenario_yaml.find("\n  heading_gain: 0.1\n"), std::string::npos);
-    EXPECT_EQ(blended.runs[i].teach_id, gyro.runs[i].teach_id);
-  }
-  // The reacquisition bound past guided retries: the same teach again.
-  const Sweep past_retries =
-      LoadSweep(dir / "sweep_paper_lighting_change_learned_ignore_retries.yaml");
-  ASSERT_EQ(past_retries.runs.size(), 40u);
-  for (std::size_t i = 0; i < past_retries.runs.size(); ++i) {
-    nlohmann::json params = past_retries.runs[i].params;
-    EXPECT_EQ(params.at("prior_check.reacquire_max_ignores_retries"), true);
-    params.erase("prior_check.reacquire_max_ignores_retries");
-    EXPECT_EQ(params, blended.runs[i].params);
-    EXPECT_NE(past_retries.runs[i].scenario_yaml.find("\n  reacquire_max_ignores_retries: true\n"),
-              std::string::npos);
-    EXPECT_NE(past_retries.runs[i].id, blended.runs[i].id);
-    EXPECT_EQ(past_retries.runs[i].teach_id, blended.runs[i].teach_id);
-  }
+  const Sweep blended = load("heading_gain");
+  expect_variant(blended, gyro, {{"prior_check.heading_gain", 0.1}, {"prior_check.planar", true}},
+                 true);
+  // The reacquisition bound past guided retries: the same teach.
+  expect_variant(load("ignore_retries"), blended,
+                 {{"prior_check.reacquire_max_ignores_retries", true}}, true);
 }
 
 }  // namespace
