@@ -39,7 +39,7 @@ struct PriorCheckConfig {
   /// the last localization taken that was not a guided retry's answer (guided_retry_vo_m). A
   /// guided retry lands near the prior that guides it, and taking one says little about where
   /// the vehicle is: with the sun ahead, retries taken every few metres, each within 0.15 m of a
-  /// prior walking away (0.8 to 1.2 m off), kept d short, and the bound near reacquire_max_m,
+  /// prior walking away (0.75 to 1.1 m off), kept d short, and the bound near reacquire_max_m,
   /// while the right answers were refused against that prior.
   bool reacquire_max_ignores_retries = false;
   /// Measure corrections in the ground plane: the horizontal move and the change of heading,
