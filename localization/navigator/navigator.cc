@@ -114,7 +114,7 @@ bool Navigator::MayReacquire(const Pose3& T_map_estimate) const {
   if (!ever_localized_ || check.reacquire_max_m < 0.0) return true;
   return WithinCorrection(T_map_estimate, check.reacquire_max_m, check.reacquire_max_deg,
                           check.reacquire_max_ignores_retries
-                              ? vo_since_unretried_m_
+                              ? vo_distance_m_ - unretried_vo_m_
                               : state_.vo_distance_since_localization_m);
 }
 
@@ -135,7 +135,7 @@ void Navigator::Start(const Pose3& T_map_vehicle) {
   waiting_.clear();
   corrections_.clear();
   vo_distance_m_ = 0.0;
-  vo_since_unretried_m_ = 0.0;
+  unretried_vo_m_ = 0.0;
 }
 
 double Navigator::HeadingAt(double distance_m) const {
@@ -192,7 +192,6 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
   NavigatorUpdate update;
   state_.vo_distance_since_localization_m += vo.T_previous_live.translation().norm();
   vo_distance_m_ += vo.T_previous_live.translation().norm();
-  vo_since_unretried_m_ += vo.T_previous_live.translation().norm();
 
   // A live keyframe: move the keyframe estimate with VO, then localize it against the path.
   if (vo.keyframe) {
@@ -277,7 +276,7 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
         while (vo_distance_m_ - corrections_.front().vo_m > window_m) corrections_.pop_front();
       }
       T_map_keyframe_ = T_map_estimate;
-      if (!update.retry) vo_since_unretried_m_ = 0.0;
+      if (!update.retry) unretried_vo_m_ = vo_distance_m_;
       state_.localized = true;
       state_.vo_distance_since_localization_m = 0.0;
       ever_localized_ = true;

@@ -102,8 +102,8 @@ class Navigator {
   /// The corrections taken over the last correction_window_m of VO travel, oldest first.
   std::deque<Correction> corrections_;
   double vo_distance_m_ = 0.0;  ///< VO travel since Start
-  /// VO travel since the last localization taken that was not a guided retry's answer.
-  double vo_since_unretried_m_ = 0.0;
+  /// vo_distance_m_ at the last localization taken that was not a guided retry's answer.
+  double unretried_vo_m_ = 0.0;
 
   double HeadingAt(double distance_m) const;
   /// How far a localized keyframe pose moves the VO-propagated one in the ground plane (map x, y).
