@@ -178,6 +178,36 @@ TEST(Compare, ShippedCampusComparisonLoads) {
                   .keypoints_with_depth);
 }
 
+TEST(Compare, ShippedDenseComparisonIsTheQuickOneWithFinerWindowsAndABudget) {
+  const std::filesystem::path scenarios =
+      std::filesystem::path(VTRB_TEST_DATA_DIR) / ".." / ".." / "scenarios";
+  const Comparison quick = LoadComparison(scenarios / "compare_quick.yaml");
+  const Comparison dense = LoadComparison(scenarios / "compare_quick_dense.yaml");
+  // The same drives (seeded by their place in the lists) on the same route.
+  EXPECT_EQ(dense.world, quick.world);
+  EXPECT_EQ(dense.teach, quick.teach);
+  EXPECT_EQ(dense.repeat, quick.repeat);
+  EXPECT_EQ(dense.seed, quick.seed);
+  EXPECT_EQ(dense.route_from_m, quick.route_from_m);
+  EXPECT_EQ(dense.route_length_m, quick.route_length_m);
+  EXPECT_EQ(dense.keyframe_spacing_m, quick.keyframe_spacing_m);
+  EXPECT_EQ(dense.learned_input_divisor, quick.learned_input_divisor);
+  EXPECT_EQ(dense.keypoints_with_depth, quick.keypoints_with_depth);
+  EXPECT_EQ(dense.speed_mps, quick.speed_mps);
+  EXPECT_EQ(dense.matcher_ratio, quick.matcher_ratio);
+  EXPECT_EQ(dense.matcher_mutual, quick.matcher_mutual);
+  EXPECT_EQ(dense.joint_window, quick.joint_window);
+  EXPECT_EQ(dense.refine_matches, quick.refine_matches);
+  EXPECT_EQ(dense.rematch_radius_px, quick.rematch_radius_px);
+  EXPECT_EQ(dense.learned_white_balance, quick.learned_white_balance);
+  // What differs: 2x2 keypoint windows, a budget of 4000, SIFT and the learned features only.
+  EXPECT_EQ(quick.learned_keypoint_window, 4);
+  EXPECT_EQ(dense.learned_keypoint_window, 2);
+  EXPECT_EQ(quick.max_features, 1000);
+  EXPECT_EQ(dense.max_features, 4000);
+  EXPECT_EQ(dense.features, std::vector<std::string>({"sift", "learned"}));
+}
+
 TEST(Compare, BadFileNamesLineAndField) {
   const auto dir = TestDir("bad");
   std::ofstream(dir / "bad.yaml") << "name: bad\nworld: campus\nteach: [\"12:00\"]\n"
