@@ -49,9 +49,14 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
     throw InputError("--features: must be sift, orb or learned, not '" + request.features + "'");
   }
   if (request.frames < 3) throw InputError("bench: frames must be >= 3");
+  if (request.max_features < 1 || request.max_features > 10000) {
+    throw InputError("--max-features: must be 1 to 10000, not " +
+                     std::to_string(request.max_features));
+  }
   const std::unique_ptr<localization::FeatureExtractor> extractor =
       localization::MakeFeatureExtractor(
           {.kind = request.features,
+           .max_features = request.max_features,
            .learned_input_divisor = request.learned_input_divisor,
            .learned_keypoint_window = request.learned_keypoint_window});
 

@@ -11,6 +11,7 @@ namespace vtrb::scenarios {
 struct BenchRequest {
   std::string scene = "proving_ground";
   std::string features = "sift";  ///< extractor of the feature stages: sift, orb or learned
+  int max_features = 1000;         ///< the strongest keypoints kept, 1 to 10000
   /// The learned network's input divisor and keypoint window (FeatureExtractorConfig's
   /// learned_input_divisor and learned_keypoint_window).
   int learned_input_divisor = 0;
@@ -29,7 +30,7 @@ struct BenchRequest {
 /// left image; match_ms: descriptor matching against the previous frame; ransac_ms: RANSAC + SVD
 /// on the matched landmarks; control_ms: the MPC tracker's command from the local path), and
 /// physics_steps_per_s (Grizzly driving on the ground). Throws
-/// vtrb::InputError for an unknown or not yet built feature kind.
+/// vtrb::InputError for an unknown or not yet built feature kind, or max_features out of range.
 std::map<std::string, double> RunBench(const BenchRequest& request);
 
 }  // namespace vtrb::scenarios

@@ -144,6 +144,8 @@ int Main(int argc, char** argv) {
   bench_cmd->add_option("--scene", bench.scene, "World name or file")->capture_default_str();
   bench_cmd->add_option("--features", bench.features, "sift, orb or learned")
       ->capture_default_str();
+  bench_cmd->add_option("--max-features", bench.max_features, "Strongest keypoints kept")
+      ->capture_default_str();
   bench_cmd->add_option("--size", size, "Image size WxH")->capture_default_str();
   bench_cmd->add_option("--frames", bench.frames, "Stereo pairs to time")->capture_default_str();
   bench_cmd

@@ -198,6 +198,9 @@ TEST(Cli, BenchReportsMedianMillisecondsPerStage) {
   EXPECT_EQ(bad_window.exit_code, 2) << bad_window.output;
   EXPECT_NE(bad_window.output.find("learned_keypoint_window"), std::string::npos)
       << bad_window.output;
+  const Result bad_budget = RunCli("bench --features orb --max-features 0 --frames 3");
+  EXPECT_EQ(bad_budget.exit_code, 2) << bad_budget.output;
+  EXPECT_NE(bad_budget.output.find("--max-features"), std::string::npos) << bad_budget.output;
 }
 
 TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
