@@ -162,9 +162,12 @@ TEST(Compare, MatcherSettingsAreReadAndChecked) {
   }
 }
 
+std::filesystem::path ShippedScenarios() {
+  return std::filesystem::path(VTRB_TEST_DATA_DIR) / ".." / ".." / "scenarios";
+}
+
 TEST(Compare, ShippedCampusComparisonLoads) {
-  const Comparison c = LoadComparison(std::filesystem::path(VTRB_TEST_DATA_DIR) / ".." / ".." /
-                                      "scenarios" / "compare_campus.yaml");
+  const Comparison c = LoadComparison(ShippedScenarios() / "compare_campus.yaml");
   EXPECT_EQ(c.world, "campus");
   EXPECT_EQ(c.teach, std::vector<std::string>({"12:00"}));
   EXPECT_EQ(c.repeat, std::vector<std::string>(
@@ -173,39 +176,53 @@ TEST(Compare, ShippedCampusComparisonLoads) {
   EXPECT_EQ(c.learned_input_divisor, 1);
   EXPECT_EQ(c.learned_keypoint_window, 4);
   EXPECT_TRUE(c.keypoints_with_depth);
-  EXPECT_TRUE(LoadComparison(std::filesystem::path(VTRB_TEST_DATA_DIR) / ".." / ".." / "scenarios" /
-                             "compare_quick.yaml")
-                  .keypoints_with_depth);
+  EXPECT_TRUE(LoadComparison(ShippedScenarios() / "compare_quick.yaml").keypoints_with_depth);
+}
+
+/// Expects `dense` to be `base` with 2x2 keypoint windows, a budget of 4000 and SIFT and the
+/// learned features only: the same world, route, keyframes and settings otherwise.
+void ExpectDenseVersionOf(const Comparison& base, const Comparison& dense) {
+  EXPECT_EQ(dense.world, base.world);
+  EXPECT_EQ(dense.place.latitude_deg, base.place.latitude_deg);
+  EXPECT_EQ(dense.place.longitude_deg, base.place.longitude_deg);
+  EXPECT_EQ(dense.place.utc_offset_h, base.place.utc_offset_h);
+  EXPECT_EQ(dense.date, base.date);
+  EXPECT_EQ(dense.teach, base.teach);
+  EXPECT_EQ(dense.seed, base.seed);
+  EXPECT_EQ(dense.route_from_m, base.route_from_m);
+  EXPECT_EQ(dense.route_length_m, base.route_length_m);
+  EXPECT_EQ(dense.keyframe_spacing_m, base.keyframe_spacing_m);
+  EXPECT_EQ(dense.learned_input_divisor, base.learned_input_divisor);
+  EXPECT_EQ(dense.keypoints_with_depth, base.keypoints_with_depth);
+  EXPECT_EQ(dense.speed_mps, base.speed_mps);
+  EXPECT_EQ(dense.matcher_ratio, base.matcher_ratio);
+  EXPECT_EQ(dense.matcher_mutual, base.matcher_mutual);
+  EXPECT_EQ(dense.joint_window, base.joint_window);
+  EXPECT_EQ(dense.refine_matches, base.refine_matches);
+  EXPECT_EQ(dense.rematch_radius_px, base.rematch_radius_px);
+  EXPECT_EQ(dense.learned_white_balance, base.learned_white_balance);
+  EXPECT_EQ(base.learned_keypoint_window, 4);
+  EXPECT_EQ(dense.learned_keypoint_window, 2);
+  EXPECT_EQ(base.max_features, 1000);
+  EXPECT_EQ(dense.max_features, 4000);
+  EXPECT_EQ(dense.features, std::vector<std::string>({"sift", "learned"}));
 }
 
 TEST(Compare, ShippedDenseComparisonIsTheQuickOneWithFinerWindowsAndABudget) {
-  const std::filesystem::path scenarios =
-      std::filesystem::path(VTRB_TEST_DATA_DIR) / ".." / ".." / "scenarios";
-  const Comparison quick = LoadComparison(scenarios / "compare_quick.yaml");
-  const Comparison dense = LoadComparison(scenarios / "compare_quick_dense.yaml");
-  // The same drives (seeded by their place in the lists) on the same route.
-  EXPECT_EQ(dense.world, quick.world);
-  EXPECT_EQ(dense.teach, quick.teach);
+  const Comparison quick = LoadComparison(ShippedScenarios() / "compare_quick.yaml");
+  const Comparison dense = LoadComparison(ShippedScenarios() / "compare_quick_dense.yaml");
+  ExpectDenseVersionOf(quick, dense);
+  // The same drives: they are seeded by their place in the lists.
   EXPECT_EQ(dense.repeat, quick.repeat);
-  EXPECT_EQ(dense.seed, quick.seed);
-  EXPECT_EQ(dense.route_from_m, quick.route_from_m);
-  EXPECT_EQ(dense.route_length_m, quick.route_length_m);
-  EXPECT_EQ(dense.keyframe_spacing_m, quick.keyframe_spacing_m);
-  EXPECT_EQ(dense.learned_input_divisor, quick.learned_input_divisor);
-  EXPECT_EQ(dense.keypoints_with_depth, quick.keypoints_with_depth);
-  EXPECT_EQ(dense.speed_mps, quick.speed_mps);
-  EXPECT_EQ(dense.matcher_ratio, quick.matcher_ratio);
-  EXPECT_EQ(dense.matcher_mutual, quick.matcher_mutual);
-  EXPECT_EQ(dense.joint_window, quick.joint_window);
-  EXPECT_EQ(dense.refine_matches, quick.refine_matches);
-  EXPECT_EQ(dense.rematch_radius_px, quick.rematch_radius_px);
-  EXPECT_EQ(dense.learned_white_balance, quick.learned_white_balance);
-  // What differs: 2x2 keypoint windows, a budget of 4000, SIFT and the learned features only.
-  EXPECT_EQ(quick.learned_keypoint_window, 4);
-  EXPECT_EQ(dense.learned_keypoint_window, 2);
-  EXPECT_EQ(quick.max_features, 1000);
-  EXPECT_EQ(dense.max_features, 4000);
-  EXPECT_EQ(dense.features, std::vector<std::string>({"sift", "learned"}));
+}
+
+TEST(Compare, ShippedWholeLoopDenseComparisonIsTheCampusOneAtNightAndLowSun) {
+  const Comparison campus = LoadComparison(ShippedScenarios() / "compare_campus.yaml");
+  const Comparison dense = LoadComparison(ShippedScenarios() / "compare_campus_dense.yaml");
+  ExpectDenseVersionOf(campus, dense);
+  // Night and the low sun only; the night drive is the first in both lists, so the same drive.
+  EXPECT_EQ(dense.repeat, std::vector<std::string>({"03:00", "07:16"}));
+  EXPECT_EQ(dense.repeat.front(), campus.repeat.front());
 }
 
 TEST(Compare, BadFileNamesLineAndField) {
