@@ -1,6 +1,6 @@
-# compare_campus_dense: compare_campus.yaml (the whole ~265 m campus loop, teach at noon) at the two
-# conditions where its learned features have fewer median inliers than SIFT, night (03:00) and the
-# low sun (07:16), with compare_quick_dense.yaml's setting: a budget of 4000 keypoints for every
+# compare_campus_dense: compare_campus.yaml (the whole ~265 m campus loop, teach at noon) at night
+# (03:00) and in the low sun (07:16), the two conditions where its learned features are to have
+# more median inliers than SIFT, with compare_quick_dense.yaml's setting: a budget of 4000 keypoints for every
 # kind and the learned keypoints taken from 2x2 windows of the network's keypoint logits, against
 # SIFT with the same budget. The 07:16 drive is seeded by its place in the list (second), so it is
 # not compare_campus.yaml's 07:16 drive. Results: README, "The whole loop" under "Learned
