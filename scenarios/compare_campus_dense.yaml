@@ -1,10 +1,11 @@
 # compare_campus_dense: compare_campus.yaml (the whole ~265 m campus loop, teach at noon) at night
 # (03:00) and in the low sun (07:16), the two conditions where its learned features are to have
-# more median inliers than SIFT, with compare_quick_dense.yaml's setting: a budget of 4000 keypoints for every
-# kind and the learned keypoints taken from 2x2 windows of the network's keypoint logits, against
-# SIFT with the same budget. The 07:16 drive is seeded by its place in the list (second), so it is
-# not compare_campus.yaml's 07:16 drive. Results: README, "The whole loop" under "Learned
-# features". About 75 minutes here and 6 GB of memory (a map vertex holds about 4 MB).
+# more median inliers than SIFT, with compare_quick_dense.yaml's setting: a budget of 4000
+# keypoints for every kind and the learned keypoints taken from 2x2 windows of the network's
+# keypoint logits, against SIFT with the same budget. The 07:16 drive is seeded by its place in
+# the list (second), so it is not compare_campus.yaml's 07:16 drive. Results: README, "The whole
+# loop with finer windows" under "Learned features". About 75 minutes here and 6 GB of memory (a
+# map vertex holds about 4 MB).
 name: compare_campus_dense
 world: campus
 place: {latitude_deg: 43.7822, longitude_deg: -79.4661, utc_offset_h: -4}
