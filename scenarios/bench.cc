@@ -49,7 +49,7 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
     throw InputError("--features: must be sift, orb or learned, not '" + request.features + "'");
   }
   if (request.frames < 3) throw InputError("bench: frames must be >= 3");
-  if (request.max_features < 1 || request.max_features > 10000) {
+  if (!localization::IsFeatureBudget(request.max_features)) {
     throw InputError("--max-features: must be 1 to 10000, not " +
                      std::to_string(request.max_features));
   }

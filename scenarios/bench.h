@@ -11,7 +11,7 @@ namespace vtrb::scenarios {
 struct BenchRequest {
   std::string scene = "proving_ground";
   std::string features = "sift";  ///< extractor of the feature stages: sift, orb or learned
-  int max_features = 1000;         ///< the strongest keypoints kept, 1 to 10000
+  int max_features = 1000;        ///< the strongest keypoints kept, 1 to 10000
   /// The learned network's input divisor and keypoint window (FeatureExtractorConfig's
   /// learned_input_divisor and learned_keypoint_window).
   int learned_input_divisor = 0;

@@ -98,7 +98,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Optional("learned_white_balance", c.learned_white_balance);
   root.Optional("keypoints_with_depth", c.keypoints_with_depth);
   root.Optional("max_features", c.max_features);
-  root.Check(c.max_features >= 1 && c.max_features <= 10000, "max_features", "1 to 10000");
+  root.Check(localization::IsFeatureBudget(c.max_features), "max_features", "1 to 10000");
   int seed = static_cast<int>(c.seed);
   root.Optional("seed", seed);
   root.Check(seed >= 0, "seed", ">= 0");

@@ -57,6 +57,9 @@ inline bool IsFeatureKind(const std::string& kind) {
   return kind == "sift" || kind == "orb" || kind == "learned";
 }
 
+/// Whether `budget` is a keypoint budget (max_features) that configs accept: 1 to 10000.
+inline bool IsFeatureBudget(int budget) { return budget >= 1 && budget <= 10000; }
+
 /// Whether `divisor` is a learned input divisor: 0 (the model's own), 1 or 2 (the one range configs
 /// check).
 inline bool IsLearnedInputDivisor(int divisor) { return divisor >= 0 && divisor <= 2; }
