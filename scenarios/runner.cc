@@ -97,16 +97,18 @@ std::optional<Pose3> OdometryForVo(std::optional<robot::WheelOdometry>& odometry
 }
 
 /// The perception front end: SGBM disparity, then features and landmarks for VO on every frame
-/// and, when localization uses another feature type, for localization on keyframes.
+/// and, when localization uses another feature type or budget, for localization on keyframes.
 class FrontEnd {
  public:
   FrontEnd(const robot::StereoRig& rig, const Scenario& scenario)
       : rig_(rig),
         matcher_(rig, {}),
         keypoints_with_depth_(scenario.keypoints_with_depth),
-        vo_extractor_(MakeExtractor(scenario, scenario.features)) {
-    if (scenario.localization_features != scenario.features) {
-      localization_extractor_ = MakeExtractor(scenario, scenario.localization_features);
+        vo_extractor_(MakeExtractor(scenario, scenario.features, kVoMaxFeatures)) {
+    if (scenario.localization_features != scenario.features ||
+        scenario.localization_max_features != kVoMaxFeatures) {
+      localization_extractor_ = MakeExtractor(scenario, scenario.localization_features,
+                                              scenario.localization_max_features);
     }
   }
 
@@ -128,11 +130,16 @@ class FrontEnd {
   }
 
  private:
-  /// The extractor of `kind` with the scenario's learned-network settings.
+  /// VO's keypoint budget.
+  static constexpr int kVoMaxFeatures = 1000;
+
+  /// The extractor of `kind` keeping `max_features`, with the scenario's learned-network settings.
   static std::unique_ptr<localization::FeatureExtractor> MakeExtractor(const Scenario& scenario,
-                                                                       const std::string& kind) {
+                                                                       const std::string& kind,
+                                                                       int max_features) {
     return localization::MakeFeatureExtractor(
         {.kind = kind,
+         .max_features = max_features,
          .learned_input_divisor = scenario.learned_input_divisor,
          .learned_keypoint_window = scenario.learned_keypoint_window,
          .learned_white_balance = scenario.learned_white_balance});

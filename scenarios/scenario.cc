@@ -90,6 +90,9 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Check(localization::IsLearnedKeypointWindow(s.learned_keypoint_window),
              "learned_keypoint_window", "16, 8, 4 or 2");
   root.Optional("learned_white_balance", s.learned_white_balance);
+  root.Optional("localization_max_features", s.localization_max_features);
+  root.Check(localization::IsFeatureBudget(s.localization_max_features),
+             "localization_max_features", "1 to 10000");
   root.Optional("keypoints_with_depth", s.keypoints_with_depth);
   root.Optional("wheel_odometry", s.wheel_odometry);
   root.Optional("gyro", s.gyro);
@@ -230,6 +233,9 @@ std::string ScenarioYaml(const Scenario& s) {
   // Written only when set, so that the files (and teach keys) of the scenarios before it stay as
   // they were; so is vo_gyro_yaw below.
   if (s.learned_white_balance) out << "\nlearned_white_balance: true";
+  if (s.localization_max_features != Scenario{}.localization_max_features) {
+    out << "\nlocalization_max_features: " << s.localization_max_features;
+  }
   out << "\nkeypoints_with_depth: " << (s.keypoints_with_depth ? "true" : "false")
       << "\nwheel_odometry: " << (s.wheel_odometry ? "true" : "false")
       << "\ngyro: " << (s.gyro ? "true" : "false")

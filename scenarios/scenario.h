@@ -41,6 +41,11 @@ struct Scenario {
   /// Grey-world white balance of the learned network's input
   /// (LearnedExtractorConfig::white_balance).
   bool learned_white_balance = false;
+  /// The map's and localization's keypoint budget, 1 to 10000 (FeatureExtractorConfig::
+  /// max_features); VO keeps 1000. With the learned extractor's 2x2 windows a budget of 4000 gives
+  /// more inliers at night and at low sun (README, "Learned features"), at ~0.2 s of matching per
+  /// vertex matched.
+  int localization_max_features = 1000;
   /// Keypoints only where stereo gives a depth (StereoMatcher::DepthMask): every kind's
   /// keypoint budget is spent on keypoints that get a landmark.
   bool keypoints_with_depth = false;

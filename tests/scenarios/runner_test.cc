@@ -3,12 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
+#include "localization/map/pose_graph.h"
 #include "tests/fresh_dir.h"
 
 namespace vtrb::scenarios {
@@ -79,6 +82,40 @@ TEST(Runner, ACrashKeepsTheSummaryOfTheRepeatsItFinished) {
   EXPECT_EQ(WithoutWallTime(written.at("repeats")[0]).dump(),
             WithoutWallTime(partial.at("repeats")[0]).dump());
   EXPECT_TRUE(fs::exists(out / "repeat_1" / "frames.csv"));
+}
+
+TEST(Runner, LocalizationMaxFeaturesBoundsTheMapsKeypointsAndLeavesVoAlone) {
+  const fs::path dir = TempDir("budget");
+  const std::string head =
+      "world: proving_ground\nteach: \"2021-08-03 12:00\"\n"
+      "repeats: {datetimes: [\"2021-08-03 12:00\"]}\n"
+      "route: {from_m: 0, length_m: 4}\nfeatures: orb\ncamera_rate_hz: 5\n"
+      "images_per_repeat: 0\n";
+  std::ofstream(dir / "default.yaml") << "name: default\n" << head;
+  std::ofstream(dir / "budget.yaml") << "name: budget\n"
+                                     << head << "localization_max_features: 40\n";
+  const auto run = [&](const std::string& name) {
+    const fs::path out = dir / name;
+    const nlohmann::json summary = RunScenario(LoadScenario(dir / (name + ".yaml")), {.out = out});
+    std::size_t most = 0;
+    const localization::PoseGraph map = localization::LoadPoseGraph(out / "map.vtrbmap");
+    for (const auto& [id, vertex] : map.vertices()) {
+      if (id.run == localization::PoseGraph::kTeachRun) {
+        most = std::max(most, vertex.features.features.keypoints.size());
+      }
+    }
+    return std::pair{summary, most};
+  };
+  const auto [default_summary, default_most] = run("default");
+  const auto [budget_summary, budget_most] = run("budget");
+  EXPECT_GT(default_most, 40u);  // the budget binds
+  EXPECT_LE(budget_most, 40u);
+  EXPECT_GT(budget_most, 0u);
+  // VO keeps its 1000 keypoints: the teach takes the same keyframes over the same distance.
+  EXPECT_EQ(budget_summary.at("teach").at("keyframes"),
+            default_summary.at("teach").at("keyframes"));
+  EXPECT_DOUBLE_EQ(budget_summary.at("teach").at("distance_m").get<double>(),
+                   default_summary.at("teach").at("distance_m").get<double>());
 }
 
 }  // namespace

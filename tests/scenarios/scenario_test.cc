@@ -73,6 +73,7 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                           "learned_input_divisor: 1\n"
                           "learned_keypoint_window: 8\n"
                           "learned_white_balance: true\n"
+                          "localization_max_features: 4000\n"
                           "keypoints_with_depth: true\n"
                           "wheel_odometry: true\n"
                           "gyro: true\n"
@@ -99,6 +100,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_EQ(b.learned_keypoint_window, 8);
   EXPECT_TRUE(b.learned_white_balance);
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).learned_white_balance);
+  EXPECT_EQ(b.localization_max_features, 4000);
+  EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).localization_max_features, 1000);
   EXPECT_TRUE(b.keypoints_with_depth);
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).keypoints_with_depth);
   EXPECT_TRUE(b.wheel_odometry);
@@ -115,6 +118,8 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_EQ(ScenarioYaml(LoadScenario(Write("minimal.yaml", kMinimal))).find("vo_gyro_yaw"),
             std::string::npos);
   EXPECT_EQ(ScenarioYaml(LoadScenario(Write("minimal.yaml", kMinimal))).find("white_balance"),
+            std::string::npos);
+  EXPECT_EQ(ScenarioYaml(LoadScenario(Write("minimal.yaml", kMinimal))).find("max_features"),
             std::string::npos);
   EXPECT_EQ(b.vo_thinning_keyframe_m, 0.3);
   EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).vo_thinning_keyframe_m, 0.0);
@@ -163,6 +168,10 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   message = ErrorOf(std::string(kMinimal) + "learned_keypoint_window: 32\n");
   EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
   EXPECT_NE(message.find("learned_keypoint_window"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "localization_max_features: 0\n");
+  EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
+  EXPECT_NE(message.find("localization_max_features"), std::string::npos) << message;
+  EXPECT_NE(message.find("1 to 10000"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "prior_check: {reacquire_distance_m: -1}\n");
   EXPECT_NE(message.find("reacquire_distance_m"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "prior_check: {reacquire_max_deg: 0}\n");

@@ -293,6 +293,23 @@ TEST(Sweep, ShippedSweepsLoad) {
   EXPECT_NE(learned.runs.front().scenario_yaml.find("wheel_odometry: true"), std::string::npos);
   EXPECT_NE(learned.runs.front().scenario_yaml.find("gyro: true"), std::string::npos);
   EXPECT_NE(learned.runs.front().scenario_yaml.find("vo_wheel_check: true"), std::string::npos);
+  // Its dense variant: 2x2 windows and 4000 keypoints for the map and localization, everything
+  // else the same, another teach.
+  const Sweep dense = LoadSweep(dir / "sweep_paper_quick_learned_dense.yaml");
+  ASSERT_EQ(dense.runs.size(), learned.runs.size());
+  for (std::size_t i = 0; i < dense.runs.size(); ++i) {
+    nlohmann::json params = dense.runs[i].params;
+    EXPECT_EQ(params.at("learned_keypoint_window"), 2);
+    EXPECT_EQ(params.at("localization_max_features"), 4000);
+    params.erase("localization_max_features");
+    params["learned_keypoint_window"] = 4;
+    EXPECT_EQ(params, learned.runs[i].params);
+    EXPECT_NE(dense.runs[i].scenario_yaml.find("\nlearned_keypoint_window: 2\n"),
+              std::string::npos);
+    EXPECT_NE(dense.runs[i].scenario_yaml.find("\nlocalization_max_features: 4000\n"),
+              std::string::npos);
+    EXPECT_NE(dense.runs[i].teach_id, learned.runs[i].teach_id);
+  }
   const Sweep learned_paper = LoadSweep(dir / "sweep_paper_lighting_change_learned.yaml");
   ASSERT_EQ(learned_paper.runs.size(), 40u);
   EXPECT_EQ(learned_paper.runs.back().params.at("localization_features"), "learned");
