@@ -104,9 +104,9 @@ class FrontEnd {
       : rig_(rig),
         matcher_(rig, {}),
         keypoints_with_depth_(scenario.keypoints_with_depth),
-        vo_extractor_(MakeExtractor(scenario, scenario.features, kVoMaxFeatures)) {
+        vo_extractor_(MakeExtractor(scenario, scenario.features, VoBudget())) {
     if (scenario.localization_features != scenario.features ||
-        scenario.localization_max_features != kVoMaxFeatures) {
+        scenario.localization_max_features != VoBudget()) {
       localization_extractor_ = MakeExtractor(scenario, scenario.localization_features,
                                               scenario.localization_max_features);
     }
@@ -130,8 +130,8 @@ class FrontEnd {
   }
 
  private:
-  /// VO's keypoint budget.
-  static constexpr int kVoMaxFeatures = 1000;
+  /// VO's keypoint budget: the extractors' default.
+  static int VoBudget() { return localization::FeatureExtractorConfig{}.max_features; }
 
   /// The extractor of `kind` keeping `max_features`, with the scenario's learned-network settings.
   static std::unique_ptr<localization::FeatureExtractor> MakeExtractor(const Scenario& scenario,
