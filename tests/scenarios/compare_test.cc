@@ -225,6 +225,14 @@ TEST(Compare, ShippedWholeLoopDenseComparisonIsTheCampusOneAtNightAndLowSun) {
   EXPECT_EQ(dense.repeat.front(), campus.repeat.front());
 }
 
+TEST(Compare, ShippedWholeLoopDenseComparisonAt2200IsTheCampusOneAtThatTimeAlone) {
+  const Comparison campus = LoadComparison(ShippedScenarios() / "compare_campus.yaml");
+  const Comparison dense = LoadComparison(ShippedScenarios() / "compare_campus_dense_2200.yaml");
+  ExpectDenseVersionOf(campus, dense);
+  EXPECT_EQ(dense.repeat, std::vector<std::string>({"22:00"}));
+  EXPECT_EQ(campus.repeat.back(), "22:00");
+}
+
 TEST(Compare, BadFileNamesLineAndField) {
   const auto dir = TestDir("bad");
   std::ofstream(dir / "bad.yaml") << "name: bad\nworld: campus\nteach: [\"12:00\"]\n"
