@@ -3,7 +3,7 @@
 # the night time where the shipped setting has >= 6 learned inliers on fewer than 99% of the
 # keyframes of compare_campus.yaml. The drive is seeded first in its list, so it is not
 # compare_campus.yaml's 22:00 drive. Results: README, "The whole loop with finer windows" under
-# "Learned features". About 40 minutes here and 6 GB of memory.
+# "Learned features". About 45 minutes here.
 name: compare_campus_dense_2200
 world: campus
 place: {latitude_deg: 43.7822, longitude_deg: -79.4661, utc_offset_h: -4}
