@@ -25,7 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib import colormaps  # noqa: E402
 
-MIN_INLIERS = 6  # fewer RANSAC inliers = a localization failure
+MIN_INLIERS = 6  # fewer RANSAC inliers = a localization failure, unless the scenario sets another
 MAX_GROUP_FIGURES = 4  # per-setting figures beyond this many settings are left out
 DAY_COLOURS = ["#008080", "#6495ed", "#d2691e", "#8b008b", "#556b2f"]
 
@@ -68,6 +68,31 @@ def read_frames(path):
     return columns
 
 
+def min_inliers_of(run_dir):
+    """The run's localization_min_inliers: from the effective scenario.yaml that vtrbench writes
+    into a run's folder, else from a sweep run's run.yaml; MIN_INLIERS when neither sets it."""
+    for name in ("scenario.yaml", "run.yaml"):
+        path = os.path.join(run_dir, name)
+        if not os.path.exists(path):
+            continue
+        try:
+            with open(path) as f:
+                lines = f.read().splitlines()
+        except (OSError, UnicodeDecodeError) as e:
+            raise InputProblem("%s: cannot read (%s)" % (path, e))
+        for number, line in enumerate(lines, 1):
+            if line.startswith("localization_min_inliers:"):
+                value = line.split(":", 1)[1].split("#", 1)[0].strip()
+                try:
+                    return int(value)
+                except ValueError:
+                    raise InputProblem("%s:%d: localization_min_inliers: not an integer: %r"
+                                       % (path, number, value))
+        if name == "scenario.yaml":
+            break  # the effective scenario leaves it out only where it is the default
+    return MIN_INLIERS
+
+
 def read_xy_csv(path):
     xs, ys = [], []
     if os.path.exists(path):
@@ -107,8 +132,9 @@ def load_results(results):
         for run in sweep.get("runs", []):
             if run.get("summary") is None:
                 continue
-            runs.append({"id": run["id"], "dir": os.path.join(results, "runs", run["id"]),
-                         "params": run.get("params", {}), "summary": run["summary"]})
+            run_dir = os.path.join(results, "runs", run["id"])
+            runs.append({"id": run["id"], "dir": run_dir, "params": run.get("params", {}),
+                         "summary": run["summary"], "min_inliers": min_inliers_of(run_dir)})
         title = "Sweep %s" % sweep.get("name", "?")
         if not sweep.get("complete", True):
             title += " (incomplete: %d runs missing)" % len(sweep.get("missing", []))
@@ -116,7 +142,7 @@ def load_results(results):
     if os.path.exists(os.path.join(results, "summary.json")):
         summary = load_json(os.path.join(results, "summary.json"))
         run = {"id": summary.get("scenario", "run"), "dir": results, "params": {},
-               "summary": summary}
+               "summary": summary, "min_inliers": min_inliers_of(results)}
         return "run", "Run %s" % summary.get("scenario", "?"), [run], [], compare
     if compare is not None:
         return "compare", "Comparison %s" % compare.get("scene", "?"), [], [], compare
@@ -142,6 +168,7 @@ def repeats_of(runs):
             record["run"] = run
             record["dir"] = os.path.join(run["dir"], "repeat_%d" % index)
             record["setting"] = setting_of(run["params"])
+            record["min_inliers"] = run["min_inliers"]
             out.append(record)
     return out
 
@@ -152,6 +179,12 @@ def time_of_day(repeat):
 
 def date_of(repeat):
     return repeat.get("datetime", "0000-00-00")[:10]
+
+
+def min_inliers_in(group):
+    """The failure thresholds of a group's repeats, smallest first (one value unless the runs of a
+    setting were made with different scenarios)."""
+    return sorted({r.get("min_inliers", MIN_INLIERS) for r in group}) or [MIN_INLIERS]
 
 
 def by_setting(repeats):
@@ -184,7 +217,8 @@ def wrapped(title, width_in):
 
 
 def inliers_box_plot(group, title):
-    """Inliers per repeat time (min, quartiles, max), coloured by date, with the 6-inlier line."""
+    """Inliers per repeat time (min, quartiles, max), coloured by date, with a line at the run's
+    localization_min_inliers (fewer is a failure)."""
     dates = sorted({date_of(r) for r in group})
     colour = {d: DAY_COLOURS[i % len(DAY_COLOURS)] for i, d in enumerate(dates)}
     stats = []
@@ -198,8 +232,9 @@ def inliers_box_plot(group, title):
                    medianprops={"color": "black", "linewidth": 1.5})
     for patch, r in zip(boxes["boxes"], group):
         patch.set_facecolor(colour[date_of(r)])
-    ax.axhline(MIN_INLIERS, color="red", linestyle="--", linewidth=1.2,
-               label="%d inliers (failure below)" % MIN_INLIERS)
+    for minimum in min_inliers_in(group):
+        ax.axhline(minimum, color="red", linestyle="--", linewidth=1.2,
+                   label="%d inliers (failure below)" % minimum)
     for d in dates:
         ax.plot([], [], color=colour[d], linewidth=6, label="repeat on %s" % d)
     ax.set_xlabel("Repeat time (hh:mm)")
@@ -526,9 +561,12 @@ def build(results, html_path, figures):
                            html.escape(", ".join(grid_keys) or "none")))
 
         # Inliers per repeat time.
+        minimums = min_inliers_in(repeats)
         parts = ["<h2>Localization inliers per repeat time</h2><p>Box: quartiles of the "
                  "localization inliers of a repeat's keyframes, whiskers min and max; red line: "
-                 "%d inliers (fewer is a localization failure).</p>" % MIN_INLIERS, note]
+                 "<span id='min-inliers'>%s</span> inliers, the scenario's "
+                 "localization_min_inliers (fewer is a localization failure).</p>"
+                 % " or ".join(str(m) for m in minimums), note]
         for n, (setting, group) in enumerate(shown):
             png = save_figure(inliers_box_plot(group, setting_label(setting)), figures,
                               "inliers_%d.png" % n, saved)

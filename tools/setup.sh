@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages vtrbench needs, when they are missing. Idempotent; run as root
-# (or with sudo available). Prints nothing when everything is already there.
+# (or with sudo that needs no password). Prints nothing when everything is already there. Not root
+# and no usable sudo: prints the apt-get command to run as root and exits 1.
 set -euo pipefail
 
 packages=(
@@ -28,8 +29,21 @@ done
 [ ${#missing[@]} -eq 0 ] && exit 0
 
 sudo_cmd=()
-[ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+if [ "$(id -u)" -ne 0 ]; then
+  # Not root: sudo, when it can run without asking (a password prompt would hang CI). Otherwise
+  # say what to run and stop: the build would fail later on the missing packages.
+  if command -v sudo >/dev/null 2>&1 && sudo -n true >/dev/null 2>&1; then
+    sudo_cmd=(sudo -n env DEBIAN_FRONTEND=noninteractive)
+  else
+    {
+      echo "setup: these Debian packages are missing: ${missing[*]}"
+      echo "setup: not root, and sudo is not available without a password; install them as root:"
+      echo "  apt-get update && apt-get install -y --no-install-recommends ${missing[*]}"
+    } >&2
+    exit 1
+  fi
+fi
 echo "setup: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+${sudo_cmd[@]+"${sudo_cmd[@]}"} apt-get update -qq
+${sudo_cmd[@]+"${sudo_cmd[@]}"} apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
