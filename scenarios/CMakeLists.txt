@@ -4,6 +4,8 @@ add_library(vtrb_scenarios
   capture.cc
   compare.cc
   dataset.cc
+  diff.cc
+  expectations.cc
   image_io.cc
   pose_error.cc
   render_job.cc
@@ -30,5 +32,6 @@ target_link_libraries(vtrb_scenarios
   PRIVATE vtrbench::controller vtrbench::options opencv_core opencv_imgproc opencv_imgcodecs)
 
 add_executable(vtrbench main.cc)
+target_compile_definitions(vtrbench PRIVATE VTRB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vtrbench PRIVATE vtrbench::scenarios vtrbench::options CLI11::CLI11
   nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
-// vtrbench: the command-line interface. Parses arguments, calls the library, maps errors to exit
-// codes: 0 ran, 2 bad input (one line "error: ..."), 1 internal error.
+// vtrbench: the command-line interface. Parses arguments, calls the library, maps outcomes to exit
+// codes: 0 ran (and every expectation held), 3 ran and an expectation failed (or `diff` found a
+// regression), 2 bad input (one line "error: ..."), 1 internal error.
 
 #include <unistd.h>
 
@@ -9,10 +10,12 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "robot/allocator.h"
 #include "robot/atomic_file.h"
@@ -20,6 +23,8 @@
 #include "scenarios/bench.h"
 #include "scenarios/compare.h"
 #include "scenarios/dataset.h"
+#include "scenarios/diff.h"
+#include "scenarios/expectations.h"
 #include "scenarios/render_job.h"
 #include "scenarios/report_job.h"
 #include "scenarios/runner.h"
@@ -99,9 +104,60 @@ void PrintSummary(const nlohmann::json& summary) {
   }
 }
 
+/// Exit code of a run or sweep that ran and failed an expectation.
+constexpr int kExpectationFailed = 3;
+
+/// Where a run or sweep writes its reports for CI pages (empty: not written).
+struct CiReports {
+  std::string junit;
+  std::string summary_md;
+
+  void AddOptions(CLI::App* command) {
+    command->add_option("--junit", junit,
+                        "Write JUnit XML: a test case per repeat and expectation");
+    command->add_option("--summary-md", summary_md,
+                        "Write a Markdown table of the repeats (for a CI job's summary page)");
+  }
+
+  void Write(const std::vector<vtrb::scenarios::JunitSuite>& suites,
+             const std::vector<std::pair<std::string, nlohmann::json>>& summaries,
+             const std::vector<std::pair<std::string, nlohmann::json>>& more_checks = {}) const {
+    if (!junit.empty()) {
+      vtrb::WriteFileAtomically(junit, vtrb::scenarios::JunitXml(suites));
+      std::cout << "wrote " << junit << "\n";
+    }
+    if (!summary_md.empty()) {
+      vtrb::WriteFileAtomically(summary_md,
+                                vtrb::scenarios::SummaryMarkdown(summaries, more_checks));
+      std::cout << "wrote " << summary_md << "\n";
+    }
+  }
+};
+
+/// A test suite of the checks in `expectations` (ChecksJson, or null: none).
+vtrb::scenarios::JunitSuite SuiteOf(const std::string& name, double time_s,
+                                    const nlohmann::json& expectations) {
+  vtrb::scenarios::JunitSuite suite{.name = name, .time_s = time_s};
+  if (!expectations.is_null()) suite.checks = expectations.at("checks");
+  return suite;
+}
+
+/// Prints the failed checks of `expectations` (ChecksJson) to stderr; returns whether all passed.
+bool ReportChecks(const std::string& run, const nlohmann::json& expectations) {
+  for (const auto& check : expectations.at("checks")) {
+    if (check.at("passed").get<bool>()) continue;
+    std::cerr << "expectation failed: " << run << (run.empty() ? "" : ", ")
+              << check.at("repeat").get<std::string>() << ", "
+              << check.at("name").get<std::string>() << ": " << check.at("text").get<std::string>()
+              << "\n";
+  }
+  return expectations.at("passed").get<bool>();
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{"vtrbench: closed-loop simulation bench for visual teach and repeat"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("vtrbench ") + VTRB_VERSION);
 
   // render
   vtrb::scenarios::RenderRequest render;
@@ -171,6 +227,8 @@ int Main(int argc, char** argv) {
   run_cmd->add_option("--teach", teach_dir,
                       "Teach folder to share between runs: load the teach saved there, or teach "
                       "and save it there");
+  CiReports run_reports;
+  run_reports.AddOptions(run_cmd);
 
   // compare
   std::string compare_file;
@@ -235,6 +293,22 @@ int Main(int argc, char** argv) {
       ->add_flag("--merge", sweep_merge,
                  "Only merge the finished runs into DIR/sweep.json (runs nothing)")
       ->excludes(repeat_option);
+  CiReports sweep_reports;
+  sweep_reports.AddOptions(sweep_cmd);
+
+  // diff
+  std::string diff_base;
+  std::string diff_new;
+  std::vector<std::string> diff_tolerances;
+  CLI::App* diff_cmd = app.add_subcommand(
+      "diff", "Compare run or sweep results with a baseline's; exit 3 on a regression");
+  diff_cmd->add_option("base", diff_base, "Baseline output directory (run or sweep)")->required();
+  diff_cmd->add_option("new", diff_new, "New output directory (run or sweep)")->required();
+  diff_cmd
+      ->add_option("--tolerance", diff_tolerances,
+                   "METRIC=VALUE (absolute) or METRIC=VALUE% (relative to the baseline); "
+                   "repeatable, overrides the scenario's expectations.regression")
+      ->allow_extra_args(false);
 
   // report
   vtrb::scenarios::ReportRequest report;
@@ -249,6 +323,8 @@ int Main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "error: " << e.what() << "\n";
@@ -293,6 +369,19 @@ int Main(int argc, char** argv) {
       std::cout << "the teach was loaded from " << teach_dir << "\n";
     }
     std::cout << "wrote " << (std::filesystem::path(run_out) / "summary.json").string() << "\n";
+    const nlohmann::json expectations = summary.value("expectations", nlohmann::json());
+    run_reports.Write({SuiteOf(scenario.name, summary.at("wall_s").get<double>(), expectations)},
+                      {{scenario.name, summary}});
+    if (!expectations.is_null() && !ReportChecks("", expectations)) return kExpectationFailed;
+  } else if (diff_cmd->parsed()) {
+    std::map<std::string, vtrb::scenarios::Tolerance> overrides;
+    for (const std::string& text : diff_tolerances) {
+      overrides.insert_or_assign(vtrb::scenarios::ParseTolerance(text).first,
+                                 vtrb::scenarios::ParseTolerance(text).second);
+    }
+    const auto diff = vtrb::scenarios::DiffResults(diff_base, diff_new, overrides);
+    std::cout << vtrb::scenarios::DiffTable(diff);
+    if (diff.regressions > 0) return kExpectationFailed;
   } else if (compare_cmd->parsed()) {
     const auto comparison = vtrb::scenarios::LoadComparison(compare_file);
     const auto result = vtrb::scenarios::RunComparison(comparison, compare_out, MakeProgress());
@@ -334,13 +423,43 @@ int Main(int argc, char** argv) {
     std::cout << vtrb::scenarios::RunWorld(world).dump(2) << "\n";
   } else if (sweep_cmd->parsed()) {
     const vtrb::scenarios::Sweep sweep = vtrb::scenarios::LoadSweep(sweep_file);
+    // Reports of the runs finished so far; exit 3 when one of `runs` (or a finished group) failed
+    // an expectation.
+    const auto report_sweep = [&](const std::function<bool(std::size_t)>& counts) {
+      const nlohmann::json collected = vtrb::scenarios::CollectSweep(sweep, sweep_out);
+      std::vector<vtrb::scenarios::JunitSuite> suites;
+      std::vector<std::pair<std::string, nlohmann::json>> summaries;
+      bool passed = true;
+      for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
+        const nlohmann::json& summary = collected.at("runs")[i].at("summary");
+        if (summary.is_null()) continue;
+        const nlohmann::json expectations = summary.value("expectations", nlohmann::json());
+        suites.push_back(
+            SuiteOf(sweep.runs[i].id, summary.at("wall_s").get<double>(), expectations));
+        summaries.emplace_back(sweep.runs[i].id, summary);
+        if (!expectations.is_null() && counts(i)) {
+          passed = ReportChecks(sweep.runs[i].id, expectations) && passed;
+        }
+      }
+      std::vector<std::pair<std::string, nlohmann::json>> group_checks;
+      if (collected.contains("expectations")) {
+        for (const auto& group : collected.at("expectations").at("groups")) {
+          const std::string name = group.at("group").get<std::string>() + " (all repeats)";
+          suites.push_back(SuiteOf(name, 0.0, group));
+          group_checks.emplace_back(name, group);
+          passed = ReportChecks(name, group) && passed;
+        }
+      }
+      sweep_reports.Write(suites, summaries, group_checks);
+      return passed ? 0 : kExpectationFailed;
+    };
     if (sweep_merge) {
       const nlohmann::json merged = vtrb::scenarios::MergeSweep(sweep, sweep_out);
       std::cout << "merged " << sweep.runs.size() - merged.at("missing").size() << " of "
                 << sweep.runs.size() << " runs"
                 << (merged.at("complete").get<bool>() ? "" : " (incomplete)") << "\nwrote "
                 << (std::filesystem::path(sweep_out) / "sweep.json").string() << "\n";
-      return 0;
+      return report_sweep([](std::size_t) { return true; });
     }
     vtrb::scenarios::SweepOptions options{
         .out = sweep_out,
@@ -361,6 +480,8 @@ int Main(int argc, char** argv) {
                 << result.failed.front() << " (see its log.txt)\n";
       return 1;
     }
+    const vtrb::scenarios::Shard shard = options.shard;
+    return report_sweep([&](std::size_t i) { return vtrb::scenarios::InShard(i, shard); });
   } else if (report_cmd->parsed()) {
     const auto result = vtrb::scenarios::RunReport(report);
     for (const auto& png : result.figures) std::cout << "wrote " << png.string() << "\n";

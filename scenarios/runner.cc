@@ -398,6 +398,7 @@ std::string TeachSettingsYaml(const Scenario& scenario) {
   teach.start_offset_m = defaults.start_offset_m;
   teach.repeat_seed = defaults.repeat_seed;
   teach.images_per_repeat = defaults.images_per_repeat;
+  teach.expectations = defaults.expectations;
   std::string yaml = WithoutPriorCheckLine(ScenarioYaml(teach));
   // The contents of the world file and of a learned model, not only their names.
   yaml += "# world file:\n" + ReadFileBytes(scenes::ResolveWorldFile(scenario.world));
@@ -690,7 +691,10 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     WriteFileAtomically(partial_summary, summary_of().dump(2) + "\n");
   }
 
-  const nlohmann::json summary = summary_of();
+  nlohmann::json summary = summary_of();
+  if (!scenario.expectations.empty()) {
+    summary["expectations"] = ChecksJson(CheckExpectations(scenario.expectations, repeats));
+  }
   WriteFileAtomically(options.out / "summary.json", summary.dump(2) + "\n");
   std::filesystem::remove(partial_summary);
   report(1.0, "done");

@@ -39,7 +39,8 @@ std::string TeachSettingsYaml(const Scenario& scenario);
 /// (TUM format) and a few left camera images; the tables are streamed as FILE.partial while a
 /// repeat runs and renamed when it ends (StreamedFile), and the summary of the repeats finished so
 /// far is rewritten as summary.json.partial after each one (removed once summary.json is written,
-/// after the last). Returns the summary. Throws
+/// after the last). When the scenario sets expectations, summary.json holds their checks
+/// ("expectations", ChecksJson). Returns the summary. Throws
 /// vtrb::InputError on bad input (world, features, a teach folder that is unreadable or holds
 /// another teach) before writing results.
 nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options);

@@ -213,6 +213,8 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Optional("images_per_repeat", s.images_per_repeat);
   root.Check(s.images_per_repeat >= 0 && s.images_per_repeat <= 100, "images_per_repeat",
              "in [0, 100]");
+  yaml::MapReader expectations = root.Child("expectations");
+  s.expectations = ReadExpectations(expectations);
   root.Finish();
   return s;
 }
@@ -281,6 +283,9 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", guided_retry_reacquires: " << (s.prior_check.guided_retry_reacquires ? "true" : "false")
       << ", correction_window_m: " << MjcfNumber(s.prior_check.correction_window_m)
       << ", heading_gain: " << MjcfNumber(s.prior_check.heading_gain) << "}\n";
+  // Written only when set: a scenario without expectations keeps the file it had before them.
+  const std::string expectations = ExpectationsYaml(s.expectations, 2);
+  if (!expectations.empty()) out << "expectations:\n" << expectations;
   return out.str();
 }
 

@@ -8,6 +8,7 @@
 
 #include "controller/tracker_factory.h"
 #include "localization/navigator/prior_check.h"
+#include "scenarios/expectations.h"
 #include "sim/sun.h"
 
 namespace YAML {
@@ -86,6 +87,9 @@ struct Scenario {
   std::uint64_t noise_seed = 3;             ///< camera noise (each repeat adds its index)
   /// The navigator's check of localizations against the VO-propagated prior.
   localization::PriorCheckConfig prior_check;
+  /// Bounds checked after the run (`vtrbench run` exits 3 when one fails) and the tolerances of
+  /// `vtrbench diff`; none by default.
+  Expectations expectations;
 };
 
 /// Reads a scenario. Unknown keys, wrong types and out-of-range values throw vtrb::InputError with

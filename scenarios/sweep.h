@@ -10,9 +10,12 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "scenarios/expectations.h"
 
 namespace vtrb::scenarios {
 
@@ -26,6 +29,9 @@ struct SweepRun {
   /// "teach-" plus 8 hex digits of a hash of the run's TeachSettingsYaml: runs with the same
   /// teach id teach the same map.
   std::string teach_id;
+  /// The grid point it belongs to (its parameters but the repeat, as in the id); the runs of one
+  /// point make one group.
+  std::string group;
 };
 
 /// A sweep file, expanded (scenarios/sweep_*.yaml, tune_controller.yaml).
@@ -36,6 +42,10 @@ struct Sweep {
   bool split_repeats = false;
   bool share_teach = true;     ///< runs of one teach id share out/teaches/<teach id>
   std::vector<SweepRun> runs;  ///< the grid's product in file order (first key outermost)
+  /// With split_repeats, a run holds one repeat, so the bounds over all repeats (expectations'
+  /// `overall`) are taken out of the runs and checked over each group's repeats once all of them
+  /// are finished: group -> its bounds (only groups that set some).
+  std::map<std::string, OverallExpectation> group_overall;
 };
 
 /// Reads and expands a sweep. Every generated scenario is validated; unknown keys, wrong types and
@@ -93,8 +103,13 @@ struct SweepResult {
 /// out/plan.json (every run's id and parameters) and, when all runs are finished, out/sweep.json.
 SweepResult RunSweep(const Sweep& sweep, const SweepOptions& options);
 
-/// Writes out/sweep.json: the sweep's name, grid keys, `complete`, the ids of `missing` runs and
-/// per run its id, parameters and summary (null while missing). Returns it.
+/// The sweep's results so far: its name, grid keys, `complete`, the ids of `missing` runs, per run
+/// its id, parameters and summary (null while missing), and, when any run or group sets
+/// expectations, "expectations": {"passed", "failed_runs": ids whose summary failed one,
+/// "groups": [{"group", "passed", "checks"}] for the bounds over a finished group's repeats}.
+nlohmann::json CollectSweep(const Sweep& sweep, const std::filesystem::path& out);
+
+/// Writes CollectSweep's result as out/sweep.json. Returns it.
 nlohmann::json MergeSweep(const Sweep& sweep, const std::filesystem::path& out);
 
 }  // namespace vtrb::scenarios

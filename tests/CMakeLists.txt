@@ -115,3 +115,13 @@ add_dependencies(scenarios_report_test vtrbench)
 vtrb_add_test(scenarios_slurm_test scenarios/slurm_test.cc LIBS nlohmann_json::nlohmann_json
   LABELS slurm GL)
 add_dependencies(scenarios_slurm_test vtrbench)
+find_package(tinyxml2 REQUIRED)
+vtrb_add_test(scenarios_expectations_test scenarios/expectations_test.cc
+  LIBS vtrbench::scenarios tinyxml2::tinyxml2)
+vtrb_add_test(scenarios_ci_gate_cli_test scenarios/ci_gate_cli_test.cc
+  LIBS nlohmann_json::nlohmann_json yaml-cpp tinyxml2::tinyxml2 GL)
+add_dependencies(scenarios_ci_gate_cli_test vtrbench)
+# The set-up scripts and the report's plots, checked in sandboxes (no install, no system file).
+add_test(NAME tools_scripts_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/scripts_test.sh)
+add_test(NAME tools_report_min_inliers_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/report_min_inliers_test.py)

@@ -12,7 +12,7 @@ packages=(
   libtorch-dev libopenblas0-pthread
   libyaml-cpp-dev
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libtinyxml2-dev
   nlohmann-json3-dev libcli11-dev
   python3-matplotlib                 # vtrbench report (plots with Debian's /usr/bin/python3)
   chromium                           # the report test opens the HTML in headless Chromium

@@ -284,6 +284,9 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
   EXPECT_EQ(WrongLocalizationsIn(out / "repeat_0" / "localizations.csv"), std::pair(0, 0));
   EXPECT_EQ(repeat.at("wrong_localizations").get<int>(), 0);
   EXPECT_EQ(repeat.at("wrong_localizations_taken").get<int>(), 0);
+  // The shipped expectations held (exit 0 above): 6 bounds on the repeat, 1 overall.
+  EXPECT_TRUE(summary.at("expectations").at("passed").get<bool>()) << summary.dump(1);
+  EXPECT_EQ(summary.at("expectations").at("checks").size(), 7u);
 }
 
 TEST(Cli, RunWithOtherLocalizationFeaturesMapsAndLocalizesWithThem) {
