@@ -4,6 +4,7 @@ project(vtrbench VERSION 0.1.0 LANGUAGES CXX)
 option(VTRB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VTRB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(VTRB_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(VTRB_FUZZ "Build with libFuzzer instrumentation (clang) and the loaders' fuzz targets" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -22,6 +23,11 @@ target_compile_options(vtrb_options INTERFACE -Wall -Wextra -Wpedantic -Wno-miss
 target_include_directories(vtrb_options INTERFACE ${PROJECT_SOURCE_DIR})
 if(VTRB_SANITIZE)
   target_compile_options(vtrb_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(vtrb_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(VTRB_FUZZ)
+  target_compile_options(vtrb_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-omit-frame-pointer)
   target_link_options(vtrb_options INTERFACE -fsanitize=address,undefined)
 endif()
 

@@ -6,16 +6,26 @@
 
 namespace vtrb {
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so that a
-/// reader never sees a half-written file and a killed writer leaves the previous file intact.
-/// Throws std::runtime_error naming the path on failure.
+/// Writes `bytes` to `path` through a temporary file in the same directory
+/// (`path`.tmp.HOST.PID.N), then
+/// fsyncs and closes it, checking both, renames it over `path` and fsyncs the folder: a reader
+/// never sees a half-written file, a killed writer or a full disk leaves the previous file intact,
+/// and a file once renamed survives a power cut. Throws std::runtime_error naming the path on
+/// failure (the temporary file is removed).
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
+/// Removes, under `dir` and its subfolders, the temporary files of WriteFileAtomically that
+/// writers on this machine which no longer run left behind (killed before their rename); those of
+/// other machines sharing the folder stay. Returns how many it removed; a missing folder has none.
+int RemoveStrayTemporaries(const std::filesystem::path& dir);
+
 /// A file written piece by piece while the work that produces it runs. The bytes go to
-/// `path` + ".partial" and reach the disk at each Flush(), so that a reader can follow the work and
+/// `path` + ".partial" and reach the file at each Flush() (the operating system's, not fsynced:
+/// that is Commit()'s), so that a reader can follow the work and
 /// a crash or a kill keeps what was flushed. Commit() flushes and renames the partial file to
 /// `path` in one step: `path` itself only ever holds a whole file. A StreamedFile destroyed without
-/// Commit() (an exception, a failed run) leaves the partial file in place. Formats as std::ostream.
+/// Commit() (an exception, a failed run) leaves the partial file in place. Commit() fsyncs the file
+/// before the rename and the folder after it. Formats as std::ostream.
 class StreamedFile {
  public:
   /// Opens (truncates) `path` + ".partial". Throws std::runtime_error naming it on failure.

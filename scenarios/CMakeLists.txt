@@ -20,6 +20,7 @@ add_library(vtrb_scenarios
   yaml_fields.cc
 )
 add_library(vtrbench::scenarios ALIAS vtrb_scenarios)
+target_compile_definitions(vtrb_scenarios PUBLIC VTRB_VERSION="${PROJECT_VERSION}")
 # The report script travels inside the binary (`vtrbench report` writes it to a temporary file and
 # runs it with Debian's python3 + matplotlib), so an installed vtrbench needs no source tree.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/report.py VTRB_REPORT_PY)
@@ -32,6 +33,5 @@ target_link_libraries(vtrb_scenarios
   PRIVATE vtrbench::controller vtrbench::options opencv_core opencv_imgproc opencv_imgcodecs)
 
 add_executable(vtrbench main.cc)
-target_compile_definitions(vtrbench PRIVATE VTRB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vtrbench PRIVATE vtrbench::scenarios vtrbench::options CLI11::CLI11
   nlohmann_json::nlohmann_json)

@@ -21,6 +21,7 @@
 #include "scenarios/pose_error.h"
 #include "scenarios/render_job.h"
 #include "scenarios/teach_driver.h"
+#include "scenarios/version.h"
 #include "scenarios/yaml_fields.h"
 #include "scenes/yaml_reader.h"
 #include "sim/camera_effects.h"
@@ -339,7 +340,9 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
     for (std::size_t r = 0; r < c.repeat.size(); ++r) row.push_back(Median(offsets[t][r]));
     median_offsets.push_back(row);
   }
-  const nlohmann::json result = {{"scene", generated.name},
+  const nlohmann::json result = {{"format_version", kCompareFormatVersion},
+                                 {"vtrbench_version", kVtrbenchVersion},
+                                 {"scene", generated.name},
                                  {"comparison", c.name},
                                  {"date", c.date},
                                  {"route_length_m", route.Length()},

@@ -33,10 +33,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// The shipped worlds held out for testing: a dataset refuses them unless allow_test_worlds.
-constexpr const char* kTestWorlds[] = {"campus", "field", "parking_lot", "offroad",
-                                       "proving_ground"};
-
 /// One frame in memory: where it is and its ground truth.
 struct Frame {
   int run = 0;
@@ -255,17 +251,18 @@ Dataset LoadDataset(const std::filesystem::path& file) {
   for (yaml::MapReader& w : worlds) {
     DatasetWorld world;
     w.Required("world", world.world);
+    std::filesystem::path world_file;
     try {
-      scenes::ResolveWorldFile(world.world);
+      world_file = scenes::ResolveWorldFile(world.world);
     } catch (const InputError&) {
       w.Check(false, "world",
               "a shipped training world (train_meadow, train_yard) or a world YAML file");
     }
-    const bool test_world =
-        std::ranges::any_of(kTestWorlds, [&](const char* name) { return world.world == name; });
-    w.Check(d.allow_test_worlds || !test_world, "world",
-            "not a test world (campus, field, parking_lot, offroad, proving_ground) unless "
-            "allow_test_worlds is true");
+    // Only worlds whose own file marks them for training; every other is held out for tests.
+    const bool training = scenes::LoadWorldDescription(world_file).training;
+    w.Check(d.allow_test_worlds || training, "world",
+            "a world whose file sets 'training: true' (a test world only with allow_test_worlds: "
+            "true)");
     yaml::MapReader route = w.Child("route");
     route.Optional("from_m", world.route_from_m);
     route.Check(world.route_from_m >= 0, "from_m", ">= 0 m");
@@ -351,6 +348,7 @@ DatasetResult GenerateDataset(const Dataset& d, const std::filesystem::path& out
   const auto started = Clock::now();
   // The old completion marker goes first: from here on DIR is incomplete until the end.
   std::filesystem::create_directories(out / "frames");
+  RemoveStrayTemporaries(out);  // of a run killed part-way
   std::filesystem::remove(out / "dataset.json");
   const std::filesystem::path work = out / "worlds.tmp";
 

@@ -7,6 +7,7 @@
 
 #include "robot/input_error.h"
 #include "scenarios/scenario.h"
+#include "scenarios/version.h"
 
 namespace vtrb::scenarios {
 namespace {
@@ -20,11 +21,19 @@ struct Results {
   fs::path scenario_file;  ///< empty when the folder holds none
 };
 
-nlohmann::json ReadJson(const fs::path& file) {
+/// A results file, of a format version this build reads (`newest`; files before versions were
+/// written have none).
+nlohmann::json ReadJson(const fs::path& file, int newest) {
   std::ifstream in(file);
   if (!in) throw InputError(file.string() + ": cannot open file");
   const nlohmann::json json = nlohmann::json::parse(in, nullptr, false);
   if (json.is_discarded()) throw InputError(file.string() + ": not valid JSON");
+  const nlohmann::json version =
+      json.is_object() ? json.value("format_version", nlohmann::json(0)) : nlohmann::json(0);
+  if (!version.is_number_integer() || version.get<int>() > newest) {
+    throw InputError(file.string() + ": format version " + version.dump() + ", this build reads " +
+                     std::to_string(newest) + " and before");
+  }
   return json;
 }
 
@@ -44,7 +53,8 @@ void AddRepeats(const nlohmann::json& summary, const fs::path& file, const std::
 Results ReadResults(const fs::path& dir) {
   Results results;
   if (fs::exists(dir / "summary.json")) {
-    AddRepeats(ReadJson(dir / "summary.json"), dir / "summary.json", "", results);
+    AddRepeats(ReadJson(dir / "summary.json", kSummaryFormatVersion), dir / "summary.json", "",
+               results);
     if (fs::exists(dir / "scenario.yaml")) results.scenario_file = dir / "scenario.yaml";
     return results;
   }
@@ -53,7 +63,7 @@ Results ReadResults(const fs::path& dir) {
                      ": holds neither summary.json (vtrbench run) nor sweep.json (vtrbench sweep)");
   }
   results.sweep = true;
-  const nlohmann::json sweep = ReadJson(dir / "sweep.json");
+  const nlohmann::json sweep = ReadJson(dir / "sweep.json", kSweepFormatVersion);
   try {
     for (const auto& run : sweep.at("runs")) {
       const std::string id = run.at("id").get<std::string>();
@@ -66,12 +76,6 @@ Results ReadResults(const fs::path& dir) {
     throw InputError((dir / "sweep.json").string() + ": not a vtrbench sweep (" + e.what() + ")");
   }
   return results;
-}
-
-std::string Number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.6g", value);
-  return text;
 }
 
 }  // namespace
@@ -111,10 +115,12 @@ DiffResult DiffResults(const fs::path& base_dir, const fs::path& new_dir,
                      base_dir.string() + " is a " + (base.sweep ? "sweep" : "run"));
   }
 
-  // Tolerances: the new scenario's, then the command line's.
+  // Tolerances: the baseline scenario's (a change cannot loosen its own gate), then the command
+  // line's.
   std::map<std::string, Tolerance> tolerances;
-  if (!now.scenario_file.empty())
-    tolerances = LoadScenario(now.scenario_file).expectations.regression;
+  if (!base.scenario_file.empty()) {
+    tolerances = LoadScenario(base.scenario_file).expectations.regression;
+  }
   for (const auto& [metric, tolerance] : overrides) tolerances[metric] = tolerance;
 
   // Every repeat of the baseline against the new one of the same key.
@@ -158,8 +164,8 @@ std::string DiffTable(const DiffResult& diff) {
                           : row.worsening < 0 ? "better"
                                               : "same";
     std::snprintf(line, sizeof(line), "%-24s %-30s %12s %12s %12s %-12s %s\n", row.repeat.c_str(),
-                  row.metric.c_str(), Number(row.base).c_str(), Number(row.now).c_str(),
-                  ((row.now > row.base ? "+" : "") + Number(row.now - row.base)).c_str(),
+                  row.metric.c_str(), ShortNumber(row.base).c_str(), ShortNumber(row.now).c_str(),
+                  ((row.now > row.base ? "+" : "") + ShortNumber(row.now - row.base)).c_str(),
                   row.tolerance.Text().c_str(), verdict);
     out << line;
   }

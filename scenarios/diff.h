@@ -32,10 +32,11 @@ struct DiffResult {
 };
 
 /// Compares the results in `base_dir` and `new_dir`, each the output folder of `vtrbench run`
-/// (summary.json) or of `vtrbench sweep` (sweep.json). Tolerances per metric: those of the new
-/// results' scenario (expectations.regression), overridden by `overrides`; a metric with none must
-/// not worsen at all. Throws vtrb::InputError when a folder holds neither file or one is
-/// unreadable, or when the two are of different kinds.
+/// (summary.json) or of `vtrbench sweep` (sweep.json). Tolerances per metric: those of the
+/// baseline's scenario (expectations.regression), overridden by `overrides`; a metric with none
+/// must not worsen at all. Files of a newer format version than this build's are input errors.
+/// Throws vtrb::InputError when a folder holds neither file or one is unreadable, or when the two
+/// are of different kinds.
 DiffResult DiffResults(const std::filesystem::path& base_dir, const std::filesystem::path& new_dir,
                        const std::map<std::string, Tolerance>& overrides);
 

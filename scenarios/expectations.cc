@@ -1,6 +1,7 @@
 #include "scenarios/expectations.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -22,20 +23,30 @@ int MinutesOfDay(const std::string& text) {
   return hours * 60 + minutes;
 }
 
-/// A number as the outputs print it: up to 6 significant digits, no trailing zeros.
-std::string Number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.6g", value);
-  return text;
-}
-
 /// The unit of a metric, for messages.
 std::string UnitOf(const std::string& metric) {
   if (metric.ends_with("_m")) return "m";
   if (metric.ends_with("_s")) return "s";
   if (metric == "median_inliers") return "inliers";
-  if (metric == "autonomous_repeats") return "repeats";
+  if (metric == "autonomous_repeats" || metric == "repeats_selected") return "repeats";
   return "";
+}
+
+/// `text` as a double-quoted YAML scalar.
+std::string Quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+/// `text` for a Markdown table cell.
+std::string Cell(const std::string& text) {
+  std::string out;
+  for (const char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
 }
 
 /// Escapes text for XML attributes and content.
@@ -81,6 +92,12 @@ Check Bound(const std::string& name, const std::string& repeat, const std::strin
 
 }  // namespace
 
+std::string ShortNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g", value);
+  return text;
+}
+
 bool RepeatSelector::Selects(const std::string& label, const std::string& datetime) const {
   if (!labels.empty() && std::find(labels.begin(), labels.end(), label) == labels.end()) {
     return false;
@@ -98,7 +115,8 @@ double Tolerance::AllowedFrom(double base) const {
 }
 
 std::string Tolerance::Text() const {
-  return is_relative ? "rel " + Number(relative * 100.0) + "%" : "abs " + Number(absolute);
+  return is_relative ? "rel " + ShortNumber(relative * 100.0) + "%"
+                     : "abs " + ShortNumber(absolute);
 }
 
 Expectations ReadExpectations(yaml::MapReader& map) {
@@ -169,7 +187,12 @@ Expectations ReadExpectations(yaml::MapReader& map) {
     Tolerance t;
     const bool absolute = tolerance.Optional("abs", t.absolute);
     t.is_relative = tolerance.Optional("rel", t.relative);
-    tolerance.Check(absolute != t.is_relative, absolute ? "rel" : "abs",
+    if (!absolute && !t.is_relative) {
+      regression.Fail(metric.name,
+                      "needs abs (in the metric's unit) or rel (a fraction of the "
+                      "baseline)");
+    }
+    tolerance.Check(!(absolute && t.is_relative), "rel",
                     "given alone: a tolerance is either abs (in the metric's unit) or rel (a "
                     "fraction of the baseline)");
     tolerance.Check(t.absolute >= 0.0, "abs", ">= 0");
@@ -188,20 +211,20 @@ std::string ExpectationsYaml(const Expectations& e, int indent) {
   std::ostringstream out;
   if (!e.repeats.empty()) out << pad << "repeats:\n";
   for (const RepeatExpectation& r : e.repeats) {
-    out << pad << "  - name: \"" << r.name << "\"\n";
+    out << pad << "  - name: " << Quoted(r.name) << "\n";
     if (!r.select.labels.empty() || !r.select.from.empty()) {
       out << pad << "    select: {";
       std::string separator;
       if (!r.select.labels.empty()) {
         out << "labels: [";
         for (std::size_t i = 0; i < r.select.labels.size(); ++i) {
-          out << (i ? ", " : "") << "\"" << r.select.labels[i] << "\"";
+          out << (i ? ", " : "") << Quoted(r.select.labels[i]);
         }
         out << "]";
         separator = ", ";
       }
       if (!r.select.from.empty()) {
-        out << separator << "from: \"" << r.select.from << "\", to: \"" << r.select.to << "\"";
+        out << separator << "from: " << Quoted(r.select.from) << ", to: " << Quoted(r.select.to);
       }
       out << "}\n";
     }
@@ -239,8 +262,8 @@ std::string ExpectationsYaml(const Expectations& e, int indent) {
 std::string Check::Text() const {
   const std::string u = unit.empty() ? "" : " " + unit;
   const bool yes_no = metric == "autonomous";
-  const std::string shown = yes_no ? (value != 0.0 ? "true" : "false") : Number(value) + u;
-  const std::string limit = yes_no ? (bound != 0.0 ? "true" : "false") : Number(bound) + u;
+  const std::string shown = yes_no ? (value != 0.0 ? "true" : "false") : ShortNumber(value) + u;
+  const std::string limit = yes_no ? (bound != 0.0 ? "true" : "false") : ShortNumber(bound) + u;
   return metric + " = " + shown + ", bound " + op + " " + limit;
 }
 
@@ -249,7 +272,7 @@ double MetricOf(const nlohmann::json& repeat, const std::string& metric) {
   if (metric == "failure_rate") {
     const int attempts = repeat.at("localization_attempts").get<int>();
     const int failures = repeat.at("localization_failures").get<int>();
-    return attempts > 0 ? static_cast<double>(failures) / attempts : 0.0;
+    return attempts > 0 ? static_cast<double>(failures) / attempts : 1.0;
   }
   if (metric == "median_inliers") return repeat.at("inliers").at("median").get<double>();
   return repeat.at(metric).get<double>();
@@ -274,7 +297,7 @@ std::vector<Check> CheckOverall(const OverallExpectation& overall, const nlohman
   }
   if (overall.max_failure_rate) {
     checks.push_back(Bound("overall", "all", "failure_rate", "<=", *overall.max_failure_rate,
-                           attempts > 0 ? static_cast<double>(failures) / attempts : 0.0, 0.0));
+                           attempts > 0 ? static_cast<double>(failures) / attempts : 1.0, 0.0));
   }
   if (overall.min_autonomous) {
     checks.push_back(Bound("overall", "all", "autonomous_repeats", ">=", *overall.min_autonomous,
@@ -304,9 +327,33 @@ std::vector<Check> CheckExpectations(const Expectations& e, const nlohmann::json
       if (x.max_wall_s) add("wall_s", "<=", *x.max_wall_s);
     }
   }
-  const std::vector<Check> overall = CheckOverall(e.overall, repeats);
-  checks.insert(checks.end(), overall.begin(), overall.end());
+  for (const std::vector<Check>& more :
+       {CheckSelections(e, repeats), CheckOverall(e.overall, repeats)}) {
+    checks.insert(checks.end(), more.begin(), more.end());
+  }
   return checks;
+}
+
+std::vector<Check> CheckSelections(const Expectations& e, const nlohmann::json& repeats) {
+  std::vector<Check> checks;
+  for (const RepeatExpectation& x : e.repeats) {
+    const auto selected = std::count_if(repeats.begin(), repeats.end(), [&](const auto& r) {
+      return x.select.Selects(r.at("label").template get<std::string>(),
+                              r.at("datetime").template get<std::string>());
+    });
+    if (selected == 0) checks.push_back(Bound(x.name, "all", "repeats_selected", ">=", 1, 0, 0));
+  }
+  return checks;
+}
+
+Expectations ForOneRepeat(const Expectations& e, const std::string& label,
+                          const std::string& datetime) {
+  Expectations one;
+  one.regression = e.regression;
+  for (const RepeatExpectation& x : e.repeats) {
+    if (x.select.Selects(label, datetime)) one.repeats.push_back(x);
+  }
+  return one;
 }
 
 bool AllPassed(const std::vector<Check>& checks) {
@@ -343,7 +390,7 @@ std::string JunitXml(const std::vector<JunitSuite>& suites) {
     time_s += suite.time_s;
     body << "  <testsuite name=\"" << Xml(suite.name) << "\" tests=\"" << suite.checks.size()
          << "\" failures=\"" << suite_failures << "\" errors=\"0\" skipped=\"0\" time=\""
-         << Number(suite.time_s) << "\">\n";
+         << ShortNumber(suite.time_s) << "\">\n";
     for (const auto& c : suite.checks) {
       const std::string repeat = c.at("repeat").get<std::string>();
       const std::string unit = c.at("unit").get<std::string>();
@@ -351,12 +398,12 @@ std::string JunitXml(const std::vector<JunitSuite>& suites) {
       const std::string bound =
           metric == "autonomous"
               ? (c.at("bound").get<double>() != 0.0 ? "true" : "false")
-              : Number(c.at("bound").get<double>()) + (unit.empty() ? "" : " " + unit);
+              : ShortNumber(c.at("bound").get<double>()) + (unit.empty() ? "" : " " + unit);
       const std::string name = repeat + ": " + c.at("name").get<std::string>() + ": " + metric +
                                " " + c.at("op").get<std::string>() + " " + bound;
       body << "    <testcase name=\"" << Xml(name) << "\" classname=\""
-           << Xml(suite.name + "." + repeat) << "\" time=\"" << Number(c.at("time_s").get<double>())
-           << "\"";
+           << Xml(suite.name + "." + repeat) << "\" time=\""
+           << ShortNumber(c.at("time_s").get<double>()) << "\"";
       if (c.at("passed").get<bool>()) {
         body << "/>\n";
       } else {
@@ -369,7 +416,7 @@ std::string JunitXml(const std::vector<JunitSuite>& suites) {
   }
   std::ostringstream out;
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"vtrbench\" tests=\""
-      << tests << "\" failures=\"" << failures << "\" errors=\"0\" time=\"" << Number(time_s)
+      << tests << "\" failures=\"" << failures << "\" errors=\"0\" time=\"" << ShortNumber(time_s)
       << "\">\n"
       << body.str() << "</testsuites>\n";
   return out.str();
@@ -395,16 +442,15 @@ std::string SummaryMarkdown(
            "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [name, summary] : summaries) {
     for (const auto& r : summary.at("repeats")) {
-      char row[256];
-      std::snprintf(row, sizeof(row),
-                    "| %s | %s | %s | %.3f | %.3f | %d / %d | %.1f | %g | %.0f |\n", name.c_str(),
-                    r.at("label").get<std::string>().c_str(),
-                    r.at("autonomous").get<bool>() ? "yes" : "**no**", r.at("rmse_m").get<double>(),
-                    r.at("max_error_m").get<double>(), r.at("localization_failures").get<int>(),
+      char figures[160];
+      std::snprintf(figures, sizeof(figures), " %.3f | %.3f | %d / %d | %.1f | %g | %.0f |\n",
+                    r.at("rmse_m").get<double>(), r.at("max_error_m").get<double>(),
+                    r.at("localization_failures").get<int>(),
                     r.at("localization_attempts").get<int>(),
                     r.at("vo_distance_during_failures_m").get<double>(),
                     r.at("inliers").at("median").get<double>(), r.at("wall_s").get<double>());
-      table << row;
+      table << "| " << Cell(name) << " | " << Cell(r.at("label").get<std::string>()) << " | "
+            << (r.at("autonomous").get<bool>() ? "yes" : "**no**") << " |" << figures;
     }
     if (summary.contains("expectations")) count(name, summary.at("expectations"));
   }

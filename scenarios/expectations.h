@@ -13,13 +13,15 @@
 
 namespace vtrb::scenarios {
 
-/// Which repeats an expectation covers: those whose label is listed, or whose local time of day
-/// lies in [from, to] ("HH:MM"; a range with from > to wraps past midnight, "21:00" to "04:00" is
-/// the night). Empty: every repeat.
+/// Which repeats an expectation covers: those whose label is listed (when labels are given) and
+/// whose local time of day lies in [from, to] (when a range is given: "HH:MM"; a range with
+/// from > to wraps past midnight, "21:00" to "04:00" is the night). Empty: every repeat.
 struct RepeatSelector {
   std::vector<std::string> labels;
   std::string from;  ///< "HH:MM", with `to`; empty: no time range
   std::string to;
+
+  bool operator==(const RepeatSelector&) const = default;
 
   /// Whether the repeat of this label and local date-time ("YYYY-MM-DDTHH:MM" as summary.json
   /// writes it) is covered.
@@ -33,20 +35,23 @@ struct RepeatExpectation {
   std::optional<bool> autonomous;
   std::optional<double> max_rmse_m;
   std::optional<double> max_error_m;
-  /// Localization failures over attempts (a repeat without attempts has rate 0).
+  /// Localization failures over attempts (a repeat without attempts has rate 1).
   std::optional<double> max_failure_rate;
   std::optional<double> max_vo_distance_during_failures_m;
   std::optional<double> min_median_inliers;
   std::optional<double> max_wall_s;  ///< wall time depends on the machine: off unless set
+
+  bool operator==(const RepeatExpectation&) const = default;
 };
 
 /// Bounds over all the repeats of a run (of a sweep's group of runs, when it splits repeats).
 struct OverallExpectation {
   std::optional<double> max_mean_rmse_m;
-  std::optional<double> max_failure_rate;  ///< all failures over all attempts
+  std::optional<double> max_failure_rate;  ///< all failures over all attempts (none: 1)
   std::optional<int> min_autonomous;       ///< repeats that were autonomous
 
   bool empty() const { return !max_mean_rmse_m && !max_failure_rate && !min_autonomous; }
+  bool operator==(const OverallExpectation&) const = default;
 };
 
 /// How much a metric may worsen against a baseline before `vtrbench diff` calls it a regression:
@@ -60,6 +65,7 @@ struct Tolerance {
   double AllowedFrom(double base) const;
   /// "abs 0.01" or "rel 10%".
   std::string Text() const;
+  bool operator==(const Tolerance&) const = default;
 };
 
 /// A scenario's `expectations:` mapping.
@@ -70,6 +76,7 @@ struct Expectations {
 
   /// No bound to check (tolerances alone check nothing after a run).
   bool empty() const { return repeats.empty() && overall.empty(); }
+  bool operator==(const Expectations&) const = default;
 };
 
 /// Reads an `expectations:` mapping; wrong keys, types and ranges are vtrb::InputError with
@@ -97,8 +104,17 @@ struct Check {
 };
 
 /// The checks of `e` on the repeats of a summary (summary.json's "repeats" array): every selected
-/// repeat against every bound set, then the overall bounds over all of them.
+/// repeat against every bound set, a failed check "repeats_selected >= 1" for an expectation that
+/// selects none of them (a mistyped label or range), then the overall bounds over all of them.
 std::vector<Check> CheckExpectations(const Expectations& e, const nlohmann::json& repeats);
+
+/// Only the "repeats_selected >= 1" checks, over `repeats`.
+std::vector<Check> CheckSelections(const Expectations& e, const nlohmann::json& repeats);
+
+/// `e` with only the per-repeat expectations that select the repeat of this label and local
+/// date-time ("YYYY-MM-DDTHH:MM"), and no overall bounds: what a run of that one repeat checks.
+Expectations ForOneRepeat(const Expectations& e, const std::string& label,
+                          const std::string& datetime);
 
 /// Only the overall bounds, over `repeats`.
 std::vector<Check> CheckOverall(const OverallExpectation& overall, const nlohmann::json& repeats);
@@ -140,6 +156,10 @@ struct DiffMetric {
 const std::vector<DiffMetric>& DiffMetrics();
 
 /// A repeat's value of a metric of DiffMetrics() (or of a check), from its summary.json object.
+/// The failure rate is failures over attempts; a repeat that never tried to localize has rate 1.
 double MetricOf(const nlohmann::json& repeat, const std::string& metric);
+
+/// A number as the outputs print it: up to 6 significant digits, no trailing zeros.
+std::string ShortNumber(double value);
 
 }  // namespace vtrb::scenarios

@@ -31,6 +31,7 @@
 #include "scenarios/scenario.h"
 #include "scenarios/sweep.h"
 #include "scenarios/train_job.h"
+#include "scenarios/version.h"
 #include "scenarios/world_job.h"
 #include "sim/scene_lighting.h"
 #include "sim/sun.h"
@@ -122,6 +123,10 @@ struct CiReports {
   void Write(const std::vector<vtrb::scenarios::JunitSuite>& suites,
              const std::vector<std::pair<std::string, nlohmann::json>>& summaries,
              const std::vector<std::pair<std::string, nlohmann::json>>& more_checks = {}) const {
+    for (const std::string& file : {junit, summary_md}) {
+      const std::filesystem::path folder = std::filesystem::path(file).parent_path();
+      if (!file.empty() && !folder.empty()) std::filesystem::create_directories(folder);
+    }
     if (!junit.empty()) {
       vtrb::WriteFileAtomically(junit, vtrb::scenarios::JunitXml(suites));
       std::cout << "wrote " << junit << "\n";
@@ -157,7 +162,7 @@ bool ReportChecks(const std::string& run, const nlohmann::json& expectations) {
 int Main(int argc, char** argv) {
   CLI::App app{"vtrbench: closed-loop simulation bench for visual teach and repeat"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("vtrbench ") + VTRB_VERSION);
+  app.set_version_flag("--version", std::string("vtrbench ") + vtrb::scenarios::kVtrbenchVersion);
 
   // render
   vtrb::scenarios::RenderRequest render;
@@ -366,7 +371,10 @@ int Main(int argc, char** argv) {
     const auto summary = vtrb::scenarios::RunScenario(scenario, options);
     PrintSummary(summary);
     if (summary.at("teach").at("loaded").get<bool>()) {
-      std::cout << "the teach was loaded from " << teach_dir << "\n";
+      std::cout << "the teach was loaded from "
+                << (teach_dir.empty() ? (std::filesystem::path(run_out) / "teach").string()
+                                      : teach_dir)
+                << "\n";
     }
     std::cout << "wrote " << (std::filesystem::path(run_out) / "summary.json").string() << "\n";
     const nlohmann::json expectations = summary.value("expectations", nlohmann::json());
@@ -376,8 +384,8 @@ int Main(int argc, char** argv) {
   } else if (diff_cmd->parsed()) {
     std::map<std::string, vtrb::scenarios::Tolerance> overrides;
     for (const std::string& text : diff_tolerances) {
-      overrides.insert_or_assign(vtrb::scenarios::ParseTolerance(text).first,
-                                 vtrb::scenarios::ParseTolerance(text).second);
+      auto [metric, tolerance] = vtrb::scenarios::ParseTolerance(text);
+      overrides.insert_or_assign(metric, tolerance);
     }
     const auto diff = vtrb::scenarios::DiffResults(diff_base, diff_new, overrides);
     std::cout << vtrb::scenarios::DiffTable(diff);
@@ -423,8 +431,8 @@ int Main(int argc, char** argv) {
     std::cout << vtrb::scenarios::RunWorld(world).dump(2) << "\n";
   } else if (sweep_cmd->parsed()) {
     const vtrb::scenarios::Sweep sweep = vtrb::scenarios::LoadSweep(sweep_file);
-    // Reports of the runs finished so far; exit 3 when one of `runs` (or a finished group) failed
-    // an expectation.
+    // Reports of the finished runs that `counts` takes (this shard's) and of the finished groups;
+    // exit 3 when one of them failed an expectation.
     const auto report_sweep = [&](const std::function<bool(std::size_t)>& counts) {
       const nlohmann::json collected = vtrb::scenarios::CollectSweep(sweep, sweep_out);
       std::vector<vtrb::scenarios::JunitSuite> suites;
@@ -432,14 +440,13 @@ int Main(int argc, char** argv) {
       bool passed = true;
       for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
         const nlohmann::json& summary = collected.at("runs")[i].at("summary");
-        if (summary.is_null()) continue;
+        if (summary.is_null() || !counts(i)) continue;
         const nlohmann::json expectations = summary.value("expectations", nlohmann::json());
         suites.push_back(
             SuiteOf(sweep.runs[i].id, summary.at("wall_s").get<double>(), expectations));
         summaries.emplace_back(sweep.runs[i].id, summary);
-        if (!expectations.is_null() && counts(i)) {
+        if (!expectations.is_null())
           passed = ReportChecks(sweep.runs[i].id, expectations) && passed;
-        }
       }
       std::vector<std::pair<std::string, nlohmann::json>> group_checks;
       if (collected.contains("expectations")) {
@@ -475,13 +482,15 @@ int Main(int argc, char** argv) {
     if (result.merged) {
       std::cout << "wrote " << (std::filesystem::path(sweep_out) / "sweep.json").string() << "\n";
     }
+    const vtrb::scenarios::Shard shard = options.shard;
+    const int outcome =
+        report_sweep([&](std::size_t i) { return vtrb::scenarios::InShard(i, shard); });
     if (!result.failed.empty()) {
       std::cerr << "error: " << result.failed.size() << " runs failed, first "
                 << result.failed.front() << " (see its log.txt)\n";
       return 1;
     }
-    const vtrb::scenarios::Shard shard = options.shard;
-    return report_sweep([&](std::size_t i) { return vtrb::scenarios::InShard(i, shard); });
+    return outcome;
   } else if (report_cmd->parsed()) {
     const auto result = vtrb::scenarios::RunReport(report);
     for (const auto& png : result.figures) std::cout << "wrote " << png.string() << "\n";

@@ -31,6 +31,7 @@
 #include "scenarios/render_job.h"
 #include "scenarios/teach_driver.h"
 #include "scenarios/teach_folder.h"
+#include "scenarios/version.h"
 #include "scenes/world.h"
 #include "sim/camera_effects.h"
 #include "sim/scene_lighting.h"
@@ -384,6 +385,33 @@ void WriteRunMap(const localization::PoseGraph& map, const std::filesystem::path
   localization::SavePoseGraph(map, file);
 }
 
+/// The repeats of DIR/summary.json.partial when an earlier run of this very scenario (the same
+/// effective scenario.yaml and oracle mode) left it there, killed after finishing them; an empty
+/// array otherwise.
+nlohmann::json FinishedRepeats(const Scenario& scenario, const RunOptions& options) {
+  const std::filesystem::path partial = options.out / "summary.json.partial";
+  const std::filesystem::path written = options.out / "scenario.yaml";
+  std::error_code error;
+  if (!std::filesystem::exists(partial, error) || !std::filesystem::exists(written, error) ||
+      ReadFileBytes(written) != ScenarioYaml(scenario)) {
+    return nlohmann::json::array();
+  }
+  const nlohmann::json summary = nlohmann::json::parse(ReadFileBytes(partial), nullptr, false);
+  if (summary.is_discarded() || !summary.is_object() ||
+      summary.value("oracle", !options.oracle) != options.oracle || !summary.contains("repeats") ||
+      !summary.at("repeats").is_array() || summary.at("repeats").size() > scenario.repeats.size()) {
+    return nlohmann::json::array();
+  }
+  // They must be this scenario's first repeats, in order.
+  const nlohmann::json& repeats = summary.at("repeats");
+  for (std::size_t r = 0; r < repeats.size(); ++r) {
+    if (!repeats[r].is_object() || repeats[r].value("label", "") != scenario.repeats[r].label) {
+      return nlohmann::json::array();
+    }
+  }
+  return repeats;
+}
+
 }  // namespace
 
 std::string TeachSettingsYaml(const Scenario& scenario) {
@@ -418,26 +446,41 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     if (options.progress) options.progress(fraction, status);
   };
 
-  // A shared teach folder: locked until the teach is loaded from it or taught and saved into it,
-  // so that runs sharing it teach once.
+  // The teach folder: the shared one given, or the run's own (DIR/teach), from which a rerun
+  // after a kill loads the teach instead of driving it again. Locked until the teach is loaded
+  // from it or taught and saved into it, so that runs sharing it teach once.
+  const bool shared_teach = !options.teach_dir.empty();
+  const std::filesystem::path teach_dir = shared_teach ? options.teach_dir : options.out / "teach";
   const std::string teach_settings = TeachSettingsYaml(scenario);
   // A saved teach never changes (teach.json is written last, atomically), so it loads unlocked.
-  std::optional<TeachLock> teach_lock;
-  std::optional<Taught> loaded;
-  if (!options.teach_dir.empty()) {
-    loaded = LoadTaught(teach_settings, options.teach_dir);
-    if (!loaded) {
-      teach_lock.emplace(options.teach_dir, [&] { report(0.0, "waiting for the teach"); });
-      loaded = LoadTaught(teach_settings, options.teach_dir);  // taught while this waited
-      if (loaded) teach_lock.reset();
-      // A teach that failed fails the same way again: the runs sharing it stop here.
-      if (!loaded) ThrowIfTeachFailed(options.teach_dir, teach_settings);
+  // The run's own folder holding another scenario's teach is emptied: it is only a cache.
+  const auto load_teach = [&] {
+    try {
+      return LoadTaught(teach_settings, teach_dir);
+    } catch (const InputError&) {
+      if (shared_teach) throw;
+      std::filesystem::remove_all(teach_dir);
+      return std::optional<Taught>();
     }
+  };
+  std::optional<TeachLock> teach_lock;
+  std::optional<Taught> loaded = load_teach();
+  if (!loaded) {
+    teach_lock.emplace(teach_dir, [&] { report(0.0, "waiting for the teach"); });
+    loaded = load_teach();  // taught while this waited
+    if (loaded) teach_lock.reset();
+    // A teach that failed fails the same way again: the runs sharing it stop here.
+    if (!loaded && shared_teach) ThrowIfTeachFailed(teach_dir, teach_settings);
   }
+
+  // The repeats an earlier run of the same scenario into DIR finished before it was killed.
+  nlohmann::json repeats = FinishedRepeats(scenario, options);
 
   // The world, the part of its route to teach, the simulator and the renderer.
   std::filesystem::create_directories(options.out);
-  std::filesystem::remove(options.out / "summary.json.partial");  // of an earlier run here
+  // An earlier run's partial summary, unless its repeats are kept (rewritten after the next one).
+  if (repeats.empty()) std::filesystem::remove(options.out / "summary.json.partial");
+  RemoveStrayTemporaries(options.out);  // of writers killed before their rename
   const scenes::GeneratedWorld generated =
       LoadAndGenerateWorld(scenario.world, options.out / "world");
   const scenes::Route route =
@@ -463,18 +506,18 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       return Teach(scenario, route, world, renderer, scene_lighting, front_end,
                    [&](double fraction) { report(fraction / total_work, "teach"); });
     } catch (const std::exception& e) {
-      if (teach_lock) RecordFailedTeach(options.teach_dir, teach_settings, e.what());
+      if (teach_lock && shared_teach) RecordFailedTeach(teach_dir, teach_settings, e.what());
       throw;
     }
   };
   const Taught taught = teach_loaded ? std::move(*loaded) : teach();
-  if (!teach_loaded && teach_lock) SaveTaught(taught, teach_settings, options.teach_dir);
+  if (!teach_loaded && teach_lock) SaveTaught(taught, teach_settings, teach_dir);
   teach_lock.reset();
   const localization::PoseGraph& map = taught.map;
   const MapDrift map_drift = MapDriftOf(map.RunPoses(localization::PoseGraph::kTeachRun),
                                         taught.T_world_vertex, kMapDriftWindowM);
   const std::vector<Eigen::Vector2d>& taught_gt = taught.path_gt;
-  WriteRunMap(map, options.teach_dir, options.out / "map.vtrbmap");
+  WriteRunMap(map, teach_dir, options.out / "map.vtrbmap");
   // The ground-truth taught path, for maps in reports: world x, y every 5 cm.
   std::ostringstream teach_path;
   teach_path << "x_m,y_m\n";
@@ -492,10 +535,12 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   const controller::TaughtPath taught_path(options.oracle ? taught_gt : taught_map, {});
 
   // The summary: rewritten as summary.json.partial after each repeat (a run of many repeats that
-  // crashes keeps the rows of those it finished), summary.json once all are done.
-  nlohmann::json repeats = nlohmann::json::array();
+  // crashes keeps the rows of those it finished, and a rerun goes on from there), summary.json
+  // once all are done.
   const auto summary_of = [&] {
-    return nlohmann::json{{"scenario", scenario.name},
+    return nlohmann::json{{"format_version", kSummaryFormatVersion},
+                          {"vtrbench_version", kVtrbenchVersion},
+                          {"scenario", scenario.name},
                           {"scene", generated.name},
                           {"oracle", options.oracle},
                           {"teach",
@@ -512,7 +557,13 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
 
   // Repeats.
   std::mt19937_64 offsets(scenario.repeat_seed);
+  if (!repeats.empty()) {
+    report(1.0 / total_work, "kept " + std::to_string(repeats.size()) + " finished repeats");
+  }
   for (std::size_t r = 0; r < scenario.repeats.size(); ++r) {
+    // Each repeat's start offset is drawn in turn, also for the repeats kept from before.
+    const double offset_draw = 2.0 * static_cast<double>(offsets() >> 11) * 0x1.0p-53 - 1.0;
+    if (r < repeats.size()) continue;
     const RepeatSpec& spec = scenario.repeats[r];
     const auto repeat_wall = Clock::now();
     const std::filesystem::path dir = options.out / ("repeat_" + std::to_string(r));
@@ -522,8 +573,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
         MakeCameraEffects(scenario.noise_seed + r + 1, scenario.camera_effects);
 
     // Start at the route's start, offset sideways by a seeded amount.
-    const double offset =
-        scenario.start_offset_m * (2.0 * static_cast<double>(offsets() >> 11) * 0x1.0p-53 - 1.0);
+    const double offset = scenario.start_offset_m * offset_draw;
     const double heading = route.HeadingAt(0.0);
     const Eigen::Vector2d p0 =
         start + offset * Eigen::Vector2d(-std::sin(heading), std::cos(heading));

@@ -19,7 +19,7 @@ struct RunOptions {
   /// loads the teach saved there, or teaches and saves it there when it has none. The folder is
   /// locked meanwhile (flock), so that runs started together teach once. A teach that fails is
   /// recorded there (teach_failed.json), and the runs sharing it then fail at once with its error.
-  /// Empty: always teach.
+  /// Empty: the run's own folder, `out`/teach, which only a rerun into the same `out` loads.
   std::filesystem::path teach_dir;
   /// Called with a progress fraction in [0, 1] and a short status (for a progress bar).
   std::function<void(double, const std::string&)> progress;
@@ -39,7 +39,10 @@ std::string TeachSettingsYaml(const Scenario& scenario);
 /// (TUM format) and a few left camera images; the tables are streamed as FILE.partial while a
 /// repeat runs and renamed when it ends (StreamedFile), and the summary of the repeats finished so
 /// far is rewritten as summary.json.partial after each one (removed once summary.json is written,
-/// after the last). When the scenario sets expectations, summary.json holds their checks
+/// after the last). A rerun of the same scenario into the same `out` after a kill loads the teach
+/// from `out`/teach (unless `teach_dir` is given) and keeps the repeats that summary.json.partial
+/// holds, driving only the others: the summary is the one an uninterrupted run gives, but for wall
+/// times and `teach.loaded`. When the scenario sets expectations, summary.json holds their checks
 /// ("expectations", ChecksJson). Returns the summary. Throws
 /// vtrb::InputError on bad input (world, features, a teach folder that is unreadable or holds
 /// another teach) before writing results.

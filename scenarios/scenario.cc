@@ -1,5 +1,6 @@
 #include "scenarios/scenario.h"
 
+#include <algorithm>
 #include <sstream>
 #include <utility>
 
@@ -47,6 +48,8 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
     repeats.Check(!datetimes.empty(), "datetimes", "a non-empty list");
     for (const auto& d : datetimes) {
       CheckLocalDateTime(repeats, "datetimes", d);
+      repeats.Check(std::count(datetimes.begin(), datetimes.end(), d) == 1, "datetimes",
+                    "a list of different date-times ('" + d + "' is given twice)");
       const bool same_date = d.substr(0, 10) == s.teach_datetime.substr(0, 10);
       s.repeats.push_back({same_date ? d.substr(11, 5) : d, d});
     }

@@ -32,6 +32,8 @@ struct SweepRun {
   /// The grid point it belongs to (its parameters but the repeat, as in the id); the runs of one
   /// point make one group.
   std::string group;
+  /// The bounds the run is checked against (a split run's: those that select its repeat).
+  Expectations expectations;
 };
 
 /// A sweep file, expanded (scenarios/sweep_*.yaml, tune_controller.yaml).
@@ -43,9 +45,10 @@ struct Sweep {
   bool share_teach = true;     ///< runs of one teach id share out/teaches/<teach id>
   std::vector<SweepRun> runs;  ///< the grid's product in file order (first key outermost)
   /// With split_repeats, a run holds one repeat, so the bounds over all repeats (expectations'
-  /// `overall`) are taken out of the runs and checked over each group's repeats once all of them
-  /// are finished: group -> its bounds (only groups that set some).
-  std::map<std::string, OverallExpectation> group_overall;
+  /// `overall`) and the check that each per-repeat bound selects some repeat are made over each
+  /// group's repeats once all of them are finished: group -> the point's expectations (only
+  /// groups that set some).
+  std::map<std::string, Expectations> group_expectations;
 };
 
 /// Reads and expands a sweep. Every generated scenario is validated; unknown keys, wrong types and
@@ -105,8 +108,11 @@ SweepResult RunSweep(const Sweep& sweep, const SweepOptions& options);
 
 /// The sweep's results so far: its name, grid keys, `complete`, the ids of `missing` runs, per run
 /// its id, parameters and summary (null while missing), and, when any run or group sets
-/// expectations, "expectations": {"passed", "failed_runs": ids whose summary failed one,
-/// "groups": [{"group", "passed", "checks"}] for the bounds over a finished group's repeats}.
+/// expectations, "expectations": {"passed", "failed_runs": ids of runs that failed one,
+/// "groups": [{"group", "passed", "checks"}] for the bounds over a finished group's repeats}. A
+/// finished run's checks are made anew from the sweep file's bounds (its summary.json keeps the
+/// ones it ran with); a group's are made by the call that finds all of its runs finished, so
+/// with shards finishing together only `sweep --merge` is sure to make them.
 nlohmann::json CollectSweep(const Sweep& sweep, const std::filesystem::path& out);
 
 /// Writes CollectSweep's result as out/sweep.json. Returns it.

@@ -89,6 +89,9 @@ struct RouteDescription {
 /// A world description, as read from YAML (see scenes/worlds/README.md for the format).
 struct WorldDescription {
   std::string name;
+  /// The world is for training learned features (`training: true`): `vtrbench dataset` takes only
+  /// such worlds (unless allow_test_worlds), so a world is held out for testing by default.
+  bool training = false;
   std::uint64_t seed = 1;
   double extent_m = 60.0;  ///< scale of the world for the renderer (clip planes, fog, shadow box)
   std::array<double, 2> ground_size_m{200, 200};

@@ -261,6 +261,7 @@ WorldDescription LoadWorldDescription(const std::filesystem::path& file) {
 
   // Top-level fields.
   root.Required("name", world.name);
+  root.Optional("training", world.training);
   int seed = 1;
   root.Optional("seed", seed);
   root.Check(seed >= 0, "seed", "a non-negative integer");

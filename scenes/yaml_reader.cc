@@ -1,6 +1,7 @@
 #include "scenes/yaml_reader.h"
 
 #include <fstream>
+#include <map>
 
 namespace vtrb::yaml {
 
@@ -28,6 +29,23 @@ MapReader::MapReader(YAML::Node node, std::string file, std::string path)
     throw InputError(Where(file_, node_) + ": " +
                      (path_.empty() ? std::string("the document") : "field '" + path_ + "'") +
                      " must be a mapping of keys to values");
+  }
+  // Keys are plain strings, each given once (YAML forbids repeats; yaml-cpp keeps them all).
+  if (!node_.IsMap()) return;
+  std::map<std::string, YAML::Mark> seen;
+  for (const auto& entry : node_) {
+    if (!entry.first.IsScalar()) {
+      throw InputError(Where(file_, entry.first) + ": " +
+                       (path_.empty() ? std::string("the document") : "field '" + path_ + "'") +
+                       " has a key that is not a string");
+    }
+    const std::string& key = entry.first.Scalar();
+    const auto [first, inserted] = seen.emplace(key, entry.first.Mark());
+    if (!inserted) {
+      throw InputError(Where(file_, entry.first) + ": field '" + FieldName(key) +
+                       "' is given twice (first at line " + std::to_string(first->second.line + 1) +
+                       ")");
+    }
   }
 }
 
@@ -74,7 +92,7 @@ void MapReader::Fail(const std::string& key, const std::string& message) const {
 void MapReader::Finish() const {
   if (!node_.IsMap()) return;
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string& key = entry.first.Scalar();
     if (!read_keys_.contains(key)) {
       throw InputError(Where(file_, entry.first) + ": unknown field '" + FieldName(key) + "'");
     }

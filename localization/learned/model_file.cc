@@ -1,7 +1,8 @@
 #include "localization/learned/model_file.h"
 
-#include <unistd.h>
+#include <sstream>
 
+#include "robot/atomic_file.h"
 #include "robot/input_error.h"
 
 namespace vtrb::localization::learned {
@@ -56,10 +57,9 @@ void SaveModel(UNet& network, const std::filesystem::path& path) {
                                int64_t{network->input_divisor()}}),
                 /*is_buffer=*/true);
   WriteTensors(network, archive, /*half=*/true);
-  const std::filesystem::path temporary =
-      path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  archive.save_to(temporary.string());
-  std::filesystem::rename(temporary, path);
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  WriteFileAtomically(path, bytes.str());
 }
 
 UNet LoadModel(const std::filesystem::path& path) {

@@ -1,7 +1,5 @@
 #include "localization/learned/trainer.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -264,13 +262,12 @@ std::vector<unsigned char> LossCurvePng(const std::vector<EpochRecord>& history)
   return png;
 }
 
-/// Saves an archive to `path` through a temporary name.
+/// Saves an archive to `path` through a temporary name (WriteFileAtomically).
 void SaveArchiveAtomically(torch::serialize::OutputArchive& archive,
                            const std::filesystem::path& path) {
-  const std::filesystem::path temporary =
-      path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  archive.save_to(temporary.string());
-  std::filesystem::rename(temporary, path);
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  WriteFileAtomically(path, bytes.str());
 }
 
 /// The settings a checkpoint must share with the run that resumes it.
@@ -347,6 +344,7 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
   Validate(config);
   const Dataset dataset = LoadDataset(data);
   std::filesystem::create_directories(out);
+  RemoveStrayTemporaries(out);  // of a run killed while saving
   const auto start = Clock::now();
 
   // Device, threads, the network and the optimiser.

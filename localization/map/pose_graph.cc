@@ -295,10 +295,14 @@ PoseGraph LoadPoseGraph(const std::filesystem::path& file) {
     header.Fail("unsupported format version " + std::to_string(version) + " (this build reads " +
                 std::to_string(kPoseGraphFormatVersion) + ")");
   }
+  // The payload and its 8-byte checksum fill the rest exactly. Compared without adding to the
+  // size read from the file, which may be anything up to 2^64 - 1.
   const auto payload_size = header.Get<std::uint64_t>();
-  if (payload_size + 8 != bytes.size() - kHeaderBytes) {
-    header.Fail(payload_size + 8 > bytes.size() - kHeaderBytes ? "truncated"
-                                                               : "trailing bytes after the map");
+  const std::size_t rest = bytes.size() - kHeaderBytes;
+  if (rest < 8 || payload_size != rest - 8) {
+    header.Fail(rest < 8 || payload_size > rest - 8 ? "truncated (the header gives a payload of " +
+                                                          std::to_string(payload_size) + " bytes)"
+                                                    : "trailing bytes after the map");
   }
   const std::string_view payload(bytes.data() + kHeaderBytes, payload_size);
   std::uint64_t checksum = 0;

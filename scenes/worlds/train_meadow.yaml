@@ -2,6 +2,7 @@
 # hilly meadow with orchards, sheds, stone walls, a hedge and a pond-side track.
 # Coordinates: x east, y north, metres.
 name: train_meadow
+training: true  # vtrbench dataset takes this world
 seed: 9001
 extent_m: 120
 texture_size_px: 512

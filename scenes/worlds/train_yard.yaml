@@ -2,6 +2,7 @@
 # industrial yard: warehouses, shipping containers, a loading road with markings, lamp posts,
 # parked vans, pallets and a few trees. Coordinates: x east, y north, metres.
 name: train_yard
+training: true  # vtrbench dataset takes this world
 seed: 4242
 extent_m: 110
 texture_size_px: 512

@@ -45,15 +45,24 @@ TEST(MakeTracker, RejectsAnUnknownTypeOrABadConfigNamingTheField) {
   EXPECT_THROW(bad.mpc.Validate(), InputError);
 }
 
-TEST(TrackerConfig, DefaultsEqualTheObjectsDefaults) {
-  // The factory's sub-configs are the trackers' own defaults, and the trackers keep them.
+TEST(TrackerConfig, TrackersKeepTheirConfigAndTheDefaultsAreTheDocumentedOnes) {
+  // The trackers keep the config they are given (a changed one, so that a constructor that
+  // reset it to the defaults would show).
   const TrackerConfig defaults;
   EXPECT_EQ(defaults.type, "mpc");
-  EXPECT_EQ(defaults.mpc, MpcTracker::Config{});
-  EXPECT_EQ(defaults.geometric, GeometricTracker::Config{});
-  EXPECT_EQ(MpcTracker(MpcTracker::Config{}).config(), MpcTracker::Config{});
-  EXPECT_EQ(GeometricTracker(GeometricTracker::Config{}).config(), GeometricTracker::Config{});
-  EXPECT_EQ(DenseQpSolver(DenseQpSolver::Config{}).config(), DenseQpSolver::Config{});
+  MpcTracker::Config mpc_changed;
+  mpc_changed.horizon_steps = 5;
+  mpc_changed.step_s = 0.2;
+  ASSERT_NE(mpc_changed, MpcTracker::Config{});
+  EXPECT_EQ(MpcTracker(mpc_changed).config(), mpc_changed);
+  GeometricTracker::Config geometric_changed;
+  geometric_changed.lateral_gain *= 2.0;
+  ASSERT_NE(geometric_changed, GeometricTracker::Config{});
+  EXPECT_EQ(GeometricTracker(geometric_changed).config(), geometric_changed);
+  DenseQpSolver::Config qp_changed;
+  qp_changed.max_iterations *= 2;
+  ASSERT_NE(qp_changed, DenseQpSolver::Config{});
+  EXPECT_EQ(DenseQpSolver(qp_changed).config(), qp_changed);
 
   // The documented defaults (VT&R3's 10 Hz, 9 steps of 0.15 s, 2 rad/s; the paper's 0.8 m/s).
   const MpcTracker::Config& mpc = defaults.mpc;
@@ -63,7 +72,8 @@ TEST(TrackerConfig, DefaultsEqualTheObjectsDefaults) {
   EXPECT_EQ(mpc.max_angular_radps, 2.0);
   EXPECT_EQ(mpc.speed.max_speed_mps, 0.8);
   EXPECT_EQ(mpc.speed.speeds_mps, (std::vector<double>{1.5, 1.0, 0.8, 0.6}));
-  EXPECT_EQ(mpc.speed.planned_decel_mps2 <= mpc.max_linear_accel_mps2, true);
+  EXPECT_EQ(mpc.speed.planned_decel_mps2, 0.4);
+  EXPECT_EQ(mpc.max_linear_accel_mps2, 1.0);
 
   // The defaults also drive the objects: the plan has the configured horizon.
   MpcTracker tracker(mpc);

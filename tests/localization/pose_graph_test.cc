@@ -126,5 +126,25 @@ TEST(PoseGraph, TruncatedAlteredAndForeignFilesAreErrorsNamingTheFile) {
   EXPECT_NE(LoadError(dir / "missing.vtrbmap").find("missing.vtrbmap"), std::string::npos);
 }
 
+TEST(PoseGraph, APayloadSizeThatWrapsAroundIsTruncationNotARead) {
+  // A valid header whose payload size is 2^64 - 8 + k (k < 8): size + 8 wraps to k, which a
+  // length check that adds 8 would take for the k bytes that follow.
+  const std::filesystem::path dir = TestDir();
+  const std::filesystem::path good = dir / "good.vtrbmap";
+  SavePoseGraph(SomeGraph(), good);
+  const std::string header = ReadAll(good).substr(0, 12);  // magic and version
+  for (const std::uint64_t k : {std::uint64_t{0}, std::uint64_t{4}, std::uint64_t{7}}) {
+    std::string crafted = header;
+    const std::uint64_t size = ~std::uint64_t{0} - 7 + k;  // 2^64 - 8 + k
+    crafted.append(reinterpret_cast<const char*>(&size), sizeof(size));
+    crafted.append(k, '\0');
+    const std::filesystem::path file = dir / ("wrap_" + std::to_string(k) + ".vtrbmap");
+    WriteAll(file, crafted);
+    const std::string message = LoadError(file);
+    EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+    EXPECT_NE(message.find("truncated"), std::string::npos) << message;
+  }
+}
+
 }  // namespace
 }  // namespace vtrb::localization

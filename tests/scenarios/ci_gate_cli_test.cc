@@ -44,10 +44,24 @@ std::string ShortSmoke(const std::string& expectations) {
          (expectations.empty() ? "" : "expectations:\n" + expectations);
 }
 
+/// The <failure> elements of a JUnit document (-1 when it does not parse), and whether the
+/// counts its suites and root give agree with them.
 int CountFailures(const std::string& xml) {
   tinyxml2::XMLDocument document;
   if (document.Parse(xml.c_str()) != tinyxml2::XML_SUCCESS) return -1;
-  return document.RootElement()->IntAttribute("failures", -1);
+  int failures = 0;
+  for (auto* suite = document.RootElement()->FirstChildElement("testsuite"); suite != nullptr;
+       suite = suite->NextSiblingElement("testsuite")) {
+    int in_suite = 0;
+    for (auto* c = suite->FirstChildElement("testcase"); c != nullptr;
+         c = c->NextSiblingElement("testcase")) {
+      in_suite += c->FirstChildElement("failure") != nullptr ? 1 : 0;
+    }
+    EXPECT_EQ(suite->IntAttribute("failures", -1), in_suite);
+    failures += in_suite;
+  }
+  EXPECT_EQ(document.RootElement()->IntAttribute("failures", -1), failures);
+  return failures;
 }
 
 TEST(CiGate, RunExitsZeroWhenExpectationsHoldAndThreeWhenOneFails) {
@@ -69,6 +83,10 @@ TEST(CiGate, RunExitsZeroWhenExpectationsHoldAndThreeWhenOneFails) {
              " --junit " + (dir / "ok.xml").string() + " --summary-md " + (dir / "ok.md").string());
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
   const nlohmann::json summary = ReadJson(dir / "ok" / "summary.json");
+  // The formats' version and the writer's, as --version prints it.
+  EXPECT_EQ(summary.at("format_version"), 1);
+  EXPECT_EQ("vtrbench " + summary.at("vtrbench_version").get<std::string>() + "\n",
+            RunCli("--version").output);
   ASSERT_TRUE(summary.contains("expectations")) << summary.dump(1);
   EXPECT_TRUE(summary.at("expectations").at("passed").get<bool>());
   EXPECT_EQ(summary.at("expectations").at("checks").size(), 4u);  // 3 on the repeat, 1 overall
@@ -98,6 +116,13 @@ TEST(CiGate, RunExitsZeroWhenExpectationsHoldAndThreeWhenOneFails) {
   EXPECT_NE(same.output.find("\n0 regressions\n"), std::string::npos) << same.output;
   EXPECT_EQ(same.output.find("better"), std::string::npos) << same.output;
   EXPECT_EQ(same.output.find("worse"), std::string::npos) << same.output;
+}
+
+TEST(CiGate, VersionFlagPrintsTheVersion) {
+  const Result version = RunCli("--version");
+  EXPECT_EQ(version.exit_code, 0) << version.output;
+  EXPECT_TRUE(std::regex_match(version.output, std::regex("vtrbench [0-9]+\\.[0-9]+\\.[0-9]+\n")))
+      << version.output;
 }
 
 TEST(CiGate, BadExpectationsAreExitTwoAndOtherFailuresExitOne) {
@@ -183,13 +208,23 @@ TEST(CiGate, DiffReportsBetterWorseAndRegressionsWithTolerances) {
       << tolerated.output;
   // 5 fewer inliers of 100 are more than 4% fewer: a regression.
   EXPECT_EQ(diff("worse", " --tolerance rmse_m=0.005 --tolerance median_inliers=4%").exit_code, 3);
-  // Tolerances from the new results' scenario, overridden by the command line's.
-  Write(dir / "worse" / "scenario.yaml",
-        "name: s\nworld: campus\nteach: \"2021-08-03 12:00\"\n"
-        "repeats: {datetimes: [\"2021-08-03 12:00\"]}\n"
-        "expectations:\n  regression:\n    rmse_m: {abs: 0.01}\n    median_inliers: {rel: 0.1}\n");
-  EXPECT_EQ(diff("worse").exit_code, 0) << diff("worse").output;
-  EXPECT_EQ(diff("worse", " --tolerance rmse_m=0.001").exit_code, 3);
+  // Tolerances from the baseline's scenario, overridden by the command line's; the new results'
+  // own scenario cannot loosen them.
+  const std::string tolerant =
+      "name: s\nworld: campus\nteach: \"2021-08-03 12:00\"\n"
+      "repeats: {datetimes: [\"2021-08-03 12:00\"]}\n"
+      "expectations:\n  regression:\n    rmse_m: {abs: 0.01}\n    median_inliers: {rel: 0.1}\n";
+  Write(dir / "tolerant" / "summary.json", Summary(0.030, 100.0, true).dump());
+  Write(dir / "tolerant" / "scenario.yaml", tolerant);
+  const Result within =
+      RunCli("diff " + (dir / "tolerant").string() + " " + (dir / "worse").string());
+  EXPECT_EQ(within.exit_code, 0) << within.output;
+  EXPECT_EQ(RunCli("diff " + (dir / "tolerant").string() + " " + (dir / "worse").string() +
+                   " --tolerance rmse_m=0.001")
+                .exit_code,
+            3);
+  Write(dir / "worse" / "scenario.yaml", tolerant);
+  EXPECT_EQ(diff("worse").exit_code, 3) << diff("worse").output;
 
   // A repeat that is no longer autonomous regresses whatever the other tolerances; so does one
   // missing from the new results.
@@ -213,6 +248,12 @@ TEST(CiGate, DiffReportsBetterWorseAndRegressionsWithTolerances) {
   const Result bad_tolerance = diff("same", " --tolerance speed=1");
   EXPECT_EQ(bad_tolerance.exit_code, 2) << bad_tolerance.output;
   EXPECT_NE(bad_tolerance.output.find("--tolerance: 'speed=1'"), std::string::npos);
+  nlohmann::json future = Summary(0.030, 100.0, true);
+  future["format_version"] = 99;
+  Write(dir / "future" / "summary.json", future.dump());
+  const Result newer = diff("future");
+  EXPECT_EQ(newer.exit_code, 2) << newer.output;
+  EXPECT_NE(newer.output.find("format version 99"), std::string::npos) << newer.output;
   Write(dir / "broken" / "summary.json", "{\"repeats\": [{\"label\": \"12:00\"}]}");
   const Result broken = diff("broken");
   EXPECT_EQ(broken.exit_code, 2) << broken.output;
@@ -262,6 +303,8 @@ TEST(CiGate, SweepChecksGroupBoundsOverItsSplitRepeatsAndExitsThree) {
             std::string::npos)
       << r.output;
   const nlohmann::json merged = ReadJson(dir / "out" / "sweep.json");
+  EXPECT_EQ(merged.at("format_version"), 1);
+  EXPECT_TRUE(merged.contains("vtrbench_version"));
   ASSERT_TRUE(merged.contains("expectations")) << merged.dump(1);
   EXPECT_FALSE(merged.at("expectations").at("passed").get<bool>());
   EXPECT_TRUE(merged.at("expectations").at("failed_runs").empty());  // each run's own bounds held
@@ -281,7 +324,7 @@ TEST(CiGate, SweepChecksGroupBoundsOverItsSplitRepeatsAndExitsThree) {
     ++suites;
   }
   EXPECT_EQ(suites, 3);
-  EXPECT_EQ(junit.RootElement()->IntAttribute("failures"), 1);
+  EXPECT_EQ(CountFailures(ReadFile(dir / "junit.xml")), 1);
   const std::string md = ReadFile(dir / "summary.md");
   EXPECT_EQ(md.rfind("### vtrbench: 1 of 3 expectations failed", 0), 0u) << md;
   EXPECT_NE(md.find("| 12:30 | yes |"), std::string::npos) << md;

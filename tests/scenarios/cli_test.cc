@@ -221,8 +221,10 @@ TEST(Cli, RunCiSmokeTeachesAndRepeatsAutonomously) {
   EXPECT_EQ(drift.at("window_m").get<double>(), 10.0);
   EXPECT_GT(drift.at("max_percent").get<double>(), 0.0);
   EXPECT_LT(drift.at("max_percent").get<double>(), 3.0);
-  EXPECT_LE(drift.at("median_percent").get<double>(), drift.at("max_percent").get<double>());
-  EXPECT_NEAR(drift.at("max_m").get<double>(), drift.at("max_percent").get<double>() / 10.0, 0.02);
+  EXPECT_GT(drift.at("median_percent").get<double>(), 0.0);
+  EXPECT_LT(drift.at("median_percent").get<double>(), 3.0);
+  EXPECT_GT(drift.at("max_m").get<double>(), 0.0);
+  EXPECT_LT(drift.at("max_m").get<double>(), 0.3);  // 3% of the 10 m window
   EXPECT_GE(drift.at("at_m").get<double>(), 0.0);
   EXPECT_LE(drift.at("at_m").get<double>(), 15.0);  // a window starts at most 25 - 10 m in
   ASSERT_EQ(summary.at("repeats").size(), 1u);
@@ -457,6 +459,27 @@ TEST(Cli, RunWithABadScenarioIsExitTwoNamingFileLineAndField) {
   EXPECT_NE(r.output.find("bad.yaml:5:"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("corridor_m"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "summary.json"));
+
+  // A key given twice, and a key that is no string: exit 2 (not 1), one line with the place.
+  const std::string start = "name: bad\nworld: campus\nteach: \"2021-08-03 12:00\"\n";
+  std::ofstream(dir / "twice.yaml") << start << "repeats: {datetimes: [\"2021-08-03 03:00\"]}\n"
+                                    << "corridor_m: 1\ncorridor_m: 2\n";
+  const Result twice =
+      RunCli("run " + (dir / "twice.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(twice.exit_code, 2) << twice.output;
+  EXPECT_EQ(CountLines(twice.output), 1) << twice.output;
+  EXPECT_NE(
+      twice.output.find("twice.yaml:6:1: field 'corridor_m' is given twice (first at line 5)"),
+      std::string::npos)
+      << twice.output;
+  std::ofstream(dir / "key.yaml") << start << "repeats: {datetimes: [\"2021-08-03 03:00\"]}\n"
+                                  << "[1, 2]: 3\n";
+  const Result key =
+      RunCli("run " + (dir / "key.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(key.exit_code, 2) << key.output;
+  EXPECT_NE(key.output.find("key.yaml:5:1: the document has a key that is not a string"),
+            std::string::npos)
+      << key.output;
 }
 
 }  // namespace

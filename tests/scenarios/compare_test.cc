@@ -30,6 +30,8 @@ TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {
   std::ifstream in(dir / "out" / "compare.json");
   EXPECT_EQ(nlohmann::json::parse(in), result);
   EXPECT_EQ(result.at("scene"), "proving_ground");
+  EXPECT_EQ(result.at("format_version"), 1);
+  EXPECT_TRUE(result.at("vtrbench_version").is_string());
   const auto& orb = result.at("features").at("orb");
   EXPECT_EQ(orb.at("teach"), nlohmann::json({"12:00"}));
   EXPECT_EQ(orb.at("repeat"), nlohmann::json({"12:00", "03:00"}));
@@ -43,8 +45,24 @@ TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {
   EXPECT_DOUBLE_EQ(orb.at("matcher").at("ratio").get<double>(), 0.8);
   // At noon the localizations are right: none is 0.5 m or 5 deg off the ground truth.
   EXPECT_DOUBLE_EQ(orb.at("wrong_pose_rate")[0][0].get<double>(), 0.0);
-  EXPECT_LE(orb.at("wrong_pose_rate")[0][1].get<double>(),
-            orb.at("success_rate")[0][1].get<double>());
+  // At night, the rate is the share of the repeat's keyframes whose pose is wrong, as
+  // keyframes.csv gives them one by one.
+  std::ifstream rows(dir / "out" / "keyframes.csv");
+  std::string row;
+  std::getline(rows, row);  // the header
+  int night_keyframes = 0;
+  int night_wrong = 0;
+  while (std::getline(rows, row)) {
+    const std::vector<std::string> fields = vtrb::testing::CsvFields(row);
+    if (fields.at(2) != "03:00") continue;
+    ++night_keyframes;
+    if (fields.at(6) == "1" && (std::stod(fields.at(7)) > 0.5 || std::stod(fields.at(8)) > 5.0)) {
+      ++night_wrong;
+    }
+  }
+  ASSERT_EQ(night_keyframes, orb.at("keyframes")[0][1].get<int>());
+  EXPECT_DOUBLE_EQ(orb.at("wrong_pose_rate")[0][1].get<double>(),
+                   double(night_wrong) / night_keyframes);
   // The median position error at noon is centimetres, well below the median distance to the
   // nearest taught vertex (what a "no motion from the nearest vertex" answer would be off by).
   const double offset = result.at("median_nearest_vertex_m")[0][0].get<double>();

@@ -18,6 +18,7 @@
 #include "robot/pose.h"
 #include "robot/stereo_rig.h"
 #include "scenarios/train_job.h"
+#include "scenes/world.h"
 #include "tests/fresh_dir.h"
 
 namespace vtrb::scenarios {
@@ -252,6 +253,24 @@ TEST(Dataset, BadFilesNameLineAndField) {
   ExpectInputError(head + "worlds:\n  - {world: train_yrad}\n" + conditions, "3",
                    "'worlds[0].world'");
   ExpectInputError(head + "worlds:\n  - {world: campus}\n" + conditions, "3", "'worlds[0].world'");
+
+  // A world of the user's own is held out unless its file marks it for training.
+  const auto worlds = TestDir("own_worlds");
+  const std::string world = "route: {points: [[0, 0], [30, 0]]}\n";
+  std::ofstream(worlds / "held_out.yaml") << "name: held_out\n" << world;
+  std::ofstream(worlds / "for_training.yaml") << "name: for_training\ntraining: true\n" << world;
+  ExpectInputError(
+      head + "worlds:\n  - {world: " + (worlds / "held_out.yaml").string() + "}\n" + conditions,
+      "3", "'worlds[0].world' must be a world whose file sets 'training: true'");
+  const auto own = TestDir("own") / "own.yaml";
+  std::ofstream(own) << head << "worlds:\n  - {world: " << (worlds / "for_training.yaml").string()
+                     << "}\n"
+                     << conditions;
+  EXPECT_EQ(LoadDataset(own).worlds.at(0).world, (worlds / "for_training.yaml").string());
+  // So are the shipped test worlds, which say nothing, and the training worlds say so.
+  EXPECT_FALSE(scenes::LoadWorldDescription(scenes::ResolveWorldFile("campus")).training);
+  EXPECT_TRUE(scenes::LoadWorldDescription(scenes::ResolveWorldFile("train_yard")).training);
+  EXPECT_TRUE(scenes::LoadWorldDescription(scenes::ResolveWorldFile("train_meadow")).training);
   ExpectInputError(head + "worlds:\n  - {world: train_yard}\n" +
                        "conditions:\n  - {datetime: \"2021-08-03 25:00\"}\n"
                        "  - {datetime: \"2021-08-03 03:00\"}\n",

@@ -83,12 +83,14 @@ TEST(Expectations, ReadsEveryBoundAndWritesThemBack) {
   EXPECT_TRUE(e.regression.at("median_inliers").is_relative);
   EXPECT_EQ(e.regression.at("median_inliers").relative, 0.1);
 
-  // Written and read again: the same text (so the same bounds).
-  const std::string yaml = ExpectationsYaml(e, 0);
-  EXPECT_EQ(ExpectationsYaml(Read(yaml), 0), yaml);
-  EXPECT_EQ(Read(yaml).repeats[1].select.to, "04:00");
-  EXPECT_EQ(Read(yaml).overall.min_autonomous, 3);
+  // Written and read again: the same bounds, field by field.
+  EXPECT_EQ(Read(ExpectationsYaml(e, 0)), e);
   EXPECT_EQ(ExpectationsYaml(Expectations{}, 2), "");
+  // Names and labels with quotes and backslashes survive too.
+  Expectations odd = e;
+  odd.repeats[0].name = "say \"night\" \\ twice";
+  odd.repeats[2].select.labels = {"a\"b"};
+  EXPECT_EQ(Read(ExpectationsYaml(odd, 0)), odd);
 }
 
 TEST(Expectations, BadFieldsAreInputErrorsNamingFileLineAndField) {
@@ -191,6 +193,30 @@ TEST(Expectations, ChecksEachSelectedRepeatAndTheOverallBounds) {
   EXPECT_TRUE(AllPassed(CheckExpectations(loose, repeats)));
   EXPECT_EQ(ChecksJson(CheckExpectations(loose, repeats)).at("passed"), true);
   EXPECT_TRUE(CheckExpectations(Expectations{}, repeats).empty());
+
+  // A bound that selects no repeat fails, naming itself; one never tried to localize has failed.
+  Expectations mistyped;
+  mistyped.repeats.push_back({.name = "dusk", .select = {.labels = {"20:51"}}, .max_rmse_m = 1.0});
+  const std::vector<Check> none = CheckExpectations(mistyped, repeats);
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_EQ(none[0].Text(), "repeats_selected = 0 repeats, bound >= 1 repeats");
+  EXPECT_EQ(none[0].name, "dusk");
+  EXPECT_FALSE(none[0].passed);
+  const nlohmann::json untried =
+      nlohmann::json::array({Repeat("12:00", "12:00", true, 0.03, 0, 0, 0)});
+  EXPECT_DOUBLE_EQ(MetricOf(untried[0], "failure_rate"), 1.0);
+  EXPECT_FALSE(AllPassed(CheckExpectations(Read("overall: {max_failure_rate: 0.5}\n"), untried)));
+}
+
+TEST(Expectations, ARunOfOneRepeatKeepsTheBoundsThatSelectIt) {
+  const Expectations e = Read(kFull);
+  const Expectations night = ForOneRepeat(e, "22:00", "2021-08-03T22:00");
+  ASSERT_EQ(night.repeats.size(), 2u);
+  EXPECT_EQ(night.repeats[0].name, "every repeat");
+  EXPECT_EQ(night.repeats[1].name, "night");
+  EXPECT_TRUE(night.overall.empty());
+  EXPECT_EQ(night.regression, e.regression);
+  EXPECT_EQ(ForOneRepeat(e, "12:00", "2021-08-03T12:00").repeats.size(), 2u);  // and "noon only"
 }
 
 TEST(Expectations, JunitHasOneTestCasePerRepeatAndExpectationWithTheFailures) {
@@ -201,6 +227,18 @@ TEST(Expectations, JunitHasOneTestCasePerRepeatAndExpectationWithTheFailures) {
   const nlohmann::json checks = ChecksJson(CheckExpectations(e, repeats));
   const std::string xml =
       JunitXml({{.name = "ci_smoke", .time_s = 30.0, .checks = checks.at("checks")}});
+  // Markup in names is escaped: the document still parses and gives the name back.
+  nlohmann::json marked = checks.at("checks");
+  marked[0]["name"] = "<night> & \"dawn\" 'fog'";
+  tinyxml2::XMLDocument escaped;
+  ASSERT_EQ(escaped.Parse(JunitXml({{.name = "a<b", .checks = marked}}).c_str()),
+            tinyxml2::XML_SUCCESS);
+  EXPECT_STREQ(escaped.RootElement()->FirstChildElement("testsuite")->Attribute("name"), "a<b");
+  EXPECT_STREQ(escaped.RootElement()
+                   ->FirstChildElement("testsuite")
+                   ->FirstChildElement("testcase")
+                   ->Attribute("name"),
+               "12:00: <night> & \"dawn\" 'fog': autonomous == true");
 
   tinyxml2::XMLDocument document;
   ASSERT_EQ(document.Parse(xml.c_str()), tinyxml2::XML_SUCCESS) << xml;

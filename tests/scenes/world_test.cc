@@ -30,9 +30,11 @@ std::string ReadFile(const std::filesystem::path& path) {
   return buffer.str();
 }
 
-/// The message of the InputError that loading `yaml` raises ("" if none).
+/// The message of the InputError that loading `yaml` raises ("" if none). The file goes in a
+/// folder of the calling test's own: ctest -j runs the tests of this file in parallel processes.
 std::string LoadError(const std::string& yaml) {
-  const auto file = WriteFile(TempDir("error") / "bad_world.yaml", yaml);
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const auto file = WriteFile(TempDir("error_" + test) / "bad_world.yaml", yaml);
   try {
     LoadWorldDescription(file);
   } catch (const InputError& e) {
@@ -224,7 +226,7 @@ TEST(ShippedWorlds, EveryRouteIsDrivableAndAsLongAsDescribed) {
   // Route lengths of the worlds the paths are modelled on, with a tolerance.
   const std::map<std::string, std::pair<double, double>> lengths = {
       {"campus", {255, 275}},        {"field", {265, 285}},        {"parking_lot", {210, 230}},
-      {"offroad", {300, 800}},       {"train_meadow", {150, 600}}, {"train_yard", {150, 600}},
+      {"offroad", {380, 395}},       {"train_meadow", {250, 265}}, {"train_yard", {200, 215}},
       {"proving_ground", {150, 200}}};
   for (const std::string& name : ShippedWorldNames()) {
     SCOPED_TRACE(name);

@@ -212,7 +212,17 @@ TEST(CameraEffects, FlareSaturatesAroundTheSunAndFadesOffAxis) {
   }
   EXPECT_GT(flared.left.Row(90)[3 * 5 + 1], 60);
 
-  // A ghost on the far side of the centre: brighter than the halo alone at that distance.
+  // A ghost beyond the centre, on the line from the sun through it (a quarter past the centre:
+  // near pixel (57, 54)), is brighter than the halo alone at the same distance from the sun, at
+  // pixel (124, 53) off that line (both 33 and 34 pixels from the sun's, the other way round).
+  // A dimmer sun, so that neither saturates.
+  SunInImage dim = near_axis;
+  dim.intensity = 0.3;
+  const robot::StereoFrame dim_flare = with_sun(dim);
+  const int ghost_blue = dim_flare.left.Row(54)[3 * 57 + 2];
+  const int halo_blue = dim_flare.left.Row(53)[3 * 124 + 2];
+  EXPECT_GT(ghost_blue, halo_blue + 5) << ghost_blue << " vs " << halo_blue;
+  EXPECT_LT(ghost_blue, 255);
   const robot::StereoFrame plain = with_sun({});
   EXPECT_EQ(plain.left.pixels, FlatFrame(60).left.pixels);
 

@@ -1,0 +1,23 @@
+# Loader fuzz targets, one per file format a user hands vtrbench. With VTRB_FUZZ (the `fuzz`
+# preset: clang, libFuzzer, ASan + UBSan) each becomes a libFuzzer program NAME_fuzz; in every
+# build a replay program NAME_fuzz_replay runs the target's corpus (tests/fuzz/corpus/NAME: the
+# shipped files and the inputs fuzzing found worth keeping) as a fast test.
+set(VTRB_FUZZ_TARGETS scenario comparison sweep dataset_config train_config world map model)
+foreach(target ${VTRB_FUZZ_TARGETS})
+  set(libs vtrbench::scenarios vtrbench::options)
+  if(target STREQUAL "model")
+    list(APPEND libs ${TORCH_LIBRARIES})
+  endif()
+  if(VTRB_FUZZ)
+    add_executable(${target}_fuzz ${target}_fuzz.cc)
+    target_link_libraries(${target}_fuzz PRIVATE ${libs})
+    target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
+  endif()
+  add_executable(${target}_fuzz_replay ${target}_fuzz.cc replay_main.cc)
+  target_link_libraries(${target}_fuzz_replay PRIVATE ${libs})
+  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
+  if(target STREQUAL "model")
+    list(APPEND inputs ${PROJECT_SOURCE_DIR}/localization/learned/model/unet_m8.pt)
+  endif()
+  add_test(NAME fuzz_replay_${target} COMMAND ${target}_fuzz_replay ${inputs})
+endforeach()

@@ -1,0 +1,48 @@
+#include "scenes/yaml_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace vtrb::yaml {
+namespace {
+
+/// The message of the InputError that reading every key of `text`'s root mapping (and of its
+/// `inner` mapping, when there is one) raises; "" when there is none.
+std::string ErrorOf(const std::string& text) {
+  try {
+    MapReader root(YAML::Load(text), "f.yaml", "");
+    int value = 0;
+    root.Optional("a", value);
+    root.Optional("b", value);
+    MapReader inner = root.Child("inner");
+    inner.Optional("c", value);
+    inner.Finish();
+    root.Finish();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(MapReader, ReadsKeysGivenOnce) { EXPECT_EQ(ErrorOf("a: 1\nb: 2\ninner: {c: 3}\n"), ""); }
+
+TEST(MapReader, AKeyGivenTwiceIsAnErrorNamingBothLines) {
+  EXPECT_EQ(ErrorOf("a: 1\nb: 2\na: 3\n"),
+            "f.yaml:3:1: field 'a' is given twice (first at line 1)");
+  EXPECT_EQ(ErrorOf("a: 1\ninner:\n  c: 1\n  c: 2\n"),
+            "f.yaml:4:3: field 'inner.c' is given twice (first at line 3)");
+  // Even a key the reader would never read.
+  EXPECT_EQ(ErrorOf("a: 1\nzz: 1\nzz: 2\n"),
+            "f.yaml:3:1: field 'zz' is given twice (first at line 2)");
+}
+
+TEST(MapReader, AKeyThatIsNoStringIsAnInputError) {
+  EXPECT_EQ(ErrorOf("a: 1\n[1, 2]: 3\n"),
+            "f.yaml:2:1: the document has a key that is not a string");
+  EXPECT_EQ(ErrorOf("inner:\n  {x: 1}: 2\n"),
+            "f.yaml:2:3: field 'inner' has a key that is not a string");
+}
+
+}  // namespace
+}  // namespace vtrb::yaml
