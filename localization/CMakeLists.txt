@@ -28,3 +28,11 @@ set(VTRB_LEARNED_MODEL "${CMAKE_CURRENT_SOURCE_DIR}/learned/model/unet_m8.pt" CA
   "Model file loaded by features: learned when no model is named")
 set_source_files_properties(learned/learned_extractor.cc PROPERTIES
   COMPILE_DEFINITIONS "VTRB_LEARNED_MODEL_PATH=\"${VTRB_LEARNED_MODEL}\"")
+# Clang 14 cannot compile LibTorch 1.13's headers as C++20 (std::vector<c10::IValue> of an
+# incomplete type in a constant expression); the fuzz build (clang) compiles the sources that
+# include them as C++17, which they are written to.
+if(VTRB_FUZZ)
+  set_property(SOURCE learned/dataset.cc learned/learned_extractor.cc learned/losses.cc
+    learned/model_file.cc learned/network.cc learned/trainer.cc APPEND PROPERTY COMPILE_OPTIONS
+    -std=gnu++17)
+endif()

@@ -51,6 +51,7 @@ vtrb_add_test(localization_learned_losses_test localization/learned_losses_test.
   LIBS vtrbench::localization ${TORCH_LIBRARIES})
 vtrb_add_test(localization_learned_training_test localization/learned_training_test.cc
   LIBS vtrbench::localization opencv_imgcodecs opencv_imgproc ${TORCH_LIBRARIES})
+add_dependencies(localization_learned_training_test vtrbench)
 vtrb_add_test(localization_learned_model_test localization/learned_model_test.cc
   LIBS vtrbench::localization ${TORCH_LIBRARIES})
 vtrb_add_test(localization_stereo_features_test localization/stereo_features_test.cc

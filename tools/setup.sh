@@ -21,6 +21,10 @@ packages=(
 if [ "${VTRB_SETUP_SLURM:-0}" = 1 ]; then
   packages+=(slurm-wlm munge)
 fi
+# The `fuzz` preset (libFuzzer targets of the loaders) needs clang: VTRB_SETUP_FUZZ=1 adds it.
+if [ "${VTRB_SETUP_FUZZ:-0}" = 1 ]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,10 +1,16 @@
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
+#include <chrono>
+#include <csignal>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <thread>
 
 #include "localization/learned/dataset.h"
 #include "localization/learned/model_file.h"
@@ -204,6 +210,102 @@ TEST(Train, AFewEpochsLowerTheLossAndResumeContinues) {
     FAIL() << "no error";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("checkpoint.pt"), std::string::npos);
+  }
+}
+
+/// Every parameter and buffer of two models is the same, bit for bit.
+void ExpectSameModel(const fs::path& a, const fs::path& b) {
+  UNet first = LoadModel(a);
+  UNet second = LoadModel(b);
+  auto second_tensors = second->named_parameters();
+  for (const auto& item : first->named_parameters()) {
+    EXPECT_TRUE(torch::equal(item.value(), second_tensors[item.key()])) << item.key();
+  }
+  auto second_buffers = second->named_buffers();
+  for (const auto& item : first->named_buffers()) {
+    EXPECT_TRUE(torch::equal(item.value(), second_buffers[item.key()])) << item.key();
+  }
+}
+
+/// history.csv without its wall-time column.
+std::vector<std::vector<double>> HistoryWithoutSeconds(const fs::path& out) {
+  std::vector<std::vector<double>> rows = ReadHistory(out);
+  for (auto& row : rows) row.erase(row.begin() + 6);  // "seconds"
+  return rows;
+}
+
+TEST(Train, TheSameSeedGivesTheSameModelAndAResumedRunTheUninterruptedOne) {
+  // On the CPU with a fixed thread count (TinyConfig: 2), through the pose loss's first epoch.
+  const fs::path data = WriteTinyDataset(fs::temp_directory_path() / "vtrb_learned_same", 8);
+  TrainerConfig config = TinyConfig();
+  config.max_epochs = 3;
+  const auto fresh = [](const std::string& name) {
+    const fs::path out = fs::temp_directory_path() / name;
+    fs::remove_all(out);
+    return out;
+  };
+  const fs::path a = fresh("vtrb_learned_same_a");
+  const fs::path b = fresh("vtrb_learned_same_b");
+  const fs::path resumed = fresh("vtrb_learned_same_resumed");
+  Train(config, data, a);
+  Train(config, data, b);
+  ExpectSameModel(a / "model.pt", b / "model.pt");
+  EXPECT_EQ(HistoryWithoutSeconds(a), HistoryWithoutSeconds(b));
+
+  // Stopped after one epoch, then resumed from its checkpoint to the third.
+  TrainerConfig first_epoch = config;
+  first_epoch.max_epochs = 1;
+  Train(first_epoch, data, resumed);
+  EXPECT_TRUE(Train(config, data, resumed).resumed);
+  ExpectSameModel(a / "model.pt", resumed / "model.pt");
+  EXPECT_EQ(HistoryWithoutSeconds(a), HistoryWithoutSeconds(resumed));
+}
+
+TEST(Train, KilledMidEpochTheCliResumesToTheUninterruptedModel) {
+  // `vtrbench train` on the CPU with 2 threads, 6 epochs; killed with SIGKILL at a seeded random
+  // point inside an epoch after the first checkpoint, then run again to the end.
+  const fs::path data = WriteTinyDataset(fs::temp_directory_path() / "vtrb_learned_kill", 16);
+  const fs::path dir = fs::temp_directory_path() / "vtrb_learned_kill_runs";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "train.yaml")
+      << "width: 4\ncrop_width: 64\ncrop_height: 48\nbatch_size: 2\nlearning_rate: 3.0e-3\n"
+         "max_epochs: 6\npose_loss_from_epoch: 3\nthreads: 2\ndevice: cpu\nseed: 3\n";
+  const auto train = [&](const fs::path& out) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, STDOUT_FILENO);
+      ::dup2(null, STDERR_FILENO);
+      ::execl(VTRB_CLI_PATH, VTRB_CLI_PATH, "train", (dir / "train.yaml").c_str(), "--data",
+              data.c_str(), "--out", out.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    return pid;
+  };
+  const auto wait = [](pid_t pid) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  ASSERT_EQ(wait(train(dir / "whole")), 0);
+
+  std::mt19937_64 rng(43);
+  const pid_t killed = train(dir / "killed");
+  while (!fs::exists(dir / "killed" / "checkpoint.pt") &&
+         ::waitpid(killed, nullptr, WNOHANG) == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100 + rng() % 400));
+  ASSERT_EQ(::waitpid(killed, nullptr, WNOHANG), 0) << "it ended before the kill";
+  ::kill(killed, SIGKILL);
+  ::waitpid(killed, nullptr, 0);
+  EXPECT_LT(ReadHistory(dir / "killed").size(), 6u);
+  ASSERT_EQ(wait(train(dir / "killed")), 0);
+  ExpectSameModel(dir / "whole" / "model.pt", dir / "killed" / "model.pt");
+  EXPECT_EQ(HistoryWithoutSeconds(dir / "whole"), HistoryWithoutSeconds(dir / "killed"));
+  for (const auto& entry : fs::directory_iterator(dir / "killed")) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
   }
 }
 

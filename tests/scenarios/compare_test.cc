@@ -99,6 +99,21 @@ TEST(Compare, NoonMapLocalizesNoonEverywhereAndNightWorse) {
   EXPECT_EQ(night_rows, orb.at("keyframes")[0][1].get<int>());
 }
 
+TEST(Compare, TwiceGivesTheSameFiles) {
+  const auto dir = TestDir("twice");
+  std::ofstream(dir / "tiny.yaml")
+      << "name: tiny\nworld: proving_ground\nteach: [\"12:00\"]\nrepeat: [\"03:00\"]\n"
+         "features: [orb, sift]\nroute: {from_m: 2, length_m: 4}\nkeyframe_spacing_m: 0.5\n";
+  const Comparison comparison = LoadComparison(dir / "tiny.yaml");
+  RunComparison(comparison, dir / "a", {});
+  RunComparison(comparison, dir / "b", {});
+  const std::string first = vtrb::testing::ReadFile(dir / "a" / "compare.json");
+  EXPECT_GT(first.size(), 100u);
+  EXPECT_EQ(first, vtrb::testing::ReadFile(dir / "b" / "compare.json"));
+  EXPECT_EQ(vtrb::testing::ReadFile(dir / "a" / "keyframes.csv"),
+            vtrb::testing::ReadFile(dir / "b" / "keyframes.csv"));
+}
+
 TEST(Compare, RefinedLearnedMatchesMeasureThePoseAtNoon) {
   // 8 m of the proving ground (unseen in training), the shipped learned model, noon on noon.
   const auto dir = TestDir("learned_refined");

@@ -1,8 +1,12 @@
 #include "scenarios/dataset.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -12,6 +16,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "localization/stereo/stereo_matcher.h"
 #include "robot/input_error.h"
@@ -189,6 +194,45 @@ TEST_F(TinyDataset, SameConfigGivesTheSameBytesThroughTheCli) {
        {"frames.csv", "pairs_train.csv", "pairs_validation.csv", "dataset.json",
         "frames/000000_left.png", "frames/000007_left.png", "frames/000007_disparity.png"}) {
     EXPECT_EQ(ReadText(out() / file), ReadText(again / file)) << file;
+  }
+}
+
+TEST_F(TinyDataset, KilledPartWayARerunGivesTheSameBytes) {
+  // SIGKILL at a seeded random point after the first frame is written; the folder is marked
+  // incomplete (no dataset.json) and the rerun into it writes the uninterrupted run's bytes.
+  const auto killed = *dir_ / "killed";
+  std::filesystem::remove_all(killed);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, STDOUT_FILENO);
+    ::dup2(null, STDERR_FILENO);
+    ::execl(VTRB_CLI_PATH, VTRB_CLI_PATH, "dataset", TinyConfig().c_str(), "--out", killed.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::mt19937_64 rng(43);
+  while (!std::filesystem::exists(killed / "frames" / "000000_left.png") &&
+         ::waitpid(pid, nullptr, WNOHANG) == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(rng() % 300));
+  const bool alive = ::waitpid(pid, nullptr, WNOHANG) == 0;
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  ASSERT_TRUE(alive) << "it ended before the kill";
+  EXPECT_FALSE(std::filesystem::exists(killed / "dataset.json"));  // incomplete, and says so
+
+  const std::string command = std::string(VTRB_CLI_PATH) + " dataset " + TinyConfig().string() +
+                              " --out " + killed.string() + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  for (const std::string file :
+       {"frames.csv", "pairs_train.csv", "pairs_validation.csv", "dataset.json",
+        "frames/000000_left.png", "frames/000007_left.png", "frames/000007_disparity.png"}) {
+    EXPECT_EQ(ReadText(out() / file), ReadText(killed / file)) << file;
+  }
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(killed)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
   }
 }
 

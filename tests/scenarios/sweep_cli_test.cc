@@ -119,6 +119,38 @@ TEST(SweepCli, ParallelJobsFinishEveryRunThenARerunSkipsThemAndTheReportShowsThe
   EXPECT_TRUE(tuning.at("best").contains("controller.max_speed_mps"));
 }
 
+/// A run's summary without what may differ between two runs of the same settings.
+nlohmann::json WithoutWallTimes(nlohmann::json summary) {
+  summary.erase("wall_s");
+  summary.at("teach").erase("loaded");  // which of the runs sharing a teach taught it
+  for (auto& repeat : summary.at("repeats")) repeat.erase("wall_s");
+  return summary;
+}
+
+TEST(SweepCli, OneJobAndTwoJobsGiveTheSameSummaries) {
+  const fs::path file = WriteSweep("jobs", "  controller.max_speed_mps: [0.6, 0.8]\n");
+  const fs::path dir = file.parent_path();
+  for (const char* jobs : {"1", "2"}) {
+    const Result r =
+        RunCli("sweep " + file.string() + " --out " + (dir / jobs).string() + " --jobs " + jobs);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  const nlohmann::json one = nlohmann::json::parse(ReadFile(dir / "1" / "sweep.json"));
+  const nlohmann::json two = nlohmann::json::parse(ReadFile(dir / "2" / "sweep.json"));
+  ASSERT_EQ(one.at("runs").size(), 2u);
+  ASSERT_EQ(two.at("runs").size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(one["runs"][i]["id"], two["runs"][i]["id"]);
+    EXPECT_EQ(WithoutWallTimes(one["runs"][i]["summary"]),
+              WithoutWallTimes(two["runs"][i]["summary"]))
+        << i;
+    const std::string id = one["runs"][i]["id"];
+    EXPECT_EQ(ReadFile(dir / "1" / "runs" / id / "repeat_0" / "frames.csv"),
+              ReadFile(dir / "2" / "runs" / id / "repeat_0" / "frames.csv"))
+        << id;
+  }
+}
+
 TEST(SweepCli, ARunOfAnotherTeachTakesTheSlotBeforeOneThatWouldWaitForATeach) {
   // Two teaches, two runs each, in file order A, A, B, B: the second slot goes to B's first run,
   // which teaches B, rather than to A's second, which would only wait for A's teach.
