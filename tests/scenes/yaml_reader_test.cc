@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace vtrb::yaml {
@@ -42,6 +44,25 @@ TEST(MapReader, AKeyThatIsNoStringIsAnInputError) {
             "f.yaml:2:1: the document has a key that is not a string");
   EXPECT_EQ(ErrorOf("inner:\n  {x: 1}: 2\n"),
             "f.yaml:2:3: field 'inner' has a key that is not a string");
+}
+
+TEST(LoadFile, ASyntaxErrorQuotingAControlCharacterIsStillOneLine) {
+  // yaml-cpp quotes the bad escape's character in its message: here a control character.
+  const auto file = std::filesystem::temp_directory_path() / "vtrb_yaml_escape.yaml";
+  std::ofstream(file) << "name: \"a\\\x01\"\n";
+  try {
+    LoadFile(file);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    for (const char c : what) EXPECT_GE(static_cast<unsigned char>(c), 0x20) << what;
+    EXPECT_NE(what.find(file.string() + ":1:"), std::string::npos) << what;
+    EXPECT_NE(what.find("\\x01"), std::string::npos) << what;  // the character, escaped
+  }
+}
+
+TEST(MapReader, AKeyWithALineBreakIsNamedOnOneLine) {
+  EXPECT_EQ(ErrorOf("a: 1\n\"z\\nz\": 2\n"), "f.yaml:2:1: unknown field 'z\\nz'");
 }
 
 }  // namespace
