@@ -125,9 +125,12 @@ DiffResult DiffResults(const fs::path& base_dir, const fs::path& new_dir,
 
   // Every repeat of the baseline against the new one of the same key.
   DiffResult diff;
+  const auto find = [](const Results& results, const std::string& key) {
+    return std::find_if(results.repeats.begin(), results.repeats.end(),
+                        [&](const auto& entry) { return entry.first == key; });
+  };
   for (const auto& [key, base_repeat] : base.repeats) {
-    const auto found = std::find_if(now.repeats.begin(), now.repeats.end(),
-                                    [&](const auto& entry) { return entry.first == key; });
+    const auto found = find(now, key);
     if (found == now.repeats.end()) {
       diff.missing.push_back(key);
       ++diff.regressions;
@@ -144,10 +147,8 @@ DiffResult DiffResults(const fs::path& base_dir, const fs::path& new_dir,
       diff.rows.push_back(row);
     }
   }
-  for (const auto& [key, repeat] : now.repeats) {
-    const bool in_base = std::any_of(base.repeats.begin(), base.repeats.end(),
-                                     [&](const auto& entry) { return entry.first == key; });
-    if (!in_base) diff.added.push_back(key);
+  for (const auto& entry : now.repeats) {
+    if (find(base, entry.first) == base.repeats.end()) diff.added.push_back(entry.first);
   }
   return diff;
 }

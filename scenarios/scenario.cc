@@ -8,6 +8,7 @@
 #include "robot/input_error.h"
 #include "robot/mjcf_text.h"
 #include "scenarios/yaml_fields.h"
+#include "scenes/world.h"
 #include "scenes/yaml_reader.h"
 
 namespace vtrb::scenarios {
@@ -34,6 +35,11 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   Scenario s;
   root.Required("name", s.name);
   root.Required("world", s.world);
+  try {
+    scenes::ResolveWorldFile(s.world);
+  } catch (const InputError& e) {
+    root.Check(false, "world", std::string("a shipped world or a world file (") + e.what() + ")");
+  }
 
   // Place and times.
   ReadPlace(root, s.place);

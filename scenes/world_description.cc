@@ -354,8 +354,10 @@ std::filesystem::path ResolveWorldFile(const std::string& name_or_file) {
   const std::filesystem::path as_path(name_or_file);
   const bool looks_like_file = name_or_file.find('/') != std::string::npos ||
                                as_path.extension() == ".yaml" || as_path.extension() == ".yml";
+  // (A name the file system cannot look up, too long say, is one it does not have.)
+  std::error_code error;
   if (looks_like_file) {
-    if (!std::filesystem::is_regular_file(as_path)) {
+    if (!std::filesystem::is_regular_file(as_path, error)) {
       throw InputError(name_or_file + ": world file not found");
     }
     return as_path;
@@ -363,7 +365,7 @@ std::filesystem::path ResolveWorldFile(const std::string& name_or_file) {
 
   // A name: one of the shipped worlds.
   const std::filesystem::path shipped = ShippedWorldsDir() / (name_or_file + ".yaml");
-  if (std::filesystem::is_regular_file(shipped)) return shipped;
+  if (std::filesystem::is_regular_file(shipped, error)) return shipped;
   std::string known;
   for (const auto& n : ShippedWorldNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("unknown world '" + name_or_file + "' (shipped worlds: " + known + ")");

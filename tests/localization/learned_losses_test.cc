@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
+#include <functional>
 
 #include "localization/learned/losses.h"
 
@@ -135,19 +137,29 @@ TEST(CorrectKeypointMatches, CountsMatchesThatAgreeWithTheGroundTruth) {
 }
 
 TEST(SoftMatch, FindsAKnownShiftToSubPixel) {
-  // A random descriptor map; the source descriptors are read at pixels 3 columns left and 2 rows
-  // above where the target has them, so each match should land 3 right and 2 down.
+  // A smooth random descriptor map (noise blurred over a few pixels, as encoder features are);
+  // the source descriptors are read 3.4 columns left of and 2.7 rows above where the target has
+  // them, between pixels, so each match should land 3.4 right and 2.7 down of its source point.
   torch::manual_seed(7);
-  const torch::Tensor target = NormaliseDescriptors(torch::randn({1, 64, 24, 32}));
+  torch::Tensor field = torch::randn({1, 64, 40, 48});
+  for (int pass = 0; pass < 3; ++pass) {
+    field = torch::avg_pool2d(field, 5, /*stride=*/1, /*padding=*/2, /*ceil_mode=*/false,
+                              /*count_include_pad=*/false);
+  }
+  const torch::Tensor target = NormaliseDescriptors(field);
   const torch::Tensor source_points =
-      torch::tensor({{{5.0f, 4.0f}, {20.0f, 10.0f}, {12.0f, 17.0f}}});
-  const torch::Tensor shifted = source_points + torch::tensor({3.0f, 2.0f});
-  const torch::Tensor source = SampleAt(target, shifted, 32, 24);
+      torch::tensor({{{12.0f, 10.0f}, {28.0f, 16.0f}, {20.0f, 24.0f}}});
+  const torch::Tensor shifted = source_points + torch::tensor({3.4f, 2.7f});
+  const torch::Tensor source = SampleAt(target, shifted, 48, 40);
   const SoftMatches matches = SoftMatch(source, target, 0.01);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(matches.points[0][i][0].item<float>(), shifted[0][i][0].item<float>(), 0.05);
-    EXPECT_NEAR(matches.points[0][i][1].item<float>(), shifted[0][i][1].item<float>(), 0.05);
-    EXPECT_NEAR(matches.zncc[0][i].item<float>(), 1.0, 1e-3);
+    const double du = matches.points[0][i][0].item<float>() - shifted[0][i][0].item<float>();
+    const double dv = matches.points[0][i][1].item<float>() - shifted[0][i][1].item<float>();
+    // Between the pixels: closer than the nearest pixel's 0.4 and 0.3 (the soft arg-max at this
+    // temperature leans towards that pixel by up to ~0.2).
+    EXPECT_LT(std::abs(du), 0.25) << i;
+    EXPECT_LT(std::abs(dv), 0.25) << i;
+    EXPECT_GT(matches.zncc[0][i].item<float>(), 0.95);
   }
 }
 
@@ -215,6 +227,88 @@ TEST(WeightedSvdPose, GradientsMatchNumericJacobians) {
           << "input " << which << " element " << k;
     }
   }
+}
+
+/// Checks the autograd gradients of the scalar `f(inputs)` against central differences of step
+/// `h`, element by element of each input (double precision), within `tolerance`.
+void ExpectGradientsMatchNumeric(
+    const std::function<torch::Tensor(const std::vector<torch::Tensor>&)>& f,
+    const std::vector<torch::Tensor>& values, double h, double tolerance) {
+  std::vector<torch::Tensor> inputs;
+  for (const torch::Tensor& v : values) inputs.push_back(v.clone().requires_grad_(true));
+  const std::vector<torch::Tensor> analytic = torch::autograd::grad({f(inputs)}, inputs);
+  for (std::size_t which = 0; which < values.size(); ++which) {
+    for (int64_t k = 0; k < values[which].numel(); ++k) {
+      std::vector<torch::Tensor> plus, minus;
+      for (const torch::Tensor& v : values) {
+        plus.push_back(v.clone());
+        minus.push_back(v.clone());
+      }
+      plus[which].view(-1)[k] += h;
+      minus[which].view(-1)[k] -= h;
+      const double numeric = (f(plus) - f(minus)).item<double>() / (2 * h);
+      EXPECT_NEAR(analytic[which].reshape(-1)[k].item<double>(), numeric, tolerance)
+          << "input " << which << " element " << k;
+    }
+  }
+}
+
+TEST(SampleAt, GradientsMatchNumericJacobians) {
+  // A coarse map (half the image) sampled at points off the pixel grid, where bilinear sampling
+  // is smooth: gradients by the map's values and by the points.
+  torch::manual_seed(4);
+  const torch::Tensor map = torch::randn({1, 3, 6, 8}, torch::kFloat64);
+  const torch::Tensor points =
+      torch::tensor({{{3.3, 2.6}, {9.7, 5.2}, {12.4, 8.9}}}, torch::kFloat64);
+  const torch::Tensor C = torch::randn({1, 3, 3}, torch::kFloat64);
+  ExpectGradientsMatchNumeric(
+      [&](const std::vector<torch::Tensor>& in) {
+        return (C * SampleAt(in[0], in[1], 16, 12)).sum();
+      },
+      {map, points}, 1e-6, 1e-6);
+}
+
+TEST(DescriptorsAt, GradientsMatchNumericJacobians) {
+  // Two encoder levels, sampled, concatenated and normalised.
+  torch::manual_seed(5);
+  const torch::Tensor fine = torch::randn({1, 2, 12, 16}, torch::kFloat64);
+  const torch::Tensor coarse = torch::randn({1, 3, 6, 8}, torch::kFloat64);
+  const torch::Tensor points = torch::tensor({{{3.3, 2.6}, {9.7, 5.2}}}, torch::kFloat64);
+  const torch::Tensor C = torch::randn({1, 5, 2}, torch::kFloat64);
+  ExpectGradientsMatchNumeric(
+      [&](const std::vector<torch::Tensor>& in) {
+        return (C * DescriptorsAt({in[0], in[1]}, in[2], 16, 12)).sum();
+      },
+      {fine, coarse, points}, 1e-6, 1e-6);
+}
+
+TEST(SoftMatch, GradientsMatchNumericJacobians) {
+  // At a temperature of 0.5 (the function is the same at 0.01, where central differences are
+  // ill-conditioned): gradients of the matched points and ZNCCs by both descriptor sets.
+  torch::manual_seed(6);
+  const torch::Tensor source = torch::randn({1, 4, 3}, torch::kFloat64);
+  const torch::Tensor target = torch::randn({1, 4, 3, 5}, torch::kFloat64);
+  const torch::Tensor C = torch::randn({1, 3, 2}, torch::kFloat64);
+  const torch::Tensor D = torch::randn({1, 3}, torch::kFloat64);
+  ExpectGradientsMatchNumeric(
+      [&](const std::vector<torch::Tensor>& in) {
+        const SoftMatches m = SoftMatch(NormaliseDescriptors(in[0]), in[1], 0.5);
+        return (C * m.points).sum() + (D * m.zncc).sum();
+      },
+      {source, target}, 1e-6, 1e-6);
+}
+
+TEST(CorrespondenceLoss, GradientsMatchNumericJacobians) {
+  torch::manual_seed(7);
+  const int width = 5, height = 3;
+  const torch::Tensor logits = torch::randn({1, 2, width * height}, torch::kFloat64);
+  const torch::Tensor pixels = torch::tensor({{{1.2, 0.7}, {3.8, 2.1}}}, torch::kFloat64);
+  const torch::Tensor mask = torch::tensor({{1.0, 1.0}}, torch::kFloat64);
+  ExpectGradientsMatchNumeric(
+      [&](const std::vector<torch::Tensor>& in) {
+        return CorrespondenceLoss(in[0], pixels, mask, width);
+      },
+      {logits}, 1e-6, 1e-7);
 }
 
 TEST(Se3Log, MatchesTheClosedFormAndIsZeroAtIdentity) {

@@ -157,6 +157,26 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_DOUBLE_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.heading_gain, 1.0);
 }
 
+TEST(Scenario, AnUnknownWorldIsAnErrorAtItsLine) {
+  // Found by fuzzing the sweep loader: the message named neither the file nor the line.
+  const std::string message = ErrorOf(
+      "name: tiny\nworld: atlantis\nteach: \"2021-08-03 12:00\"\n"
+      "repeats: {datetimes: [\"2021-08-03 03:00\", \"2021-08-03 03:00\"]}\n");
+  EXPECT_NE(message.find("bad_scenario.yaml:2:8: field 'world' must be a shipped world or a world "
+                         "file (unknown world 'atlantis'"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(
+      ErrorOf("name: tiny\nworld: " + std::string(5000, 'w') + "\nteach: \"2021-08-03 12:00\"\n")
+          .find("bad_scenario.yaml:2:8: field 'world'"),
+      std::string::npos);
+  // The same repeat time twice.
+  EXPECT_NE(ErrorOf("name: tiny\nworld: campus\nteach: \"2021-08-03 12:00\"\n"
+                    "repeats: {datetimes: [\"2021-08-03 03:00\", \"2021-08-03 03:00\"]}\n")
+                .find("'repeats.datetimes' must be a list of different date-times"),
+            std::string::npos);
+}
+
 TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   // Unknown key, wrong type, out of range (nested), bad enumeration, bad date-time.
   std::string message = ErrorOf(std::string(kMinimal) + "speed: fast\n");
