@@ -1,5 +1,6 @@
 // Reading world descriptions from YAML, and finding the shipped worlds.
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 
@@ -53,12 +54,21 @@ void ReadRange(yaml::MapReader& map, const std::string& key, double& value, doub
             "in (" + MjcfNumber(lo) + ", " + MjcfNumber(hi) + ")" + unit);
 }
 
+/// Largest |x| or |y| of a point of a world description, metres.
+constexpr double kMaxCoordinateM = 5000.0;
+
 std::vector<Eigen::Vector2d> ReadPoints(yaml::MapReader& map, const std::string& key,
                                         std::size_t min_points) {
   std::vector<std::array<double, 2>> raw;
   map.Required(key, raw);
   map.Check(raw.size() >= min_points, key,
             "a list of at least " + std::to_string(min_points) + " [x, y] points");
+  // Within the largest world (extent_m <= 5000 m): a point beyond it is a typo, and paths are
+  // sampled along their length, so a far point would be millions of samples.
+  for (const auto& p : raw) {
+    map.Check(std::abs(p[0]) <= kMaxCoordinateM && std::abs(p[1]) <= kMaxCoordinateM, key,
+              "points with |x| and |y| at most " + std::to_string(int(kMaxCoordinateM)) + " m");
+  }
   std::vector<Eigen::Vector2d> points;
   for (const auto& p : raw) points.emplace_back(p[0], p[1]);
   return points;

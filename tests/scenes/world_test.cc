@@ -101,6 +101,10 @@ TEST(WorldDescription, ErrorsNameFileLineAndField) {
   EXPECT_NE(LoadError("name: x\n").find("'route'"), std::string::npos);
   EXPECT_NE(LoadError("name: [unclosed\n").find("bad_world.yaml:"), std::string::npos);
   EXPECT_EQ(LoadError(kMinimal), "");
+  // A route point far outside any world (found by fuzzing: the path's sampling ran out of memory).
+  EXPECT_NE(LoadError("name: x\nroute: {points: [[0, 0], [884529056, 45]]}\n")
+                .find("field 'route.points' must be points with |x| and |y| at most 5000 m"),
+            std::string::npos);
 }
 
 TEST(GenerateWorld, SameDescriptionSameFilesOtherSeedOtherFiles) {
