@@ -186,7 +186,11 @@ Sweep LoadSweep(const fs::path& file) {
     root.Required("scenario", path);
     fs::path resolved = fs::path(path).is_absolute() ? fs::path(path) : file.parent_path() / path;
     base_file = resolved.string();
-    if (!fs::exists(resolved)) root.Fail("scenario", "names a missing file '" + base_file + "'");
+    std::error_code error;  // a name the file system cannot look up (too long) is missing too
+    if (!fs::is_regular_file(resolved, error)) {
+      root.Check(false, "scenario",
+                 "a scenario file or a mapping ('" + base_file + "' is missing)");
+    }
     base = yaml::LoadFile(resolved);
   } else {
     root.Child("scenario", true);  // checks that it is a mapping

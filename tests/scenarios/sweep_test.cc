@@ -237,6 +237,16 @@ TEST(Sweep, UnknownKeyNamesFileLineAndField) {
   EXPECT_NE(error.find("'jobs'"), std::string::npos) << error;
 }
 
+TEST(Sweep, ABaseScenarioNameTheFileSystemCannotLookUpIsMissing) {
+  // Found by fuzzing: a 5000-character name made the lookup throw a filesystem error (exit 1).
+  const fs::path file =
+      WriteSweep("long_name", "name: l\nscenario: " + std::string(5000, 'x') + "\n");
+  const std::string error = ErrorOf(file);
+  EXPECT_NE(error.find(file.string() + ":2:"), std::string::npos) << error.substr(0, 200);
+  EXPECT_NE(error.find("field 'scenario' must be a scenario file or a mapping"), std::string::npos)
+      << error.substr(0, 200);
+}
+
 TEST(Sweep, BadGridValueNamesTheSweepAndTheField) {
   const fs::path file = WriteSweep(
       "bad_value", "name: b\nscenario: base.yaml\ngrid:\n  controller.max_speed_mps: [0.5, 9]\n");
