@@ -127,6 +127,117 @@ TEST(MpcTracker, RecoversFromLargeInitialErrorsWithinTheLimits) {
   }
 }
 
+/// Passes Updates to an MpcTracker and keeps every plan it made, with the command before it.
+class PlanRecorder final : public PathTracker {
+ public:
+  explicit PlanRecorder(MpcTracker& tracker) : tracker_(tracker) {}
+  robot::TwistCommand Update(const LocalPath& path) override {
+    const robot::TwistCommand command = tracker_.Update(path);
+    if (!tracker_.plan().stopping) plans.push_back({tracker_.plan(), previous_});
+    previous_ = command;
+    return command;
+  }
+  void Reset() override { tracker_.Reset(); }
+  double rate_hz() const override { return tracker_.rate_hz(); }
+
+  struct Planned {
+    MpcTracker::Plan plan;
+    robot::TwistCommand before;  ///< the command of the period before the plan
+  };
+  std::vector<Planned> plans;
+
+ private:
+  MpcTracker& tracker_;
+  robot::TwistCommand previous_;
+};
+
+/// Every plan's commands within the box and rate limits of `config`, to `tolerance` (the QP's
+/// accuracy); returns how many plans had a command at a limit (within 1e-3), so that a test sees
+/// the limits were reached.
+int ExpectPlansWithinLimits(const std::vector<PlanRecorder::Planned>& plans,
+                            const MpcTracker::Config& config, double tolerance) {
+  int at_a_limit = 0;
+  for (std::size_t p = 0; p < plans.size(); ++p) {
+    const Eigen::MatrixX2d& u = plans[p].plan.commands;
+    EXPECT_EQ(u.rows(), config.horizon_steps);
+    bool limited = false;
+    for (int k = 0; k < u.rows(); ++k) {
+      const double dt = k == 0 ? 1.0 / config.rate_hz : config.step_s;
+      const double v_before = k == 0 ? plans[p].before.linear_mps : u(k - 1, 0);
+      const double w_before = k == 0 ? plans[p].before.angular_radps : u(k - 1, 1);
+      EXPECT_GE(u(k, 0), config.min_speed_mps - tolerance) << "plan " << p << " step " << k;
+      EXPECT_LE(u(k, 0), config.speed.max_speed_mps + tolerance) << "plan " << p << " step " << k;
+      EXPECT_LE(std::abs(u(k, 1)), config.max_angular_radps + tolerance) << "plan " << p;
+      EXPECT_LE(std::abs(u(k, 0) - v_before), config.max_linear_accel_mps2 * dt + tolerance)
+          << "plan " << p << " step " << k;
+      EXPECT_LE(std::abs(u(k, 1) - w_before), config.max_angular_accel_radps2 * dt + tolerance)
+          << "plan " << p << " step " << k;
+      limited = limited || std::abs(u(k, 1)) > config.max_angular_radps - 1e-3 ||
+                std::abs(u(k, 0) - v_before) > config.max_linear_accel_mps2 * dt - 1e-3 ||
+                std::abs(u(k, 1) - w_before) > config.max_angular_accel_radps2 * dt - 1e-3;
+    }
+    at_a_limit += limited ? 1 : 0;
+  }
+  return at_a_limit;
+}
+
+TEST(MpcTracker, EveryPlannedHorizonKeepsTheLimitsItWasGiven) {
+  // A start 1 m off and 30 deg turned on the curvy path, tight limits on the turn rate and on the
+  // accelerations, and reversing allowed down to -0.1 m/s: the QP's plans (not only the clamped
+  // first command) stay inside them, and some press against them.
+  MpcTracker::Config config;
+  config.min_speed_mps = -0.1;
+  config.max_angular_radps = 0.8;
+  config.max_linear_accel_mps2 = 0.5;
+  config.max_angular_accel_radps2 = 1.5;
+  config.speed.planned_decel_mps2 = 0.4;
+  MpcTracker tracker(config);
+  PlanRecorder recorder(tracker);
+  const testing::RunResult run =
+      testing::RunClosedLoop(recorder, testing::CurvyPath(), 1.0, 30 * kDeg, {.lag_s = 0.1});
+  ASSERT_GT(recorder.plans.size(), 50u);
+  int converged = 0;
+  for (const auto& planned : recorder.plans) converged += planned.plan.converged ? 1 : 0;
+  EXPECT_GT(converged, static_cast<int>(recorder.plans.size()) / 2);
+  EXPECT_GT(ExpectPlansWithinLimits(recorder.plans, config, 1e-3), 5);
+  for (const testing::Sample& s : run.samples) EXPECT_GE(s.command.linear_mps, -0.1 - 1e-12);
+  EXPECT_TRUE(run.stopped);
+
+  // A minimum speed above 0 would forbid the stop at the end: the config refuses it.
+  config.min_speed_mps = 0.2;
+  try {
+    MpcTracker refused(config);
+    ADD_FAILURE() << "min_speed_mps 0.2 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("min_speed_mps"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MpcTracker, AQpThatDoesNotConvergeSaysSoAndItsCommandsStayWithinTheLimits) {
+  // One ADMM iteration per QP cannot meet the tolerance: the plan says it did not converge, and
+  // the clamped commands still keep every limit.
+  MpcTracker::Config config;
+  config.qp.max_iterations = 1;
+  MpcTracker tracker(config);
+  PlanRecorder recorder(tracker);
+  const testing::RunResult run =
+      testing::RunClosedLoop(recorder, testing::CurvyPath(), 0.5, 20 * kDeg, {.lag_s = 0.1}, 20.0);
+  ASSERT_FALSE(recorder.plans.empty());
+  for (const auto& planned : recorder.plans) EXPECT_FALSE(planned.plan.converged);
+  robot::TwistCommand previous;
+  const double period = 1.0 / config.rate_hz;
+  for (const testing::Sample& s : run.samples) {
+    EXPECT_GE(s.command.linear_mps, 0.0);
+    EXPECT_LE(s.command.linear_mps, config.speed.max_speed_mps + 1e-12);
+    EXPECT_LE(std::abs(s.command.angular_radps), config.max_angular_radps + 1e-12);
+    EXPECT_LE(std::abs(s.command.linear_mps - previous.linear_mps),
+              config.max_linear_accel_mps2 * period + 1e-12);
+    EXPECT_LE(std::abs(s.command.angular_radps - previous.angular_radps),
+              config.max_angular_accel_radps2 * period + 1e-12);
+    previous = s.command;
+  }
+}
+
 TEST(MpcTracker, SpeedScheduleSlowsInTightCurves) {
   // The curvy path's corners are 3 m in radius (1/3 1/m, above the last bound of 0.25 1/m).
   MpcTracker tracker({});
