@@ -39,7 +39,8 @@ double MillisecondsSince(std::chrono::steady_clock::time_point start) {
 
 std::map<std::string, double> RunBench(const BenchRequest& request) {
   if (!localization::IsFeatureKind(request.features)) {
-    throw InputError("--features: must be sift, orb or learned, not '" + request.features + "'");
+    throw InputError("--features: must be " + std::string(localization::kFeatureKinds) + ", not '" +
+                     request.features + "'");
   }
   if (request.frames < 3) throw InputError("bench: frames must be >= 3");
   if (!localization::IsFeatureBudget(request.max_features)) {
@@ -52,6 +53,7 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
   const localization::StereoFrontEnd::Config front_end_config{
       .vo = {.kind = request.features,
              .max_features = request.max_features,
+             .model = request.model,
              .learned_input_divisor = request.learned_input_divisor,
              .learned_keypoint_window = request.learned_keypoint_window,
              .learned_white_balance = defaults.learned_white_balance},

@@ -11,8 +11,9 @@ namespace vtrb::scenarios {
 /// What `vtrbench bench` measures.
 struct BenchRequest {
   std::string scene = "proving_ground";
-  std::string features = "sift";  ///< extractor of the feature stages: sift, orb or learned
+  std::string features = "sift";  ///< extractor of the feature stages (localization::kFeatureKinds)
   int max_features = 1000;        ///< the strongest keypoints kept, 1 to 10000
+  std::filesystem::path model;    ///< the feature model (FeatureExtractorConfig::model)
   /// The learned network's input divisor and keypoint window (FeatureExtractorConfig's
   /// learned_input_divisor and learned_keypoint_window).
   int learned_input_divisor = 0;

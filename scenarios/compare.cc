@@ -65,7 +65,8 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   }
   root.Optional("features", c.features);
   root.Check(!c.features.empty() && std::ranges::all_of(c.features, localization::IsFeatureKind),
-             "features", "a non-empty list of sift, orb and learned");
+             "features", std::string("a non-empty list of ") + localization::kFeatureKinds);
+  ReadFeatureModel(root, c.features, c.model);
   yaml::MapReader route = root.Child("route");
   route.Optional("from_m", c.route_from_m);
   route.Check(c.route_from_m >= 0, "from_m", ">= 0 m");
@@ -127,6 +128,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
     extractors[f] =
         localization::MakeFeatureExtractor({.kind = f,
                                             .max_features = c.max_features,
+                                            .model = c.model,
                                             .learned_input_divisor = c.learned_input_divisor,
                                             .learned_keypoint_window = c.learned_keypoint_window,
                                             .learned_white_balance = c.learned_white_balance});
@@ -329,6 +331,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                    {"joint_window", c.joint_window},
                    {"refine_matches", c.refine_matches},
                    {"rematch_radius_px", c.rematch_radius_px},
+                   {"model", c.model},
                    {"learned_input_divisor", c.learned_input_divisor},
                    {"learned_keypoint_window", c.learned_keypoint_window},
                    {"learned_white_balance", c.learned_white_balance},

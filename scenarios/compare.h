@@ -37,6 +37,9 @@ struct Comparison {
   /// A second, guided pass from each successful estimate (Localizer::Config::rematch_radius_px;
   /// pixels, 0: off).
   double rematch_radius_px = 0.0;
+  /// The feature model file of the learned and torchscript kinds (FeatureExtractorConfig::model;
+  /// empty: the shipped learned model).
+  std::string model;
   /// The learned network's input is the image divided by this: 1 or 2, 0 the model's own
   /// (LearnedExtractorConfig::input_divisor).
   int learned_input_divisor = 0;

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "localization/features/extractor_factory.h"
+#include "localization/learned/learned_extractor.h"
 #include "robot/allocator.h"
 #include "robot/atomic_file.h"
 #include "robot/input_error.h"
@@ -206,8 +208,9 @@ int Main(int argc, char** argv) {
   CLI::App* bench_cmd =
       app.add_subcommand("bench", "Median milliseconds per stage on this machine");
   bench_cmd->add_option("--scene", bench.scene, "World name or file")->capture_default_str();
-  bench_cmd->add_option("--features", bench.features, "sift, orb or learned")
+  bench_cmd->add_option("--features", bench.features, vtrb::localization::kFeatureKinds)
       ->capture_default_str();
+  bench_cmd->add_option("--model", bench.model, "Feature model file (learned or torchscript)");
   bench_cmd->add_option("--max-features", bench.max_features, "Strongest keypoints kept")
       ->capture_default_str();
   bench_cmd->add_option("--size", size, "Image size WxH")->capture_default_str();
@@ -260,6 +263,17 @@ int Main(int argc, char** argv) {
   train_cmd->add_option("train", train_file, "Training YAML file")->required();
   train_cmd->add_option("--data", train_data, "Dataset directory (vtrbench dataset)")->required();
   train_cmd->add_option("--out", train_out, "Output directory")->required();
+
+  // export-model
+  std::string export_model;
+  std::string export_out;
+  CLI::App* export_cmd = app.add_subcommand(
+      "export-model", "Write a learned model as a TorchScript module that VT&R3 loads");
+  export_cmd
+      ->add_option("model", export_model,
+                   "vtrbench model file, or the paper's published weights (.pth)")
+      ->required();
+  export_cmd->add_option("--out", export_out, "TorchScript file to write (.pt)")->required();
 
   // dataset
   std::string dataset_file;
@@ -419,6 +433,9 @@ int Main(int argc, char** argv) {
                      .dump()
               << "\n"
               << "wrote " << (std::filesystem::path(dataset_out) / "dataset.json").string() << "\n";
+  } else if (export_cmd->parsed()) {
+    vtrb::localization::ExportLearnedModel(export_model, export_out);
+    std::cout << "wrote " << export_out << "\n";
   } else if (train_cmd->parsed()) {
     const auto config = vtrb::scenarios::LoadTrainConfig(train_file);
     std::filesystem::create_directories(train_out);

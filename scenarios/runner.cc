@@ -104,6 +104,7 @@ localization::StereoFrontEnd MakeFrontEnd(const robot::StereoRig& rig, const Sce
     return localization::FeatureExtractorConfig{
         .kind = kind,
         .max_features = max_features,
+        .model = scenario.model,
         .learned_input_divisor = scenario.learned_input_divisor,
         .learned_keypoint_window = scenario.learned_keypoint_window,
         .learned_white_balance = scenario.learned_white_balance};
@@ -395,8 +396,13 @@ std::string TeachSettingsYaml(const Scenario& scenario) {
   std::string yaml = WithoutPriorCheckLine(ScenarioYaml(teach));
   // The contents of the world file and of a learned model, not only their names.
   yaml += "# world file:\n" + ReadFileBytes(scenes::ResolveWorldFile(scenario.world));
-  if (scenario.features == "learned" || scenario.localization_features == "learned") {
-    const std::filesystem::path model = localization::DefaultLearnedModel();
+  const auto uses = [&](const char* kind) {
+    return scenario.features == kind || scenario.localization_features == kind;
+  };
+  if (uses("learned") || uses("torchscript")) {
+    const std::filesystem::path model = scenario.model.empty()
+                                            ? localization::DefaultLearnedModel()
+                                            : std::filesystem::path(scenario.model);
     char hash[32];
     std::snprintf(hash, sizeof(hash), "%016llx",
                   static_cast<unsigned long long>(Fnv1a64(ReadFileBytes(model))));

@@ -1,6 +1,7 @@
 #include "scenarios/scenario.h"
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <utility>
 
@@ -87,11 +88,12 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   route.Finish();
   // `features` sets both; `localization_features` overrides the map's and localization's.
   root.Optional("features", s.features);
-  root.Check(localization::IsFeatureKind(s.features), "features", "sift, orb or learned");
+  root.Check(localization::IsFeatureKind(s.features), "features", localization::kFeatureKinds);
   s.localization_features = s.features;
   root.Optional("localization_features", s.localization_features);
   root.Check(localization::IsFeatureKind(s.localization_features), "localization_features",
-             "sift, orb or learned");
+             localization::kFeatureKinds);
+  ReadFeatureModel(root, {s.features, s.localization_features}, s.model);
   root.Optional("learned_input_divisor", s.learned_input_divisor);
   root.Check(localization::IsLearnedInputDivisor(s.learned_input_divisor), "learned_input_divisor",
              "0 (the model's), 1 or 2");
@@ -248,6 +250,7 @@ std::string ScenarioYaml(const Scenario& s) {
       << "\nlearned_keypoint_window: " << s.learned_keypoint_window;
   // Written only when set, so that the files (and teach keys) of the scenarios before it stay as
   // they were; so is vo_gyro_yaw below.
+  if (!s.model.empty()) out << "\nmodel: " << nlohmann::json(s.model).dump();
   if (s.learned_white_balance) out << "\nlearned_white_balance: true";
   if (s.localization_max_features != Scenario{}.localization_max_features) {
     out << "\nlocalization_max_features: " << s.localization_max_features;

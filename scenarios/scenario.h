@@ -35,6 +35,10 @@ struct Scenario {
   double route_length_m = 0.0;                ///< and length (0: to the route's end)
   std::string features = "orb";               ///< for VO: sift or orb
   std::string localization_features = "orb";  ///< for the map and localization: sift or orb
+  /// The feature model file (FeatureExtractorConfig::model): for learned features a vtrbench
+  /// model or the paper's published weights (empty: the shipped model), for torchscript features
+  /// the module (required).
+  std::string model;
   /// The learned network's input is the image divided by this: 1 or 2, 0 the model's own
   /// (LearnedExtractorConfig::input_divisor).
   int learned_input_divisor = 0;

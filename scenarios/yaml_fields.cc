@@ -1,5 +1,7 @@
 #include "scenarios/yaml_fields.h"
 
+#include <algorithm>
+#include <filesystem>
 #include <stdexcept>
 
 namespace vtrb::scenarios {
@@ -25,6 +27,19 @@ void CheckLocalDateTime(const yaml::MapReader& map, const std::string& key,
   } catch (const std::invalid_argument&) {
     map.Check(false, key, "a local date-time \"YYYY-MM-DD HH:MM\"");
   }
+}
+
+void ReadFeatureModel(yaml::MapReader& root, const std::vector<std::string>& kinds,
+                      std::string& model) {
+  const auto uses = [&](const char* kind) { return std::ranges::count(kinds, kind) > 0; };
+  root.Optional("model", model);
+  if (uses("torchscript")) {
+    root.Check(!model.empty(), "model", "a TorchScript module file for torchscript features");
+  }
+  if (model.empty()) return;
+  root.Check(uses("learned") || uses("torchscript"), "model",
+             "set only with learned or torchscript features");
+  root.Check(std::filesystem::is_regular_file(model), "model", "an existing model file");
 }
 
 }  // namespace vtrb::scenarios

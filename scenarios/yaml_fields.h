@@ -2,6 +2,7 @@
 // YAML fields that scenario and comparison files share.
 
 #include <string>
+#include <vector>
 
 #include "scenes/yaml_reader.h"
 #include "sim/sun.h"
@@ -15,5 +16,11 @@ void ReadPlace(yaml::MapReader& root, sim::GeoLocation& place);
 /// Fails on field `key` of `map` unless `text` is a local date-time "YYYY-MM-DD HH:MM".
 void CheckLocalDateTime(const yaml::MapReader& map, const std::string& key,
                         const std::string& text);
+
+/// Reads the optional `model` field of `root` (FeatureExtractorConfig::model) into `model`: a file
+/// that must exist, only for learned or torchscript features, and required by torchscript ones.
+/// `kinds`: the feature kinds the file uses.
+void ReadFeatureModel(yaml::MapReader& root, const std::vector<std::string>& kinds,
+                      std::string& model);
 
 }  // namespace vtrb::scenarios

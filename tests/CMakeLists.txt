@@ -58,6 +58,14 @@ vtrb_add_test(localization_learned_training_test localization/learned_training_t
 add_dependencies(localization_learned_training_test vtrbench)
 vtrb_add_test(localization_learned_model_test localization/learned_model_test.cc
   LIBS vtrbench::localization ${TORCH_LIBRARIES})
+vtrb_add_test(localization_reference_parity_test localization/reference_parity_test.cc
+  LIBS vtrbench::localization ${TORCH_LIBRARIES})
+vtrb_add_test(localization_torch_pickle_test localization/torch_pickle_test.cc
+  LIBS vtrbench::localization ${TORCH_LIBRARIES})
+vtrb_add_test(localization_torchscript_export_test localization/torchscript_export_test.cc
+  LIBS vtrbench::localization ${TORCH_LIBRARIES})
+vtrb_add_test(localization_torchscript_extractor_test localization/torchscript_extractor_test.cc
+  LIBS vtrbench::localization ${TORCH_LIBRARIES})
 vtrb_add_test(localization_stereo_features_test localization/stereo_features_test.cc
   LIBS vtrbench::localization)
 vtrb_add_test(localization_stereo_front_end_test localization/stereo_front_end_test.cc

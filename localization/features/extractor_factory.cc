@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "localization/learned/learned_extractor.h"
+#include "localization/learned/torchscript_extractor.h"
 #include "robot/input_error.h"
 
 namespace vtrb::localization {
@@ -206,14 +207,19 @@ std::unique_ptr<FeatureExtractor> MakeFeatureExtractor(const FeatureExtractorCon
   }
   if (config.kind == "learned") {
     Require(!config.colour_constant, "colour_constant", "false for learned features");
-    return MakeLearnedExtractor({.model = config.learned_model,
+    return MakeLearnedExtractor({.model = config.model,
                                  .max_features = config.max_features,
                                  .input_divisor = config.learned_input_divisor,
                                  .keypoint_window = config.learned_keypoint_window,
                                  .white_balance = config.learned_white_balance});
   }
-  throw InputError("features: field 'kind' must be sift, orb or learned, not '" + config.kind +
-                   "'");
+  if (config.kind == "torchscript") {
+    Require(!config.colour_constant, "colour_constant", "false for torchscript features");
+    Require(!config.model.empty(), "model", "a TorchScript module file for torchscript features");
+    return MakeTorchScriptExtractor({.model = config.model, .max_features = config.max_features});
+  }
+  throw InputError("features: field 'kind' must be " + std::string(kFeatureKinds) + ", not '" +
+                   config.kind + "'");
 }
 
 }  // namespace vtrb::localization

@@ -10,7 +10,7 @@ namespace vtrb::localization {
 
 /// Settings of a feature extractor; `kind` picks the implementation.
 struct FeatureExtractorConfig {
-  std::string kind = "sift";  ///< "sift", "orb" or "learned"
+  std::string kind = "sift";  ///< "sift", "orb", "learned" or "torchscript"
   int max_features = 1000;    ///< the strongest keypoints kept, >= 1
   /// Extract from the one-channel colour-constant (illumination-invariant) image of
   /// ColourConstantImage instead of the grey image.
@@ -22,8 +22,9 @@ struct FeatureExtractorConfig {
   /// Grey levels per unit of the log-chromaticity value (the 8-bit image is 128 + gain * value).
   double colour_constant_gain = 128.0;
 
-  /// The learned extractor's model file (empty: the shipped model).
-  std::filesystem::path learned_model;
+  /// The model file: for "learned", a vtrbench model or the paper's published weights (empty: the
+  /// shipped model); for "torchscript", the TorchScript module (required).
+  std::filesystem::path model;
   /// The learned network's input is the image divided by this, 1 or 2 (0: the model's own;
   /// LearnedExtractorConfig::input_divisor).
   int learned_input_divisor = 0;
@@ -52,9 +53,13 @@ struct FeatureExtractorConfig {
   } orb;
 };
 
-/// Whether `kind` names an extractor: "sift", "orb" or "learned" (the one list configs check).
+/// The extractor kinds, as configs' error messages list them.
+inline constexpr const char* kFeatureKinds = "sift, orb, learned or torchscript";
+
+/// Whether `kind` names an extractor: "sift", "orb", "learned" or "torchscript" (the one list
+/// configs check).
 inline bool IsFeatureKind(const std::string& kind) {
-  return kind == "sift" || kind == "orb" || kind == "learned";
+  return kind == "sift" || kind == "orb" || kind == "learned" || kind == "torchscript";
 }
 
 /// Whether `budget` is a keypoint budget (max_features) that configs accept: 1 to 10000.

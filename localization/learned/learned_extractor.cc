@@ -9,6 +9,7 @@
 #include "localization/features/extractor_factory.h"
 #include "localization/learned/model_file.h"
 #include "localization/learned/network.h"
+#include "localization/learned/torchscript_export.h"
 #include "robot/input_error.h"
 
 #ifndef VTRB_LEARNED_MODEL_PATH
@@ -60,11 +61,17 @@ class EncoderField : public DescriptorField {
     return groups;
   }
 
-  /// Descriptors [N, C] at network pixels [1, N, 2], normalised and divided by sqrt(C).
+  /// Descriptors [N, C] at network pixels [1, N, 2], sampled and normalised as the paper's
+  /// extraction does (learned::ReferenceSampleAt, learned::ReferenceNormalised), then divided by
+  /// sqrt(C - 1) to unit length.
   static torch::Tensor ScaledDescriptors(const std::vector<torch::Tensor>& encoder,
                                          const torch::Tensor& points, int width, int height) {
-    const torch::Tensor descriptors = learned::DescriptorsAt(encoder, points, width, height)[0].t();
-    return (descriptors / std::sqrt(static_cast<double>(descriptors.size(1)))).contiguous();
+    std::vector<torch::Tensor> parts;
+    for (const torch::Tensor& map : encoder) {
+      parts.push_back(learned::ReferenceSampleAt(map, points, width, height));
+    }
+    const torch::Tensor descriptors = learned::ReferenceNormalised(torch::cat(parts, 1))[0].t();
+    return (descriptors / std::sqrt(static_cast<double>(descriptors.size(1) - 1))).contiguous();
   }
 
  private:
@@ -123,7 +130,10 @@ class LearnedExtractor : public FeatureExtractor {
     const learned::NetworkOutput out = network_->forward(input);
     const torch::Tensor keypoints =
         learned::WindowKeypoints(out.keypoint_logits, config_.keypoint_window);
-    const torch::Tensor scores = learned::SampleAt(out.scores, keypoints, width, height).view({-1});
+    // Scores as the paper's extraction reports them: its script applies the sigmoid a second time
+    // to the network's (already sigmoid) score map before sampling it.
+    const torch::Tensor scores =
+        learned::ReferenceSampleAt(torch::sigmoid(out.scores), keypoints, width, height).view({-1});
 
     // The best-scored keypoints within the mask, in window order. Keypoint u in the network's
     // pixels is d u + (d - 1) / 2 in the full image's.
@@ -189,6 +199,11 @@ class LearnedExtractor : public FeatureExtractor {
 
 std::unique_ptr<FeatureExtractor> MakeLearnedExtractor(const LearnedExtractorConfig& config) {
   return std::make_unique<LearnedExtractor>(config);
+}
+
+void ExportLearnedModel(const std::filesystem::path& model, const std::filesystem::path& out) {
+  learned::UNet network = learned::LoadModel(model);
+  learned::ExportTorchScript(network, out);
 }
 
 }  // namespace vtrb::localization

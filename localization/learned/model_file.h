@@ -14,9 +14,11 @@ namespace vtrb::localization::learned {
 /// committed).
 void SaveModel(UNet& network, const std::filesystem::path& path);
 
-/// Reads a model written by SaveModel, in evaluation mode (float32). Throws vtrb::InputError
-/// naming the file when it is missing, not a LibTorch archive, not a vtrbench model, of another
-/// format version, or lacks a tensor of the network or has it with another shape.
+/// Reads a model written by SaveModel, or the paper's published weights (a file written by
+/// Python's torch.save: LoadReferenceWeights), in evaluation mode (float32). Throws
+/// vtrb::InputError naming the file when it is missing, not a LibTorch archive, not a vtrbench
+/// model, of another format version, or lacks a tensor of the network or has it with another
+/// shape.
 UNet LoadModel(const std::filesystem::path& path);
 
 /// Writes the network's tensors into `archive` (float16 when `half`) and reads them back,

@@ -123,6 +123,46 @@ torch::Tensor SampleAt(const torch::Tensor& map, const torch::Tensor& points, in
       .squeeze(2);
 }
 
+torch::Tensor ReferenceSampleAt(const torch::Tensor& map, const torch::Tensor& points,
+                                int image_width, int image_height) {
+  VTRB_CHECK(image_width > 1 && image_height > 1);
+  // The read position in the full-size map, computed as grid_sample computes it from coordinates
+  // normalised by W - 1: ((2 u / (W - 1) - 1 + 1) W - 1) / 2.
+  const auto position = [&](const torch::Tensor& pixel, int size) {
+    const torch::Tensor normalised = pixel * 2.0 / (size - 1) - 1.0;
+    return ((normalised + 1.0) * size - 1.0) / 2.0;
+  };
+  const torch::Tensor x = position(points.select(-1, 0), image_width);   // [B, N]
+  const torch::Tensor y = position(points.select(-1, 1), image_height);  // [B, N]
+  const torch::Tensor x0 = x.floor();
+  const torch::Tensor y0 = y.floor();
+
+  // Each of the four pixels around the position: its bilinear weight, zero outside the image, and
+  // its value in the full-size map (SampleAt at a pixel centre reads what the resize writes there).
+  torch::Tensor sum;
+  for (int corner = 0; corner < 4; ++corner) {
+    const torch::Tensor cx = x0 + (corner & 1);
+    const torch::Tensor cy = y0 + (corner >> 1);
+    const torch::Tensor wx = (corner & 1) ? x - x0 : x0 + 1.0 - x;
+    const torch::Tensor wy = (corner >> 1) ? y - y0 : y0 + 1.0 - y;
+    const torch::Tensor inside =
+        (cx >= 0) & (cx <= image_width - 1) & (cy >= 0) & (cy <= image_height - 1);
+    const torch::Tensor weight = torch::where(inside, wx * wy, torch::zeros_like(wx));
+    const torch::Tensor pixel = torch::stack(
+        {cx.clamp(0, image_width - 1), cy.clamp(0, image_height - 1)}, -1);  // [B, N, 2]
+    const torch::Tensor term =
+        SampleAt(map, pixel, image_width, image_height) * weight.unsqueeze(1);  // [B, C, N]
+    sum = corner == 0 ? term : sum + term;
+  }
+  return sum;
+}
+
+torch::Tensor ReferenceNormalised(const torch::Tensor& descriptors) {
+  const torch::Tensor centred = descriptors - descriptors.mean(1, /*keepdim=*/true);
+  const torch::Tensor deviation = descriptors.std(1, /*unbiased=*/true, /*keepdim=*/true);
+  return centred / deviation.clamp_min(1e-12);
+}
+
 torch::Tensor NormaliseDescriptors(const torch::Tensor& descriptors) {
   const torch::Tensor mean = descriptors.mean(1, /*keepdim=*/true);
   const torch::Tensor centred = descriptors - mean;

@@ -85,6 +85,21 @@ torch::Tensor WindowKeypoints(const torch::Tensor& logits, int window = kWindow)
 torch::Tensor SampleAt(const torch::Tensor& map, const torch::Tensor& points, int image_width,
                        int image_height);
 
+/// Samples `map` ([B, C, h, w], covering an image of `image_width` x `image_height` pixels, both
+/// over 1) at pixel coordinates `points` ([B, N, 2]) as the paper's feature extraction does: the
+/// map resized to the image's size (bilinear, corners not aligned), then read by grid_sample
+/// (bilinear, corners not aligned, zero padding) at coordinates normalised by W - 1 and H - 1.
+/// The two conventions disagree, so pixel u is read at u W / (W - 1) - 1/2 (half a pixel off at
+/// the edges, exact at the centre), and within half a pixel of the border the read blends with
+/// zeros. Computed from the four pixels around that position, each a bilinear read of the map, so
+/// the full-size map is never made. Returns [B, C, N].
+torch::Tensor ReferenceSampleAt(const torch::Tensor& map, const torch::Tensor& points,
+                                int image_width, int image_height);
+
+/// Descriptors normalised as the paper's extraction does, over their channels (dimension 1): minus
+/// the mean, divided by the unbiased standard deviation (a constant descriptor becomes zeros).
+torch::Tensor ReferenceNormalised(const torch::Tensor& descriptors);
+
 /// Normalises descriptors over their channels (dimension 1 of [B, C, ...]): minus the mean,
 /// divided by the standard deviation, so that the ZNCC of two descriptors is their dot product
 /// divided by C.

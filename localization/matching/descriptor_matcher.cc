@@ -130,7 +130,9 @@ Matches DescriptorMatcher::MatchGuided(
 
 DescriptorMatcher::Config MatcherConfigFor(std::string_view feature_kind) {
   DescriptorMatcher::Config config;
-  if (feature_kind == "learned") config.ratio = 1.0;
+  // Learned descriptors (the U-Net's, or a TorchScript model's) are matched by the mutual check
+  // alone, as the paper does.
+  if (feature_kind == "learned" || feature_kind == "torchscript") config.ratio = 1.0;
   return config;
 }
 

@@ -2,13 +2,14 @@
 # preset: clang, libFuzzer, ASan + UBSan) each becomes a libFuzzer program NAME_fuzz; in every
 # build a replay program NAME_fuzz_replay runs the target's corpus (tests/fuzz/corpus/NAME: the
 # shipped files and the inputs fuzzing found worth keeping) as a fast test.
-set(VTRB_FUZZ_TARGETS scenario comparison sweep dataset_config train_config world map model)
+set(VTRB_FUZZ_TARGETS scenario comparison sweep dataset_config train_config world map model
+  torch_pickle)
 foreach(target ${VTRB_FUZZ_TARGETS})
   set(libs vtrbench::scenarios vtrbench::options)
-  if(target STREQUAL "model")
+  if(target STREQUAL "model" OR target STREQUAL "torch_pickle")
     list(APPEND libs ${TORCH_LIBRARIES})
   endif()
-  if(VTRB_FUZZ AND target STREQUAL "model")
+  if(VTRB_FUZZ AND (target STREQUAL "model" OR target STREQUAL "torch_pickle"))
     # LibTorch's headers as C++17 under clang (localization/CMakeLists.txt).
     set_property(SOURCE ${target}_fuzz.cc APPEND PROPERTY COMPILE_OPTIONS -std=gnu++17)
   endif()

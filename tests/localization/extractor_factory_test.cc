@@ -134,7 +134,7 @@ TEST(MakeFeatureExtractor, RejectsBadSettingsNamingTheField) {
     return std::string("no error");
   };
   EXPECT_NE(message_of({.kind = "surf"}).find("kind"), std::string::npos);
-  EXPECT_NE(message_of({.kind = "learned", .learned_model = "/nonexistent/model.pt"})
+  EXPECT_NE(message_of({.kind = "learned", .model = "/nonexistent/model.pt"})
                 .find("/nonexistent/model.pt"),
             std::string::npos);
   EXPECT_NE(message_of({.max_features = 0}).find("max_features"), std::string::npos);

@@ -1,15 +1,18 @@
-// Time of learned feature extraction on a 512x384 image (Google Benchmark), side by side: the
-// paper's width m = 16 on the full image, and the shipped setting m = 8 on the image shrunk to
-// 256x192; network, keypoints, scores and descriptors at the keypoints, as the extractor runs them.
-// Weights are random (the time does not depend on them). LibTorch uses 2 threads. Then the
-// localizer's refinement of one keyframe's pooled matches (match_refinement.h) with the shipped
-// model: 7 window vertices x 192 keypoints at its half size, x 768 on the full image.
+// Time of learned feature extraction on a 512x384 image (Google Benchmark), side by side, through
+// the extractor that `features: learned` runs (network, keypoints, scores and descriptors at the
+// best 1000 keypoints): the paper's published widths m = 16 and 32 on the full image, and the
+// shipped setting m = 8 on the image shrunk to 256x192. Weights are random (the time does not
+// depend on them). LibTorch uses 2 threads. Then the localizer's refinement of one keyframe's
+// pooled matches (match_refinement.h) with the shipped model: 7 window vertices x 192 keypoints
+// at its half size, x 768 on the full image.
 
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
 #include <random>
 
 #include "localization/learned/learned_extractor.h"
+#include "localization/learned/model_file.h"
 #include "localization/learned/network.h"
 #include "localization/matching/match_refinement.h"
 #include "localization/stereo/stereo_features.h"
@@ -20,31 +23,24 @@ namespace {
 void Extract(benchmark::State& state) {
   const int width = static_cast<int>(state.range(0));
   const int divisor = static_cast<int>(state.range(1));
-  torch::set_num_threads(2);
   torch::manual_seed(1);
   UNet network(width, divisor);
-  network->eval();
-  const torch::Tensor image = torch::rand({1, 3, 384, 512});
+  const std::filesystem::path model = std::filesystem::temp_directory_path() /
+                                      ("vtrbench_benchmark_m" + std::to_string(width) + ".pt");
+  SaveModel(network, model);
+  const auto extractor = MakeLearnedExtractor({.model = model, .threads = 2});
+  robot::RgbImage image(512, 384);
+  std::mt19937 rng(1);
+  for (unsigned char& v : image.pixels) v = static_cast<unsigned char>(rng() % 256);
   for (auto _ : state) {
-    torch::InferenceMode inference;
-    torch::Tensor input = image;
-    if (divisor > 1) {
-      input = torch::nn::functional::avg_pool2d(
-          input, torch::nn::functional::AvgPool2dFuncOptions(divisor));
-    }
-    const NetworkOutput out = network->forward(input);
-    const torch::Tensor keypoints = WindowKeypoints(out.keypoint_logits);
-    const torch::Tensor descriptors =
-        DescriptorsAt(out.encoder, keypoints, 512 / divisor, 384 / divisor);
-    const torch::Tensor scores = SampleAt(out.scores, keypoints, 512 / divisor, 384 / divisor);
-    benchmark::DoNotOptimize(descriptors.data_ptr<float>());
-    benchmark::DoNotOptimize(scores.data_ptr<float>());
+    benchmark::DoNotOptimize(extractor->Extract(image));
   }
+  std::filesystem::remove(model);
 }
 BENCHMARK(Extract)
     ->ArgNames({"m", "divisor"})
+    ->Args({32, 1})
     ->Args({16, 1})
-    ->Args({8, 1})
     ->Args({8, 2})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)

@@ -123,7 +123,7 @@ TEST(LearnedExtractor, OneKeypointPerWindowWithNormalisedDescriptors) {
   const fs::path path = fs::temp_directory_path() / "vtrb_model_extractor.pt";
   UNet network = TrainedLookingNetwork(4);
   SaveModel(network, path);
-  const auto extractor = MakeFeatureExtractor({.kind = "learned", .learned_model = path});
+  const auto extractor = MakeFeatureExtractor({.kind = "learned", .model = path});
   EXPECT_EQ(extractor->name(), "learned");
   robot::RgbImage image(128, 96);
   for (std::size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = (i * 37) % 251;
@@ -150,8 +150,7 @@ TEST(LearnedExtractor, OneKeypointPerWindowWithNormalisedDescriptors) {
   EXPECT_NEAR(cv::norm(shifted), 1.0, 1e-3);
   EXPECT_GT(cv::norm(shifted, features.descriptors.row(9), cv::NORM_INF), 1e-3);
   // Fewer features asked for: the best-scored ones.
-  const auto few =
-      MakeFeatureExtractor({.kind = "learned", .max_features = 10, .learned_model = path});
+  const auto few = MakeFeatureExtractor({.kind = "learned", .max_features = 10, .model = path});
   const Features best = few->Extract(image);
   ASSERT_EQ(best.size(), 10u);
   float lowest_kept = 1.0f;
@@ -178,9 +177,9 @@ TEST(LearnedExtractor, WhiteBalanceTakesATintOutBeforeTheNetwork) {
       tinted.pixels[3 * i + c] = static_cast<unsigned char>(std::lround(t * tint[c]));
     }
   }
-  const auto plain = MakeFeatureExtractor({.kind = "learned", .learned_model = path});
-  const auto balanced = MakeFeatureExtractor(
-      {.kind = "learned", .learned_model = path, .learned_white_balance = true});
+  const auto plain = MakeFeatureExtractor({.kind = "learned", .model = path});
+  const auto balanced =
+      MakeFeatureExtractor({.kind = "learned", .model = path, .learned_white_balance = true});
   const Features reference = plain->Extract(grey);
   // The largest keypoint shift and descriptor difference from the grey image's features.
   const auto distance = [&](const Features& f) {
@@ -209,7 +208,7 @@ TEST(LearnedExtractor, AHalfSizeModelPutsKeypointsInTheFullImagesPixels) {
   UNet network = HalfSizeNetwork();
   SaveModel(network, path);
   EXPECT_EQ(LoadModel(path)->input_divisor(), 2);
-  const auto extractor = MakeFeatureExtractor({.kind = "learned", .learned_model = path});
+  const auto extractor = MakeFeatureExtractor({.kind = "learned", .model = path});
   const Features features = extractor->Extract(PatternImage());
   ASSERT_EQ(features.size(), 4u * 3u);  // one per 32x32 window of the full image
   ExpectEachKeypointInItsWindow(features, 32, 4);
@@ -237,7 +236,7 @@ TEST(LearnedExtractor, AHalfSizeModelRunOnTheFullImageGivesOneKeypointPer16x16Wi
   UNet network = HalfSizeNetwork();
   SaveModel(network, path);
   const auto extractor =
-      MakeFeatureExtractor({.kind = "learned", .learned_model = path, .learned_input_divisor = 1});
+      MakeFeatureExtractor({.kind = "learned", .model = path, .learned_input_divisor = 1});
   const robot::RgbImage image = PatternImage();
   const Features features = extractor->Extract(image);
   ASSERT_EQ(features.size(), 8u * 6u);
@@ -255,7 +254,7 @@ TEST(LearnedExtractor, AHalfSizeModelRunOnTheFullImageGivesOneKeypointPer16x16Wi
   // Sides that are multiples of 16 now do; a divisor other than 0, 1 or 2 is refused.
   EXPECT_EQ(extractor->Extract(robot::RgbImage(112, 96)).size(), 7u * 6u);
   try {
-    MakeFeatureExtractor({.kind = "learned", .learned_model = path, .learned_input_divisor = 3});
+    MakeFeatureExtractor({.kind = "learned", .model = path, .learned_input_divisor = 3});
     ADD_FAILURE() << "no error";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("learned_input_divisor"), std::string::npos);
@@ -269,7 +268,7 @@ TEST(LearnedExtractor, ASmallerKeypointWindowGivesMoreKeypointsAndKeepsTheBestSc
   const robot::RgbImage image = PatternImage();
   // On the full image, 8x8 windows: 16 x 12 keypoints, each in its window.
   const auto all = MakeFeatureExtractor({.kind = "learned",
-                                         .learned_model = path,
+                                         .model = path,
                                          .learned_input_divisor = 1,
                                          .learned_keypoint_window = 8})
                        ->Extract(image);
@@ -278,14 +277,14 @@ TEST(LearnedExtractor, ASmallerKeypointWindowGivesMoreKeypointsAndKeepsTheBestSc
   EXPECT_LT(cv::norm(all.field->At(all.keypoints, 0), all.descriptors, cv::NORM_INF), 1e-5);
   // At the model's half size, 8x8 windows of the network are 16x16 of the image.
   const auto half =
-      MakeFeatureExtractor({.kind = "learned", .learned_model = path, .learned_keypoint_window = 8})
+      MakeFeatureExtractor({.kind = "learned", .model = path, .learned_keypoint_window = 8})
           ->Extract(image);
   ASSERT_EQ(half.size(), 8u * 6u);
   ExpectEachKeypointInItsWindow(half, 16, 8);
   // With a budget of 50, the 50 best-scored of the 192, in window order.
   const auto best = MakeFeatureExtractor({.kind = "learned",
                                           .max_features = 50,
-                                          .learned_model = path,
+                                          .model = path,
                                           .learned_input_divisor = 1,
                                           .learned_keypoint_window = 8})
                         ->Extract(image);
@@ -302,7 +301,7 @@ TEST(LearnedExtractor, ASmallerKeypointWindowGivesMoreKeypointsAndKeepsTheBestSc
     }
   }
   try {
-    MakeFeatureExtractor({.kind = "learned", .learned_model = path, .learned_keypoint_window = 12});
+    MakeFeatureExtractor({.kind = "learned", .model = path, .learned_keypoint_window = 12});
     ADD_FAILURE() << "no error";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("learned_keypoint_window"), std::string::npos);
@@ -316,7 +315,7 @@ TEST(LearnedExtractor, AMaskKeepsTheBestScoredKeypointsInsideIt) {
   const robot::RgbImage image = PatternImage();
   const FeatureExtractorConfig config{.kind = "learned",
                                       .max_features = 50,
-                                      .learned_model = path,
+                                      .model = path,
                                       .learned_input_divisor = 1,
                                       .learned_keypoint_window = 8};
   const auto extractor = MakeFeatureExtractor(config);

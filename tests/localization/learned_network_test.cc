@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "localization/learned/network.h"
 
 namespace vtrb::localization::learned {
@@ -74,6 +76,51 @@ TEST(SampleAt, EqualsResizingTheCoarseMapThenReadingThePixel) {
       EXPECT_NEAR(sampled[0][c][i].item<float>(), full[0][c][v][u].item<float>(), 1e-5);
     }
   }
+}
+
+TEST(ReferenceSampleAt, EqualsResizingToTheImageThenGridSampleNormalisedByWMinusOne) {
+  // The paper's extraction, written out: the map resized to the image, then grid_sample (zero
+  // padding) at 2u / (W - 1) - 1. Points include the first and last pixels, where its half-pixel
+  // stretch reads past the border and blends with zeros.
+  torch::manual_seed(5);
+  const int width = 40, height = 24;
+  for (const int divisor : {1, 4}) {
+    const torch::Tensor map = torch::randn({2, 3, height / divisor, width / divisor});
+    torch::Tensor points = torch::rand({2, 50, 2}) * torch::tensor({width - 1.0, height - 1.0});
+    points.index_put_({0, 0}, torch::tensor({0.0, 0.0}));
+    points.index_put_({0, 1}, torch::tensor({width - 1.0, height - 1.0}));
+    points.index_put_({1, 0}, torch::tensor({0.2, height - 1.3}));
+    const torch::Tensor full = F::interpolate(map, F::InterpolateFuncOptions()
+                                                       .size(std::vector<int64_t>{height, width})
+                                                       .mode(torch::kBilinear)
+                                                       .align_corners(false));
+    const torch::Tensor grid = torch::stack({points.select(-1, 0) * 2.0 / (width - 1) - 1.0,
+                                             points.select(-1, 1) * 2.0 / (height - 1) - 1.0},
+                                            -1)
+                                   .unsqueeze(1);
+    const torch::Tensor expected =
+        F::grid_sample(full, grid,
+                       F::GridSampleFuncOptions().mode(torch::kBilinear).align_corners(false))
+            .squeeze(2);
+    const torch::Tensor sampled = ReferenceSampleAt(map, points, width, height);
+    ASSERT_EQ(sampled.sizes(), expected.sizes());
+    EXPECT_LT((sampled - expected).abs().max().item<float>(), 1e-5) << divisor;
+    // At the corner pixel the read is a quarter inside: three of its four taps are padding.
+    EXPECT_NEAR(sampled[0][0][0].item<float>(), 0.25f * full[0][0][0][0].item<float>(), 1e-5);
+  }
+}
+
+TEST(ReferenceNormalised, UnbiasedDeviationAndZerosForAConstantDescriptor) {
+  const torch::Tensor d =
+      torch::stack({torch::tensor({1.0f, 2.0f, 3.0f, 6.0f}), torch::full({4}, 7.0f)},
+                   1)
+          .unsqueeze(0);  // [1, 4, 2]
+  const torch::Tensor n = ReferenceNormalised(d);
+  // (x - 3) / sqrt(14 / 3) for the first; the constant one gives zeros, not NaN.
+  const float s = std::sqrt(14.0f / 3.0f);
+  EXPECT_NEAR(n[0][0][0].item<float>(), -2.0f / s, 1e-6);
+  EXPECT_NEAR(n[0][3][0].item<float>(), 3.0f / s, 1e-6);
+  EXPECT_EQ(n.select(2, 1).abs().max().item<float>(), 0.0f);
 }
 
 TEST(NormaliseDescriptors, ZeroMeanUnitDeviationSoSelfZnccIsOne) {

@@ -521,4 +521,28 @@ TEST(Cli, LearnedFeaturesWithACorruptModelAreExitTwoNamingIt) {
   EXPECT_NE(r.output.find(model.string()), std::string::npos) << r.output;
 }
 
+TEST(Cli, ExportModelWritesATorchScriptModuleThatTorchscriptFeaturesRun) {
+  const auto dir = TempDir("export_model");
+  const std::string weights =
+      std::string(VTRB_TEST_DATA_DIR) + "/reference_unet/weights.pth";  // published layout
+  const auto module = dir / "exported.pt";
+  const Result r = RunCli("export-model " + weights + " --out " + module.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::is_regular_file(module));
+  // The module runs as `features: torchscript`, and the weights as `features: learned`.
+  const Result bench = RunCli("bench --features torchscript --model " + module.string() +
+                              " --frames 3 --size 256x192");
+  EXPECT_EQ(bench.exit_code, 0) << bench.output;
+  const Result learned =
+      RunCli("bench --features learned --model " + weights + " --frames 3 --size 256x192");
+  EXPECT_EQ(learned.exit_code, 0) << learned.output;
+  const Result missing = RunCli("bench --features torchscript --frames 3");
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("'model'"), std::string::npos) << missing.output;
+  const Result bad =
+      RunCli("export-model " + (dir / "none.pth").string() + " --out " + (dir / "x.pt").string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("none.pth"), std::string::npos) << bad.output;
+}
+
 }  // namespace

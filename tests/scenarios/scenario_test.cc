@@ -56,6 +56,36 @@ TEST(Scenario, ShippedScenariosLoad) {
   for (std::size_t i = 0; i < 40; ++i) EXPECT_EQ(paper.repeats[i].datetime, expected[i]);
 }
 
+TEST(Scenario, PublishedWeightsProfileNamesItsModelAndRefusesAMissingOne) {
+  const std::filesystem::path dir =
+      std::filesystem::path(VTRB_TEST_DATA_DIR) / ".." / ".." / "scenarios";
+  std::ifstream in(dir / "paper_published_weights.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  // The weights are the user's download: the shipped file names them where the README says.
+  const std::string named = "model: networks/network_inthedark_layer32.pth";
+  const std::size_t at = text.find(named);
+  ASSERT_NE(at, std::string::npos);
+  std::string there = text;
+  const std::string weights =
+      (std::filesystem::path(VTRB_TEST_DATA_DIR) / "reference_unet" / "weights.pth").string();
+  there.replace(at, named.size(), "model: \"" + weights + "\"");
+  const Scenario s = LoadScenario(Write("published.yaml", there));
+  EXPECT_EQ(s.features, "learned");
+  EXPECT_EQ(s.localization_features, "learned");
+  EXPECT_EQ(s.model, weights);
+  EXPECT_EQ(s.repeats.size(), 7u);
+  // Written back with its model, so that the teach key sees it.
+  EXPECT_EQ(LoadScenario(Write("published_again.yaml", ScenarioYaml(s))).model, weights);
+
+  const std::string missing = ErrorOf(text);
+  EXPECT_NE(missing.find("'model'"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("an existing model file"), std::string::npos) << missing;
+  const std::string sift = ErrorOf(std::string(kMinimal) + "model: \"" + weights + "\"\n");
+  EXPECT_NE(sift.find("only with learned or torchscript features"), std::string::npos) << sift;
+  const std::string torchscript = ErrorOf(std::string(kMinimal) + "features: torchscript\n");
+  EXPECT_NE(torchscript.find("a TorchScript module file"), std::string::npos) << torchscript;
+}
+
 TEST(Scenario, RepeatRangeExpandsToTimes) {
   const Scenario s = LoadScenario(
       Write("range.yaml",
@@ -231,7 +261,7 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   EXPECT_NE(message.find("bad_scenario.yaml:"), std::string::npos) << message;
   EXPECT_NE(message.find("horizon_steps"), std::string::npos) << message;
   message = ErrorOf(std::string(kMinimal) + "features: surf\n");
-  EXPECT_NE(message.find("sift, orb or learned"), std::string::npos) << message;
+  EXPECT_NE(message.find("sift, orb, learned or torchscript"), std::string::npos) << message;
   message = ErrorOf(
       "name: x\nworld: campus\nteach: \"2021-13-03 12:00\"\n"
       "repeats: {datetimes: [\"2021-08-03 03:00\"]}\n");
