@@ -43,6 +43,10 @@ std::map<std::string, double> RunBench(const BenchRequest& request) {
                      request.features + "'");
   }
   if (request.frames < 3) throw InputError("bench: frames must be >= 3");
+  if (!request.model.empty() && request.features != "learned" &&
+      request.features != "torchscript") {
+    throw InputError("--model: only with --features learned or torchscript");
+  }
   if (!localization::IsFeatureBudget(request.max_features)) {
     throw InputError("--max-features: must be 1 to 10000, not " +
                      std::to_string(request.max_features));

@@ -407,6 +407,9 @@ std::string TeachSettingsYaml(const Scenario& scenario) {
     std::snprintf(hash, sizeof(hash), "%016llx",
                   static_cast<unsigned long long>(Fnv1a64(ReadFileBytes(model))));
     yaml += "\n# learned model FNV-1a 64: " + std::string(hash) + "\n";
+    // Teaches made before the extractor took the paper's sampling and normalisation hold other
+    // descriptors: their keys differ by this line.
+    yaml += "# learned post-processing: the reference's\n";
   }
   return yaml;
 }

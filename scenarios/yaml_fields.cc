@@ -35,10 +35,16 @@ void ReadFeatureModel(yaml::MapReader& root, const std::vector<std::string>& kin
   root.Optional("model", model);
   if (uses("torchscript")) {
     root.Check(!model.empty(), "model", "a TorchScript module file for torchscript features");
+    root.Check(!uses("learned"), "model",
+               "one file, so learned and torchscript features cannot share it: use one kind");
   }
   if (model.empty()) return;
   root.Check(uses("learned") || uses("torchscript"), "model",
              "set only with learned or torchscript features");
+  // Relative to the file that names it, as a train file's initial_model.
+  if (std::filesystem::path(model).is_relative()) {
+    model = (std::filesystem::absolute(root.file()).parent_path() / model).lexically_normal();
+  }
   root.Check(std::filesystem::is_regular_file(model), "model", "an existing model file");
 }
 

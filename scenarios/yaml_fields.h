@@ -18,8 +18,9 @@ void CheckLocalDateTime(const yaml::MapReader& map, const std::string& key,
                         const std::string& text);
 
 /// Reads the optional `model` field of `root` (FeatureExtractorConfig::model) into `model`: a file
-/// that must exist, only for learned or torchscript features, and required by torchscript ones.
-/// `kinds`: the feature kinds the file uses.
+/// that must exist, relative to the file that names it (made absolute), only for learned or
+/// torchscript features, required by torchscript ones, and not shared by both kinds. `kinds`: the
+/// feature kinds the file uses.
 void ReadFeatureModel(yaml::MapReader& root, const std::vector<std::string>& kinds,
                       std::string& model);
 

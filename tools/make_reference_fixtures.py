@@ -3,9 +3,9 @@
 
 The reference is utiasASRL/deep_learned_visual_features (not part of vtrbench: pass a clone of
 it). This script builds its UNet with random weights (first layer 4, batch-norm statistics from
-a few training-mode passes), saves them as a training checkpoint like the published ones, and
-runs the reference's own feature extraction (extract_features.LearnedFeatureDetector) on the
-left and right images of a stereo pair. It writes, into OUT:
+a few training-mode passes, its two heads scaled), saves them as a training checkpoint like the
+published ones, and runs the reference's own feature extraction
+(extract_features.LearnedFeatureDetector) on the left and right images of a stereo pair. It writes, into OUT:
 
   weights.pth   {'epoch': 0, 'model_state_dict': ...}, as the reference's training saves it
                 (in float16, to keep it small)
@@ -48,13 +48,23 @@ def import_reference(path):
 
 
 def random_network(unet_class, width, height, image_width):
-    """The reference UNet with seeded weights and batch-norm statistics of random images."""
+    """The reference UNet with seeded weights and batch-norm statistics of random images.
+
+    A random network's keypoint logits and scores are nearly flat (keypoints within 0.006 px of
+    their windows' centres, scores within 4e-4 of each other), which would let an extractor that
+    ignored them pass. The two 1x1 heads are therefore scaled: keypoints then move up to 1.2 px
+    from the centres and scores spread over 0.009. (A larger keypoint scale moves them further
+    but makes the logits so large that float32's rounding alone moves the descriptors by 2e-4.)
+    """
     torch.manual_seed(0)
     net = unet_class(3, 1, width)
     net.train()
     with torch.no_grad():
         for _ in range(3):
             net(torch.rand(2, 3, height, image_width) * 0.8 + 0.1)
+        for head, scale in ((net.outc_pts, 1e3), (net.outc_score, 1e2)):
+            head.conv.weight *= scale
+            head.conv.bias *= scale
     return net
 
 

@@ -83,7 +83,8 @@ class LearnedExtractor : public FeatureExtractor {
  public:
   explicit LearnedExtractor(const LearnedExtractorConfig& config)
       : config_(config),
-        network_(learned::LoadModel(config.model.empty() ? DefaultLearnedModel() : config.model)) {
+        model_(config.model.empty() ? DefaultLearnedModel() : config.model),
+        network_(learned::LoadModel(model_)) {
     if (config.max_features < 1) throw InputError("features: field 'max_features' must be >= 1");
     if (!IsLearnedInputDivisor(config.input_divisor)) {
       throw InputError("features: field 'learned_input_divisor' must be 0 (the model's), 1 or 2");
@@ -130,6 +131,10 @@ class LearnedExtractor : public FeatureExtractor {
     const learned::NetworkOutput out = network_->forward(input);
     const torch::Tensor keypoints =
         learned::WindowKeypoints(out.keypoint_logits, config_.keypoint_window);
+    if (!torch::isfinite(keypoints).all().item<bool>()) {
+      throw InputError("learned features: model '" + model_.string() +
+                       "' gives keypoints that are not finite (NaN or infinite weights?)");
+    }
     // Scores as the paper's extraction reports them: its script applies the sigmoid a second time
     // to the network's (already sigmoid) score map before sampling it.
     const torch::Tensor scores =
@@ -191,6 +196,7 @@ class LearnedExtractor : public FeatureExtractor {
 
  private:
   LearnedExtractorConfig config_;
+  std::filesystem::path model_;    // the model file, for messages
   mutable learned::UNet network_;  // forward() is not const in LibTorch
   int divisor_;                    // the image is shrunk by this for the network
 };

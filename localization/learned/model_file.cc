@@ -1,11 +1,9 @@
 #include "localization/learned/model_file.h"
 
-#include <caffe2/serialize/inline_container.h>
-
-#include <fstream>
 #include <sstream>
 
 #include "localization/learned/reference_weights.h"
+#include "localization/learned/torch_pickle.h"
 #include "robot/atomic_file.h"
 #include "robot/input_error.h"
 
@@ -23,19 +21,6 @@ std::vector<std::pair<std::string, torch::Tensor>> NamedTensors(UNet& network) {
     tensors.emplace_back(item.key(), item.value());
   for (const auto& item : network->named_buffers()) tensors.emplace_back(item.key(), item.value());
   return tensors;
-}
-
-/// Whether `path` was written by Python's torch.save: the legacy format (a pickle, from its first
-/// byte) or a zip archive with a pickle and no TorchScript constants (LibTorch archives have them).
-bool IsTorchSaveFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (in.peek() == 0x80) return true;  // pickle's PROTO opcode
-  try {
-    caffe2::serialize::PyTorchStreamReader reader(path.string());
-    return reader.hasRecord("data.pkl") && !reader.hasRecord("constants.pkl");
-  } catch (const c10::Error&) {
-    return false;  // not a zip archive: LoadModel says so
-  }
 }
 
 }  // namespace

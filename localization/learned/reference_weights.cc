@@ -16,6 +16,8 @@ namespace {
 struct Block {
   std::string reference;  // e.g. "down1.maxpool_conv.1.double_conv"
   std::string ours;       // e.g. "encoder1.layers"
+  int64_t in = 0;         // input channels of its first convolution
+  int64_t out = 0;        // output channels of both
   int64_t skip = 0;
 };
 
@@ -26,17 +28,19 @@ struct Head {
 };
 
 std::vector<Block> Blocks(int width) {
-  std::vector<Block> blocks = {{"inc.double_conv", "encoder0.layers"}};
+  const int64_t m = width;
+  std::vector<Block> blocks = {{"inc.double_conv", "encoder0.layers", 3, m}};
   for (int i = 1; i <= 4; ++i) {
     blocks.push_back({"down" + std::to_string(i) + ".maxpool_conv.1.double_conv",
-                      "encoder" + std::to_string(i) + ".layers"});
+                      "encoder" + std::to_string(i) + ".layers", m << (i - 1), m << i});
   }
   for (const auto& [suffix, decoder] :
        {std::pair{"_pts", "keypoint_decoder"}, std::pair{"_score", "score_decoder"}}) {
     for (int step = 0; step < 4; ++step) {
+      const int64_t skip = m << (3 - step);
       blocks.push_back({"up" + std::to_string(step + 1) + suffix + ".conv.double_conv",
                         std::string(decoder) + ".steps." + std::to_string(step) + ".layers",
-                        int64_t{width} << (3 - step)});
+                        (m << (4 - step)) + skip, skip, skip});
     }
   }
   return blocks;
@@ -44,6 +48,29 @@ std::vector<Block> Blocks(int width) {
 
 std::vector<Head> Heads() {
   return {{"outc_pts.conv", "keypoint_decoder.head"}, {"outc_score.conv", "score_decoder.head"}};
+}
+
+/// The reference's tensor names and shapes at first layer `width`, from arithmetic alone (a file
+/// is checked against them before a network of its width is built).
+std::map<std::string, std::vector<int64_t>> ReferenceShapes(int width) {
+  std::map<std::string, std::vector<int64_t>> shapes;
+  for (const Block& block : Blocks(width)) {
+    for (const int conv : {0, 3}) {
+      const std::string name = block.reference + "." + std::to_string(conv);
+      const std::string norm = block.reference + "." + std::to_string(conv + 1);
+      shapes[name + ".weight"] = {block.out, conv == 0 ? block.in : block.out, 3, 3};
+      shapes[name + ".bias"] = {block.out};
+      for (const char* field : {"weight", "bias", "running_mean", "running_var"}) {
+        shapes[norm + "." + field] = {block.out};
+      }
+      shapes[norm + ".num_batches_tracked"] = {};
+    }
+  }
+  for (const Head& head : Heads()) {
+    shapes[head.reference + ".weight"] = {1, width, 1, 1};
+    shapes[head.reference + ".bias"] = {1};
+  }
+  return shapes;
 }
 
 /// The reference's convolution weight from ours: input channels back to (skip, upsampled).
@@ -72,17 +99,17 @@ std::map<std::string, torch::Tensor> WithoutModulePrefix(std::map<std::string, t
 
 /// Checks that `dict` holds exactly the names and shapes of `expected`, naming what differs.
 void CheckNamesAndShapes(const std::map<std::string, torch::Tensor>& dict,
-                         const std::map<std::string, torch::Tensor>& expected,
+                         const std::map<std::string, std::vector<int64_t>>& expected,
                          const std::string& file, int width) {
   const std::string where =
       file + " (read as the paper's UNet of first layer " + std::to_string(width) + ")";
-  for (const auto& [name, tensor] : expected) {
+  for (const auto& [name, shape] : expected) {
     const auto found = dict.find(name);
     if (found == dict.end()) throw InputError(where + ": tensor '" + name + "' is missing");
-    if (found->second.sizes() != tensor.sizes()) {
+    if (found->second.sizes() != c10::IntArrayRef(shape)) {
       std::ostringstream message;
       message << where << ": tensor '" << name << "' has shape " << found->second.sizes()
-              << ", the network needs " << tensor.sizes();
+              << ", the network needs " << c10::IntArrayRef(shape);
       throw InputError(message.str());
     }
   }
@@ -133,8 +160,8 @@ UNet LoadReferenceWeights(const std::filesystem::path& path) {
                      "[m, 3, 3, 3], m in [1, 256], to take the first layer's width from)");
   }
   const int width = static_cast<int>(first->second.size(0));
+  CheckNamesAndShapes(dict, ReferenceShapes(width), file, width);
   UNet network(width, 1);
-  CheckNamesAndShapes(dict, ReferenceStateDict(network), file, width);
 
   torch::NoGradGuard no_grad;
   std::map<std::string, torch::Tensor> ours;

@@ -245,8 +245,14 @@ class Unpickler {
   using LoadStorage =
       std::function<torch::Tensor(const std::string& key, c10::ScalarType dtype, int64_t numel)>;
 
-  Unpickler(std::string_view pickle, std::string name, LoadStorage load_storage)
-      : pickle_(pickle), name_(std::move(name)), load_storage_(std::move(load_storage)) {}
+  /// `copy_budget`: the most bytes the tensors may copy out of their storages in all (a storage
+  /// is copied once per tensor that views it, and a pickle can view one storage many times).
+  Unpickler(std::string_view pickle, std::string name, LoadStorage load_storage,
+            int64_t copy_budget)
+      : pickle_(pickle),
+        name_(std::move(name)),
+        load_storage_(std::move(load_storage)),
+        copy_budget_(copy_budget) {}
 
   /// The object the pickle builds, valid while this Unpickler lives.
   Value Run() {
@@ -645,6 +651,11 @@ class Unpickler {
     if (count > storage.numel()) {
       Fail("a tensor of " + std::to_string(count) + " elements repeats elements of its storage");
     }
+    copied_bytes_ += count * static_cast<int64_t>(storage.element_size());
+    if (copied_bytes_ > copy_budget_) {
+      Fail("its tensors copy more than " + std::to_string(copy_budget_) +
+           " bytes out of their storages (4 times the file's size: views repeated many times)");
+    }
     Value tensor;
     tensor.kind = Kind::kTensor;
     tensor.tensor = storage.as_strided(size, stride, offset).clone();
@@ -674,6 +685,8 @@ class Unpickler {
   size_t op_position_ = 0;  // where the opcode being run starts, for messages
   std::string name_;
   LoadStorage load_storage_;
+  int64_t copy_budget_;
+  int64_t copied_bytes_ = 0;
   std::vector<Value> stack_;
   std::vector<size_t> marks_;  // stack sizes at each MARK
   std::unordered_map<uint64_t, Value> memo_;
@@ -777,10 +790,25 @@ std::map<std::string, torch::Tensor> ReadTorchStateDict(const std::filesystem::p
       return found->second;
     };
     Unpickler unpickler(std::string_view(static_cast<const char*>(pickle.get()), pickle_size), name,
-                        load_storage);
+                        load_storage, 4 * static_cast<int64_t>(bytes.size()) + (1 << 20));
     return StateDict(unpickler.Run(), name);
   } catch (const c10::Error& error) {
     throw InputError(name + ": " + error.what_without_backtrace());
+  }
+}
+
+bool IsTorchSaveFile(const std::filesystem::path& path) {
+  try {
+    const std::string name = "torch file '" + path.string() + "'";
+    const std::string bytes = ReadFile(path, name);
+    if (!bytes.empty() && static_cast<unsigned char>(bytes[0]) == 0x80) return true;  // PROTO
+    CheckZip(bytes, name);
+    caffe2::serialize::PyTorchStreamReader reader(std::make_shared<BytesReadAdapter>(bytes));
+    return reader.hasRecord("data.pkl") && !reader.hasRecord("constants.pkl");
+  } catch (const InputError&) {
+    return false;
+  } catch (const c10::Error&) {
+    return false;
   }
 }
 

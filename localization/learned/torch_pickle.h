@@ -26,4 +26,10 @@ namespace vtrb::localization::learned {
 /// whose storage record is missing or too small for its size, stride and offset.
 std::map<std::string, torch::Tensor> ReadTorchStateDict(const std::filesystem::path& path);
 
+/// Whether `path` was written by Python's torch.save rather than by LibTorch: the legacy format
+/// (a pickle, from its first byte), or a zip archive (its directory checked as ReadTorchStateDict
+/// checks it) with a data.pkl record and no TorchScript constants, which LibTorch archives have.
+/// False for anything else, unreadable files included.
+bool IsTorchSaveFile(const std::filesystem::path& path);
+
 }  // namespace vtrb::localization::learned

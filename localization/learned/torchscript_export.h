@@ -25,9 +25,10 @@ namespace vtrb::localization::learned {
 ///                  (the image avg-pooled by d), windows row-major, N = H W / (16 d)^2; centre of
 ///                  pixel (0, 0) at (0, 0), a network keypoint u' at d u' + (d - 1) / 2.
 ///     descriptors  [1, 31 m, H, W] dense, not normalised: the five encoder maps (widths m .. 16m)
-///                  each resized bilinearly (corners not aligned) to H x W and concatenated. At
-///                  each pixel centre it holds the descriptor the bench's extractor samples there
-///                  (before normalising); a read between centres blends the neighbours'.
+///                  each resized bilinearly (corners not aligned) to H x W and concatenated, as
+///                  the paper's UNet returns its descriptors. VT&R3 and `features: torchscript`
+///                  read it at 2u/(W - 1) - 1 (learned::ReferenceSampleAt), which for d = 1 is
+///                  what `features: learned` reads from the encoder maps.
 ///     scores       [1, 1, H, W] in (0, 1): the score map, resized likewise when d = 2.
 ///
 /// Attributes: int `width` (m), `input_divisor` (d) and `window` (16); every parameter and buffer

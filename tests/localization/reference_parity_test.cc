@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <string>
 
@@ -80,9 +82,18 @@ TEST_P(ReferenceParity, KeypointsScoresAndDescriptorsMatchTheReference) {
   EXPECT_LT(worst_point, 0.01);
   EXPECT_LT(worst_score, 1e-4);
   EXPECT_LT(worst_descriptor, 1e-4);
-  // The reference's quirks are in the figures: scores through two sigmoids lie in (0.5, 0.731).
-  EXPECT_GT(scores.min().item<double>(), 0.5);
-  EXPECT_LT(scores.max().item<double>(), 0.7311);
+  // Ours carry the reference's quirk: scores through two sigmoids lie in (0.5, 0.731).
+  const auto [low, high] = std::minmax_element(features.scores.begin(), features.scores.end());
+  EXPECT_GT(*low, 0.5f);
+  EXPECT_LT(*high, 0.7311f);
+  // Keypoints leave their windows' centres (the fixture's heads are scaled so that they do: an
+  // extractor that ignored the logits would fail above).
+  double farthest = 0;
+  for (int i = 0; i < count; ++i) {
+    const double centre = i % 16 * 16 + 7.5;
+    farthest = std::max<double>(farthest, std::abs(features.keypoints[i].x() - centre));
+  }
+  EXPECT_GT(farthest, 1.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(StereoPair, ReferenceParity, ::testing::Values("left", "right"));
@@ -190,9 +201,34 @@ TEST(ReferenceWeights, AFileOfAnotherShapeNamesWhatDiffers) {
   EXPECT_NE(ErrorOf(dir / "extra.pth").find("unexpected tensor 'up5_pts.conv.weight'"),
             std::string::npos);
 
+  // A first layer of 256 and nothing else is refused from the names alone, before a network of
+  // that width is built.
+  SaveStateDict({{"inc.double_conv.0.weight", torch::ones({256, 3, 3, 3})}}, dir / "wide.pth");
+  const std::string wide = ErrorOf(dir / "wide.pth");
+  EXPECT_NE(wide.find("first layer 256): tensor '"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("' is missing"), std::string::npos) << wide;
+
   SaveStateDict({{"conv.weight", torch::ones({4, 3, 3, 3})}}, dir / "other.pth");
   EXPECT_NE(ErrorOf(dir / "other.pth").find("not the paper's UNet"), std::string::npos)
       << ErrorOf(dir / "other.pth");
+}
+
+TEST(ReferenceWeights, WeightsThatGiveNonFiniteKeypointsAreAnInputError) {
+  torch::manual_seed(3);
+  UNet network(4);
+  std::map<std::string, torch::Tensor> dict = ReferenceStateDict(network);
+  dict["outc_pts.conv.bias"] = torch::full({1}, std::numeric_limits<float>::quiet_NaN());
+  const fs::path dir = testing::FreshDir("reference_weights_nan");
+  SaveStateDict(dict, dir / "nan.pth");
+  const auto extractor = MakeFeatureExtractor({.kind = "learned", .model = dir / "nan.pth"});
+  robot::RgbImage image(64, 48);
+  try {
+    extractor->Extract(image);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("not finite"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("nan.pth"), std::string::npos) << error.what();
+  }
 }
 
 }  // namespace

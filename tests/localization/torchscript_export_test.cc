@@ -118,10 +118,9 @@ TEST(TorchScriptExport, MatchesTheNetworkAtHalfSizeInTheInputImagesPixels) {
   ExpectSameAsNetwork(network, 128, 96, "half");
 }
 
-TEST(TorchScriptExport, DenseDescriptorsHoldTheExtractorsSamplesAtEveryPixel) {
-  // The bench's extractor samples the half-size encoder maps at network pixel (u - 1/2) / 2 for
-  // image pixel u; the dense map holds that at every pixel centre, borders included (between
-  // centres, a bilinear read of it blends neighbouring pixels' descriptors, as of any dense map).
+TEST(TorchScriptExport, DenseDescriptorsAreTheEncoderMapsResizedToTheImage) {
+  // Image pixel u is the half-size encoder maps' point (u - 1/2) / 2; the dense map holds their
+  // bilinear resize at every pixel centre, borders included.
   UNet network = TrainedLookingNetwork(4, 2);
   torch::manual_seed(5);
   const torch::Tensor image = torch::rand({1, 3, 96, 128});

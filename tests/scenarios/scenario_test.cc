@@ -62,7 +62,7 @@ TEST(Scenario, PublishedWeightsProfileNamesItsModelAndRefusesAMissingOne) {
   std::ifstream in(dir / "paper_published_weights.yaml");
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   // The weights are the user's download: the shipped file names them where the README says.
-  const std::string named = "model: networks/network_inthedark_layer32.pth";
+  const std::string named = "model: ../networks/network_inthedark_layer32.pth";
   const std::size_t at = text.find(named);
   ASSERT_NE(at, std::string::npos);
   std::string there = text;
@@ -84,6 +84,17 @@ TEST(Scenario, PublishedWeightsProfileNamesItsModelAndRefusesAMissingOne) {
   EXPECT_NE(sift.find("only with learned or torchscript features"), std::string::npos) << sift;
   const std::string torchscript = ErrorOf(std::string(kMinimal) + "features: torchscript\n");
   EXPECT_NE(torchscript.find("a TorchScript module file"), std::string::npos) << torchscript;
+  const std::string both =
+      ErrorOf(std::string(kMinimal) + "features: learned\nlocalization_features: torchscript\n" +
+              "model: \"" + weights + "\"\n");
+  EXPECT_NE(both.find("cannot share it"), std::string::npos) << both;
+  // A relative model is relative to the scenario file.
+  const std::filesystem::path folder = Write("relative.yaml", "").parent_path() / "relative";
+  std::filesystem::create_directories(folder);
+  std::filesystem::copy_file(weights, folder / "w.pth",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(folder / "relative.yaml") << kMinimal << "features: learned\nmodel: w.pth\n";
+  EXPECT_EQ(LoadScenario(folder / "relative.yaml").model, (folder / "w.pth").string());
 }
 
 TEST(Scenario, RepeatRangeExpandsToTimes) {
