@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -597,12 +598,13 @@ SweepResult RunSweep(const Sweep& sweep, const SweepOptions& given) {
       continue;
     }
 
-    // Wait for a child to end.
+    // Wait for a child to end, with its peak resident size.
     int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
+    struct rusage usage {};
+    const pid_t pid = ::wait4(-1, &status, 0, &usage);
     if (pid < 0) {
       if (errno == EINTR) continue;
-      throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+      throw std::runtime_error(std::string("wait4: ") + std::strerror(errno));
     }
     const auto it = active.find(pid);
     if (it == active.end()) continue;
@@ -613,9 +615,11 @@ SweepResult RunSweep(const Sweep& sweep, const SweepOptions& given) {
     const fs::path dir = options.out / "runs" / run.id;
     const double wall_s = std::chrono::duration<double>(Clock::now() - ended.start).count();
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    AppendLine(dir / "attempts.log", "end " + NowUtc() + " exit " + std::to_string(code));
-    char seconds[32];
-    std::snprintf(seconds, sizeof(seconds), "%.0f s", wall_s);
+    const long peak_rss_mb = usage.ru_maxrss / 1024;  // Linux reports kilobytes
+    AppendLine(dir / "attempts.log", "end " + NowUtc() + " exit " + std::to_string(code) +
+                                         " peak_rss_mb " + std::to_string(peak_rss_mb));
+    char seconds[64];
+    std::snprintf(seconds, sizeof(seconds), "%.0f s, peak RSS %ld MB", wall_s, peak_rss_mb);
     // Exit 3: the run finished, and an expectation it sets failed (its summary says which).
     if ((code == 0 || code == 3) && Finished(dir)) {
       ++result.ran;

@@ -212,7 +212,13 @@ TEST(SweepCli, ShardsRunDisjointRunsAndTheLastOneMerges) {
   EXPECT_EQ(merged.at("runs").size(), 2u);
   for (const auto& [id, dir] : RunDirs(out)) {
     EXPECT_EQ(Starts(dir), 1) << id;
-    EXPECT_NE(ReadFile(dir / "attempts.log").find("shard "), std::string::npos);
+    const std::string attempts = ReadFile(dir / "attempts.log");
+    EXPECT_NE(attempts.find("shard "), std::string::npos);
+    // Each run's end carries its peak resident size (a vtrbench run with MuJoCo and EGL holds
+    // well over 50 MB).
+    const std::size_t rss = attempts.find("peak_rss_mb ");
+    ASSERT_NE(rss, std::string::npos) << attempts;
+    EXPECT_GT(std::stol(attempts.substr(rss + 12)), 50) << attempts;
   }
 }
 
