@@ -14,7 +14,7 @@
 #include "localization/matching/descriptor_matcher.h"
 #include "localization/navigator/localizer.h"
 #include "localization/stereo/stereo_features.h"
-#include "localization/stereo/stereo_matcher.h"
+#include "localization/stereo/stereo_front_end.h"
 #include "robot/atomic_file.h"
 #include "robot/check.h"
 #include "robot/input_error.h"
@@ -122,16 +122,22 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   sim::World world(generated, {});
   sim::StereoCamera camera(world, {.renderer = c.renderer});
   const robot::StereoRig& rig = world.rig();
-  const localization::StereoMatcher stereo(rig, {});
-  std::map<std::string, std::unique_ptr<localization::FeatureExtractor>> extractors;
+  // The front end runs the first kind's extractor; the others run on its disparity and mask.
+  const auto extractor_config = [&](const std::string& kind) {
+    return localization::FeatureExtractorConfig{
+        .kind = kind,
+        .max_features = c.max_features,
+        .model = c.model,
+        .learned_input_divisor = c.learned_input_divisor,
+        .learned_keypoint_window = c.learned_keypoint_window,
+        .learned_white_balance = c.learned_white_balance};
+  };
+  localization::StereoFrontEnd front_end(rig, {.vo = extractor_config(c.features.front()),
+                                               .keypoints_with_depth = c.keypoints_with_depth});
+  std::map<std::string, std::unique_ptr<localization::FeatureExtractor>> others;
   for (const std::string& f : c.features) {
-    extractors[f] =
-        localization::MakeFeatureExtractor({.kind = f,
-                                            .max_features = c.max_features,
-                                            .model = c.model,
-                                            .learned_input_divisor = c.learned_input_divisor,
-                                            .learned_keypoint_window = c.learned_keypoint_window,
-                                            .learned_white_balance = c.learned_white_balance});
+    if (f != c.features.front())
+      others[f] = localization::MakeFeatureExtractor(extractor_config(f));
   }
   sim::SceneLighting::Config lighting_config;
   lighting_config.where = c.place;
@@ -156,12 +162,10 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
         // A keyframe: render, camera effects (exposure settles over the frames it sees), features.
         const sim::Lighting light = lighting.At(start, world.t_ns());
         const robot::StereoFrame frame = camera.Capture(world, light);
-        const localization::DisparityMap disparity = stereo.Match(frame.left, frame.right);
-        const cv::Mat mask = c.keypoints_with_depth ? stereo.DepthMask(disparity) : cv::Mat();
         Keyframe keyframe{.T_world_vehicle = T};
-        for (const auto& [name, extractor] : extractors) {
-          keyframe.features[name] = localization::MakeStereoFeatures(
-              extractor->Extract(frame.left, mask), disparity, stereo, rig);
+        keyframe.features[c.features.front()] = front_end.Process(frame);
+        for (const auto& [name, extractor] : others) {
+          keyframe.features[name] = front_end.FeaturesOf(*extractor, frame);
         }
         if (use) use(keyframe);
         for (auto& [name, features] : keyframe.features) features.DropDenseLookups();

@@ -37,8 +37,12 @@ StereoFeatures StereoFrontEnd::Process(const robot::StereoFrame& frame) {
 StereoFeatures StereoFrontEnd::ForLocalization(const robot::StereoFrame& frame,
                                                StereoFeatures vo_features) const {
   if (!localization_extractor_) return vo_features;
-  return MakeStereoFeatures(localization_extractor_->Extract(frame.left, mask_), disparity_,
-                            matcher_, rig_);
+  return FeaturesOf(*localization_extractor_, frame);
+}
+
+StereoFeatures StereoFrontEnd::FeaturesOf(const FeatureExtractor& extractor,
+                                          const robot::StereoFrame& frame) const {
+  return MakeStereoFeatures(extractor.Extract(frame.left, mask_), disparity_, matcher_, rig_);
 }
 
 }  // namespace vtrb::localization

@@ -1,5 +1,6 @@
 // The stereo front end of one frame: SGBM disparity, the depth mask, features of the left image
-// and their landmarks. The closed loop and `vtrbench bench` run this one class.
+// and their landmarks. The closed loop, `vtrbench compare` and `vtrbench bench` run this one
+// class.
 
 #pragma once
 
@@ -42,6 +43,10 @@ class StereoFrontEnd {
   /// Localization's features of the frame last processed: `vo_features` when localization uses
   /// VO's extractor, otherwise extracted now.
   StereoFeatures ForLocalization(const robot::StereoFrame& frame, StereoFeatures vo_features) const;
+  /// Another extractor's stereo features of the frame last processed, on its disparity and depth
+  /// mask (`frame` must be that frame).
+  StereoFeatures FeaturesOf(const FeatureExtractor& extractor,
+                            const robot::StereoFrame& frame) const;
 
   const Timing& last_timing() const { return timing_; }
   /// Disparity of the frame last processed.
