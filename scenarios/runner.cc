@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -317,7 +318,13 @@ std::optional<Taught> LoadTaught(const std::string& settings, const std::filesys
   Taught taught;
   try {
     taught.distance_m = json.at("distance_m").get<double>();
-    taught.keyframes = json.at("keyframes").get<int>();
+    // Checked before the conversion: a float outside int's range would make it undefined.
+    const nlohmann::json& keyframes = json.at("keyframes");
+    if (!keyframes.is_number_integer() || keyframes.get<double>() < 0 ||
+        keyframes.get<double>() > std::numeric_limits<int>::max()) {
+      throw std::runtime_error("keyframes is not a count");
+    }
+    taught.keyframes = keyframes.get<int>();
     taught.T_world_map = PoseFromJson(json.at("T_world_map"));
     for (const auto& T : json.at("T_world_vertex")) {
       taught.T_world_vertex.push_back(PoseFromJson(T));

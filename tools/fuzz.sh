@@ -10,7 +10,8 @@ cd "$(dirname "$0")/.."
 seconds=${1:-600}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(scenario comparison sweep dataset_config train_config world map model torch_pickle)
+[ ${#targets[@]} -gt 0 ] || targets=(scenario comparison sweep dataset_config train_config world map
+  model torch_pickle checkpoint dataset_index teach)
 out=${VTRB_FUZZ_OUT:-/tmp/vtrbench_fuzz}
 VTRB_SETUP_FUZZ=1 bash tools/setup.sh
 cmake --preset fuzz >/dev/null

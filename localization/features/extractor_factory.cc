@@ -156,6 +156,16 @@ bool InKeypointMask(const cv::Mat& mask, double u, double v) {
          mask.at<std::uint8_t>(static_cast<int>(row), static_cast<int>(col)) != 0;
 }
 
+void KeepBestScored(std::vector<int64_t>& candidates, const float* scores, int count) {
+  if (static_cast<int>(candidates.size()) <= count) return;
+  std::nth_element(candidates.begin(), candidates.begin() + count, candidates.end(),
+                   [&](int64_t a, int64_t b) {
+                     return scores[a] > scores[b] || (scores[a] == scores[b] && a < b);
+                   });
+  candidates.resize(count);
+  std::sort(candidates.begin(), candidates.end());
+}
+
 cv::Mat GreyImage(const robot::RgbImage& image) {
   const cv::Mat rgb(image.height, image.width, CV_8UC3,
                     const_cast<std::uint8_t*>(image.pixels.data()));

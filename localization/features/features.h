@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -78,5 +79,9 @@ void CheckKeypointMask(const robot::RgbImage& image, const cv::Mat& mask);
 /// Whether a keypoint at (u, v) (pixels) is allowed by `mask`: its nearest pixel is inside the
 /// mask and non-zero there; an empty mask allows every keypoint.
 bool InKeypointMask(const cv::Mat& mask, double u, double v);
+
+/// Keeps, of `candidates` (indices into `scores`, ascending), the `count` best-scored, ties to the
+/// lower index, in ascending order.
+void KeepBestScored(std::vector<int64_t>& candidates, const float* scores, int count);
 
 }  // namespace vtrb::localization

@@ -1,6 +1,7 @@
 #include "localization/learned/dataset.h"
 
 #include <Eigen/Geometry>
+#include <climits>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -45,6 +46,17 @@ std::vector<DatasetPair> ReadPairs(const std::filesystem::path& path, int frames
   return pairs;
 }
 
+/// The integer `key` of `object`. Checked before the conversion: a JSON float such as 1e300
+/// outside int's range would make it undefined.
+int IntField(const nlohmann::json& object, const char* key, const std::filesystem::path& file) {
+  const nlohmann::json& value = object.at(key);
+  if (!value.is_number_integer() || value.get<double>() < INT_MIN ||
+      value.get<double>() > INT_MAX) {
+    throw InputError(file.string() + ": '" + key + "' is not an integer in int's range");
+  }
+  return value.get<int>();
+}
+
 }  // namespace
 
 std::filesystem::path Dataset::LeftImage(int frame) const {
@@ -70,11 +82,12 @@ Dataset LoadDataset(const std::filesystem::path& directory) {
   dataset.directory = directory;
   try {
     const nlohmann::json meta = nlohmann::json::parse(meta_file);
-    if (meta.value("format", "") != "vtrbench-dataset" || meta.value("version", 0) != 1) {
+    if (meta.value("format", "") != "vtrbench-dataset" ||
+        meta.value("version", nlohmann::json()) != 1) {
       throw InputError(meta_path.string() + ": not a vtrbench-dataset of version 1");
     }
-    dataset.width = meta.at("width").get<int>();
-    dataset.height = meta.at("height").get<int>();
+    dataset.width = IntField(meta, "width", meta_path);
+    dataset.height = IntField(meta, "height", meta_path);
     const nlohmann::json& rig = meta.at("rig");
     dataset.fu = rig.at("fu").get<double>();
     dataset.fv = rig.at("fv").get<double>();
@@ -88,7 +101,7 @@ Dataset LoadDataset(const std::filesystem::path& directory) {
     for (int i = 0; i < 16; ++i) matrix(i / 4, i % 4) = T[i];
     dataset.T_vehicle_left.matrix() = matrix;
     dataset.disparity_scale = meta.at("disparity_scale").get<double>();
-    dataset.frames = meta.at("frames").get<int>();
+    dataset.frames = IntField(meta, "frames", meta_path);
   } catch (const nlohmann::json::exception& error) {
     throw InputError(meta_path.string() + ": " + error.what());
   }

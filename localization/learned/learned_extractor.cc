@@ -162,14 +162,7 @@ class LearnedExtractor : public FeatureExtractor {
       features.descriptors.create(0, channels, CV_32F);
       return features;
     }
-    if (static_cast<int>(order.size()) > config_.max_features) {
-      std::nth_element(order.begin(), order.begin() + config_.max_features, order.end(),
-                       [&](int64_t a, int64_t b) {
-                         return score[a] > score[b] || (score[a] == score[b] && a < b);
-                       });
-      order.resize(config_.max_features);
-      std::sort(order.begin(), order.end());
-    }
+    KeepBestScored(order, score, config_.max_features);
     const torch::Tensor kept =
         keypoints.index_select(1, torch::tensor(order, torch::kInt64)).contiguous();
 

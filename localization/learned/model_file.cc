@@ -73,7 +73,8 @@ UNet LoadModel(const std::filesystem::path& path) {
   torch::serialize::InputArchive archive;
   try {
     archive.load_from(path.string());
-  } catch (const c10::Error&) {
+  } catch (const std::exception&) {
+    // Not only c10::Error: LibTorch's unpickler throws std::out_of_range on some damaged records.
     throw InputError(name + ": not a LibTorch archive (corrupt or truncated)");
   }
   torch::Tensor tag;

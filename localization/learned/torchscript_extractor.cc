@@ -89,7 +89,10 @@ class TorchScriptExtractor : public FeatureExtractor {
     const torch::Tensor points = out.keypoints.index_select(2, index).transpose(1, 2);  // [1, n, 2]
     const torch::Tensor scores =
         learned::ReferenceSampleAt(out.scores, points, image.width, image.height).view({-1});
-    const std::vector<int64_t> kept = Best(scores.contiguous());
+    const torch::Tensor candidate_scores = scores.contiguous();
+    std::vector<int64_t> kept(static_cast<std::size_t>(candidate_scores.numel()));
+    std::iota(kept.begin(), kept.end(), 0);
+    KeepBestScored(kept, candidate_scores.data_ptr<float>(), config_.max_features);
     const torch::Tensor kept_index = torch::tensor(kept, torch::kInt64);
     const torch::Tensor kept_points = points.index_select(1, kept_index).contiguous();
 
@@ -189,22 +192,6 @@ class TorchScriptExtractor : public FeatureExtractor {
           InKeypointMask(mask, u[i], v[i])) {
         order.push_back(i);
       }
-    }
-    return order;
-  }
-
-  /// Positions of the `max_features` best of `scores` ([n], ties to the earlier), ascending.
-  std::vector<int64_t> Best(const torch::Tensor& scores) const {
-    const float* score = scores.data_ptr<float>();
-    std::vector<int64_t> order(static_cast<std::size_t>(scores.numel()));
-    std::iota(order.begin(), order.end(), 0);
-    if (static_cast<int>(order.size()) > config_.max_features) {
-      std::nth_element(order.begin(), order.begin() + config_.max_features, order.end(),
-                       [&](int64_t a, int64_t b) {
-                         return score[a] > score[b] || (score[a] == score[b] && a < b);
-                       });
-      order.resize(config_.max_features);
-      std::sort(order.begin(), order.end());
     }
     return order;
   }

@@ -373,7 +373,8 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
     torch::serialize::InputArchive archive;
     try {
       archive.load_from(checkpoint_path.string(), device);
-    } catch (const c10::Error&) {
+    } catch (const std::exception&) {
+      // Not only c10::Error: the unpickler throws std::out_of_range on some damaged records.
       throw InputError(checkpoint_path.string() + ": not a LibTorch archive (corrupt)");
     }
     torch::Tensor tag, history_tensor, best_tensor;
@@ -381,27 +382,35 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
         !archive.try_read("best", best_tensor, true)) {
       throw InputError(checkpoint_path.string() + ": not a vtrbench training checkpoint");
     }
-    if (!torch::equal(tag.cpu(), CheckpointTag(config))) {
-      throw InputError(checkpoint_path.string() +
-                       ": written with another width, input divisor, crop or seed; use a new "
-                       "--out");
+    try {
+      if (!torch::equal(tag.cpu(), CheckpointTag(config))) {
+        throw InputError(checkpoint_path.string() +
+                         ": written with another width, input divisor, crop or seed; use a new "
+                         "--out");
+      }
+      torch::serialize::InputArchive model_archive, optimiser_archive;
+      archive.read("model", model_archive);
+      archive.read("optimiser", optimiser_archive);
+      ReadTensors(network, model_archive, checkpoint_path);
+      optimiser.load(optimiser_archive);
+      history = HistoryFromTensor(history_tensor.cpu());
+      best = best_tensor[0].item<double>();
+      best_epoch = static_cast<int>(best_tensor[1].item<double>());
+      torch::Tensor loss_tag;
+      if (!archive.try_read("loss", loss_tag, true) ||
+          !torch::equal(loss_tag.cpu(), LossTag(config.loss))) {
+        result.loss_changed = true;
+        best = INFINITY;
+        best_epoch = static_cast<int>(history.size());
+      }
+    } catch (const c10::Error& error) {
+      // A record missing, or of another kind, dtype or shape than written: LibTorch's checks
+      // (the optimiser's state is read by assertions) and index errors.
+      const std::string reason = error.what_without_backtrace();
+      throw InputError(checkpoint_path.string() + ": damaged training checkpoint (" +
+                       reason.substr(0, reason.find('\n')) + ")");
     }
-    torch::serialize::InputArchive model_archive, optimiser_archive;
-    archive.read("model", model_archive);
-    archive.read("optimiser", optimiser_archive);
-    ReadTensors(network, model_archive, checkpoint_path);
-    optimiser.load(optimiser_archive);
-    history = HistoryFromTensor(history_tensor.cpu());
-    best = best_tensor[0].item<double>();
-    best_epoch = static_cast<int>(best_tensor[1].item<double>());
     result.resumed = true;
-    torch::Tensor loss_tag;
-    if (!archive.try_read("loss", loss_tag, true) ||
-        !torch::equal(loss_tag.cpu(), LossTag(config.loss))) {
-      result.loss_changed = true;
-      best = INFINITY;
-      best_epoch = static_cast<int>(history.size());
-    }
   } else if (!config.initial_model.empty()) {
     UNet initial = LoadModel(config.initial_model);
     // The weights do not depend on the input scale: a model trained on shrunk images may be
