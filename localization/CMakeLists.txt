@@ -8,6 +8,7 @@ add_library(vtrb_localization
   learned/model_file.cc
   learned/network.cc
   learned/reference_weights.cc
+  learned/tensor_file.cc
   learned/torch_pickle.cc
   learned/torchscript_export.cc
   learned/torchscript_extractor.cc
@@ -38,7 +39,8 @@ set_source_files_properties(learned/learned_extractor.cc PROPERTIES
 # include them as C++17, which they are written to.
 if(VTRB_FUZZ)
   set_property(SOURCE learned/dataset.cc learned/learned_extractor.cc learned/losses.cc
-    learned/model_file.cc learned/network.cc learned/reference_weights.cc learned/torch_pickle.cc
-    learned/torchscript_export.cc learned/torchscript_extractor.cc learned/trainer.cc
+    learned/model_file.cc learned/network.cc learned/reference_weights.cc learned/tensor_file.cc
+    learned/torch_pickle.cc learned/torchscript_export.cc learned/torchscript_extractor.cc
+    learned/trainer.cc
     APPEND PROPERTY COMPILE_OPTIONS -std=gnu++17)
 endif()

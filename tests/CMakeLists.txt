@@ -60,6 +60,8 @@ vtrb_add_test(localization_learned_model_test localization/learned_model_test.cc
   LIBS vtrbench::localization ${TORCH_LIBRARIES})
 vtrb_add_test(localization_reference_parity_test localization/reference_parity_test.cc
   LIBS vtrbench::localization ${TORCH_LIBRARIES})
+vtrb_add_test(localization_tensor_file_test localization/tensor_file_test.cc
+  LIBS vtrbench::localization ${TORCH_LIBRARIES})
 vtrb_add_test(localization_torch_pickle_test localization/torch_pickle_test.cc
   LIBS vtrbench::localization ${TORCH_LIBRARIES})
 vtrb_add_test(localization_torchscript_export_test localization/torchscript_export_test.cc

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "localization/learned/tensor_file.h"
 #include "robot/input_error.h"
 
 namespace vtrb::localization::learned {
@@ -752,24 +753,11 @@ std::map<std::string, torch::Tensor> StateDict(const Value& top, const std::stri
   return Tensors(*top.dict, name);
 }
 
-/// The bytes of `path`; throws when it is missing or unreadable.
-std::string ReadFile(const std::filesystem::path& path, const std::string& name) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
-    throw InputError(
-        name + (std::filesystem::exists(path, error) ? ": not a regular file" : ": no such file"));
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.is_open() || in.bad()) throw InputError(name + ": cannot be read");
-  return bytes;
-}
-
 }  // namespace
 
 std::map<std::string, torch::Tensor> ReadTorchStateDict(const std::filesystem::path& path) {
   const std::string name = "torch file '" + path.string() + "'";
-  const std::string bytes = ReadFile(path, name);
+  const std::string bytes = ReadWholeFile(path, name);
   CheckZip(bytes, name);
   try {
     caffe2::serialize::PyTorchStreamReader reader(std::make_shared<BytesReadAdapter>(bytes));
@@ -800,7 +788,7 @@ std::map<std::string, torch::Tensor> ReadTorchStateDict(const std::filesystem::p
 bool IsTorchSaveFile(const std::filesystem::path& path) {
   try {
     const std::string name = "torch file '" + path.string() + "'";
-    const std::string bytes = ReadFile(path, name);
+    const std::string bytes = ReadWholeFile(path, name);
     if (!bytes.empty() && static_cast<unsigned char>(bytes[0]) == 0x80) return true;  // PROTO
     CheckZip(bytes, name);
     caffe2::serialize::PyTorchStreamReader reader(std::make_shared<BytesReadAdapter>(bytes));

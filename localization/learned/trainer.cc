@@ -262,12 +262,64 @@ std::vector<unsigned char> LossCurvePng(const std::vector<EpochRecord>& history)
   return png;
 }
 
-/// Saves an archive to `path` through a temporary name (WriteFileAtomically).
-void SaveArchiveAtomically(torch::serialize::OutputArchive& archive,
-                           const std::filesystem::path& path) {
-  std::ostringstream bytes;
-  archive.save_to(bytes);
-  WriteFileAtomically(path, bytes.str());
+/// Adam's state of each parameter, by the parameter's index in `parameters`: its step count and
+/// moment estimates, for the checkpoint. Parameters the optimiser has no state for yet are left
+/// out.
+NamedTensors OptimiserTensors(torch::optim::Adam& optimiser,
+                              const std::vector<torch::Tensor>& parameters) {
+  NamedTensors tensors;
+  for (size_t i = 0; i < parameters.size(); ++i) {
+    const auto found =
+        optimiser.state().find(c10::guts::to_string(parameters[i].unsafeGetTensorImpl()));
+    if (found == optimiser.state().end()) continue;
+    const auto& state = static_cast<const torch::optim::AdamParamState&>(*found->second);
+    const std::string prefix = "optimiser/" + std::to_string(i) + "/";
+    tensors.emplace_back(prefix + "step", torch::tensor({state.step()}));
+    tensors.emplace_back(prefix + "exp_avg", state.exp_avg());
+    tensors.emplace_back(prefix + "exp_avg_sq", state.exp_avg_sq());
+    if (state.max_exp_avg_sq().defined()) {
+      tensors.emplace_back(prefix + "max_exp_avg_sq", state.max_exp_avg_sq());
+    }
+  }
+  return tensors;
+}
+
+/// Restores what OptimiserTensors wrote, each moment checked against its parameter's shape and
+/// dtype and moved to its device. `name` names the file in errors.
+void LoadOptimiserTensors(torch::optim::Adam& optimiser,
+                          const std::vector<torch::Tensor>& parameters,
+                          const std::map<std::string, torch::Tensor>& tensors,
+                          const std::string& name) {
+  for (size_t i = 0; i < parameters.size(); ++i) {
+    const std::string prefix = "optimiser/" + std::to_string(i) + "/";
+    const auto step = tensors.find(prefix + "step");
+    if (step == tensors.end()) continue;
+    auto moment = [&](const char* what, bool required) -> torch::Tensor {
+      const auto found = tensors.find(prefix + what);
+      if (found == tensors.end()) {
+        if (!required) return {};
+        throw InputError(name + ": tensor '" + prefix + what + "' is missing");
+      }
+      if (found->second.sizes() != parameters[i].sizes() ||
+          found->second.scalar_type() != parameters[i].scalar_type()) {
+        throw InputError(name + ": tensor '" + prefix + what +
+                         "' has another shape or dtype than its parameter");
+      }
+      return found->second.to(parameters[i].device());
+    };
+    if (step->second.numel() != 1 || step->second.scalar_type() != torch::kInt64 ||
+        step->second.item<int64_t>() < 0) {
+      throw InputError(name + ": tensor '" + prefix + "step' is not one count");
+    }
+    auto state = std::make_unique<torch::optim::AdamParamState>();
+    state->step(step->second.item<int64_t>());
+    state->exp_avg(moment("exp_avg", true));
+    state->exp_avg_sq(moment("exp_avg_sq", true));
+    if (torch::Tensor max = moment("max_exp_avg_sq", false); max.defined()) {
+      state->max_exp_avg_sq(max);
+    }
+    optimiser.state()[c10::guts::to_string(parameters[i].unsafeGetTensorImpl())] = std::move(state);
+  }
 }
 
 /// The settings a checkpoint must share with the run that resumes it.
@@ -285,8 +337,11 @@ torch::Tensor LossTag(const LossConfig& loss) {
                        torch::kFloat64);
 }
 
+/// The epochs' records in the checkpoint: one row each, in EpochRecord's order.
+constexpr int kHistoryColumns = 11;
+
 torch::Tensor HistoryTensor(const std::vector<EpochRecord>& history) {
-  constexpr int kColumns = 11;
+  constexpr int kColumns = kHistoryColumns;
   torch::Tensor t = torch::zeros({static_cast<int64_t>(history.size()), kColumns}, torch::kFloat64);
   for (std::size_t i = 0; i < history.size(); ++i) {
     const EpochRecord& r = history[i];
@@ -306,22 +361,31 @@ torch::Tensor HistoryTensor(const std::vector<EpochRecord>& history) {
   return t;
 }
 
-std::vector<EpochRecord> HistoryFromTensor(const torch::Tensor& t) {
+/// An epoch number stored as a double, checked to be a whole number in [0, 1e6] (a damaged one
+/// would overflow the int it becomes).
+int EpochNumber(double value, const std::string& name) {
+  if (!(value >= 0 && value <= 1e6) || value != std::floor(value)) {
+    throw InputError(name + ": an epoch number " + std::to_string(value) +
+                     " is not a whole number in [0, 1e6]");
+  }
+  return static_cast<int>(value);
+}
+
+std::vector<EpochRecord> HistoryFromTensor(const torch::Tensor& t, const std::string& name) {
   std::vector<EpochRecord> history;
   for (int64_t i = 0; i < t.size(0); ++i) {
     EpochRecord r;
-    r.epoch = static_cast<int>(t[i][0].item<double>());
+    r.epoch = EpochNumber(t[i][0].item<double>(), name);
     r.train_loss = t[i][1].item<double>();
     r.validation_loss = t[i][2].item<double>();
     r.validation_translation_m = t[i][3].item<double>();
     r.validation_yaw_deg = t[i][4].item<double>();
     r.validation_inliers = t[i][5].item<double>();
     r.seconds = t[i][6].item<double>();
-    const bool terms = t.size(1) >= 10;  // checkpoints of earlier versions have 7 columns
-    r.validation_keypoint = terms ? t[i][7].item<double>() : NAN;
-    r.validation_correspondence = terms ? t[i][8].item<double>() : NAN;
-    r.validation_pose = terms ? t[i][9].item<double>() : NAN;
-    r.validation_matches = t.size(1) >= 11 ? t[i][10].item<double>() : NAN;
+    r.validation_keypoint = t[i][7].item<double>();
+    r.validation_correspondence = t[i][8].item<double>();
+    r.validation_pose = t[i][9].item<double>();
+    r.validation_matches = t[i][10].item<double>();
     history.push_back(r);
   }
   return history;
@@ -370,45 +434,48 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
   int best_epoch = 0;
   const std::filesystem::path checkpoint_path = out / "checkpoint.pt";
   if (std::filesystem::exists(checkpoint_path)) {
-    torch::serialize::InputArchive archive;
-    try {
-      archive.load_from(checkpoint_path.string(), device);
-    } catch (const std::exception&) {
-      // Not only c10::Error: the unpickler throws std::out_of_range on some damaged records.
-      throw InputError(checkpoint_path.string() + ": not a LibTorch archive (corrupt)");
+    const std::string name = "training checkpoint '" + checkpoint_path.string() + "'";
+    const std::string bytes = ReadWholeFile(checkpoint_path, name);
+    if (!IsTensorFile(bytes)) {
+      throw InputError(name +
+                       ": not a vtrbench tensor file (a LibTorch archive of an older "
+                       "vtrbench, or another file); use a new --out");
     }
-    torch::Tensor tag, history_tensor, best_tensor;
-    if (!archive.try_read("tag", tag, true) || !archive.try_read("history", history_tensor, true) ||
-        !archive.try_read("best", best_tensor, true)) {
-      throw InputError(checkpoint_path.string() + ": not a vtrbench training checkpoint");
+    const std::map<std::string, torch::Tensor> tensors = DecodeTensorFile(bytes, name);
+    auto tensor = [&](const std::string& key, int64_t numel,
+                      c10::ScalarType dtype) -> const torch::Tensor& {
+      const auto found = tensors.find(key);
+      if (found == tensors.end() || found->second.scalar_type() != dtype ||
+          (numel >= 0 && found->second.numel() != numel)) {
+        throw InputError(name + ": not a vtrbench training checkpoint (tensor '" + key +
+                         "' missing or of another dtype or size)");
+      }
+      return found->second;
+    };
+    const torch::Tensor tag = CheckpointTag(config);
+    if (!torch::equal(tensor("tag", tag.numel(), torch::kInt64), tag)) {
+      throw InputError(
+          name + ": written with another width, input divisor, crop or seed; use a new --out");
     }
-    try {
-      if (!torch::equal(tag.cpu(), CheckpointTag(config))) {
-        throw InputError(checkpoint_path.string() +
-                         ": written with another width, input divisor, crop or seed; use a new "
-                         "--out");
-      }
-      torch::serialize::InputArchive model_archive, optimiser_archive;
-      archive.read("model", model_archive);
-      archive.read("optimiser", optimiser_archive);
-      ReadTensors(network, model_archive, checkpoint_path);
-      optimiser.load(optimiser_archive);
-      history = HistoryFromTensor(history_tensor.cpu());
-      best = best_tensor[0].item<double>();
-      best_epoch = static_cast<int>(best_tensor[1].item<double>());
-      torch::Tensor loss_tag;
-      if (!archive.try_read("loss", loss_tag, true) ||
-          !torch::equal(loss_tag.cpu(), LossTag(config.loss))) {
-        result.loss_changed = true;
-        best = INFINITY;
-        best_epoch = static_cast<int>(history.size());
-      }
-    } catch (const c10::Error& error) {
-      // A record missing, or of another kind, dtype or shape than written: LibTorch's checks
-      // (the optimiser's state is read by assertions) and index errors.
-      const std::string reason = error.what_without_backtrace();
-      throw InputError(checkpoint_path.string() + ": damaged training checkpoint (" +
-                       reason.substr(0, reason.find('\n')) + ")");
+    const torch::Tensor& history_tensor = tensor("history", -1, torch::kFloat64);
+    if (history_tensor.dim() != 2 || history_tensor.size(1) != kHistoryColumns) {
+      throw InputError(name + ": tensor 'history' is not " + std::to_string(kHistoryColumns) +
+                       " columns wide");
+    }
+    const torch::Tensor& best_tensor = tensor("best", 2, torch::kFloat64);
+    LoadNetworkTensors(network, tensors, name, "model/");
+    LoadOptimiserTensors(optimiser, network->parameters(), tensors, name);
+    history = HistoryFromTensor(history_tensor, name);
+    best = best_tensor[0].item<double>();
+    best_epoch = EpochNumber(best_tensor[1].item<double>(), name);
+    const torch::Tensor loss_tag = LossTag(config.loss);
+    const auto stored_loss = tensors.find("loss");
+    if (stored_loss == tensors.end() || !stored_loss->second.sizes().equals(loss_tag.sizes()) ||
+        stored_loss->second.scalar_type() != loss_tag.scalar_type() ||
+        !torch::equal(stored_loss->second, loss_tag)) {
+      result.loss_changed = true;
+      best = INFINITY;
+      best_epoch = static_cast<int>(history.size());
     }
     result.resumed = true;
   } else if (!config.initial_model.empty()) {
@@ -563,16 +630,16 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
     const std::vector<unsigned char> png = LossCurvePng(history);
     WriteFileAtomically(out / "loss_curve.png",
                         std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-    torch::serialize::OutputArchive archive, model_archive, optimiser_archive;
-    WriteTensors(network, model_archive, /*half=*/false);
-    optimiser.save(optimiser_archive);
-    archive.write("tag", CheckpointTag(config), true);
-    archive.write("loss", LossTag(config.loss), true);
-    archive.write("history", HistoryTensor(history), true);
-    archive.write("best", torch::tensor({best, double(best_epoch)}, torch::kFloat64), true);
-    archive.write("model", model_archive);
-    archive.write("optimiser", optimiser_archive);
-    SaveArchiveAtomically(archive, checkpoint_path);
+    NamedTensors checkpoint = {
+        {"tag", CheckpointTag(config)},
+        {"loss", LossTag(config.loss)},
+        {"history", HistoryTensor(history)},
+        {"best", torch::tensor({best, double(best_epoch)}, torch::kFloat64)}};
+    for (auto& item : NetworkTensors(network, /*half=*/false, "model/"))
+      checkpoint.push_back(std::move(item));
+    for (auto& item : OptimiserTensors(optimiser, network->parameters()))
+      checkpoint.push_back(std::move(item));
+    WriteFileAtomically(checkpoint_path, EncodeTensorFile(checkpoint));
 
     // Early stopping and the time limit.
     if (epoch - best_epoch >= config.patience_epochs) {

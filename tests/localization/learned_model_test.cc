@@ -119,6 +119,38 @@ TEST(ModelFile, CorruptTruncatedOrForeignFilesGiveAnErrorNamingThem) {
   EXPECT_NE(foreign_error.find("not a vtrbench model"), std::string::npos);
 }
 
+TEST(ModelFile, TheShippedModelSavesBackToItsOwnBytes) {
+  const fs::path shipped = fs::path(VTRB_TEST_DATA_DIR) / ".." / ".." / "localization" / "learned" /
+                           "model" / "unet_m8.pt";
+  UNet network = LoadModel(shipped);
+  EXPECT_EQ(network->width(), 8);
+  const fs::path again = fs::temp_directory_path() / "vtrb_model_shipped_again.pt";
+  SaveModel(network, again);
+  auto bytes = [](const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  EXPECT_EQ(bytes(again), bytes(shipped));
+}
+
+TEST(ModelFile, ATagOfAnotherWidthThanTheTensorsIsRefusedBeforeBuildingIt) {
+  // A width-2 network's tensors under a tag that says width 200 (a network of gigabytes).
+  UNet network(2);
+  NamedTensors tensors = {
+      {"vtrbench_model",
+       torch::tensor({int64_t{0x56545242'554e4554}, int64_t{2}, int64_t{200}, int64_t{1}})}};
+  for (auto& item : NetworkTensors(network, /*half=*/true)) tensors.push_back(item);
+  const fs::path path = fs::temp_directory_path() / "vtrb_model_wide_tag.pt";
+  std::ofstream(path, std::ios::binary) << EncodeTensorFile(tensors);
+  const std::string error = ErrorOf(path);
+  EXPECT_NE(error.find("a network of width 200 has"), std::string::npos) << error;
+
+  // The same tensors under their own width load.
+  tensors[0].second[2] = 2;
+  std::ofstream(path, std::ios::binary) << EncodeTensorFile(tensors);
+  EXPECT_EQ(LoadModel(path)->width(), 2);
+}
+
 TEST(LearnedExtractor, OneKeypointPerWindowWithNormalisedDescriptors) {
   const fs::path path = fs::temp_directory_path() / "vtrb_model_extractor.pt";
   UNet network = TrainedLookingNetwork(4);
