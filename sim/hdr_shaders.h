@@ -158,7 +158,8 @@ float SunVisibility(vec3 world, vec3 n_geo) {
 }
 
 // Self-shadowing of the relief: march over the height map from the texel towards the light
-// (`l`: its direction in tangent space) until the ray clears the highest relief.
+// (`l`: its direction in tangent space) until the ray clears the highest relief. `h0`: the
+// height at `uv` read from u_relief_height at `lod`, the same map and level as the march's taps.
 float ReliefVisibility(vec2 uv, vec3 l, float h0, float lod) {
   if (l.z <= 0.0) return 0.0;
   float rise = u_relief_top - h0;
@@ -166,7 +167,8 @@ float ReliefVisibility(vec2 uv, vec3 l, float h0, float lod) {
   const int kSteps = 8;
   vec2 step_uv = l.xy / l.z * (rise / float(kSteps));
   float lit = 1.0;
-  for (int i = 1; i <= kSteps; ++i) {
+  // The last step's ray is at the relief's top, where no height lies above it: it needs no tap.
+  for (int i = 1; i < kSteps; ++i) {
     float ray = h0 + rise * float(i) / float(kSteps);
     float h = textureLod(u_relief_height, uv + step_uv * float(i), lod).a;
     lit = min(lit, clamp(1.0 - (h - ray) * float(kSteps) / rise, 0.0, 1.0));
@@ -232,7 +234,10 @@ void main() {
       float nz = sqrt(max(1.0 - dot(relief.xy, relief.xy), 0.0));
       n = normalize(t * relief.x + b * relief.y + n_geo * nz);
       roughness = relief.z;
-      height = relief.w;
+      // The height the relief's march starts from, from the march's own map and mip level: the
+      // footprint's trilinear height above lies between two levels, and the march's taps of one
+      // level stood above it on the crowns of stones, casting false shadows.
+      height = textureLod(u_relief_height, v_uv, lod).a;
     }
   }
 

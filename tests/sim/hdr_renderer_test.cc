@@ -395,8 +395,30 @@ TEST_F(HdrRendererTest, GravelReliefChangesWithTheLight) {
             << Zncc(m60.left, mhead.left, col0, row0, cols, rows) << ", 60 vs 10 "
             << Zncc(m60.left, m10.left, col0, row0, cols, rows) << "\n";
 
-  // Measured: 0.73, 0.68 and 0.999 (MuJoCo's renderer: 0.93 and 0.9998). The headlights'
-  // bound is looser than the 0.6 aimed for: the gravel's albedo pattern still dominates.
+  // The 60 deg sun against the headlights, the sun at four azimuths a quarter turn apart (the
+  // day's sun comes from all sides). Behind the camera (200 deg) it lights the stones' faces the
+  // headlights light, so there the patches agree most (the shading alone, on a white albedo,
+  // correlates at 0.74); ahead and from the sides the faces differ. The headlights' fall-off over
+  // the patch alone gives 0.83 on flat ground; a relief 0.5 to 3 times as deep gives 0.76 to 0.73
+  // behind the camera, four times the pixels 0.73.
+  double sum = 0.0;
+  for (const double azimuth : {20.0, 110.0, 200.0, 290.0}) {
+    const RadianceFrame sun = renderer.Render(world, SunLighting(ToSun(60.0, azimuth)));
+    const double zncc = Zncc(sun.left, headlights.left, col0, row0, cols, rows);
+    RecordProperty("hdr_sun60_az" + std::to_string(int(azimuth)) + "_vs_headlights",
+                   std::to_string(zncc));
+    const robot::StereoFrame m = mujoco.Render(world, SunLighting(ToSun(60.0, azimuth)));
+    const double mujoco_zncc = Zncc(m.left, mhead.left, col0, row0, cols, rows);
+    RecordProperty("mujoco_sun60_az" + std::to_string(int(azimuth)) + "_vs_headlights",
+                   std::to_string(mujoco_zncc));
+    std::cout << "ZNCC, 60 deg sun at azimuth " << azimuth << " vs headlights: hdr " << zncc
+              << ", mujoco " << mujoco_zncc << "\n";
+    EXPECT_LT(zncc, 0.8) << azimuth;
+    sum += zncc;
+  }
+  // Measured: over the four azimuths 0.32, 0.59, 0.73, 0.45 (mean 0.52; MuJoCo's renderer 0.93 at
+  // each); 60 vs 10 deg 0.68 (MuJoCo's 0.9998); two strengths 0.999.
+  EXPECT_LT(sum / 4.0, 0.6);
   EXPECT_LT(sun_vs_headlights, 0.8);
   EXPECT_LT(sun_vs_low_sun, 0.8);
   EXPECT_GT(two_strengths, 0.95);
