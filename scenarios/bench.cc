@@ -16,6 +16,7 @@
 #include "localization/stereo/stereo_front_end.h"
 #include "localization/vo/visual_odometry.h"
 #include "robot/input_error.h"
+#include "robot/util/statistics.h"
 #include "scenarios/render_job.h"
 #include "scenarios/scenario.h"
 #include "sim/scene_lighting.h"
@@ -23,12 +24,6 @@
 
 namespace vtrb::scenarios {
 namespace {
-
-double Median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)

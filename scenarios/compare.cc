@@ -18,6 +18,7 @@
 #include "robot/atomic_file.h"
 #include "robot/check.h"
 #include "robot/input_error.h"
+#include "robot/util/statistics.h"
 #include "scenarios/pose_error.h"
 #include "scenarios/render_job.h"
 #include "scenarios/teach_driver.h"
@@ -35,14 +36,6 @@ struct Keyframe {
   Pose3 T_world_vehicle;
   std::map<std::string, localization::StereoFeatures> features;
 };
-
-template <typename T>
-double Median(std::vector<T> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 }  // namespace
 

@@ -28,6 +28,7 @@ endfunction()
 
 vtrb_add_test(robot_angle_test robot/angle_test.cc LIBS vtrbench::robot)
 vtrb_add_test(robot_atomic_file_test robot/atomic_file_test.cc LIBS vtrbench::robot)
+vtrb_add_test(robot_statistics_test robot/statistics_test.cc LIBS vtrbench::robot)
 vtrb_add_test(robot_stereo_rig_test robot/stereo_rig_test.cc LIBS vtrbench::robot)
 vtrb_add_test(robot_grizzly_test robot/grizzly_test.cc LIBS vtrbench::robot)
 vtrb_add_test(robot_wheel_odometry_test robot/wheel_odometry_test.cc LIBS vtrbench::robot)
