@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "robot/util/statistics.h"
+
 namespace vtrb::scenarios {
 
 MapDrift MapDriftOf(const std::vector<Pose3>& T_map_vertex,
@@ -38,11 +40,7 @@ MapDrift MapDriftOf(const std::vector<Pose3>& T_map_vertex,
     percents.push_back(percent);
   }
   drift.windows = static_cast<int>(percents.size());
-  if (!percents.empty()) {
-    const auto middle = percents.begin() + static_cast<std::ptrdiff_t>(percents.size() / 2);
-    std::nth_element(percents.begin(), middle, percents.end());
-    drift.median_percent = *middle;
-  }
+  drift.median_percent = Median(percents);
   return drift;
 }
 

@@ -15,6 +15,7 @@
 #include "localization/learned/network.h"
 #include "robot/atomic_file.h"
 #include "robot/input_error.h"
+#include "robot/util/statistics.h"
 
 namespace vtrb::localization::learned {
 
@@ -179,14 +180,6 @@ class PairLoader {
   StereoIntrinsics intrinsics_;
   torch::Tensor T_vehicle_camera_;
 };
-
-/// Median of a list (0 when empty).
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const auto middle = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
 
 /// history.csv: one line per epoch.
 std::string HistoryCsv(const std::vector<EpochRecord>& history) {
