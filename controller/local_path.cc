@@ -4,9 +4,9 @@
 #include <cmath>
 #include <string>
 
-#include "robot/angle.h"
-#include "robot/check.h"
-#include "robot/input_error.h"
+#include "robot/util/angle.h"
+#include "robot/util/check.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::controller {
 namespace {

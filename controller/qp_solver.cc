@@ -5,8 +5,8 @@
 #include <cmath>
 #include <string>
 
-#include "robot/check.h"
-#include "robot/input_error.h"
+#include "robot/util/check.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::controller {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::controller {
 namespace {

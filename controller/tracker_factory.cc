@@ -1,6 +1,6 @@
 #include "controller/tracker_factory.h"
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::controller {
 namespace {

@@ -5,8 +5,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "robot/input_error.h"
-#include "robot/mjcf_text.h"
+#include "robot/util/input_error.h"
+#include "robot/util/mjcf_text.h"
 
 namespace vtrb::robot {
 namespace {

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "robot/check.h"
-#include "robot/input_error.h"
+#include "robot/util/check.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::robot {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "robot/check.h"
+#include "robot/util/check.h"
 
 namespace vtrb::robot {
 

@@ -15,7 +15,7 @@
 #include "localization/stereo/stereo_features.h"
 #include "localization/stereo/stereo_front_end.h"
 #include "localization/vo/visual_odometry.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "robot/util/statistics.h"
 #include "scenarios/render_job.h"
 #include "scenarios/scenario.h"

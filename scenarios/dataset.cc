@@ -16,9 +16,9 @@
 #include <stdexcept>
 
 #include "localization/stereo/stereo_matcher.h"
-#include "robot/atomic_file.h"
-#include "robot/check.h"
-#include "robot/input_error.h"
+#include "robot/util/atomic_file.h"
+#include "robot/util/check.h"
+#include "robot/util/input_error.h"
 #include "scenarios/capture.h"
 #include "scenarios/image_io.h"
 #include "scenarios/render_job.h"

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "scenarios/scenario.h"
 #include "scenarios/version.h"
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "robot/mjcf_text.h"
+#include "robot/util/mjcf_text.h"
 
 namespace vtrb::scenarios {
 namespace {

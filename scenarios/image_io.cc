@@ -5,7 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "robot/atomic_file.h"
+#include "robot/util/atomic_file.h"
 
 namespace vtrb::scenarios {
 namespace {

@@ -19,9 +19,9 @@
 
 #include "localization/features/extractor_factory.h"
 #include "localization/learned/learned_extractor.h"
-#include "robot/allocator.h"
-#include "robot/atomic_file.h"
-#include "robot/input_error.h"
+#include "robot/util/allocator.h"
+#include "robot/util/atomic_file.h"
+#include "robot/util/input_error.h"
 #include "scenarios/bench.h"
 #include "scenarios/compare.h"
 #include "scenarios/dataset.h"

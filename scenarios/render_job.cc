@@ -7,7 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "scenarios/image_io.h"
 #include "sim/stereo_renderer.h"
 

@@ -6,8 +6,8 @@
 #include <utility>
 
 #include "localization/features/extractor_factory.h"
-#include "robot/input_error.h"
-#include "robot/mjcf_text.h"
+#include "robot/util/input_error.h"
+#include "robot/util/mjcf_text.h"
 #include "scenarios/yaml_fields.h"
 #include "scenes/world.h"
 #include "scenes/yaml_reader.h"

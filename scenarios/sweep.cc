@@ -24,9 +24,9 @@
 #include <stdexcept>
 #include <thread>
 
-#include "robot/atomic_file.h"
-#include "robot/fnv1a.h"
-#include "robot/input_error.h"
+#include "robot/util/atomic_file.h"
+#include "robot/util/fnv1a.h"
+#include "robot/util/input_error.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 #include "scenarios/teach_folder.h"

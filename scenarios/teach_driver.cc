@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "robot/hash.h"
-#include "robot/input_error.h"
+#include "robot/util/hash.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::scenarios {
 namespace {}  // namespace

@@ -11,8 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "robot/atomic_file.h"
-#include "robot/input_error.h"
+#include "robot/util/atomic_file.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::scenarios {
 

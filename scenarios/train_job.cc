@@ -4,7 +4,7 @@
 #include <string>
 #include <type_traits>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "scenes/yaml_reader.h"
 
 namespace vtrb::scenarios {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "robot/atomic_file.h"
+#include "robot/util/atomic_file.h"
 #include "scenarios/image_io.h"
 #include "scenes/drivability.h"
 #include "scenes/world.h"

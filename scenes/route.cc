@@ -6,8 +6,8 @@
 #include <numbers>
 #include <string>
 
-#include "robot/angle.h"
-#include "robot/input_error.h"
+#include "robot/util/angle.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::scenes {
 namespace {

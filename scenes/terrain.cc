@@ -5,9 +5,9 @@
 #include <cstring>
 #include <string>
 
-#include "robot/atomic_file.h"
-#include "robot/check.h"
-#include "robot/hash.h"
+#include "robot/util/atomic_file.h"
+#include "robot/util/check.h"
+#include "robot/util/hash.h"
 
 namespace vtrb::scenes {
 namespace {

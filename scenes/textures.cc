@@ -6,8 +6,8 @@
 #include <numbers>
 #include <utility>
 
-#include "robot/check.h"
-#include "robot/hash.h"
+#include "robot/util/check.h"
+#include "robot/util/hash.h"
 
 namespace vtrb::scenes {
 namespace {

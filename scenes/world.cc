@@ -10,10 +10,10 @@
 #include <set>
 #include <sstream>
 
-#include "robot/atomic_file.h"
-#include "robot/check.h"
-#include "robot/hash.h"
-#include "robot/mjcf_text.h"
+#include "robot/util/atomic_file.h"
+#include "robot/util/check.h"
+#include "robot/util/hash.h"
+#include "robot/util/mjcf_text.h"
 
 namespace vtrb::scenes {
 namespace {

@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <map>
 
-#include "robot/input_error.h"
-#include "robot/mjcf_text.h"
+#include "robot/util/input_error.h"
+#include "robot/util/mjcf_text.h"
 #include "scenes/world.h"
 #include "scenes/yaml_reader.h"
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::yaml {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "sim/sensor_math.h"
 
 namespace vtrb::sim {

@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "robot/check.h"
+#include "robot/util/check.h"
 #include "scenes/textures.h"
 #include "sim/hdr_scene.h"
 #include "sim/hdr_shaders.h"

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <optional>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "sim/camera_effects.h"
 #include "sim/hdr_renderer.h"
 #include "sim/radiometric_camera.h"

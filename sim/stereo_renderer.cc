@@ -9,7 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "robot/check.h"
+#include "robot/util/check.h"
 #include "sim/mujoco_handles.h"
 
 namespace vtrb::sim {

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <sstream>
 
-#include "robot/atomic_file.h"
-#include "robot/check.h"
-#include "robot/input_error.h"
-#include "robot/mjcf_text.h"
+#include "robot/util/atomic_file.h"
+#include "robot/util/check.h"
+#include "robot/util/input_error.h"
+#include "robot/util/mjcf_text.h"
 #include "sim/mujoco_handles.h"
 
 namespace vtrb::sim {

@@ -8,7 +8,7 @@
 
 #include "localization/learned/learned_extractor.h"
 #include "localization/learned/torchscript_extractor.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization {
 namespace {

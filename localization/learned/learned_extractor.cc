@@ -10,7 +10,7 @@
 #include "localization/learned/model_file.h"
 #include "localization/learned/network.h"
 #include "localization/learned/torchscript_export.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 #ifndef VTRB_LEARNED_MODEL_PATH
 #error "VTRB_LEARNED_MODEL_PATH must name the shipped model"

@@ -1,6 +1,6 @@
 #include "localization/learned/losses.h"
 
-#include "robot/check.h"
+#include "robot/util/check.h"
 
 namespace vtrb::localization::learned {
 

@@ -5,8 +5,8 @@
 
 #include "localization/learned/reference_weights.h"
 #include "localization/learned/torch_pickle.h"
-#include "robot/atomic_file.h"
-#include "robot/input_error.h"
+#include "robot/util/atomic_file.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization::learned {
 namespace {

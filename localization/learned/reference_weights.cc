@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "localization/learned/torch_pickle.h"
-#include "robot/check.h"
-#include "robot/input_error.h"
+#include "robot/util/check.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization::learned {
 namespace {

@@ -8,8 +8,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "robot/fnv1a.h"
-#include "robot/input_error.h"
+#include "robot/util/fnv1a.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization::learned {
 namespace {

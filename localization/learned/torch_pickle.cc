@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "localization/learned/tensor_file.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization::learned {
 namespace {

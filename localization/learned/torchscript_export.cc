@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "robot/atomic_file.h"
+#include "robot/util/atomic_file.h"
 
 namespace vtrb::localization::learned {
 namespace {

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "localization/learned/network.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization {
 namespace {

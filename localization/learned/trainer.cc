@@ -13,8 +13,8 @@
 #include "localization/learned/losses.h"
 #include "localization/learned/model_file.h"
 #include "localization/learned/network.h"
-#include "robot/atomic_file.h"
-#include "robot/input_error.h"
+#include "robot/util/atomic_file.h"
+#include "robot/util/input_error.h"
 #include "robot/util/statistics.h"
 
 namespace vtrb::localization::learned {

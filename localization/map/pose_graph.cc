@@ -8,10 +8,10 @@
 #include <string>
 #include <type_traits>
 
-#include "robot/atomic_file.h"
-#include "robot/check.h"
-#include "robot/fnv1a.h"
-#include "robot/input_error.h"
+#include "robot/util/atomic_file.h"
+#include "robot/util/check.h"
+#include "robot/util/fnv1a.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization {
 namespace {

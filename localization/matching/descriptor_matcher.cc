@@ -6,7 +6,7 @@
 #include <opencv2/core/hal/hal.hpp>
 #include <string>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization {
 namespace {

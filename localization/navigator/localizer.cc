@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "localization/vo/visual_odometry.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization {
 

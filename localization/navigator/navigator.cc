@@ -5,8 +5,8 @@
 #include <limits>
 #include <numbers>
 
-#include "robot/angle.h"
-#include "robot/input_error.h"
+#include "robot/util/angle.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization {
 

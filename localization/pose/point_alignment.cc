@@ -3,8 +3,8 @@
 #include <Eigen/SVD>
 #include <random>
 
-#include "robot/check.h"
-#include "robot/input_error.h"
+#include "robot/util/check.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization {
 namespace {

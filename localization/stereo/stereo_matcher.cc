@@ -5,7 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "tests/controller/closed_loop.h"
 
 namespace vtrb::controller {

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::controller {
 namespace {

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "localization/learned/dataset.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace {
 

@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::fuzz {
 

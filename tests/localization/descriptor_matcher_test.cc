@@ -5,7 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "localization/features/extractor_factory.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization {
 namespace {

@@ -9,7 +9,7 @@
 #include "localization/features/extractor_factory.h"
 #include "localization/learned/learned_extractor.h"
 #include "localization/learned/model_file.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization::learned {
 namespace {

@@ -16,8 +16,8 @@
 #include "localization/learned/model_file.h"
 #include "localization/learned/network.h"
 #include "localization/learned/trainer.h"
-#include "robot/input_error.h"
 #include "robot/stereo_rig.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization::learned {
 namespace {

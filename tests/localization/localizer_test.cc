@@ -7,7 +7,7 @@
 #include <random>
 
 #include "localization/vo/visual_odometry.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization {
 namespace {

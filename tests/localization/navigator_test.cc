@@ -7,7 +7,7 @@
 #include <numbers>
 #include <random>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "tests/localization/sim_drive_util.h"
 
 namespace vtrb::localization {

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization {
 namespace {

@@ -6,8 +6,8 @@
 #include <iterator>
 #include <random>
 
-#include "robot/check.h"
-#include "robot/input_error.h"
+#include "robot/util/check.h"
+#include "robot/util/input_error.h"
 #include "tests/fresh_dir.h"
 
 namespace vtrb::localization {

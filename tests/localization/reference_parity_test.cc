@@ -18,7 +18,7 @@
 #include "localization/learned/model_file.h"
 #include "localization/learned/reference_weights.h"
 #include "localization/learned/torch_pickle.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "tests/fresh_dir.h"
 
 namespace vtrb::localization::learned {

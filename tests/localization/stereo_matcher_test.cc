@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "tests/localization/shifted_pair.h"
 
 namespace vtrb::localization {

@@ -4,8 +4,8 @@
 
 #include <cstring>
 
-#include "robot/fnv1a.h"
-#include "robot/input_error.h"
+#include "robot/util/fnv1a.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::localization::learned {
 namespace {

@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "tests/fresh_dir.h"
 
 #ifndef VTRB_TEST_DATA_DIR

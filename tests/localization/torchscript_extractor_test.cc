@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 #ifndef VTRB_TEST_DATA_DIR
 #error "VTRB_TEST_DATA_DIR must name tests/data"

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "tests/fresh_dir.h"
 #include "tests/scenarios/shell.h"
 

@@ -19,9 +19,9 @@
 #include <thread>
 
 #include "localization/stereo/stereo_matcher.h"
-#include "robot/input_error.h"
 #include "robot/pose.h"
 #include "robot/stereo_rig.h"
+#include "robot/util/input_error.h"
 #include "scenarios/train_job.h"
 #include "scenes/world.h"
 #include "tests/fresh_dir.h"

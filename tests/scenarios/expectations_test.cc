@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 

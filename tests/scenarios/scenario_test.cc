@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "localization/navigator/localizer.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::scenarios {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 #include "tests/fresh_dir.h"

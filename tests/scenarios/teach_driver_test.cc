@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "scenes/world.h"
 #include "sim/world.h"
 

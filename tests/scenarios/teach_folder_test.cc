@@ -11,7 +11,7 @@
 #include <string>
 #include <thread>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "tests/fresh_dir.h"
 
 namespace vtrb::scenarios {

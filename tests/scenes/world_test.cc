@@ -7,7 +7,7 @@
 #include <map>
 #include <sstream>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "scenes/drivability.h"
 #include "tests/fresh_dir.h"
 

@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "sim/renderer_kind.h"
 #include "tests/fresh_dir.h"
 

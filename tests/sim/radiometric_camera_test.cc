@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "robot/check.h"
-#include "robot/input_error.h"
+#include "robot/util/check.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::sim {
 namespace {

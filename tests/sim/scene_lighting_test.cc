@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 
 namespace vtrb::sim {
 namespace {

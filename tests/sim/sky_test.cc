@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "sim/sun.h"
 
 namespace vtrb::sim {

@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "robot/gyro.h"
-#include "robot/input_error.h"
+#include "robot/util/input_error.h"
 #include "robot/wheel_odometry.h"
 #include "tests/sim/sim_test_util.h"
 

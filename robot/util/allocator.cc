@@ -1,4 +1,4 @@
-#include "robot/allocator.h"
+#include "robot/util/allocator.h"
 
 #include <malloc.h>
 

@@ -1,4 +1,4 @@
-#include "robot/atomic_file.h"
+#include "robot/util/atomic_file.h"
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "robot/angle.h"
+#include "robot/util/angle.h"
 
 #include <gtest/gtest.h>
 
