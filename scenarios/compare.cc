@@ -91,11 +91,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
              "learned_keypoint_window", "16, 8, 4 or 2");
   root.Optional("learned_white_balance", c.learned_white_balance);
   root.Optional("keypoints_with_depth", c.keypoints_with_depth);
-  std::string renderer(sim::RendererName(c.renderer));
-  if (root.Optional("renderer", renderer)) {
-    root.Check(renderer == "hdr" || renderer == "mujoco", "renderer", "hdr or mujoco");
-    c.renderer = sim::ParseRendererKind(renderer, "renderer");
-  }
+  ReadRenderer(root, "renderer", c.renderer);
   root.Optional("max_features", c.max_features);
   root.Check(localization::IsFeatureBudget(c.max_features), "max_features", "1 to 10000");
   int seed = static_cast<int>(c.seed);

@@ -312,11 +312,7 @@ Dataset LoadDataset(const std::filesystem::path& file) {
   root.Optional("settle_s", d.settle_s);
   root.Check(d.settle_s >= 0.05 && d.settle_s <= 5, "settle_s", "in [0.05, 5] s");
   root.Optional("camera_effects", d.camera_effects);
-  std::string renderer(sim::RendererName(d.renderer));
-  if (root.Optional("renderer", renderer)) {
-    root.Check(renderer == "hdr" || renderer == "mujoco", "renderer", "hdr or mujoco");
-    d.renderer = sim::ParseRendererKind(renderer, "renderer");
-  }
+  ReadRenderer(root, "renderer", d.renderer);
 
   // Pairs and the validation split.
   yaml::MapReader pairs = root.Child("pairs");

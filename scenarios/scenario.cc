@@ -177,11 +177,7 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   }
   lighting.Finish();
   yaml::MapReader camera = root.Child("camera");
-  std::string renderer(sim::RendererName(s.renderer));
-  if (camera.Optional("renderer", renderer)) {
-    camera.Check(renderer == "hdr" || renderer == "mujoco", "renderer", "hdr or mujoco");
-    s.renderer = sim::ParseRendererKind(renderer, "camera.renderer");
-  }
+  ReadRenderer(camera, "renderer", s.renderer);
   camera.Optional("effects", s.camera_effects);
   int noise_seed = static_cast<int>(s.noise_seed);
   camera.Optional("noise_seed", noise_seed);

@@ -48,4 +48,11 @@ void ReadFeatureModel(yaml::MapReader& root, const std::vector<std::string>& kin
   root.Check(std::filesystem::is_regular_file(model), "model", "an existing model file");
 }
 
+void ReadRenderer(yaml::MapReader& map, const std::string& key, sim::RendererKind& kind) {
+  std::string name(sim::RendererName(kind));
+  if (!map.Optional(key, name)) return;
+  map.Check(name == "hdr" || name == "mujoco", key, "hdr or mujoco");
+  kind = sim::ParseRendererKind(name, key);
+}
+
 }  // namespace vtrb::scenarios

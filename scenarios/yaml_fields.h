@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "scenes/yaml_reader.h"
+#include "sim/renderer_kind.h"
 #include "sim/sun.h"
 
 namespace vtrb::scenarios {
@@ -23,5 +24,8 @@ void CheckLocalDateTime(const yaml::MapReader& map, const std::string& key,
 /// feature kinds the file uses.
 void ReadFeatureModel(yaml::MapReader& root, const std::vector<std::string>& kinds,
                       std::string& model);
+
+/// Reads the optional renderer field `key` of `map` ("hdr" or "mujoco") into `kind`.
+void ReadRenderer(yaml::MapReader& map, const std::string& key, sim::RendererKind& kind);
 
 }  // namespace vtrb::scenarios

@@ -229,6 +229,13 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   message = ErrorOf(std::string(kMinimal) + "learned_keypoint_window: 32\n");
   EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
   EXPECT_NE(message.find("learned_keypoint_window"), std::string::npos) << message;
+  message = ErrorOf(std::string(kMinimal) + "camera: {renderer: opengl}\n");
+  EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
+  EXPECT_NE(message.find("renderer"), std::string::npos) << message;
+  EXPECT_NE(message.find("hdr or mujoco"), std::string::npos) << message;
+  EXPECT_EQ(
+      LoadScenario(Write("hdr.yaml", std::string(kMinimal) + "camera: {renderer: hdr}\n")).renderer,
+      sim::RendererKind::kHdr);
   message = ErrorOf(std::string(kMinimal) + "localization_max_features: 0\n");
   EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
   EXPECT_NE(message.find("localization_max_features"), std::string::npos) << message;
