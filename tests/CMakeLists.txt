@@ -36,7 +36,7 @@ vtrb_add_test(scenes_textures_test scenes/textures_test.cc LIBS vtrbench::scenes
 vtrb_add_test(scenes_world_test scenes/world_test.cc LIBS vtrbench::scenes)
 vtrb_add_test(scenes_yaml_reader_test scenes/yaml_reader_test.cc LIBS vtrbench::scenes)
 vtrb_add_test(sim_sun_test sim/sun_test.cc LIBS vtrbench::sim)
-vtrb_add_test(sim_egl_context_test sim/egl_context_test.cc LIBS vtrbench::sim)
+vtrb_add_test(sim_egl_context_test sim/egl_context_test.cc LIBS vtrbench::sim GL)
 vtrb_add_test(sim_world_test sim/world_test.cc LIBS vtrbench::sim)
 vtrb_add_test(sim_stereo_renderer_test sim/stereo_renderer_test.cc LIBS vtrbench::sim GL)
 vtrb_add_test(sim_radiometric_camera_test sim/radiometric_camera_test.cc LIBS vtrbench::sim)
