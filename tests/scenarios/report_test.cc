@@ -96,7 +96,9 @@ TEST_F(ReportTest, HtmlHoldsEverySectionWithEmbeddedFiguresAndThePngs) {
   // Every repeat's row shows its wrong localizations and how many were taken, from the summary.
   EXPECT_NE(html.find("<th>wrong localizations (taken)</th>"), std::string::npos);
   std::ifstream summary_file(out / "summary.json");
-  for (const auto& repeat : nlohmann::json::parse(summary_file).at("repeats")) {
+  // Held in a variable: a range-for over a member of the temporary would outlive it.
+  const nlohmann::json summary = nlohmann::json::parse(summary_file);
+  for (const auto& repeat : summary.at("repeats")) {
     const std::string cell =
         "<td>" + std::to_string(repeat.at("wrong_localizations").get<int>()) + " (" +
         std::to_string(repeat.at("wrong_localizations_taken").get<int>()) + ")</td>";
