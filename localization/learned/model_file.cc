@@ -84,7 +84,6 @@ void SaveModel(UNet& network, const std::filesystem::path& path) {
 
 UNet LoadModel(const std::filesystem::path& path) {
   const std::string name = "model file '" + path.string() + "'";
-  if (!std::filesystem::is_regular_file(path)) throw InputError(name + ": no such file");
   const std::string bytes = ReadWholeFile(path, name);
   if (!IsTensorFile(bytes)) {
     if (IsTorchSaveFile(path)) return LoadReferenceWeights(path);

@@ -334,22 +334,22 @@ torch::Tensor LossTag(const LossConfig& loss) {
 constexpr int kHistoryColumns = 11;
 
 torch::Tensor HistoryTensor(const std::vector<EpochRecord>& history) {
-  constexpr int kColumns = kHistoryColumns;
-  torch::Tensor t = torch::zeros({static_cast<int64_t>(history.size()), kColumns}, torch::kFloat64);
+  torch::Tensor t =
+      torch::zeros({static_cast<int64_t>(history.size()), kHistoryColumns}, torch::kFloat64);
   for (std::size_t i = 0; i < history.size(); ++i) {
     const EpochRecord& r = history[i];
-    const double row[kColumns] = {double(r.epoch),
-                                  r.train_loss,
-                                  r.validation_loss,
-                                  r.validation_translation_m,
-                                  r.validation_yaw_deg,
-                                  r.validation_inliers,
-                                  r.seconds,
-                                  r.validation_keypoint,
-                                  r.validation_correspondence,
-                                  r.validation_pose,
-                                  r.validation_matches};
-    for (int j = 0; j < kColumns; ++j) t[i][j] = row[j];
+    const double row[kHistoryColumns] = {double(r.epoch),
+                                         r.train_loss,
+                                         r.validation_loss,
+                                         r.validation_translation_m,
+                                         r.validation_yaw_deg,
+                                         r.validation_inliers,
+                                         r.seconds,
+                                         r.validation_keypoint,
+                                         r.validation_correspondence,
+                                         r.validation_pose,
+                                         r.validation_matches};
+    for (int j = 0; j < kHistoryColumns; ++j) t[i][j] = row[j];
   }
   return t;
 }
