@@ -33,6 +33,7 @@ endif()
 
 # Modules, in dependency order: each links only the ones listed before it.
 add_subdirectory(robot)
+add_subdirectory(config)
 add_subdirectory(scenes)
 add_subdirectory(sim)
 add_subdirectory(localization)

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "config/yaml_reader.h"
 #include "localization/features/extractor_factory.h"
 #include "localization/map/pose_graph.h"
 #include "localization/matching/descriptor_matcher.h"
@@ -24,7 +25,6 @@
 #include "scenarios/teach_driver.h"
 #include "scenarios/version.h"
 #include "scenarios/yaml_fields.h"
-#include "scenes/yaml_reader.h"
 #include "sim/scene_lighting.h"
 #include "sim/stereo_camera.h"
 

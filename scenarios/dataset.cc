@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "config/yaml_reader.h"
 #include "localization/stereo/stereo_matcher.h"
 #include "robot/util/atomic_file.h"
 #include "robot/util/check.h"
@@ -24,7 +25,6 @@
 #include "scenarios/render_job.h"
 #include "scenarios/yaml_fields.h"
 #include "scenes/world.h"
-#include "scenes/yaml_reader.h"
 #include "sim/stereo_camera.h"
 #include "sim/world.h"
 

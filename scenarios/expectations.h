@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "scenes/yaml_reader.h"
+#include "config/yaml_reader.h"
 
 namespace vtrb::scenarios {
 

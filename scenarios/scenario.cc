@@ -5,12 +5,12 @@
 #include <sstream>
 #include <utility>
 
+#include "config/yaml_reader.h"
 #include "localization/features/extractor_factory.h"
 #include "robot/util/input_error.h"
 #include "robot/util/mjcf_text.h"
 #include "scenarios/yaml_fields.h"
 #include "scenes/world.h"
-#include "scenes/yaml_reader.h"
 
 namespace vtrb::scenarios {
 namespace {

@@ -24,6 +24,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "config/yaml_reader.h"
 #include "robot/util/atomic_file.h"
 #include "robot/util/fnv1a.h"
 #include "robot/util/input_error.h"
@@ -31,7 +32,6 @@
 #include "scenarios/scenario.h"
 #include "scenarios/teach_folder.h"
 #include "scenarios/version.h"
-#include "scenes/yaml_reader.h"
 
 namespace vtrb::scenarios {
 namespace {

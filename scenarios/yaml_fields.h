@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "scenes/yaml_reader.h"
+#include "config/yaml_reader.h"
 #include "sim/renderer_kind.h"
 #include "sim/sun.h"
 

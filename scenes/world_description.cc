@@ -4,10 +4,10 @@
 #include <cstdlib>
 #include <map>
 
+#include "config/yaml_reader.h"
 #include "robot/util/input_error.h"
 #include "robot/util/mjcf_text.h"
 #include "scenes/world.h"
-#include "scenes/yaml_reader.h"
 
 #ifndef VTRB_SHIPPED_WORLDS_DIR
 #error "VTRB_SHIPPED_WORLDS_DIR must name the scenes/worlds directory"

@@ -19,36 +19,37 @@
 
 namespace vtrb::localization::learned {
 
-void Validate(const TrainerConfig& config) {
-  auto require = [](bool ok, const std::string& field, const std::string& allowed) {
-    if (!ok) throw InputError("train: field '" + field + "' must be " + allowed);
-  };
-  require(config.width >= 1 && config.width <= 64, "width", "in [1, 64]");
-  require(config.input_divisor == 1 || config.input_divisor == 2, "input_divisor", "1 or 2");
-  require(config.crop_width >= 32 && config.crop_width % kWindow == 0, "crop_width",
-          "a multiple of 16, >= 32");
-  require(config.crop_height >= 32 && config.crop_height % kWindow == 0, "crop_height",
-          "a multiple of 16, >= 32");
-  require(config.batch_size >= 1, "batch_size", ">= 1");
-  require(config.learning_rate > 0.0 && config.learning_rate < 1.0, "learning_rate", "in (0, 1)");
-  require(config.gradient_clip_norm > 0.0, "gradient_clip_norm", "> 0");
-  require(config.max_epochs >= 1, "max_epochs", ">= 1");
-  require(config.pairs_per_epoch >= 0, "pairs_per_epoch", ">= 0");
-  require(config.validation_pairs >= 0, "validation_pairs", ">= 0");
-  require(config.patience_epochs >= 1, "patience_epochs", ">= 1");
-  require(config.pose_loss_from_epoch >= 1, "pose_loss_from_epoch", ">= 1");
-  require(config.time_limit_min >= 0.0, "time_limit_min", ">= 0");
-  require(config.device == "auto" || config.device == "cpu" || config.device == "cuda", "device",
-          "auto, cpu or cuda");
-  require(config.threads >= 0, "threads", ">= 0");
-  require(config.loss.temperature > 0.0, "loss.temperature", "> 0");
-  require(config.loss.keypoint_weight >= 0.0, "loss.keypoint_weight", ">= 0");
-  require(config.loss.pose_weight_x >= 0.0 && config.loss.pose_weight_y >= 0.0 &&
-              config.loss.pose_weight_yaw >= 0.0,
-          "loss.pose_weight_*", ">= 0");
-  require(config.loss.outlier_tolerance_m > 0.0, "loss.outlier_tolerance_m", "> 0");
-  require(config.loss.min_pose_inliers >= 3, "loss.min_pose_inliers", ">= 3");
-  require(config.loss.correspondence_weight >= 0.0, "loss.correspondence_weight", ">= 0");
+void LossConfig::Validate() const {
+  CheckField(temperature > 0.0, "temperature", "> 0");
+  CheckField(keypoint_weight >= 0.0, "keypoint_weight", ">= 0");
+  CheckField(pose_weight_x >= 0.0, "pose_weight_x", ">= 0");
+  CheckField(pose_weight_y >= 0.0, "pose_weight_y", ">= 0");
+  CheckField(pose_weight_yaw >= 0.0, "pose_weight_yaw", ">= 0");
+  CheckField(outlier_tolerance_m > 0.0, "outlier_tolerance_m", "> 0");
+  CheckField(min_pose_inliers >= 3, "min_pose_inliers", ">= 3");
+  CheckField(correspondence_weight >= 0.0, "correspondence_weight", ">= 0");
+}
+
+void TrainerConfig::Validate() const {
+  CheckField(width >= 1 && width <= 64, "width", "in [1, 64]");
+  CheckField(input_divisor == 1 || input_divisor == 2, "input_divisor", "1 or 2");
+  CheckField(crop_width >= 32 && crop_width % kWindow == 0, "crop_width",
+             "a multiple of 16, >= 32");
+  CheckField(crop_height >= 32 && crop_height % kWindow == 0, "crop_height",
+             "a multiple of 16, >= 32");
+  CheckField(batch_size >= 1, "batch_size", ">= 1");
+  CheckField(learning_rate > 0.0 && learning_rate < 1.0, "learning_rate", "in (0, 1)");
+  CheckField(gradient_clip_norm > 0.0, "gradient_clip_norm", "> 0");
+  CheckField(max_epochs >= 1, "max_epochs", ">= 1");
+  CheckField(pairs_per_epoch >= 0, "pairs_per_epoch", ">= 0");
+  CheckField(validation_pairs >= 0, "validation_pairs", ">= 0");
+  CheckField(patience_epochs >= 1, "patience_epochs", ">= 1");
+  CheckField(pose_loss_from_epoch >= 1, "pose_loss_from_epoch", ">= 1");
+  CheckField(time_limit_min >= 0.0, "time_limit_min", ">= 0");
+  CheckField(device == "auto" || device == "cpu" || device == "cuda", "device",
+             "auto, cpu or cuda");
+  CheckField(threads >= 0, "threads", ">= 0");
+  ValidateNested(loss, "loss");
 }
 
 namespace {
@@ -398,7 +399,7 @@ void CopyWeights(UNetImpl& from, UNetImpl& to) {
 TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data,
                   const std::filesystem::path& out,
                   const std::function<void(double, const std::string&)>& progress) {
-  Validate(config);
+  config.Validate();
   const Dataset dataset = LoadDataset(data);
   std::filesystem::create_directories(out);
   RemoveStrayTemporaries(out);  // of a run killed while saving

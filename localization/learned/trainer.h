@@ -7,6 +7,8 @@
 #include <functional>
 #include <string>
 
+#include "robot/util/name_value.h"
+
 namespace vtrb::localization::learned {
 
 /// Weights and tolerances of the training losses.
@@ -24,6 +26,21 @@ struct LossConfig {
   /// known; it supervises the descriptors directly, which the keypoint loss does only through
   /// the slope of the 3D point map.
   double correspondence_weight = 0.0;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(VTRB_NVP(temperature));
+    a->Visit(VTRB_NVP(keypoint_weight));
+    a->Visit(VTRB_NVP(pose_weight_x));
+    a->Visit(VTRB_NVP(pose_weight_y));
+    a->Visit(VTRB_NVP(pose_weight_yaw));
+    a->Visit(VTRB_NVP(outlier_tolerance_m));
+    a->Visit(VTRB_NVP(min_pose_inliers));
+    a->Visit(VTRB_NVP(correspondence_weight));
+  }
+  /// Checks the ranges; throws vtrb::FieldError naming the field.
+  void Validate() const;
+  bool operator==(const LossConfig&) const = default;
 };
 
 /// Settings of a training run.
@@ -55,10 +72,33 @@ struct TrainerConfig {
   /// tuning); empty: random initial weights. Ignored when resuming from a checkpoint.
   std::string initial_model;
   LossConfig loss;
-};
 
-/// Checks the ranges; throws vtrb::InputError naming the field.
-void Validate(const TrainerConfig& config);
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(VTRB_NVP(width));
+    a->Visit(VTRB_NVP(input_divisor));
+    a->Visit(VTRB_NVP(crop_width));
+    a->Visit(VTRB_NVP(crop_height));
+    a->Visit(VTRB_NVP(independent_crops));
+    a->Visit(VTRB_NVP(batch_size));
+    a->Visit(VTRB_NVP(learning_rate));
+    a->Visit(VTRB_NVP(gradient_clip_norm));
+    a->Visit(VTRB_NVP(max_epochs));
+    a->Visit(VTRB_NVP(pairs_per_epoch));
+    a->Visit(VTRB_NVP(validation_pairs));
+    a->Visit(VTRB_NVP(patience_epochs));
+    a->Visit(VTRB_NVP(pose_loss_from_epoch));
+    a->Visit(VTRB_NVP(time_limit_min));
+    a->Visit(VTRB_NVP(seed));
+    a->Visit(VTRB_NVP(device));
+    a->Visit(VTRB_NVP(threads));
+    a->Visit(VTRB_NVP(initial_model));
+    a->Visit(VTRB_NVP(loss));
+  }
+  /// Checks the ranges, the loss's too; throws vtrb::FieldError naming the field.
+  void Validate() const;
+  bool operator==(const TrainerConfig&) const = default;
+};
 
 /// One epoch's figures.
 struct EpochRecord {

@@ -368,7 +368,7 @@ TEST(Validate, NamesTheField) {
   TrainerConfig config = TinyConfig();
   config.crop_width = 50;
   try {
-    Validate(config);
+    config.Validate();
     FAIL() << "no error";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("crop_width"), std::string::npos);
@@ -376,7 +376,7 @@ TEST(Validate, NamesTheField) {
   config = TinyConfig();
   config.loss.correspondence_weight = -1.0;
   try {
-    Validate(config);
+    config.Validate();
     FAIL() << "no error";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("correspondence_weight"), std::string::npos);

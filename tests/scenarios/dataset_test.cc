@@ -352,7 +352,9 @@ TEST(TrainConfig, ShippedFileRoundTripsAndAnInitialModelIsRelativeToItsFile) {
   // The effective configuration reads back to the same one; an initial model is resolved against
   // the directory of the file that names it.
   const auto dir = TestDir("train_config");
-  std::ofstream(dir / "t.yaml") << TrainConfigYaml(config) << "initial_model: models/m.pt\n";
+  localization::learned::TrainerConfig relative = config;
+  relative.initial_model = "models/m.pt";
+  std::ofstream(dir / "t.yaml") << TrainConfigYaml(relative);
   const localization::learned::TrainerConfig read = LoadTrainConfig(dir / "t.yaml");
   EXPECT_EQ(read.width, config.width);
   EXPECT_EQ(read.learning_rate, config.learning_rate);

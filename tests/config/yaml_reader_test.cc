@@ -1,4 +1,4 @@
-#include "scenes/yaml_reader.h"
+#include "config/yaml_reader.h"
 
 #include <gtest/gtest.h>
 

@@ -39,7 +39,8 @@ class MapReader {
   /// The elements of a sequence, each a mapping (empty when missing).
   std::vector<MapReader> ChildList(const std::string& key);
 
-  /// Fails with the field's location unless `ok`; `allowed` says what is allowed.
+  /// Fails with the field's location unless `ok`; `allowed` says what is allowed. `key` may be
+  /// dotted, for a field of a nested mapping.
   void Check(bool ok, const std::string& key, const std::string& allowed) const;
   /// Fails with this mapping's location.
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;

@@ -1,5 +1,6 @@
-#include "scenes/yaml_reader.h"
+#include "config/yaml_reader.h"
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 
@@ -80,8 +81,22 @@ std::vector<MapReader> MapReader::ChildList(const std::string& key) {
 
 void MapReader::Check(bool ok, const std::string& key, const std::string& allowed) const {
   if (ok) return;
-  const YAML::Node value = node_.IsMap() ? node_[key] : YAML::Node();
-  const std::string where = value.IsDefined() ? Where(file_, value) : Where(file_, node_);
+  // The value's place, down the parts of a dotted key ("speed.max_speed_mps"); else the deepest
+  // mapping on the way that is given.
+  YAML::Node at;
+  at.reset(node_);
+  std::string where = Where(file_, node_);
+  for (std::size_t begin = 0; begin <= key.size();) {
+    const std::size_t end = std::min(key.find('.', begin), key.size());
+    if (!at.IsMap()) break;
+    // A const lookup inserts nothing; reset() rebinds the handle (assignment would write the
+    // value into the document).
+    const YAML::Node parent = at;
+    at.reset(parent[key.substr(begin, end - begin)]);
+    if (!at.IsDefined()) break;
+    where = Where(file_, at);
+    begin = end + 1;
+  }
   throw InputError(where + ": field '" + FieldName(key) + "' must be " + allowed);
 }
 

@@ -1,0 +1,172 @@
+#pragma once
+// Reading, writing and validating a component's Config through its Serialize visitor
+// (robot/util/name_value.h). One list of fields per Config serves all three:
+//
+//   yaml::MapReader map(yaml::LoadFile(file), file.string(), "");
+//   config::Read(map, tracker);            // absent keys keep their values; unknown keys, wrong
+//                                          // types and Validate()'s FieldError name file:line
+//   std::string text = config::Write(tracker);  // every field, reads back to an equal Config
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "config/yaml_reader.h"
+#include "robot/util/name_value.h"
+
+namespace vtrb::config {
+namespace detail {
+
+/// An archive that visits nothing: only to test for a Serialize member.
+struct ProbeArchive {
+  template <typename T>
+  void Visit(const NameValue<T>&) {}
+};
+
+template <typename T>
+struct IsOptional : std::false_type {};
+template <typename T>
+struct IsOptional<std::optional<T>> : std::true_type {};
+template <typename T>
+struct IsSequence : std::false_type {};
+template <typename T, std::size_t N>
+struct IsSequence<std::array<T, N>> : std::true_type {};
+template <typename T>
+struct IsSequence<std::vector<T>> : std::true_type {};
+
+}  // namespace detail
+
+/// A Config with a Serialize(Archive*) member.
+template <typename T>
+concept Serializable = requires(T& config, detail::ProbeArchive* a) {
+  config.Serialize(a);
+};
+
+/// A Config with a Validate() const member that throws FieldError.
+template <typename T>
+concept Validatable = requires(const T& config) {
+  config.Validate();
+};
+
+template <Serializable Config>
+void Read(yaml::MapReader& map, Config& config);
+
+/// Reads the fields a Config visits from one YAML mapping.
+class YamlReadArchive {
+ public:
+  explicit YamlReadArchive(yaml::MapReader& map) : map_(map) {}
+
+  template <typename T>
+  void Visit(const NameValue<T>& field) {
+    if constexpr (Serializable<T>) {
+      yaml::MapReader child = map_.Child(field.name);
+      Read(child, *field.value);
+    } else if constexpr (detail::IsOptional<T>::value) {
+      typename T::value_type value{};
+      if (map_.Optional(field.name, value)) *field.value = value;
+    } else {
+      map_.Optional(field.name, *field.value);
+    }
+  }
+
+ private:
+  yaml::MapReader& map_;
+};
+
+/// Reads `config`'s fields from `map`: the keys given replace the values, absent ones keep them.
+/// Then rejects the keys it does not know and runs the Config's Validate(), naming the field that
+/// it rejects at its place in the file.
+template <Serializable Config>
+void Read(yaml::MapReader& map, Config& config) {
+  YamlReadArchive archive(map);
+  config.Serialize(&archive);
+  map.Finish();
+  if constexpr (Validatable<Config>) {
+    try {
+      config.Validate();
+    } catch (const FieldError& e) {
+      map.Check(false, e.field(), e.allowed());
+    }
+  }
+}
+
+/// Writes the fields a Config visits as a YAML block mapping, every field with its value: numbers
+/// in their shortest form that reads back exactly, strings double-quoted, nested Configs as nested
+/// mappings, empty optionals left out.
+class YamlWriteArchive {
+ public:
+  explicit YamlWriteArchive(int indent = 0) : indent_(indent) {}
+
+  template <typename T>
+  void Visit(const NameValue<T>& field) {
+    const T& value = *field.value;
+    if constexpr (Serializable<T>) {
+      YamlWriteArchive nested(indent_ + 2);
+      const_cast<T&>(value).Serialize(&nested);
+      Key(field.name);
+      out_ += nested.out_.empty() ? " {}\n" : "\n" + nested.out_;
+    } else if constexpr (detail::IsOptional<T>::value) {
+      if (value) {
+        Key(field.name);
+        out_ += " " + Scalar(*value) + "\n";
+      }
+    } else {
+      Key(field.name);
+      out_ += " " + Scalar(value) + "\n";
+    }
+  }
+
+  const std::string& text() const { return out_; }
+
+  /// One value as YAML text.
+  template <typename T>
+  static std::string Scalar(const T& value) {
+    using V = std::remove_cv_t<T>;
+    if constexpr (std::is_same_v<V, bool>) {
+      return value ? "true" : "false";
+    } else if constexpr (std::is_integral_v<V>) {
+      return std::to_string(value);
+    } else if constexpr (std::is_floating_point_v<V>) {
+      if (std::isnan(value)) return ".nan";
+      if (std::isinf(value)) return value > 0 ? ".inf" : "-.inf";
+      char text[64];
+      const auto end = std::to_chars(text, text + sizeof(text), value).ptr;
+      return std::string(text, end);
+    } else if constexpr (std::is_same_v<V, std::string>) {
+      return Quoted(value);
+    } else if constexpr (detail::IsSequence<V>::value) {
+      std::string text = "[";
+      for (std::size_t i = 0; i < value.size(); ++i) {
+        text += (i == 0 ? "" : ", ") + Scalar(value[i]);
+      }
+      return text + "]";
+    } else {
+      static_assert(sizeof(V) == 0, "a field type the YAML archive does not write");
+    }
+  }
+
+  /// `text` as a YAML double-quoted scalar: quotes, backslashes and control characters escaped.
+  static std::string Quoted(const std::string& text);
+
+ private:
+  void Key(const char* name) {
+    out_ += std::string(static_cast<std::size_t>(indent_), ' ') + name + ":";
+  }
+
+  int indent_;
+  std::string out_;
+};
+
+/// `config` as YAML text (see YamlWriteArchive); config::Read of it gives an equal Config.
+template <Serializable Config>
+std::string Write(const Config& config) {
+  YamlWriteArchive archive;
+  const_cast<Config&>(config).Serialize(&archive);
+  return archive.text();
+}
+
+}  // namespace vtrb::config
