@@ -60,12 +60,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Check(!c.features.empty() && std::ranges::all_of(c.features, localization::IsFeatureKind),
              "features", std::string("a non-empty list of ") + localization::kFeatureKinds);
   ReadFeatureModel(root, c.features, c.model);
-  yaml::MapReader route = root.Child("route");
-  route.Optional("from_m", c.route_from_m);
-  route.Check(c.route_from_m >= 0, "from_m", ">= 0 m");
-  route.Optional("length_m", c.route_length_m);
-  route.Check(c.route_length_m == 0 || c.route_length_m >= 3, "length_m", "0 (all) or >= 3 m");
-  route.Finish();
+  ReadRoutePart(root, c.route);
   root.Optional("keyframe_spacing_m", c.keyframe_spacing_m);
   root.Check(c.keyframe_spacing_m >= 0.1 && c.keyframe_spacing_m <= 10, "keyframe_spacing_m",
              "in [0.1, 10] m");
@@ -107,7 +102,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   // The world, the part of its route, the simulator, the renderer and the front ends.
   std::filesystem::create_directories(out);
   const scenes::GeneratedWorld generated = LoadAndGenerateWorld(c.world, out / "world");
-  const scenes::Route route = RoutePart(generated.route, c.route_from_m, c.route_length_m);
+  const scenes::Route route = RoutePart(generated.route, c.route);
   sim::World world(generated, {});
   sim::StereoCamera camera(world, {.renderer = c.renderer});
   const robot::StereoRig& rig = world.rig();

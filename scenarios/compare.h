@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "scenes/route.h"
 #include "sim/renderer_kind.h"
 #include "sim/sun.h"
 
@@ -21,8 +22,7 @@ struct Comparison {
   std::vector<std::string> teach = {"12:00"};   ///< teach conditions, local "HH:MM"
   std::vector<std::string> repeat = {"12:00"};  ///< repeat conditions, local "HH:MM"
   std::vector<std::string> features = {"sift", "orb"};
-  double route_from_m = 0.0;
-  double route_length_m = 0.0;      ///< 0: to the route's end
+  scenes::RoutePartConfig route;    ///< the part of the world's route driven
   double keyframe_spacing_m = 0.3;  ///< a keyframe every this much of driving
   double speed_mps = 0.8;
   /// The localizer's descriptor matcher for every feature: Lowe's ratio (1 turns the test off);

@@ -263,13 +263,7 @@ Dataset LoadDataset(const std::filesystem::path& file) {
     w.Check(d.allow_test_worlds || training, "world",
             "a world whose file sets 'training: true' (a test world only with allow_test_worlds: "
             "true)");
-    yaml::MapReader route = w.Child("route");
-    route.Optional("from_m", world.route_from_m);
-    route.Check(world.route_from_m >= 0, "from_m", ">= 0 m");
-    route.Optional("length_m", world.route_length_m);
-    route.Check(world.route_length_m == 0 || world.route_length_m >= 3, "length_m",
-                "0 (all) or >= 3 m");
-    route.Finish();
+    ReadRoutePart(w, world.route);
     w.Finish();
     d.worlds.push_back(world);
   }
@@ -361,7 +355,7 @@ DatasetResult GenerateDataset(const Dataset& d, const std::filesystem::path& out
     const DatasetWorld& world = d.worlds[w];
     generated.push_back(LoadAndGenerateWorld(world.world, work / std::to_string(w)));
     try {
-      routes.push_back(RoutePart(generated.back().route, world.route_from_m, world.route_length_m));
+      routes.push_back(RoutePart(generated.back().route, world.route));
     } catch (const InputError& e) {
       throw InputError(d.name + ": worlds[" + std::to_string(w) + "]: " + e.what());
     }
@@ -432,7 +426,7 @@ DatasetResult GenerateDataset(const Dataset& d, const std::filesystem::path& out
         // Its ground truth.
         Frame frame{.run = run_id,
                     .vertex = vertex,
-                    .route_m = d.worlds[w].route_from_m + s,
+                    .route_m = d.worlds[w].route.from_m + s,
                     .datetime = FormatDateTime(sim::AddSeconds(start, t_ns * 1e-9), true),
                     .T_world_vehicle = world.T_world_vehicle()};
         char fields[96];

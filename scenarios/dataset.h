@@ -46,6 +46,7 @@
 #include <string>
 #include <vector>
 
+#include "scenes/route.h"
 #include "sim/renderer_kind.h"
 #include "sim/sun.h"
 
@@ -64,9 +65,8 @@ struct DatasetCondition {
 
 /// A world of a dataset and the part of its route driven.
 struct DatasetWorld {
-  std::string world;            ///< shipped world name or world YAML file
-  double route_from_m = 0.0;    ///< metres along the world's route
-  double route_length_m = 0.0;  ///< 0: to the route's end
+  std::string world;              ///< shipped world name or world YAML file
+  scenes::RoutePartConfig route;  ///< the part of the world's route driven
 };
 
 /// A dataset description, as read from YAML.

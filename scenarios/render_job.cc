@@ -25,13 +25,14 @@ std::pair<int, int> ParseClockTime(const std::string& text, const std::string& w
   return {hour, minute};
 }
 
-scenes::Route RoutePart(const scenes::Route& world_route, double from_m, double length_m) {
+scenes::Route RoutePart(const scenes::Route& world_route, const scenes::RoutePartConfig& part) {
+  const double from_m = part.from_m;
   if (from_m >= world_route.Length() - 3.0) {
     throw InputError("route.from_m: " + std::to_string(from_m) +
                      " m leaves less than 3 m of the world's route (" +
                      std::to_string(world_route.Length()) + " m)");
   }
-  const double to_m = length_m > 0 ? from_m + length_m : world_route.Length();
+  const double to_m = part.length_m > 0 ? from_m + part.length_m : world_route.Length();
   return scenes::Route(world_route.Section(from_m, to_m));
 }
 

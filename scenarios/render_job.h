@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "scenes/route.h"
 #include "sim/scene_lighting.h"
 #include "sim/stereo_camera.h"
 #include "sim/sun.h"
@@ -49,9 +50,9 @@ double DefaultViewPoint(const scenes::Route& route);
 /// Parses "HH:MM" (00:00 to 23:59). Throws vtrb::InputError naming `what` and the text.
 std::pair<int, int> ParseClockTime(const std::string& text, const std::string& what);
 
-/// The part of a world's route a scenario drives: `length_m` from `from_m` (0: to the end).
-/// Throws vtrb::InputError naming route.from_m when it leaves less than 3 m of route.
-scenes::Route RoutePart(const scenes::Route& world_route, double from_m, double length_m);
+/// The part of a world's route a scenario drives: `part.length_m` from `part.from_m` (0: to the
+/// end). Throws vtrb::InputError naming route.from_m when it leaves less than 3 m of route.
+scenes::Route RoutePart(const scenes::Route& world_route, const scenes::RoutePartConfig& part);
 
 /// Generates a world given by name or file into `directory`.
 scenes::GeneratedWorld LoadAndGenerateWorld(const std::string& scene,

@@ -464,8 +464,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   RemoveStrayTemporaries(options.out);  // of writers killed before their rename
   const scenes::GeneratedWorld generated =
       LoadAndGenerateWorld(scenario.world, options.out / "world");
-  const scenes::Route route =
-      RoutePart(generated.route, scenario.route_from_m, scenario.route_length_m);
+  const scenes::Route route = RoutePart(generated.route, scenario.route);
   sim::World world(generated, {});
   sim::StereoCamera camera(world,
                            {.renderer = scenario.renderer, .effects = scenario.camera_effects});

@@ -80,12 +80,7 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   repeats.Finish();
 
   // Route part, features, controller, speeds and limits.
-  yaml::MapReader route = root.Child("route");
-  route.Optional("from_m", s.route_from_m);
-  route.Check(s.route_from_m >= 0, "from_m", ">= 0 m");
-  route.Optional("length_m", s.route_length_m);
-  route.Check(s.route_length_m == 0 || s.route_length_m >= 3, "length_m", "0 (all) or >= 3 m");
-  route.Finish();
+  ReadRoutePart(root, s.route);
   // `features` sets both; `localization_features` overrides the map's and localization's.
   root.Optional("features", s.features);
   root.Check(localization::IsFeatureKind(s.features), "features", localization::kFeatureKinds);
@@ -239,8 +234,8 @@ std::string ScenarioYaml(const Scenario& s) {
       << ", utc_offset_h: " << MjcfNumber(s.place.utc_offset_h) << "}\nteach: \""
       << s.teach_datetime << "\"\nrepeats:\n  datetimes:\n";
   for (const auto& r : s.repeats) out << "    - \"" << r.datetime << "\"\n";
-  out << "route: {from_m: " << MjcfNumber(s.route_from_m)
-      << ", length_m: " << MjcfNumber(s.route_length_m) << "}\nfeatures: " << s.features
+  out << "route: {from_m: " << MjcfNumber(s.route.from_m)
+      << ", length_m: " << MjcfNumber(s.route.length_m) << "}\nfeatures: " << s.features
       << "\nlocalization_features: " << s.localization_features
       << "\nlearned_input_divisor: " << s.learned_input_divisor
       << "\nlearned_keypoint_window: " << s.learned_keypoint_window;

@@ -9,6 +9,7 @@
 #include "controller/tracker_factory.h"
 #include "localization/navigator/prior_check.h"
 #include "scenarios/expectations.h"
+#include "scenes/route.h"
 #include "sim/renderer_kind.h"
 #include "sim/sun.h"
 
@@ -31,8 +32,7 @@ struct Scenario {
   sim::GeoLocation place{43.7822, -79.4661, -4.0};  ///< where the sun is computed
   std::string teach_datetime = "2021-08-03 12:00";
   std::vector<RepeatSpec> repeats;
-  double route_from_m = 0.0;                  ///< the part of the world's route to teach: start
-  double route_length_m = 0.0;                ///< and length (0: to the route's end)
+  scenes::RoutePartConfig route;              ///< the part of the world's route to teach
   std::string features = "orb";               ///< for VO: sift or orb
   std::string localization_features = "orb";  ///< for the map and localization: sift or orb
   /// The feature model file (FeatureExtractorConfig::model): for learned features a vtrbench

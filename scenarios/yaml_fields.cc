@@ -4,20 +4,18 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "config/yaml_archive.h"
+
 namespace vtrb::scenarios {
 
 void ReadPlace(yaml::MapReader& root, sim::GeoLocation& place) {
   yaml::MapReader map = root.Child("place");
-  map.Optional("latitude_deg", place.latitude_deg);
-  map.Check(place.latitude_deg >= -90 && place.latitude_deg <= 90, "latitude_deg",
-            "in [-90, 90] degrees");
-  map.Optional("longitude_deg", place.longitude_deg);
-  map.Check(place.longitude_deg >= -180 && place.longitude_deg <= 180, "longitude_deg",
-            "in [-180, 180] degrees");
-  map.Optional("utc_offset_h", place.utc_offset_h);
-  map.Check(place.utc_offset_h >= -12 && place.utc_offset_h <= 14, "utc_offset_h",
-            "in [-12, 14] hours");
-  map.Finish();
+  config::Read(map, place);
+}
+
+void ReadRoutePart(yaml::MapReader& root, scenes::RoutePartConfig& route) {
+  yaml::MapReader map = root.Child("route");
+  config::Read(map, route);
 }
 
 void CheckLocalDateTime(const yaml::MapReader& map, const std::string& key,

@@ -3,7 +3,28 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "robot/util/name_value.h"
+
 namespace vtrb::scenes {
+
+/// The part of a world's route that a scenario, comparison or dataset drives (the `route:`
+/// block of their files).
+struct RoutePartConfig {
+  double from_m = 0.0;    ///< its start, metres along the world's route
+  double length_m = 0.0;  ///< its length, metres; 0: to the route's end
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(VTRB_NVP(from_m));
+    a->Visit(VTRB_NVP(length_m));
+  }
+  /// Throws vtrb::FieldError: from_m >= 0, length_m 0 or >= 3 m.
+  void Validate() const {
+    CheckField(from_m >= 0, "from_m", ">= 0 m");
+    CheckField(length_m == 0 || length_m >= 3, "length_m", "0 (all) or >= 3 m");
+  }
+  bool operator==(const RoutePartConfig&) const = default;
+};
 
 /// A route to teach: a densely sampled path on the ground, world frame (x east, y north), metres.
 /// Distances along it are arc length from the first point.

@@ -9,6 +9,8 @@
 #include <array>
 #include <string_view>
 
+#include "robot/util/name_value.h"
+
 namespace vtrb::sim {
 
 /// A calendar date (proleptic Gregorian) and local clock time at a place. The clock is the one
@@ -34,6 +36,21 @@ struct GeoLocation {
   double latitude_deg;   ///< Geodetic latitude, degrees north, [-90, 90].
   double longitude_deg;  ///< Longitude, degrees east, [-180, 180].
   double utc_offset_h;   ///< Local clock minus UTC, hours, [-12, 14] (e.g. -4 for EDT).
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(VTRB_NVP(latitude_deg));
+    a->Visit(VTRB_NVP(longitude_deg));
+    a->Visit(VTRB_NVP(utc_offset_h));
+  }
+  /// Throws vtrb::FieldError naming the field out of its range.
+  void Validate() const {
+    CheckField(latitude_deg >= -90 && latitude_deg <= 90, "latitude_deg", "in [-90, 90] degrees");
+    CheckField(longitude_deg >= -180 && longitude_deg <= 180, "longitude_deg",
+               "in [-180, 180] degrees");
+    CheckField(utc_offset_h >= -12 && utc_offset_h <= 14, "utc_offset_h", "in [-12, 14] hours");
+  }
+  bool operator==(const GeoLocation&) const = default;
 };
 
 /// Sun position in the observer's local horizontal frame.

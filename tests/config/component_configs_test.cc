@@ -8,6 +8,8 @@
 #include "config/yaml_archive.h"
 #include "config/yaml_reader.h"
 #include "localization/learned/trainer.h"
+#include "scenes/route.h"
+#include "sim/sun.h"
 
 namespace vtrb::config {
 namespace {
@@ -66,6 +68,27 @@ TEST(ComponentConfigs, Trainer) {
                   .min_pose_inliers = 8,
                   .correspondence_weight = 0.5};
   ExpectDefaultsAndRoundTrip(changed);
+}
+
+TEST(ComponentConfigs, RoutePart) {
+  const scenes::RoutePartConfig defaults = ReadText<scenes::RoutePartConfig>("");
+  EXPECT_EQ(defaults.from_m, 0.0);  // the whole route
+  EXPECT_EQ(defaults.length_m, 0.0);
+  ExpectDefaultsAndRoundTrip(scenes::RoutePartConfig{.from_m = 12.5, .length_m = 40.0});
+}
+
+TEST(ComponentConfigs, Place) {
+  // GeoLocation has no defaults of its own: the files' default place (UTIAS) is the reader's.
+  const sim::GeoLocation utias{43.7822, -79.4661, -4.0};
+  sim::GeoLocation read = utias;
+  yaml::MapReader empty(YAML::Load(""), "test.yaml", "");
+  Read(empty, read);
+  EXPECT_EQ(read, utias);
+  const sim::GeoLocation changed{-33.8688, 151.2093, 10.0};
+  sim::GeoLocation back = utias;
+  yaml::MapReader map(YAML::Load(Write(changed)), "test.yaml", "");
+  Read(map, back);
+  EXPECT_EQ(back, changed);
 }
 
 }  // namespace

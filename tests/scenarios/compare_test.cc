@@ -222,8 +222,7 @@ void ExpectDenseVersionOf(const Comparison& base, const Comparison& dense) {
   EXPECT_EQ(dense.date, base.date);
   EXPECT_EQ(dense.teach, base.teach);
   EXPECT_EQ(dense.seed, base.seed);
-  EXPECT_EQ(dense.route_from_m, base.route_from_m);
-  EXPECT_EQ(dense.route_length_m, base.route_length_m);
+  EXPECT_EQ(dense.route, base.route);
   EXPECT_EQ(dense.keyframe_spacing_m, base.keyframe_spacing_m);
   EXPECT_EQ(dense.learned_input_divisor, base.learned_input_divisor);
   EXPECT_EQ(dense.keypoints_with_depth, base.keypoints_with_depth);
