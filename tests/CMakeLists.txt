@@ -6,6 +6,9 @@ include(GoogleTest)
 # GL marks tests that render: under the sanitizers, Mesa's software driver leaves ~112 bytes that
 # LeakSanitizer cannot attribute (the driver is unloaded by then), so leak checking is off for
 # them; address and undefined-behaviour checks stay on.
+# The label threads marks the tests of the parts that run on several threads (LibTorch's CPU
+# threads in the extractor and the trainer, the teach folder's lock, the sweep's job runner): the
+# tsan preset builds and runs those under ThreadSanitizer.
 function(vtrb_add_test name source)
   cmake_parse_arguments(ARG "GL" "" "LIBS;LABELS" ${ARGN})
   add_executable(${name} ${source})
@@ -58,10 +61,10 @@ vtrb_add_test(localization_learned_network_test localization/learned_network_tes
 vtrb_add_test(localization_learned_losses_test localization/learned_losses_test.cc
   LIBS vtrbench::localization ${TORCH_LIBRARIES})
 vtrb_add_test(localization_learned_training_test localization/learned_training_test.cc
-  LIBS vtrbench::localization opencv_imgcodecs opencv_imgproc ${TORCH_LIBRARIES})
+  LIBS vtrbench::localization opencv_imgcodecs opencv_imgproc ${TORCH_LIBRARIES} LABELS threads)
 add_dependencies(localization_learned_training_test vtrbench)
 vtrb_add_test(localization_learned_model_test localization/learned_model_test.cc
-  LIBS vtrbench::localization ${TORCH_LIBRARIES})
+  LIBS vtrbench::localization ${TORCH_LIBRARIES} LABELS threads)
 vtrb_add_test(localization_reference_parity_test localization/reference_parity_test.cc
   LIBS vtrbench::localization ${TORCH_LIBRARIES})
 vtrb_add_test(localization_tensor_file_test localization/tensor_file_test.cc
@@ -71,7 +74,7 @@ vtrb_add_test(localization_torch_pickle_test localization/torch_pickle_test.cc
 vtrb_add_test(localization_torchscript_export_test localization/torchscript_export_test.cc
   LIBS vtrbench::localization ${TORCH_LIBRARIES})
 vtrb_add_test(localization_torchscript_extractor_test localization/torchscript_extractor_test.cc
-  LIBS vtrbench::localization ${TORCH_LIBRARIES})
+  LIBS vtrbench::localization ${TORCH_LIBRARIES} LABELS threads)
 vtrb_add_test(localization_stereo_features_test localization/stereo_features_test.cc
   LIBS vtrbench::localization)
 vtrb_add_test(localization_stereo_front_end_test localization/stereo_front_end_test.cc
@@ -119,7 +122,8 @@ vtrb_add_test(sim_camera_effects_test sim/camera_effects_test.cc LIBS vtrbench::
 vtrb_add_test(sim_scene_lighting_test sim/scene_lighting_test.cc LIBS vtrbench::sim)
 vtrb_add_test(sim_lighting_render_test sim/lighting_render_test.cc LIBS vtrbench::sim GL)
 vtrb_add_test(scenarios_scenario_test scenarios/scenario_test.cc LIBS vtrbench::scenarios)
-vtrb_add_test(scenarios_teach_folder_test scenarios/teach_folder_test.cc LIBS vtrbench::scenarios)
+vtrb_add_test(scenarios_teach_folder_test scenarios/teach_folder_test.cc LIBS vtrbench::scenarios
+  LABELS threads)
 vtrb_add_test(scenarios_pose_error_test scenarios/pose_error_test.cc LIBS vtrbench::scenarios)
 vtrb_add_test(scenarios_runner_test scenarios/runner_test.cc LIBS vtrbench::scenarios GL)
 vtrb_add_test(scenarios_runner_slow_test scenarios/runner_slow_test.cc LIBS vtrbench::scenarios
@@ -128,9 +132,9 @@ vtrb_add_test(scenarios_compare_test scenarios/compare_test.cc LIBS vtrbench::sc
 vtrb_add_test(scenarios_dataset_test scenarios/dataset_test.cc
   LIBS vtrbench::scenarios vtrbench::localization opencv_imgcodecs GL)
 add_dependencies(scenarios_dataset_test vtrbench)
-vtrb_add_test(scenarios_sweep_test scenarios/sweep_test.cc LIBS vtrbench::scenarios)
+vtrb_add_test(scenarios_sweep_test scenarios/sweep_test.cc LIBS vtrbench::scenarios LABELS threads)
 vtrb_add_test(scenarios_sweep_cli_test scenarios/sweep_cli_test.cc
-  LIBS nlohmann_json::nlohmann_json GL)
+  LIBS nlohmann_json::nlohmann_json LABELS threads GL)
 add_dependencies(scenarios_sweep_cli_test vtrbench)
 vtrb_add_test(scenarios_report_test scenarios/report_test.cc LIBS nlohmann_json::nlohmann_json GL)
 add_dependencies(scenarios_report_test vtrbench)
