@@ -385,6 +385,357 @@ nlohmann::json FinishedRepeats(const Scenario& scenario, const RunOptions& optio
   return repeats;
 }
 
+/// A run's teach folder: the shared one given, or the run's own (DIR/teach), from which a rerun
+/// after a kill loads the teach instead of driving it again. It is locked until the teach is
+/// loaded from it, or taught and saved into it, so that runs sharing it teach once.
+class TeachFolder {
+ public:
+  using Report = std::function<void(double, const std::string&)>;
+
+  /// Loads the teach saved there, or takes the folder's lock (reporting while it waits) and loads
+  /// what another run taught meanwhile. A teach that failed there fails the same way again: the
+  /// runs sharing it stop here.
+  TeachFolder(const Scenario& scenario, const RunOptions& options, const Report& report)
+      : shared_(!options.teach_dir.empty()),
+        dir_(shared_ ? options.teach_dir : options.out / "teach"),
+        settings_(TeachSettingsYaml(scenario)) {
+    loaded_ = Load();
+    if (loaded_) return;
+    lock_.emplace(dir_, [&] { report(0.0, "waiting for the teach"); });
+    loaded_ = Load();  // taught while this waited
+    if (loaded_) {
+      lock_.reset();
+    } else if (shared_) {
+      ThrowIfTeachFailed(dir_, settings_);
+    }
+  }
+
+  bool loaded() const { return loaded_.has_value(); }
+  const std::filesystem::path& dir() const { return dir_; }
+
+  /// The loaded teach, else the one `drive` teaches, saved into the folder; then unlocks. A
+  /// failure of `drive` is recorded in a shared folder for the runs that wait for it.
+  Taught Take(const std::function<Taught()>& drive) {
+    if (loaded_) return std::move(*loaded_);
+    Taught taught = [&] {
+      try {
+        return drive();
+      } catch (const std::exception& e) {
+        if (lock_ && shared_) RecordFailedTeach(dir_, settings_, e.what());
+        throw;
+      }
+    }();
+    if (lock_) SaveTaught(taught, settings_, dir_);
+    lock_.reset();
+    return taught;
+  }
+
+ private:
+  /// A saved teach never changes (teach.json is written last, atomically), so it loads unlocked.
+  /// The run's own folder holding another scenario's teach is emptied: it is only a cache.
+  std::optional<Taught> Load() {
+    try {
+      return LoadTaught(settings_, dir_);
+    } catch (const InputError&) {
+      if (shared_) throw;
+      std::filesystem::remove_all(dir_);
+      return std::nullopt;
+    }
+  }
+
+  bool shared_;
+  std::filesystem::path dir_;
+  std::string settings_;
+  std::optional<Taught> loaded_;
+  std::optional<TeachLock> lock_;
+};
+
+/// A repeat's record: its tables, written while it runs (FILE.partial grows frame by frame, so a
+/// reader can follow the repeat and a crash keeps what it reached; it becomes FILE at the
+/// repeat's end), and the ground-truth metrics of its summary.json row.
+class RepeatRecord {
+ public:
+  RepeatRecord(const std::filesystem::path& dir, const Eigen::Vector2d& start)
+      : frames_(dir / "frames.csv"),
+        localizations_(dir / "localizations.csv"),
+        tum_estimated_(dir / "trajectory_estimated.tum"),
+        tum_true_(dir / "trajectory_true.tum"),
+        previous_(start) {
+    frames_ << "t_s,distance_along_m,lateral_estimated_m,lateral_true_m,localized,vo_inliers,"
+               "localization_inliers,linear_mps,angular_radps\n";
+    // One row per localization attempt: what it gave and what the prior was, against the truth.
+    localizations_ << "t_s,vertex,inliers,success,taken,refused,error_m,error_deg,prior_error_m,"
+                      "prior_error_deg,guided,retry,reacquired\n";
+  }
+
+  /// A localization attempt. Its errors are relative to the vertex it localized against, as the
+  /// localizer sees it: the taught map's own VO drift is not the localization's.
+  void Localization(double t_s, const localization::NavigatorUpdate& nav, const Taught& taught,
+                    const Pose3& T_world_true) {
+    const localization::LocalizationResult& result = *nav.localization;
+    inliers_.push_back(result.inliers);
+    const Pose3 T_vertex_true =
+        taught.T_world_vertex.at(result.vertex.index).inverse() * T_world_true;
+    const PlanarError prior = PlanarErrorOf(T_vertex_true, nav.T_vertex_prior);
+    const bool taken = result.success && !nav.refused;
+    localizations_ << t_s << "," << result.vertex.index << "," << result.inliers << ","
+                   << (result.success ? 1 : 0) << "," << (taken ? 1 : 0) << ","
+                   << (nav.refused ? 1 : 0) << ",";
+    if (result.success) {
+      const PlanarError error = PlanarErrorOf(T_vertex_true, result.T_vertex_live);
+      localizations_ << error.m << "," << error.deg;
+      if (IsWrongPose(error)) {
+        ++wrong_localizations_;
+        if (taken) ++wrong_localizations_taken_;
+      }
+    } else {
+      localizations_ << ",";  // a failed attempt gives no pose
+    }
+    localizations_ << "," << prior.m << "," << prior.deg << "," << (nav.guided ? 1 : 0) << ","
+                   << (nav.retry ? 1 : 0) << "," << (nav.reacquired ? 1 : 0) << "\n";
+  }
+
+  /// A frame: the vehicle at T_world_true, the navigator's state, VO's inliers and the command.
+  /// Returns the lateral error to the ground-truth taught path `taught_gt`.
+  double Frame(double t_s, const Pose3& T_world_true, const localization::NavigatorUpdate& nav,
+               int vo_inliers, const robot::TwistCommand& twist, const Taught& taught) {
+    const Eigen::Vector2d position = T_world_true.translation().head<2>();
+    const double error = scenes::DistanceToPolyline(taught.path_gt, position);
+    sum_sq_ += error * error;
+    max_error_ = std::max(max_error_, error);
+    ++samples_;
+    // Distance driven while not localized (on VO), measured on ground truth.
+    distance_ += (position - previous_).norm();
+    if (!nav.state.localized) vo_distance_failed_ += (position - previous_).norm();
+    previous_ = position;
+    frames_ << t_s << "," << nav.state.distance_along_m << "," << nav.state.lateral_error_m << ","
+            << error << "," << (nav.state.localized ? 1 : 0) << "," << vo_inliers << ","
+            << (nav.localization ? nav.localization->inliers : -1) << "," << twist.linear_mps << ","
+            << twist.angular_radps << "\n";
+    tum_estimated_ << TumLine(t_s, taught.T_world_map * nav.state.T_map_vehicle);
+    tum_true_ << TumLine(t_s, T_world_true);
+    for (StreamedFile* file : {&frames_, &localizations_, &tum_estimated_, &tum_true_}) {
+      file->Flush();
+    }
+    return error;
+  }
+
+  /// Renames the tables into place.
+  void Commit() {
+    for (StreamedFile* file : {&frames_, &localizations_, &tum_estimated_, &tum_true_}) {
+      file->Commit();
+    }
+  }
+
+  /// The metrics of summary.json's row, with the navigator's counts.
+  nlohmann::json MetricsJson(const localization::PathState& state) const {
+    return {{"distance_m", distance_},
+            {"rmse_m", std::sqrt(sum_sq_ / std::max(samples_, 1))},
+            {"max_error_m", max_error_},
+            {"localization_attempts", state.attempts},
+            {"localization_failures", state.failures},
+            {"localization_refused", state.refused},
+            {"localization_guided_retries", state.guided_retries},
+            {"localization_guided_retries_taken", state.guided_retries_taken},
+            {"wrong_localizations", wrong_localizations_},
+            {"wrong_localizations_taken", wrong_localizations_taken_},
+            {"vo_distance_during_failures_m", vo_distance_failed_},
+            {"inliers", Quartiles(inliers_)}};
+  }
+
+ private:
+  StreamedFile frames_;
+  StreamedFile localizations_;
+  StreamedFile tum_estimated_;
+  StreamedFile tum_true_;
+  std::vector<int> inliers_;
+  int wrong_localizations_ = 0;        ///< successes with a wrong pose (IsWrongPose)
+  int wrong_localizations_taken_ = 0;  ///< and of them taken
+  double sum_sq_ = 0.0;
+  double max_error_ = 0.0;
+  int samples_ = 0;
+  double distance_ = 0.0;
+  double vo_distance_failed_ = 0.0;
+  Eigen::Vector2d previous_;
+};
+
+/// What the repeats of a run share: the scenario's simulator, camera and front end, and what the
+/// teach left.
+struct RepeatContext {
+  const Scenario& scenario;
+  const RunOptions& options;
+  const scenes::Route& route;
+  sim::World& world;
+  sim::StereoCamera& camera;
+  const sim::SceneLighting& scene_lighting;
+  localization::StereoFrontEnd& front_end;
+  const Taught& taught;
+  const controller::TaughtPath& taught_path;
+};
+
+/// The stack a repeat drives with: VO (with the wheels and gyro when the scenario has them), the
+/// navigator on the taught map, the local path and the tracker.
+struct RepeatStack {
+  localization::VisualOdometry vo;
+  std::optional<robot::WheelOdometry> odometry;
+  std::optional<robot::Gyro> gyro;
+  localization::Navigator navigator;
+  controller::LocalPathBuilder local_path;
+  std::unique_ptr<controller::PathTracker> tracker;
+};
+
+/// The navigator of a repeat: the localizer with the matcher of the localization features and
+/// the scenario's inlier minimum, and the scenario's prior check.
+localization::Navigator::Config NavigatorConfig(const Scenario& scenario) {
+  localization::Navigator::Config config;
+  config.localizer.matcher = localization::MatcherConfigFor(scenario.localization_features);
+  config.localizer.ransac.min_inliers = scenario.localization_min_inliers;
+  config.prior_check = scenario.prior_check;
+  return config;
+}
+
+/// A repeat's summary.json row: how it ended, and the record's metrics.
+nlohmann::json RepeatRow(const Scenario& scenario, const RepeatSpec& spec, bool completed,
+                         bool left_corridor, bool stalled, double end_error_m,
+                         const RepeatRecord& record, const localization::PathState& state) {
+  // The end reached on the ground, not only by the estimate: a repeat that drove on drifting VO
+  // can finish by the estimate short of the taught path's end.
+  const bool reached_end = completed && end_error_m <= scenario.corridor_m;
+  nlohmann::json row = {
+      {"label", spec.label},
+      {"datetime", spec.datetime.substr(0, 10) + "T" + spec.datetime.substr(11, 5)},
+      {"features", scenario.localization_features},
+      {"vo_features", scenario.features},
+      {"completed", completed},
+      {"autonomous", reached_end && !left_corridor && !stalled},
+      {"reached_end", reached_end},
+      {"end_error_m", end_error_m},
+      {"left_corridor", left_corridor},
+      {"stalled", stalled}};
+  row.update(record.MetricsJson(state));
+  return row;
+}
+
+/// Repeat `r` of the scenario, from the route's start offset sideways by `offset_draw` (in
+/// [-1, 1]) times the scenario's largest offset: the lock-step loop of render, perceive,
+/// navigate, control and simulate until the end, the corridor's edge, a stall or the time limit.
+/// Writes the repeat's folder; returns its summary.json row. `progress` gets the share of the
+/// taught path driven.
+nlohmann::json RunRepeat(const RepeatContext& c, std::size_t r, double offset_draw,
+                         const std::function<void(double)>& progress) {
+  const Scenario& scenario = c.scenario;
+  sim::World& world = c.world;
+  const RepeatSpec& spec = scenario.repeats[r];
+  const auto repeat_wall = Clock::now();
+  const std::filesystem::path dir = c.options.out / ("repeat_" + std::to_string(r));
+  std::filesystem::create_directories(dir);
+  const sim::LocalDateTime repeat_start = sim::ParseLocalDateTime(spec.datetime);
+  c.camera.Restart(scenario.noise_seed + r + 1);
+  const auto frame_ns = FrameNs(scenario);
+  const double dt_s = frame_ns * 1e-9;
+
+  // Start at the route's start, offset sideways by a seeded amount.
+  const double offset = scenario.start_offset_m * offset_draw;
+  const double heading = c.route.HeadingAt(0.0);
+  const Eigen::Vector2d p0 =
+      c.route.PointAt(0.0) + offset * Eigen::Vector2d(-std::sin(heading), std::cos(heading));
+  world.PlaceVehicle(p0.x(), p0.y(), heading);
+  RepeatStack stack{
+      .vo = localization::VisualOdometry(VoConfig(scenario)),
+      .odometry = WheelOdometryFor(scenario, world),
+      .gyro = GyroFor(scenario, r + 1),
+      .navigator = localization::Navigator(c.taught.map, world.rig(), NavigatorConfig(scenario)),
+      .local_path = controller::LocalPathBuilder(c.taught_path, {}),
+      .tracker = controller::MakeTracker(scenario.controller)};
+  stack.navigator.Start(Pose3::Identity());
+
+  RepeatRecord record(dir, world.T_world_vehicle().translation().head<2>());
+  bool left_corridor = false;
+  bool completed = false;
+  bool stalled = false;
+  double still_s = 0.0;
+  int saved_images = 0;
+  const double limit_s = 3.0 * c.route.Length() / scenario.teach_speed_mps + 60.0;
+  while (world.t_ns() * 1e-9 < limit_s) {
+    // Perceive and navigate.
+    const double t_s = world.t_ns() * 1e-9;
+    const Pose3 T_world_true = world.T_world_vehicle();
+    const robot::StereoFrame frame =
+        Capture(world, c.camera, c.scene_lighting, repeat_start, world.t_ns());
+    localization::VoUpdate update =
+        stack.vo.Track(world.t_ns(), c.front_end.Process(frame), OdometryForVo(stack.odometry));
+    if (update.keyframe) {
+      update.keyframe->features =
+          c.front_end.ForLocalization(frame, std::move(update.keyframe->features));
+    }
+    const localization::NavigatorUpdate nav = stack.navigator.Update(update);
+    if (nav.localization) record.Localization(t_s, nav, c.taught, T_world_true);
+
+    // Control on the estimate (or on ground truth in oracle mode).
+    const controller::LocalPath path =
+        stack.local_path.Build(c.options.oracle ? T_world_true : nav.state.T_map_vehicle);
+    const robot::TwistCommand twist = stack.tracker->Update(path);
+    const double error = record.Frame(t_s, T_world_true, nav, update.inliers, twist, c.taught);
+    const double along = stack.local_path.progress_m() / c.taught_path.length_m();
+    if (scenario.images_per_repeat > 0 &&
+        along >= double(saved_images) / scenario.images_per_repeat) {
+      WritePng(dir / ("left_" + std::to_string(saved_images) + ".png"), frame.left);
+      ++saved_images;
+    }
+    if (error > scenario.corridor_m) {
+      left_corridor = true;
+      break;
+    }
+
+    // Done at the end; stalled if standing still for 10 s before it.
+    if (path.distance_to_end_m < 0.3 && twist.linear_mps == 0.0) {
+      completed = true;
+      break;
+    }
+    still_s = std::abs(twist.linear_mps) < 0.02 ? still_s + dt_s : 0.0;
+    if (still_s > 10.0) {
+      stalled = true;
+      break;
+    }
+    world.SetTwist(twist);
+    StepWithOdometry(world, frame_ns, stack.odometry, stack.gyro);
+    progress(along);
+  }
+
+  record.Commit();
+  const double end_error_m =
+      (world.T_world_vehicle().translation().head<2>() - c.taught.path_gt.back()).norm();
+  nlohmann::json row = RepeatRow(scenario, spec, completed, left_corridor, stalled, end_error_m,
+                                 record, stack.navigator.state());
+  row["sim_s"] = world.t_ns() * 1e-9;
+  row["wall_s"] = SecondsSince(repeat_wall);
+  return row;
+}
+
+/// Writes the run's copies of what the teach left: the map (map.vtrbmap) and the ground-truth
+/// taught path for maps in reports (teach_path.csv: world x, y every 5 cm).
+void WriteTeachOutputs(const Taught& taught, const std::filesystem::path& teach_dir,
+                       const std::filesystem::path& out) {
+  WriteRunMap(taught.map, teach_dir, out / "map.vtrbmap");
+  std::ostringstream teach_path;
+  teach_path << "x_m,y_m\n";
+  for (const Eigen::Vector2d& p : taught.path_gt) teach_path << p.x() << "," << p.y() << "\n";
+  WriteFileAtomically(out / "teach_path.csv", teach_path.str());
+}
+
+/// The taught path the controller follows: the map's (estimated, map frame), or in oracle mode,
+/// where the controller gets ground truth, the ground-truth teach path in the world frame (the
+/// map's path carries the teach run's VO drift).
+controller::TaughtPath TaughtPathFor(const Taught& taught, bool oracle) {
+  if (oracle) return controller::TaughtPath(taught.path_gt, {});
+  std::vector<Eigen::Vector2d> taught_map;
+  for (const Pose3& T : taught.map.RunPoses(localization::PoseGraph::kTeachRun)) {
+    const Eigen::Vector2d p = T.translation().head<2>();
+    if (taught_map.empty() || (p - taught_map.back()).norm() > 1e-3) taught_map.push_back(p);
+  }
+  return controller::TaughtPath(taught_map, {});
+}
+
 }  // namespace
 
 std::string TeachSettingsYaml(const Scenario& scenario) {
@@ -426,38 +777,11 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   auto report = [&](double fraction, const std::string& status) {
     if (options.progress) options.progress(fraction, status);
   };
-
-  // The teach folder: the shared one given, or the run's own (DIR/teach), from which a rerun
-  // after a kill loads the teach instead of driving it again. Locked until the teach is loaded
-  // from it or taught and saved into it, so that runs sharing it teach once.
-  const bool shared_teach = !options.teach_dir.empty();
-  const std::filesystem::path teach_dir = shared_teach ? options.teach_dir : options.out / "teach";
-  const std::string teach_settings = TeachSettingsYaml(scenario);
-  // A saved teach never changes (teach.json is written last, atomically), so it loads unlocked.
-  // The run's own folder holding another scenario's teach is emptied: it is only a cache.
-  const auto load_teach = [&] {
-    try {
-      return LoadTaught(teach_settings, teach_dir);
-    } catch (const InputError&) {
-      if (shared_teach) throw;
-      std::filesystem::remove_all(teach_dir);
-      return std::optional<Taught>();
-    }
-  };
-  std::optional<TeachLock> teach_lock;
-  std::optional<Taught> loaded = load_teach();
-  if (!loaded) {
-    teach_lock.emplace(teach_dir, [&] { report(0.0, "waiting for the teach"); });
-    loaded = load_teach();  // taught while this waited
-    if (loaded) teach_lock.reset();
-    // A teach that failed fails the same way again: the runs sharing it stop here.
-    if (!loaded && shared_teach) ThrowIfTeachFailed(teach_dir, teach_settings);
-  }
-
+  TeachFolder teach_folder(scenario, options, report);
   // The repeats an earlier run of the same scenario into DIR finished before it was killed.
   nlohmann::json repeats = FinishedRepeats(scenario, options);
 
-  // The world, the part of its route to teach, the simulator and the renderer.
+  // The world, the part of its route to teach, the simulator, the renderer and the front end.
   std::filesystem::create_directories(options.out);
   // An earlier run's partial summary, unless its repeats are kept (rewritten after the next one).
   if (repeats.empty()) std::filesystem::remove(options.out / "summary.json.partial");
@@ -468,52 +792,24 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   sim::World world(generated, {});
   sim::StereoCamera camera(world,
                            {.renderer = scenario.renderer, .effects = scenario.camera_effects});
-  const robot::StereoRig& rig = world.rig();
-  localization::StereoFrontEnd front_end = MakeFrontEnd(rig, scenario);
-  const auto frame_ns = FrameNs(scenario);
-  const double dt_s = frame_ns * 1e-9;
+  localization::StereoFrontEnd front_end = MakeFrontEnd(world.rig(), scenario);
   WriteFileAtomically(options.out / "scenario.yaml", ScenarioYaml(scenario));
   const double total_work = 1.0 + scenario.repeats.size();
 
   // The teach: loaded from the teach folder when it holds this teach, otherwise driven (and saved
   // there).
-  const bool teach_loaded = loaded.has_value();
+  const bool teach_loaded = teach_folder.loaded();
   report(0.0, teach_loaded ? "teach loaded" : "teach");
-  const Eigen::Vector2d start = route.PointAt(0.0);
   const sim::SceneLighting scene_lighting =
       MakeSceneLighting(scenario.place, scenario.headlights, scenario.fog_density_per_m);
-  const auto teach = [&] {
-    try {
-      return Teach(scenario, route, world, camera, scene_lighting, front_end,
-                   [&](double fraction) { report(fraction / total_work, "teach"); });
-    } catch (const std::exception& e) {
-      if (teach_lock && shared_teach) RecordFailedTeach(teach_dir, teach_settings, e.what());
-      throw;
-    }
-  };
-  const Taught taught = teach_loaded ? std::move(*loaded) : teach();
-  if (!teach_loaded && teach_lock) SaveTaught(taught, teach_settings, teach_dir);
-  teach_lock.reset();
-  const localization::PoseGraph& map = taught.map;
-  const MapDrift map_drift = MapDriftOf(map.RunPoses(localization::PoseGraph::kTeachRun),
+  const Taught taught = teach_folder.Take([&] {
+    return Teach(scenario, route, world, camera, scene_lighting, front_end,
+                 [&](double fraction) { report(fraction / total_work, "teach"); });
+  });
+  const MapDrift map_drift = MapDriftOf(taught.map.RunPoses(localization::PoseGraph::kTeachRun),
                                         taught.T_world_vertex, kMapDriftWindowM);
-  const std::vector<Eigen::Vector2d>& taught_gt = taught.path_gt;
-  WriteRunMap(map, teach_dir, options.out / "map.vtrbmap");
-  // The ground-truth taught path, for maps in reports: world x, y every 5 cm.
-  std::ostringstream teach_path;
-  teach_path << "x_m,y_m\n";
-  for (const Eigen::Vector2d& p : taught_gt) teach_path << p.x() << "," << p.y() << "\n";
-  WriteFileAtomically(options.out / "teach_path.csv", teach_path.str());
-
-  // The taught path for the controller, from the map (estimated, map frame).
-  std::vector<Eigen::Vector2d> taught_map;
-  for (const Pose3& T : map.RunPoses(localization::PoseGraph::kTeachRun)) {
-    const Eigen::Vector2d p = T.translation().head<2>();
-    if (taught_map.empty() || (p - taught_map.back()).norm() > 1e-3) taught_map.push_back(p);
-  }
-  // In oracle mode the controller gets ground truth, so it follows the ground-truth teach path in
-  // the world frame instead (the map's path carries the teach run's VO drift).
-  const controller::TaughtPath taught_path(options.oracle ? taught_gt : taught_map, {});
+  WriteTeachOutputs(taught, teach_folder.dir(), options.out);
+  const controller::TaughtPath taught_path = TaughtPathFor(taught, options.oracle);
 
   // The summary: rewritten as summary.json.partial after each repeat (a run of many repeats that
   // crashes keeps the rows of those it finished, and a rerun goes on from there), summary.json
@@ -536,7 +832,16 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   };
   const std::filesystem::path partial_summary = options.out / "summary.json.partial";
 
-  // Repeats.
+  // The repeats.
+  const RepeatContext context{.scenario = scenario,
+                              .options = options,
+                              .route = route,
+                              .world = world,
+                              .camera = camera,
+                              .scene_lighting = scene_lighting,
+                              .front_end = front_end,
+                              .taught = taught,
+                              .taught_path = taught_path};
   std::mt19937_64 offsets(scenario.repeat_seed);
   if (!repeats.empty()) {
     report(1.0 / total_work, "kept " + std::to_string(repeats.size()) + " finished repeats");
@@ -545,179 +850,9 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
     // Each repeat's start offset is drawn in turn, also for the repeats kept from before.
     const double offset_draw = 2.0 * static_cast<double>(offsets() >> 11) * 0x1.0p-53 - 1.0;
     if (r < repeats.size()) continue;
-    const RepeatSpec& spec = scenario.repeats[r];
-    const auto repeat_wall = Clock::now();
-    const std::filesystem::path dir = options.out / ("repeat_" + std::to_string(r));
-    std::filesystem::create_directories(dir);
-    const sim::LocalDateTime repeat_start = sim::ParseLocalDateTime(spec.datetime);
-    camera.Restart(scenario.noise_seed + r + 1);
-
-    // Start at the route's start, offset sideways by a seeded amount.
-    const double offset = scenario.start_offset_m * offset_draw;
-    const double heading = route.HeadingAt(0.0);
-    const Eigen::Vector2d p0 =
-        start + offset * Eigen::Vector2d(-std::sin(heading), std::cos(heading));
-    world.PlaceVehicle(p0.x(), p0.y(), heading);
-    localization::VisualOdometry vo(VoConfig(scenario));
-    std::optional<robot::WheelOdometry> odometry = WheelOdometryFor(scenario, world);
-    std::optional<robot::Gyro> gyro = GyroFor(scenario, r + 1);
-    localization::Navigator::Config navigator_config;
-    navigator_config.localizer.matcher =
-        localization::MatcherConfigFor(scenario.localization_features);
-    navigator_config.localizer.ransac.min_inliers = scenario.localization_min_inliers;
-    navigator_config.prior_check = scenario.prior_check;
-    localization::Navigator navigator(map, rig, navigator_config);
-    navigator.Start(Pose3::Identity());
-    controller::LocalPathBuilder local_path(taught_path, {});
-    std::unique_ptr<controller::PathTracker> tracker = controller::MakeTracker(scenario.controller);
-
-    // The repeat's tables, written while it runs: FILE.partial grows frame by frame (a reader can
-    // follow the repeat, a crash keeps what it reached) and becomes FILE at the repeat's end.
-    StreamedFile frames(dir / "frames.csv");
-    frames << "t_s,distance_along_m,lateral_estimated_m,lateral_true_m,localized,vo_inliers,"
-              "localization_inliers,linear_mps,angular_radps\n";
-    // One row per localization attempt: what it gave and what the prior was, against the truth.
-    StreamedFile localizations(dir / "localizations.csv");
-    localizations << "t_s,vertex,inliers,success,taken,refused,error_m,error_deg,prior_error_m,"
-                     "prior_error_deg,guided,retry,reacquired\n";
-    StreamedFile tum_estimated(dir / "trajectory_estimated.tum");
-    StreamedFile tum_true(dir / "trajectory_true.tum");
-    std::vector<int> inliers;
-    int wrong_localizations = 0;  // successes with a wrong pose (IsWrongPose), and of them taken
-    int wrong_localizations_taken = 0;
-    double sum_sq = 0.0;
-    double max_error = 0.0;
-    int samples = 0;
-    bool left_corridor = false;
-    bool completed = false;
-    bool stalled = false;
-    double distance = 0.0;
-    double vo_distance_failed = 0.0;
-    double still_s = 0.0;
-    int saved_images = 0;
-    Eigen::Vector2d previous = world.T_world_vehicle().translation().head<2>();
-    const double limit_s = 3.0 * route.Length() / scenario.teach_speed_mps + 60.0;
-    // Lock-step loop: render, perceive, navigate, control, simulate.
-    while (world.t_ns() * 1e-9 < limit_s) {
-      const double t_s = world.t_ns() * 1e-9;
-      const Pose3 T_world_true = world.T_world_vehicle();
-      const robot::StereoFrame frame =
-          Capture(world, camera, scene_lighting, repeat_start, world.t_ns());
-      localization::VoUpdate update =
-          vo.Track(world.t_ns(), front_end.Process(frame), OdometryForVo(odometry));
-      if (update.keyframe) {
-        update.keyframe->features =
-            front_end.ForLocalization(frame, std::move(update.keyframe->features));
-      }
-      const localization::NavigatorUpdate nav = navigator.Update(update);
-      if (nav.localization) {
-        inliers.push_back(nav.localization->inliers);
-        // Errors relative to the vertex it localized against, as the localizer sees it: the
-        // taught map's own VO drift is not the localization's.
-        const Pose3 T_vertex_true =
-            taught.T_world_vertex.at(nav.localization->vertex.index).inverse() * T_world_true;
-        const PlanarError prior = PlanarErrorOf(T_vertex_true, nav.T_vertex_prior);
-        const bool success = nav.localization->success;
-        const bool taken = success && !nav.refused;
-        localizations << t_s << "," << nav.localization->vertex.index << ","
-                      << nav.localization->inliers << "," << (success ? 1 : 0) << ","
-                      << (taken ? 1 : 0) << "," << (nav.refused ? 1 : 0) << ",";
-        if (success) {
-          const PlanarError error = PlanarErrorOf(T_vertex_true, nav.localization->T_vertex_live);
-          localizations << error.m << "," << error.deg;
-          if (IsWrongPose(error)) {
-            ++wrong_localizations;
-            if (taken) ++wrong_localizations_taken;
-          }
-        } else {
-          localizations << ",";  // a failed attempt gives no pose
-        }
-        localizations << "," << prior.m << "," << prior.deg << "," << (nav.guided ? 1 : 0) << ","
-                      << (nav.retry ? 1 : 0) << "," << (nav.reacquired ? 1 : 0) << "\n";
-      }
-
-      // Control on the estimate (or on ground truth in oracle mode).
-      const controller::LocalPath path =
-          local_path.Build(options.oracle ? T_world_true : nav.state.T_map_vehicle);
-      const robot::TwistCommand twist = tracker->Update(path);
-
-      // Ground-truth metrics against the ground-truth taught path.
-      const Eigen::Vector2d position = T_world_true.translation().head<2>();
-      const double error = scenes::DistanceToPolyline(taught_gt, position);
-      sum_sq += error * error;
-      max_error = std::max(max_error, error);
-      ++samples;
-      // Distance driven while not localized (on VO), measured on ground truth.
-      distance += (position - previous).norm();
-      if (!nav.state.localized) vo_distance_failed += (position - previous).norm();
-      previous = position;
-      frames << t_s << "," << nav.state.distance_along_m << "," << nav.state.lateral_error_m << ","
-             << error << "," << (nav.state.localized ? 1 : 0) << "," << update.inliers << ","
-             << (nav.localization ? nav.localization->inliers : -1) << "," << twist.linear_mps
-             << "," << twist.angular_radps << "\n";
-      tum_estimated << TumLine(t_s, taught.T_world_map * nav.state.T_map_vehicle);
-      tum_true << TumLine(t_s, T_world_true);
-      for (StreamedFile* file : {&frames, &localizations, &tum_estimated, &tum_true}) file->Flush();
-      const double along = local_path.progress_m() / taught_path.length_m();
-      if (scenario.images_per_repeat > 0 &&
-          along >= double(saved_images) / scenario.images_per_repeat) {
-        WritePng(dir / ("left_" + std::to_string(saved_images) + ".png"), frame.left);
-        ++saved_images;
-      }
-      if (error > scenario.corridor_m) {
-        left_corridor = true;
-        break;
-      }
-
-      // Done at the end; stalled if standing still for 10 s before it.
-      if (path.distance_to_end_m < 0.3 && twist.linear_mps == 0.0) {
-        completed = true;
-        break;
-      }
-      still_s = std::abs(twist.linear_mps) < 0.02 ? still_s + dt_s : 0.0;
-      if (still_s > 10.0) {
-        stalled = true;
-        break;
-      }
-      world.SetTwist(twist);
-      StepWithOdometry(world, frame_ns, odometry, gyro);
-      report((1.0 + r + along) / total_work, "repeat " + spec.label);
-    }
-
-    // The end reached on the ground, not only by the estimate: a repeat that drove on drifting VO
-    // can finish by the estimate short of the taught path's end.
-    const double end_error_m =
-        (world.T_world_vehicle().translation().head<2>() - taught_gt.back()).norm();
-    const bool reached_end = completed && end_error_m <= scenario.corridor_m;
-
-    // Outputs of the repeat.
-    for (StreamedFile* file : {&frames, &localizations, &tum_estimated, &tum_true}) file->Commit();
-    const localization::PathState& state = navigator.state();
-    repeats.push_back(
-        {{"label", spec.label},
-         {"datetime", spec.datetime.substr(0, 10) + "T" + spec.datetime.substr(11, 5)},
-         {"features", scenario.localization_features},
-         {"vo_features", scenario.features},
-         {"completed", completed},
-         {"autonomous", reached_end && !left_corridor && !stalled},
-         {"reached_end", reached_end},
-         {"end_error_m", end_error_m},
-         {"left_corridor", left_corridor},
-         {"stalled", stalled},
-         {"distance_m", distance},
-         {"rmse_m", std::sqrt(sum_sq / std::max(samples, 1))},
-         {"max_error_m", max_error},
-         {"localization_attempts", state.attempts},
-         {"localization_failures", state.failures},
-         {"localization_refused", state.refused},
-         {"localization_guided_retries", state.guided_retries},
-         {"localization_guided_retries_taken", state.guided_retries_taken},
-         {"wrong_localizations", wrong_localizations},
-         {"wrong_localizations_taken", wrong_localizations_taken},
-         {"vo_distance_during_failures_m", vo_distance_failed},
-         {"inliers", Quartiles(inliers)},
-         {"sim_s", world.t_ns() * 1e-9},
-         {"wall_s", SecondsSince(repeat_wall)}});
+    repeats.push_back(RunRepeat(context, r, offset_draw, [&](double along) {
+      report((1.0 + r + along) / total_work, "repeat " + scenario.repeats[r].label);
+    }));
     WriteFileAtomically(partial_summary, summary_of().dump(2) + "\n");
   }
 
