@@ -1,25 +1,19 @@
 #include "config/yaml_archive.h"
 
+#include "robot/util/input_error.h"
+
 namespace vtrb::config {
 
 std::string YamlWriteArchive::Quoted(const std::string& text) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out = "\"";
+  // Quotes and backslashes first; then the control characters, as one-line messages write them
+  // (\n, \t, \xNN), which YAML's double-quoted style reads back.
+  std::string escaped;
+  escaped.reserve(text.size());
   for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += {'\\', c};
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (byte < 0x20 || byte == 0x7f) {
-      out += {'\\', 'x', kHex[byte >> 4], kHex[byte & 15]};
-    } else {
-      out += c;
-    }
+    if (c == '"' || c == '\\') escaped += '\\';
+    escaped += c;
   }
-  return out + "\"";
+  return "\"" + InputError::OneLine(escaped) + "\"";
 }
 
 }  // namespace vtrb::config
