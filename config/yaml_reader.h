@@ -77,6 +77,7 @@ struct IsStdVector<std::vector<T>> : std::true_type {};
 template <typename T>
 const char* TypeName() {
   if constexpr (std::is_same_v<T, bool>) return "true or false";
+  if constexpr (std::is_integral_v<T> && std::is_unsigned_v<T>) return "a non-negative integer";
   if constexpr (std::is_integral_v<T>) return "an integer";
   if constexpr (std::is_floating_point_v<T>) return "a number";
   if constexpr (std::is_same_v<T, std::string>) return "a string";

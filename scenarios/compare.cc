@@ -89,10 +89,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   ReadRenderer(root, "renderer", c.renderer);
   root.Optional("max_features", c.max_features);
   root.Check(localization::IsFeatureBudget(c.max_features), "max_features", "1 to 10000");
-  int seed = static_cast<int>(c.seed);
-  root.Optional("seed", seed);
-  root.Check(seed >= 0, "seed", ">= 0");
-  c.seed = static_cast<std::uint64_t>(seed);
+  root.Optional("seed", c.seed);
   root.Finish();
   return c;
 }

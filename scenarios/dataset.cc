@@ -330,10 +330,7 @@ Dataset LoadDataset(const std::filesystem::path& file) {
   validation.Check(d.validation_guard_m >= 0 && 2 * d.validation_guard_m < d.validation_block_m,
                    "guard_m", ">= 0 m and less than half of block_m");
   validation.Finish();
-  int seed = static_cast<int>(d.seed);
-  root.Optional("seed", seed);
-  root.Check(seed >= 0, "seed", ">= 0");
-  d.seed = static_cast<std::uint64_t>(seed);
+  root.Optional("seed", d.seed);
   root.Finish();
   return d;
 }

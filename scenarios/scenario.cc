@@ -152,15 +152,9 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Optional("start_offset_m", s.start_offset_m);
   root.Check(s.start_offset_m >= 0 && s.start_offset_m <= 1, "start_offset_m", "in [0, 1] m");
   yaml::MapReader seeds = root.Child("seeds");
-  int teach_seed = static_cast<int>(s.teach_seed);
-  int repeat_seed = static_cast<int>(s.repeat_seed);
-  seeds.Optional("teach", teach_seed);
-  seeds.Optional("repeats", repeat_seed);
-  seeds.Check(teach_seed >= 0, "teach", ">= 0");
-  seeds.Check(repeat_seed >= 0, "repeats", ">= 0");
+  seeds.Optional("teach", s.teach_seed);
+  seeds.Optional("repeats", s.repeat_seed);
   seeds.Finish();
-  s.teach_seed = static_cast<std::uint64_t>(teach_seed);
-  s.repeat_seed = static_cast<std::uint64_t>(repeat_seed);
   yaml::MapReader lighting = root.Child("lighting");
   lighting.Optional("headlights", s.headlights);
   lighting.Check(s.headlights == "auto" || s.headlights == "on" || s.headlights == "off",
@@ -174,10 +168,7 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   yaml::MapReader camera = root.Child("camera");
   ReadRenderer(camera, "renderer", s.renderer);
   camera.Optional("effects", s.camera_effects);
-  int noise_seed = static_cast<int>(s.noise_seed);
-  camera.Optional("noise_seed", noise_seed);
-  camera.Check(noise_seed >= 0, "noise_seed", ">= 0");
-  s.noise_seed = static_cast<std::uint64_t>(noise_seed);
+  camera.Optional("noise_seed", s.noise_seed);
   camera.Finish();
   yaml::MapReader check = root.Child("prior_check");
   check.Optional("max_correction_m", s.prior_check.max_correction_m);

@@ -272,10 +272,7 @@ WorldDescription LoadWorldDescription(const std::filesystem::path& file) {
   // Top-level fields.
   root.Required("name", world.name);
   root.Optional("training", world.training);
-  int seed = 1;
-  root.Optional("seed", seed);
-  root.Check(seed >= 0, "seed", "a non-negative integer");
-  world.seed = static_cast<std::uint64_t>(seed);
+  root.Optional("seed", world.seed);
   root.Optional("extent_m", world.extent_m);
   root.Check(world.extent_m >= 5 && world.extent_m <= 5000, "extent_m", "in [5, 5000] m");
   root.Optional("texture_size_px", world.texture_size_px);

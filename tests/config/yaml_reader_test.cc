@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -63,6 +64,29 @@ TEST(LoadFile, ASyntaxErrorQuotingAControlCharacterIsStillOneLine) {
 
 TEST(MapReader, AKeyWithALineBreakIsNamedOnOneLine) {
   EXPECT_EQ(ErrorOf("a: 1\n\"z\\nz\": 2\n"), "f.yaml:2:1: unknown field 'z\\nz'");
+}
+
+TEST(MapReader, SeedsAreWholeUnsigned64BitIntegers) {
+  const auto read = [](const std::string& text) {
+    MapReader root(YAML::Load(text), "f.yaml", "");
+    std::uint64_t seed = 1;
+    root.Optional("seed", seed);
+    return seed;
+  };
+  EXPECT_EQ(read("seed: 0"), 0u);
+  EXPECT_EQ(read("seed: 4294967296"), 4294967296u);  // beyond 31 and 32 bits
+  EXPECT_EQ(read("seed: 18446744073709551615"), 18446744073709551615u);
+  for (const char* bad : {"seed: -1", "seed: 18446744073709551616", "seed: 1.5"}) {
+    try {
+      read(bad);
+      ADD_FAILURE() << bad << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(
+          std::string(e.what()).find("f.yaml:1:7: field 'seed' must be a non-negative integer"),
+          std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 }  // namespace
