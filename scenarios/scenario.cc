@@ -5,6 +5,7 @@
 #include <sstream>
 #include <utility>
 
+#include "config/yaml_archive.h"
 #include "config/yaml_reader.h"
 #include "localization/features/extractor_factory.h"
 #include "robot/util/input_error.h"
@@ -171,43 +172,7 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   camera.Optional("noise_seed", s.noise_seed);
   camera.Finish();
   yaml::MapReader check = root.Child("prior_check");
-  check.Optional("max_correction_m", s.prior_check.max_correction_m);
-  check.Check(s.prior_check.max_correction_m <= 10, "max_correction_m", "<= 10 m (< 0: off)");
-  check.Optional("correction_per_vo_m", s.prior_check.correction_per_vo_m);
-  check.Check(s.prior_check.correction_per_vo_m >= 0 && s.prior_check.correction_per_vo_m <= 1,
-              "correction_per_vo_m", "in [0, 1] m per m");
-  check.Optional("max_correction_deg", s.prior_check.max_correction_deg);
-  check.Check(s.prior_check.max_correction_deg > 0 && s.prior_check.max_correction_deg <= 180,
-              "max_correction_deg", "in (0, 180] deg");
-  check.Optional("correction_per_vo_deg", s.prior_check.correction_per_vo_deg);
-  check.Check(s.prior_check.correction_per_vo_deg >= 0 && s.prior_check.correction_per_vo_deg <= 10,
-              "correction_per_vo_deg", "in [0, 10] deg per m");
-  check.Optional("reacquire_tolerance_m", s.prior_check.reacquire_tolerance_m);
-  check.Check(s.prior_check.reacquire_tolerance_m >= 0 && s.prior_check.reacquire_tolerance_m <= 1,
-              "reacquire_tolerance_m", "in [0, 1] m");
-  check.Optional("reacquire_distance_m", s.prior_check.reacquire_distance_m);
-  check.Check(s.prior_check.reacquire_distance_m >= 0 && s.prior_check.reacquire_distance_m <= 10,
-              "reacquire_distance_m", "in [0, 10] m");
-  check.Optional("reacquire_max_m", s.prior_check.reacquire_max_m);
-  check.Check(s.prior_check.reacquire_max_m <= 100, "reacquire_max_m", "<= 100 m (< 0: off)");
-  check.Optional("reacquire_max_deg", s.prior_check.reacquire_max_deg);
-  check.Check(s.prior_check.reacquire_max_deg > 0 && s.prior_check.reacquire_max_deg <= 180,
-              "reacquire_max_deg", "in (0, 180] deg");
-  check.Optional("heading_gain", s.prior_check.heading_gain);
-  check.Check(s.prior_check.heading_gain > 0 && s.prior_check.heading_gain <= 1, "heading_gain",
-              "in (0, 1]");
-  check.Optional("planar", s.prior_check.planar);
-  check.Optional("reacquire_max_ignores_retries", s.prior_check.reacquire_max_ignores_retries);
-  check.Optional("guided_retry_reacquires", s.prior_check.guided_retry_reacquires);
-  // Distances of VO travel, in [0, 100] m.
-  for (auto [name, field] :
-       {std::pair{"guided_vo_m", &s.prior_check.guided_vo_m},
-        std::pair{"guided_retry_vo_m", &s.prior_check.guided_retry_vo_m},
-        std::pair{"correction_window_m", &s.prior_check.correction_window_m}}) {
-    check.Optional(name, *field);
-    check.Check(*field >= 0 && *field <= 100, name, "in [0, 100] m");
-  }
-  check.Finish();
+  config::Read(check, s.prior_check);
   root.Optional("images_per_repeat", s.images_per_repeat);
   root.Check(s.images_per_repeat >= 0 && s.images_per_repeat <= 100, "images_per_repeat",
              "in [0, 100]");

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "robot/util/name_value.h"
+
 namespace vtrb::localization {
 
 /// The navigator's check of localizations against the VO-propagated prior. Once localized, a
@@ -95,6 +97,51 @@ struct PriorCheckConfig {
   /// which correct a prior taken to be wrong, are taken whole; with the check off
   /// (max_correction_m < 0) there are no reacquisitions, and every later localization is blended.
   double heading_gain = 1.0;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(VTRB_NVP(max_correction_m));
+    a->Visit(VTRB_NVP(correction_per_vo_m));
+    a->Visit(VTRB_NVP(max_correction_deg));
+    a->Visit(VTRB_NVP(correction_per_vo_deg));
+    a->Visit(VTRB_NVP(reacquire_tolerance_m));
+    a->Visit(VTRB_NVP(reacquire_distance_m));
+    a->Visit(VTRB_NVP(reacquire_max_m));
+    a->Visit(VTRB_NVP(reacquire_max_deg));
+    a->Visit(VTRB_NVP(heading_gain));
+    a->Visit(VTRB_NVP(planar));
+    a->Visit(VTRB_NVP(reacquire_max_ignores_retries));
+    a->Visit(VTRB_NVP(guided_retry_reacquires));
+    a->Visit(VTRB_NVP(guided_vo_m));
+    a->Visit(VTRB_NVP(guided_retry_vo_m));
+    a->Visit(VTRB_NVP(correction_window_m));
+  }
+
+  /// Throws vtrb::FieldError naming the field out of its range.
+  void Validate() const {
+    CheckField(max_correction_m <= 10, "max_correction_m", "<= 10 m (< 0: off)");
+    CheckField(correction_per_vo_m >= 0 && correction_per_vo_m <= 1, "correction_per_vo_m",
+               "in [0, 1] m per m");
+    CheckField(max_correction_deg > 0 && max_correction_deg <= 180, "max_correction_deg",
+               "in (0, 180] deg");
+    CheckField(correction_per_vo_deg >= 0 && correction_per_vo_deg <= 10, "correction_per_vo_deg",
+               "in [0, 10] deg per m");
+    CheckField(reacquire_tolerance_m >= 0 && reacquire_tolerance_m <= 1, "reacquire_tolerance_m",
+               "in [0, 1] m");
+    CheckField(reacquire_distance_m >= 0 && reacquire_distance_m <= 10, "reacquire_distance_m",
+               "in [0, 10] m");
+    CheckField(reacquire_max_m <= 100, "reacquire_max_m", "<= 100 m (< 0: off)");
+    CheckField(reacquire_max_deg > 0 && reacquire_max_deg <= 180, "reacquire_max_deg",
+               "in (0, 180] deg");
+    CheckField(heading_gain > 0 && heading_gain <= 1, "heading_gain", "in (0, 1]");
+    // Distances of VO travel.
+    CheckField(guided_vo_m >= 0 && guided_vo_m <= 100, "guided_vo_m", "in [0, 100] m");
+    CheckField(guided_retry_vo_m >= 0 && guided_retry_vo_m <= 100, "guided_retry_vo_m",
+               "in [0, 100] m");
+    CheckField(correction_window_m >= 0 && correction_window_m <= 100, "correction_window_m",
+               "in [0, 100] m");
+  }
+  bool operator==(const PriorCheckConfig&) const = default;
 };
 
 }  // namespace vtrb::localization

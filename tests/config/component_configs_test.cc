@@ -8,6 +8,7 @@
 #include "config/yaml_archive.h"
 #include "config/yaml_reader.h"
 #include "localization/learned/trainer.h"
+#include "localization/navigator/prior_check.h"
 #include "scenes/route.h"
 #include "sim/sun.h"
 
@@ -68,6 +69,31 @@ TEST(ComponentConfigs, Trainer) {
                   .min_pose_inliers = 8,
                   .correspondence_weight = 0.5};
   ExpectDefaultsAndRoundTrip(changed);
+}
+
+TEST(ComponentConfigs, PriorCheck) {
+  const localization::PriorCheckConfig defaults = ReadText<localization::PriorCheckConfig>("");
+  // As documented in localization/navigator/prior_check.h.
+  EXPECT_EQ(defaults.max_correction_m, 0.3);
+  EXPECT_EQ(defaults.correction_per_vo_m, 0.05);
+  EXPECT_EQ(defaults.reacquire_max_m, -1.0);
+  EXPECT_EQ(defaults.heading_gain, 1.0);
+  EXPECT_FALSE(defaults.planar);
+  ExpectDefaultsAndRoundTrip(localization::PriorCheckConfig{.max_correction_m = 0.5,
+                                                            .correction_per_vo_m = 0.1,
+                                                            .max_correction_deg = 8.0,
+                                                            .correction_per_vo_deg = 0.5,
+                                                            .reacquire_tolerance_m = 0.2,
+                                                            .reacquire_distance_m = 1.5,
+                                                            .reacquire_max_m = 4.0,
+                                                            .reacquire_max_deg = 20.0,
+                                                            .reacquire_max_ignores_retries = true,
+                                                            .planar = true,
+                                                            .guided_vo_m = 2.0,
+                                                            .guided_retry_vo_m = 3.0,
+                                                            .guided_retry_reacquires = true,
+                                                            .correction_window_m = 5.0,
+                                                            .heading_gain = 0.5});
 }
 
 TEST(ComponentConfigs, RoutePart) {
