@@ -7,13 +7,11 @@
 //                                          // types and Validate()'s FieldError name file:line
 //   std::string text = config::Write(tracker);  // every field, reads back to an equal Config
 
-#include <array>
 #include <charconv>
 #include <cmath>
 #include <optional>
 #include <string>
 #include <type_traits>
-#include <vector>
 
 #include "config/yaml_reader.h"
 #include "robot/util/name_value.h"
@@ -31,12 +29,10 @@ template <typename T>
 struct IsOptional : std::false_type {};
 template <typename T>
 struct IsOptional<std::optional<T>> : std::true_type {};
+/// The sequences the reader reads (yaml::detail's traits): std::array and std::vector.
 template <typename T>
-struct IsSequence : std::false_type {};
-template <typename T, std::size_t N>
-struct IsSequence<std::array<T, N>> : std::true_type {};
-template <typename T>
-struct IsSequence<std::vector<T>> : std::true_type {};
+inline constexpr bool kIsSequence =
+    yaml::detail::IsStdArray<T>::value || yaml::detail::IsStdVector<T>::value;
 
 }  // namespace detail
 
@@ -138,7 +134,7 @@ class YamlWriteArchive {
       return std::string(text, end);
     } else if constexpr (std::is_same_v<V, std::string>) {
       return Quoted(value);
-    } else if constexpr (detail::IsSequence<V>::value) {
+    } else if constexpr (detail::kIsSequence<V>) {
       std::string text = "[";
       for (std::size_t i = 0; i < value.size(); ++i) {
         text += (i == 0 ? "" : ", ") + Scalar(value[i]);
