@@ -5,6 +5,7 @@ add_library(vtrb_sim
   egl_context.cc
   hdr_renderer.cc
   hdr_scene.cc
+  relief_horizon.cc
   radiometric_camera.cc
   scene_lighting.cc
   sky.cc

@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -18,11 +19,19 @@
 #include "scenes/textures.h"
 #include "sim/hdr_scene.h"
 #include "sim/hdr_shaders.h"
+#include "sim/relief_horizon.h"
 
 namespace vtrb::sim {
 namespace {
 
 using Matrix4f = Eigen::Matrix4f;
+
+/// Texture units of the surface pass: a material's albedo, relief and two horizon maps; the near
+/// and far shadow maps. The sky pass reads its table on unit 3.
+constexpr std::array<GLint, 4> kMaterialUnits{0, 1, 5, 6};
+constexpr GLint kShadowUnit = 2;
+constexpr GLint kFarShadowUnit = 4;
+constexpr GLint kSkyUnit = 3;
 
 /// Compiles `sources` (concatenated) as one shader stage; throws with the driver's log on error.
 GLuint CompileShader(GLenum stage, std::initializer_list<const char*> sources) {
@@ -106,6 +115,18 @@ Matrix4f ViewMatrix(const Eigen::Matrix3d& R_world_camera, const Eigen::Vector3d
   return view;
 }
 
+/// The sun's direction as its shadow maps take it: azimuth and elevation rounded to `step`
+/// radians, so that the static geometry's shadow maps serve while the sun moves within a step.
+constexpr double kShadowSunStepRad = 2e-4;  // 0.011 deg: 3 s of the sun's motion
+
+Eigen::Vector3d QuantizedDirection(const Eigen::Vector3d& direction, double step) {
+  const Eigen::Vector3d u = direction.normalized();
+  const double elevation = std::round(std::asin(std::clamp(u.z(), -1.0, 1.0)) / step) * step;
+  const double azimuth = std::round(std::atan2(u.y(), u.x()) / step) * step;
+  return {std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+          std::sin(elevation)};
+}
+
 /// Whether the box lies wholly outside one of the clip planes of `view_projection`.
 bool OutsideClip(const Matrix4f& view_projection, const Eigen::AlignedBox3f& box) {
   int outside[6] = {};
@@ -157,20 +178,28 @@ struct HdrRenderer::Spot {
   float exponent = 0.f;
 };
 
+/// The texture objects of a material (shared by the materials of one MuJoCo texture).
+struct MaterialTextures {
+  GLuint albedo = 0;                ///< 0: untextured
+  GLuint relief = 0;                ///< normal and roughness map; 0: none (and no horizon maps)
+  std::array<GLuint, 2> horizon{};  ///< the relief's horizon maps, directions 0-3 and 4-7
+  float roughness = 0.8f;           ///< where the relief gives none per texel
+  float texture_size = 1.f;         ///< texels across the maps
+};
+
 struct HdrRenderer::Impl {
   HdrScene scene;
-  std::vector<float> material_roughness;
-  std::vector<float> material_relief_top;
-  std::vector<float> material_texture_size;  ///< texels across the albedo and relief maps
-  std::vector<GLuint> material_albedo;       ///< per material, 0: untextured
-  std::vector<GLuint> material_relief;
-  std::vector<GLuint> textures;  ///< all texture objects, to free
+  std::vector<MaterialTextures> material_textures;  ///< per material
+  std::vector<GLuint> textures;                     ///< all texture objects, to free
   GLuint vao = 0, vertex_buffer = 0, index_buffer = 0, empty_vao = 0;
   GLuint frame_buffer = 0, colour = 0, depth = 0;
-  /// The sun's two shadow cascades: near (fine) and far.
+  /// The sun's two shadow cascades: near (fine) and far. Each frame's map is its cascade's static
+  /// map with the moving geometry drawn over it; the static map is redrawn only when its view
+  /// (static_view) changes.
   std::array<GLuint, 2> shadow_buffer{}, shadow_map{};
+  std::array<GLuint, 2> static_shadow_buffer{}, static_shadow_map{};
+  std::array<std::optional<Matrix4f>, 2> static_view;
   GLuint sky_texture = 0;
-  GLuint nearest_mip_sampler = 0;  ///< the relief's height for the march: one mip level a tap
   Program surface, shadow, sky;
   Matrix4f projection;
   float near_m = 0.05f, far_m = 2000.f;
@@ -186,11 +215,12 @@ struct HdrRenderer::Impl {
     for (GLuint t : textures) glDeleteTextures(1, &t);
     glDeleteTextures(1, &colour);
     glDeleteTextures(2, shadow_map.data());
+    glDeleteTextures(2, static_shadow_map.data());
     glDeleteTextures(1, &sky_texture);
-    glDeleteSamplers(1, &nearest_mip_sampler);
     glDeleteRenderbuffers(1, &depth);
     glDeleteFramebuffers(1, &frame_buffer);
     glDeleteFramebuffers(2, shadow_buffer.data());
+    glDeleteFramebuffers(2, static_shadow_buffer.data());
     glDeleteBuffers(1, &vertex_buffer);
     glDeleteBuffers(1, &index_buffer);
     glDeleteVertexArrays(1, &vao);
@@ -204,16 +234,21 @@ struct HdrRenderer::Impl {
   void UploadGeometry(const mjModel* m, const mjData* d);
   /// Albedo and relief textures of the scene's materials (relief from MakeSurface, `texture_seed`).
   void UploadMaterials(const mjModel* m, std::uint64_t texture_seed);
-  /// The eyes' frame buffer, the two shadow maps, the sky table and the march's sampler.
+  /// The eyes' frame buffer, the two shadow maps with their static copies, and the sky table.
   void MakeTargets(const robot::StereoRig& rig, int shadow_px, int far_shadow_px);
 
-  /// Draws the batches that `view_projection` can see, with `program`'s model uniforms.
-  void DrawBatches(const mjData* d, Program& program, const Matrix4f& view_projection, bool shade) {
+  enum class Geometry { kAll, kStatic, kMoving };
+
+  /// Draws the batches of `which` geometry that `view_projection` can see, with `program`'s model
+  /// uniforms.
+  void DrawBatches(const mjData* d, Program& program, const Matrix4f& view_projection, bool shade,
+                   Geometry which = Geometry::kAll) {
     glUniformMatrix4fv(program["u_view_projection"], 1, GL_FALSE, view_projection.data());
     const GLint model_location = program["u_model"];
     const GLint rotation_location = shade ? program["u_model_rotation"] : -1;
     int bound_material = -1;
     for (const HdrBatch& batch : scene.batches) {
+      if (which != Geometry::kAll && (batch.geom >= 0) != (which == Geometry::kMoving)) continue;
       const Matrix4f model = batch.geom >= 0 ? GeomPose(d, batch.geom) : Matrix4f::Identity();
       if (OutsideClip(view_projection * model, batch.bounds)) continue;
       glUniformMatrix4fv(model_location, 1, GL_FALSE, model.data());
@@ -233,17 +268,16 @@ struct HdrRenderer::Impl {
     const HdrMaterial& material = scene.materials[m];
     glUniform3f(surface["u_tint"], material.tint[0], material.tint[1], material.tint[2]);
     glUniform1f(surface["u_specular"], static_cast<float>(material.specular));
-    glUniform1f(surface["u_roughness"], material_roughness[m]);
-    glUniform1i(surface["u_has_texture"], material_albedo[m] != 0);
-    glUniform1i(surface["u_has_relief"], material_relief[m] != 0);
-    glUniform1f(surface["u_relief_top"], material_relief_top[m]);
-    glUniform1f(surface["u_texture_size"], material_texture_size[m]);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, material_albedo[m]);
-    glActiveTexture(GL_TEXTURE1);
-    glBindTexture(GL_TEXTURE_2D, material_relief[m]);
-    glActiveTexture(GL_TEXTURE5);
-    glBindTexture(GL_TEXTURE_2D, material_relief[m]);
+    const MaterialTextures& maps = material_textures[m];
+    glUniform1f(surface["u_roughness"], maps.roughness);
+    glUniform1i(surface["u_has_texture"], maps.albedo != 0);
+    glUniform1i(surface["u_has_relief"], maps.relief != 0);
+    glUniform1f(surface["u_texture_size"], maps.texture_size);
+    const std::array<GLuint, 4> units{maps.albedo, maps.relief, maps.horizon[0], maps.horizon[1]};
+    for (std::size_t i = 0; i < units.size(); ++i) {
+      glActiveTexture(GL_TEXTURE0 + kMaterialUnits[i]);
+      glBindTexture(GL_TEXTURE_2D, units[i]);
+    }
   }
 };
 
@@ -278,32 +312,32 @@ void HdrRenderer::Impl::UploadGeometry(const mjModel* m, const mjData* d) {
 void HdrRenderer::Impl::UploadMaterials(const mjModel* m, std::uint64_t texture_seed) {
   Impl& r = *this;
   // Materials: albedo and relief of each texture, made once per texture.
-  std::map<int, std::pair<GLuint, GLuint>> texture_objects;  // MuJoCo texture -> (albedo, relief)
-  std::map<int, std::pair<float, float>> texture_relief;     // -> (roughness, relief top)
-  const auto make_texture = [&](GLint internal, int size, GLenum format, GLenum type,
-                                const void* data) {
+  std::map<int, MaterialTextures> by_texture;  // MuJoCo texture -> its objects
+  const auto new_texture = [&] {
     GLuint id = 0;
     glGenTextures(1, &id);
     glBindTexture(GL_TEXTURE_2D, id);
-    glTexImage2D(GL_TEXTURE_2D, 0, internal, size, size, 0, format, type, data);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-    glGenerateMipmap(GL_TEXTURE_2D);
     r.textures.push_back(id);
     return id;
   };
-  for (std::size_t i = 0; i < r.scene.materials.size(); ++i) {
-    const HdrMaterial& material = r.scene.materials[i];
-    GLuint albedo = 0;
-    GLuint relief = 0;
-    float roughness = 0.8f;
-    float top = 0.f;
+  const auto make_texture = [&](GLint internal, int size, GLenum format, GLenum type,
+                                const void* data) {
+    const GLuint id = new_texture();
+    glTexImage2D(GL_TEXTURE_2D, 0, internal, size, size, 0, format, type, data);
+    glGenerateMipmap(GL_TEXTURE_2D);
+    return id;
+  };
+  for (const HdrMaterial& material : r.scene.materials) {
+    MaterialTextures maps;
     if (material.texture >= 0) {
-      auto it = texture_objects.find(material.texture);
-      if (it == texture_objects.end()) {
+      auto it = by_texture.find(material.texture);
+      if (it == by_texture.end()) {
         const int size = m->tex_width[material.texture];
+        maps.texture_size = static_cast<float>(size);
         const std::string name = material.texture_name;
         const auto kind =
             name.rfind("tex_", 0) == 0 ? scenes::TextureFromName(name.substr(4)) : std::nullopt;
@@ -311,38 +345,40 @@ void HdrRenderer::Impl::UploadMaterials(const mjModel* m, std::uint64_t texture_
           // A procedural texture of the world: its albedo and relief from the same seed.
           const scenes::SurfaceMaps surface = scenes::MakeSurface(*kind, size, texture_seed);
           const std::vector<float> normals = scenes::TangentNormals(surface.height, size);
-          std::vector<float> packed(static_cast<std::size_t>(size) * size * 4);
-          // Packed as (normal x, normal y, roughness, height): the shader rebuilds normal z.
+          std::vector<float> packed(static_cast<std::size_t>(size) * size * 3);
+          // Packed as (normal x, normal y, roughness): the shader rebuilds normal z.
           for (std::size_t p = 0; p < surface.height.size(); ++p) {
-            packed[4 * p + 0] = normals[3 * p + 0];
-            packed[4 * p + 1] = normals[3 * p + 1];
-            packed[4 * p + 2] =
+            packed[3 * p + 0] = normals[3 * p + 0];
+            packed[3 * p + 1] = normals[3 * p + 1];
+            packed[3 * p + 2] =
                 surface.roughness_map.empty() ? surface.roughness : surface.roughness_map[p];
-            packed[4 * p + 3] = surface.height[p];
-            top = std::max(top, surface.height[p]);
           }
-          albedo =
+          maps.albedo =
               make_texture(GL_SRGB8, size, GL_RGB, GL_UNSIGNED_BYTE, surface.albedo.pixels.data());
-          relief = make_texture(GL_RGBA16F, size, GL_RGBA, GL_FLOAT, packed.data());
-          roughness = surface.roughness;
+          maps.relief = make_texture(GL_RGB16F, size, GL_RGB, GL_FLOAT, packed.data());
+          maps.roughness = static_cast<float>(surface.roughness);
+          // The horizon maps, one mip level each from the height's own mip chain.
+          const std::vector<HorizonLevel> levels = ReliefHorizons(surface.height, size);
+          for (int half = 0; half < 2; ++half) {
+            maps.horizon[half] = new_texture();
+            // One mip level a tap: a horizon of two levels' mixed heights is no level's.
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+            for (std::size_t level = 0; level < levels.size(); ++level) {
+              glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level), GL_RGBA8,
+                           levels[level].size_px, levels[level].size_px, 0, GL_RGBA,
+                           GL_UNSIGNED_BYTE, levels[level].rgba[half].data());
+            }
+          }
         } else {
           // Another texture: MuJoCo's pixels, no relief.
-          albedo = make_texture(GL_SRGB8, size, GL_RGB, GL_UNSIGNED_BYTE,
-                                m->tex_rgb + m->tex_adr[material.texture]);
+          maps.albedo = make_texture(GL_SRGB8, size, GL_RGB, GL_UNSIGNED_BYTE,
+                                     m->tex_rgb + m->tex_adr[material.texture]);
         }
-        it = texture_objects.emplace(material.texture, std::make_pair(albedo, relief)).first;
-        texture_relief[material.texture] = {roughness, top};
+        it = by_texture.emplace(material.texture, maps).first;
       }
-      albedo = it->second.first;
-      relief = it->second.second;
-      std::tie(roughness, top) = texture_relief[material.texture];
+      maps = it->second;
     }
-    r.material_albedo.push_back(albedo);
-    r.material_relief.push_back(relief);
-    r.material_roughness.push_back(roughness);
-    r.material_relief_top.push_back(top);
-    r.material_texture_size.push_back(
-        material.texture >= 0 ? static_cast<float>(m->tex_width[material.texture]) : 1.f);
+    r.material_textures.push_back(maps);
   }
 }
 
@@ -366,12 +402,26 @@ void HdrRenderer::Impl::MakeTargets(const robot::StereoRig& rig, int shadow_px, 
     throw std::runtime_error("HDR renderer: the RGBA32F frame buffer is not complete");
   }
 
-  // The sun's shadow maps: depth with comparison, filtered (bilinear percentage-closer).
+  // The sun's shadow maps: depth with comparison, filtered (bilinear percentage-closer), and the
+  // static geometry's depth that each frame's map starts from.
   glGenTextures(2, r.shadow_map.data());
   glGenFramebuffers(2, r.shadow_buffer.data());
+  glGenTextures(2, r.static_shadow_map.data());
+  glGenFramebuffers(2, r.static_shadow_buffer.data());
   for (int c = 0; c < 2; ++c) {
-    glBindTexture(GL_TEXTURE_2D, r.shadow_map[c]);
     const int px = c == 0 ? shadow_px : far_shadow_px;
+    glBindTexture(GL_TEXTURE_2D, r.static_shadow_map[c]);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, px, px, 0, GL_DEPTH_COMPONENT, GL_FLOAT,
+                 nullptr);
+    glBindFramebuffer(GL_FRAMEBUFFER, r.static_shadow_buffer[c]);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D,
+                           r.static_shadow_map[c], 0);
+    glDrawBuffer(GL_NONE);
+    glReadBuffer(GL_NONE);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw std::runtime_error("HDR renderer: the static shadow frame buffer is not complete");
+    }
+    glBindTexture(GL_TEXTURE_2D, r.shadow_map[c]);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, px, px, 0, GL_DEPTH_COMPONENT, GL_FLOAT,
                  nullptr);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -396,13 +446,6 @@ void HdrRenderer::Impl::MakeTargets(const robot::StereoRig& rig, int shadow_px, 
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-
-  glGenSamplers(1, &r.nearest_mip_sampler);
-  glSamplerParameteri(r.nearest_mip_sampler, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
-  glSamplerParameteri(r.nearest_mip_sampler, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glSamplerParameteri(r.nearest_mip_sampler, GL_TEXTURE_WRAP_S, GL_REPEAT);
-  glSamplerParameteri(r.nearest_mip_sampler, GL_TEXTURE_WRAP_T, GL_REPEAT);
-  glBindSampler(5, r.nearest_mip_sampler);
 }
 
 HdrRenderer::HdrRenderer(const World& world, const Config& config)
@@ -585,7 +628,7 @@ void HdrRenderer::RenderShadowMaps(const mjData* d, const FrameLight& light,
   Eigen::Vector3d ahead = R_world_camera.col(2);
   ahead.z() = 0.0;
   ahead = ahead.norm() > 1e-6 ? ahead.normalized() : Eigen::Vector3d::UnitX();
-  const Eigen::Vector3d forward = -light.to_sun;
+  const Eigen::Vector3d forward = -QuantizedDirection(light.to_sun, kShadowSunStepRad);
   const Eigen::Vector3d up_hint =
       std::abs(forward.z()) > 0.99 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d right = forward.cross(up_hint).normalized();
@@ -595,12 +638,14 @@ void HdrRenderer::RenderShadowMaps(const mjData* d, const FrameLight& light,
   for (int c = 0; c < 2; ++c) {
     const float half = static_cast<float>(ShadowHalfWidth(c));
     const int px = ShadowMapPx(c);
-    const double texel = 2.0 * ShadowHalfWidth(c) / px;
-    Eigen::Vector3d centre = eye + ahead_m[c] * ahead;
-    // Snap the centre to whole texels across the sun, so still scenes give still shadows.
-    const double x = std::round(centre.dot(right) / texel) * texel;
-    const double y = std::round(centre.dot(up) / texel) * texel;
-    centre += (x - centre.dot(right)) * right + (y - centre.dot(up)) * up;
+    // The centre on a grid of whole texels across the sun and along it, a tenth of the map
+    // apart, so that the static geometry's map serves while the camera moves within a cell, and
+    // still scenes give still shadows.
+    const double cell = std::round(0.1 * px) * 2.0 * ShadowHalfWidth(c) / px;
+    const Eigen::Vector3d wanted = eye + ahead_m[c] * ahead;
+    const Eigen::Vector3d centre = std::round(wanted.dot(right) / cell) * cell * right +
+                                   std::round(wanted.dot(up) / cell) * cell * up +
+                                   std::round(wanted.dot(forward) / cell) * cell * forward;
     constexpr float kDepthRange = 400.f;  // metres either side of the centre along the sun
     Matrix4f view = Matrix4f::Identity();
     view.block<1, 3>(0, 0) = right.transpose().cast<float>();
@@ -617,14 +662,23 @@ void HdrRenderer::RenderShadowMaps(const mjData* d, const FrameLight& light,
     to_texture.topRightCorner<3, 1>().setConstant(0.5f);
     r.shadow_matrix[c] = to_texture * light_view_projection;
 
-    // Depth only, pushed back by the slope so lit surfaces do not shadow themselves.
-    glBindFramebuffer(GL_FRAMEBUFFER, r.shadow_buffer[c]);
+    // Depth only, pushed back by the slope so lit surfaces do not shadow themselves: the static
+    // geometry when the view has changed, then the moving geometry over a copy of it.
     glViewport(0, 0, px, px);
-    glClear(GL_DEPTH_BUFFER_BIT);
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.5f, 2.0f);
     glUseProgram(r.shadow.id());
-    r.DrawBatches(d, r.shadow, light_view_projection, false);
+    if (r.static_view[c] != light_view_projection) {
+      glBindFramebuffer(GL_FRAMEBUFFER, r.static_shadow_buffer[c]);
+      glClear(GL_DEPTH_BUFFER_BIT);
+      r.DrawBatches(d, r.shadow, light_view_projection, false, Impl::Geometry::kStatic);
+      r.static_view[c] = light_view_projection;
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.static_shadow_buffer[c]);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r.shadow_buffer[c]);
+    glBlitFramebuffer(0, 0, px, px, 0, 0, px, px, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, r.shadow_buffer[c]);
+    r.DrawBatches(d, r.shadow, light_view_projection, false, Impl::Geometry::kMoving);
     glDisable(GL_POLYGON_OFFSET_FILL);
   }
 }
@@ -661,14 +715,15 @@ void HdrRenderer::RenderEye(const World& world, const FrameLight& light,
               static_cast<float>(2.0 * ShadowHalfWidth(0) / ShadowMapPx(0)));
   glUniform1f(r.surface["u_far_shadow_texel_m"],
               static_cast<float>(2.0 * ShadowHalfWidth(1) / ShadowMapPx(1)));
-  glUniform1i(r.surface["u_albedo"], 0);
-  glUniform1i(r.surface["u_relief"], 1);
-  glUniform1i(r.surface["u_relief_height"], 5);
-  glUniform1i(r.surface["u_shadow_map"], 2);
-  glUniform1i(r.surface["u_far_shadow_map"], 4);
-  glActiveTexture(GL_TEXTURE2);
+  glUniform1i(r.surface["u_albedo"], kMaterialUnits[0]);
+  glUniform1i(r.surface["u_relief"], kMaterialUnits[1]);
+  glUniform1i(r.surface["u_horizon_a"], kMaterialUnits[2]);
+  glUniform1i(r.surface["u_horizon_b"], kMaterialUnits[3]);
+  glUniform1i(r.surface["u_shadow_map"], kShadowUnit);
+  glUniform1i(r.surface["u_far_shadow_map"], kFarShadowUnit);
+  glActiveTexture(GL_TEXTURE0 + kShadowUnit);
   glBindTexture(GL_TEXTURE_2D, r.shadow_map[0]);
-  glActiveTexture(GL_TEXTURE4);
+  glActiveTexture(GL_TEXTURE0 + kFarShadowUnit);
   glBindTexture(GL_TEXTURE_2D, r.shadow_map[1]);
   r.DrawBatches(d, r.surface, view_projection, true);
 
@@ -681,8 +736,8 @@ void HdrRenderer::RenderEye(const World& world, const FrameLight& light,
               static_cast<float>(rig.cu()), static_cast<float>(rig.cv()));
   glUniform1f(r.sky["u_image_height"], static_cast<float>(rig.height()));
   glUniform1f(r.sky["u_fog_layer_m"], static_cast<float>(light.fog_layer_m));
-  glUniform1i(r.sky["u_sky"], 3);
-  glActiveTexture(GL_TEXTURE3);
+  glUniform1i(r.sky["u_sky"], kSkyUnit);
+  glActiveTexture(GL_TEXTURE0 + kSkyUnit);
   glBindTexture(GL_TEXTURE_2D, r.sky_texture);
   glBindVertexArray(r.empty_vao);
   glDrawArrays(GL_TRIANGLES, 0, 3);

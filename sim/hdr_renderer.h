@@ -22,8 +22,8 @@ namespace vtrb::sim {
 ///   roughness; GGX specular on a dielectric (F0 0.04);
 /// - the sun: a directional light of the Sky's direct normal illuminance, shadowed through a
 ///   shadow map (filtered: bilinear percentage-closer; 3.9 cm texels over the near 40 m, a second
-///   map of 31 cm texels over 160 m beyond) and self-shadowed by the relief (a short march
-///   over the height map towards the sun);
+///   map of 31 cm texels over 160 m beyond; the static geometry's depth redrawn only when a map's
+///   view moves) and self-shadowed by the relief (its horizon maps, sim/relief_horizon.h);
 /// - the sky: Preetham's analytic sky (sim/sky.h) as the background and, through its irradiance
 ///   in spherical harmonics, as the ambient light by the shading normal's direction;
 /// - headlights and street lamps: spotlights with a luminous intensity in candela, a cone and

@@ -121,12 +121,11 @@ in vec2 v_uv;
 layout(location = 0) out vec4 o_radiance;  // rgb: radiance; a: depth along the optical axis
 
 uniform sampler2D u_albedo;        // sRGB texture: linear reflectance when sampled
-uniform sampler2D u_relief;        // rg: tangent-space normal x, y; b: roughness; a: height
-                                   // in tile widths
-uniform sampler2D u_relief_height; // the same map through the nearest mip level (the march)
+uniform sampler2D u_relief;        // rg: tangent-space normal x, y; b: roughness
+uniform sampler2D u_horizon_a;     // sines of the relief's horizons in directions 0 to 3, and 4
+uniform sampler2D u_horizon_b;     // to 7 (sim/relief_horizon.h), through their nearest mip level
 uniform bool u_has_texture;
 uniform bool u_has_relief;
-uniform float u_relief_top;        // highest height of the relief map, tile widths
 uniform float u_texture_size;      // texels across the albedo and relief maps
 uniform vec3 u_tint;               // linear factor on the albedo
 uniform float u_roughness;         // perceptual roughness; GGX alpha = roughness^2
@@ -157,23 +156,28 @@ float SunVisibility(vec3 world, vec3 n_geo) {
   return lit >= 0.0 ? lit : 1.0;
 }
 
-// Self-shadowing of the relief: march over the height map from the texel towards the light
-// (`l`: its direction in tangent space) until the ray clears the highest relief. `h0`: the
-// height at `uv` read from u_relief_height at `lod`, the same map and level as the march's taps.
-float ReliefVisibility(vec2 uv, vec3 l, float h0, float lod) {
+// Self-shadowing of the relief: the share of a light from `l` (its unit direction in tangent
+// space) that clears the texel's horizon in the light's azimuth, interpolated between the two
+// nearest of the eight directions (`horizon_a`, `horizon_b`: the texel's horizon maps). The
+// light fades in over 0.035 in sine (2 degrees at the horizon, about four times the sun's disc)
+// either side of the horizon, which also covers the maps' 8-bit steps.
+float ReliefVisibility(vec3 l, vec4 horizon_a, vec4 horizon_b) {
   if (l.z <= 0.0) return 0.0;
-  float rise = u_relief_top - h0;
-  if (rise <= 0.0) return 1.0;
-  const int kSteps = 8;
-  vec2 step_uv = l.xy / l.z * (rise / float(kSteps));
-  float lit = 1.0;
-  // The last step's ray is at the relief's top, where no height lies above it: it needs no tap.
-  for (int i = 1; i < kSteps; ++i) {
-    float ray = h0 + rise * float(i) / float(kSteps);
-    float h = textureLod(u_relief_height, uv + step_uv * float(i), lod).a;
-    lit = min(lit, clamp(1.0 - (h - ray) * float(kSteps) / rise, 0.0, 1.0));
+  // The azimuth in directions, [0, 8): a "diamond angle", exact at every direction and monotonic
+  // between them (no arc tangent).
+  float manhattan = abs(l.x) + abs(l.y);
+  float k = 0.0;
+  if (manhattan > 1e-6) {
+    float d = l.y / manhattan;  // -1 to 1
+    k = l.x >= 0.0 ? (d >= 0.0 ? 2.0 * d : 8.0 + 2.0 * d) : 4.0 - 2.0 * d;
+    k = mod(k, 8.0);
   }
-  return lit;
+  // Hat weights of the directions: 1 - the cyclic distance to k, at least 0.
+  vec4 weight_a = max(1.0 - abs(mod(vec4(0.0, 1.0, 2.0, 3.0) - k + 4.0, 8.0) - 4.0), 0.0);
+  vec4 weight_b = max(1.0 - abs(mod(vec4(4.0, 5.0, 6.0, 7.0) - k + 4.0, 8.0) - 4.0), 0.0);
+  float horizon = dot(horizon_a, weight_a) + dot(horizon_b, weight_b);
+  const float kSoft = 0.035;
+  return smoothstep(horizon - kSoft, horizon + kSoft, l.z);
 }
 
 // Reflected radiance per unit irradiance from direction l towards v: Lambert plus GGX specular
@@ -219,7 +223,8 @@ void main() {
   int taps = int(clamp(ceil(long_axis / short_axis), 1.0, 2.0));
   float lod = max(log2(max(long_axis / float(taps), short_axis)), 0.0);
   vec3 albedo = u_tint;
-  float height = 0.0;
+  vec4 horizon_a = vec4(0.0);
+  vec4 horizon_b = vec4(0.0);
   if (u_has_texture) {
     vec3 sum = vec3(0.0);
     vec4 relief = vec4(0.0);
@@ -234,10 +239,8 @@ void main() {
       float nz = sqrt(max(1.0 - dot(relief.xy, relief.xy), 0.0));
       n = normalize(t * relief.x + b * relief.y + n_geo * nz);
       roughness = relief.z;
-      // The height the relief's march starts from, from the march's own map and mip level: the
-      // footprint's trilinear height above lies between two levels, and the march's taps of one
-      // level stood above it on the crowns of stones, casting false shadows.
-      height = textureLod(u_relief_height, v_uv, lod).a;
+      horizon_a = textureLod(u_horizon_a, v_uv, lod);
+      horizon_b = textureLod(u_horizon_b, v_uv, lod);
     }
   }
 
@@ -250,8 +253,8 @@ void main() {
     if (cos_i > 0.0) {
       float visible = SunVisibility(v_world, n_geo);
       if (u_has_relief && visible > 0.0) {
-        visible *= ReliefVisibility(
-            v_uv, vec3(dot(u_to_sun, t), dot(u_to_sun, b), dot(u_to_sun, n_geo)), height, lod);
+        visible *= ReliefVisibility(vec3(dot(u_to_sun, t), dot(u_to_sun, b), dot(u_to_sun, n_geo)),
+                                    horizon_a, horizon_b);
       }
       radiance += visible * u_sun_lux * cos_i * Brdf(albedo, n, v, u_to_sun, roughness);
     }
@@ -269,7 +272,7 @@ void main() {
     float path = u_fog_density > 0.0 ? exp(-u_fog_density * sqrt(d2)) : 1.0;
     // The headlights graze the ground near the vehicle: the relief shadows their light too.
     if (u_has_relief && i < u_headlight_count) {
-      path *= ReliefVisibility(v_uv, vec3(dot(l, t), dot(l, b), dot(l, n_geo)), height, lod);
+      path *= ReliefVisibility(vec3(dot(l, t), dot(l, b), dot(l, n_geo)), horizon_a, horizon_b);
     }
     radiance += intensity * (path * cos_i / d2) * Brdf(albedo, n, v, l, roughness);
   }

@@ -49,6 +49,7 @@ vtrb_add_test(sim_radiometric_camera_test sim/radiometric_camera_test.cc LIBS vt
 vtrb_add_test(sim_sky_test sim/sky_test.cc LIBS vtrbench::sim)
 vtrb_add_test(sim_hdr_renderer_test sim/hdr_renderer_test.cc LIBS vtrbench::sim GL)
 vtrb_add_test(sim_hdr_scene_test sim/hdr_scene_test.cc LIBS vtrbench::sim mujoco::mujoco)
+vtrb_add_test(sim_relief_horizon_test sim/relief_horizon_test.cc LIBS vtrbench::sim)
 vtrb_add_test(scenarios_cli_test scenarios/cli_test.cc LIBS nlohmann_json::nlohmann_json GL)
 add_dependencies(scenarios_cli_test vtrbench)
 vtrb_add_test(localization_stereo_matcher_test localization/stereo_matcher_test.cc

@@ -416,8 +416,8 @@ TEST_F(HdrRendererTest, GravelReliefChangesWithTheLight) {
     EXPECT_LT(zncc, 0.8) << azimuth;
     sum += zncc;
   }
-  // Measured: over the four azimuths 0.32, 0.59, 0.73, 0.45 (mean 0.52; MuJoCo's renderer 0.93 at
-  // each); 60 vs 10 deg 0.68 (MuJoCo's 0.9998); two strengths 0.999.
+  // Measured: over the four azimuths 0.32, 0.60, 0.73, 0.46 (mean 0.53; MuJoCo's renderer 0.93 at
+  // each); 60 vs 10 deg 0.70 (MuJoCo's 0.9998); two strengths 0.999.
   EXPECT_LT(sum / 4.0, 0.6);
   EXPECT_LT(sun_vs_headlights, 0.8);
   EXPECT_LT(sun_vs_low_sun, 0.8);
