@@ -11,10 +11,11 @@ features: orb
 controller: {type: mpc, max_speed_mps: 0.8}
 images_per_repeat: 2
 # What CI holds it to (`vtrbench run` exits 3 when a bound fails) and the tolerances of `vtrbench
-# diff` against a baseline. Measured on main with the MuJoCo renderer (`vtrbench run
-# scenarios/ci_smoke.yaml --out DIR`): RMSE 0.019 m, at most 0.081 m off, 0 of 78 localizations
-# failed, 0 m on VO, 394 median inliers. The bounds leave room above that (RMSE 58%, a failure rate
-# of 5% where none failed); re-record them when the renderer or the default features change.
+# diff` against a baseline. Measured on main with the HDR renderer (`vtrbench run
+# scenarios/ci_smoke.yaml --out DIR`): RMSE 0.017 m, at most 0.081 m off, 0 of 78 localizations
+# failed, 0 m on VO, 436 median inliers (MuJoCo's renderer: 0.019 m, 0.081 m, 0 of 78, 394). The
+# bounds leave room above that (RMSE 76%, a failure rate of 5% where none failed); re-record them
+# when the renderer or the default features change.
 expectations:
   repeats:
     - name: every repeat

@@ -14,9 +14,7 @@ enum class RendererKind {
 };
 
 /// The renderer runs, comparisons, datasets, `render` and `bench` use unless told otherwise.
-/// MuJoCo's for now: the HDR renderer becomes the default once its closed-loop figures are
-/// recorded (sim/README.md, "HDR renderer").
-inline constexpr RendererKind kDefaultRenderer = RendererKind::kMujoco;
+inline constexpr RendererKind kDefaultRenderer = RendererKind::kHdr;
 
 /// "hdr" or "mujoco".
 std::string_view RendererName(RendererKind kind);
