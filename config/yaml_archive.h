@@ -90,6 +90,14 @@ void Read(yaml::MapReader& map, Config& config) {
   }
 }
 
+/// Reads the mapping under `key` of `parent` into `config`, as Read does; where `parent` has no
+/// `key`, `config` keeps its values (and is still validated).
+template <Serializable Config>
+void ReadChild(yaml::MapReader& parent, const std::string& key, Config& config) {
+  yaml::MapReader child = parent.Child(key);
+  Read(child, config);
+}
+
 /// Writes the fields a Config visits as a YAML block mapping, every field with its value: numbers
 /// in their shortest form that reads back exactly, strings double-quoted, nested Configs as nested
 /// mappings, empty optionals left out.

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "config/yaml_archive.h"
 #include "config/yaml_reader.h"
 #include "localization/features/extractor_factory.h"
 #include "localization/map/pose_graph.h"
@@ -44,7 +45,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   Comparison c;
   root.Required("name", c.name);
   root.Required("world", c.world);
-  ReadPlace(root, c.place);
+  config::ReadChild(root, "place", c.place);
   root.Optional("date", c.date);
   root.Required("teach", c.teach);
   root.Required("repeat", c.repeat);
@@ -60,7 +61,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Check(!c.features.empty() && std::ranges::all_of(c.features, localization::IsFeatureKind),
              "features", std::string("a non-empty list of ") + localization::kFeatureKinds);
   ReadFeatureModel(root, c.features, c.model);
-  ReadRoutePart(root, c.route);
+  config::ReadChild(root, "route", c.route);
   root.Optional("keyframe_spacing_m", c.keyframe_spacing_m);
   root.Check(c.keyframe_spacing_m >= 0.1 && c.keyframe_spacing_m <= 10, "keyframe_spacing_m",
              "in [0.1, 10] m");

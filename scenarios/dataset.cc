@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "config/yaml_archive.h"
 #include "config/yaml_reader.h"
 #include "localization/stereo/stereo_matcher.h"
 #include "robot/util/atomic_file.h"
@@ -242,7 +243,7 @@ Dataset LoadDataset(const std::filesystem::path& file) {
   }
   yaml::MapReader root(yaml::LoadFile(file), file.string(), "");
   root.Required("name", d.name);
-  ReadPlace(root, d.place);
+  config::ReadChild(root, "place", d.place);
   root.Optional("allow_test_worlds", d.allow_test_worlds);
 
   // Worlds and the parts of their routes.
@@ -263,7 +264,7 @@ Dataset LoadDataset(const std::filesystem::path& file) {
     w.Check(d.allow_test_worlds || training, "world",
             "a world whose file sets 'training: true' (a test world only with allow_test_worlds: "
             "true)");
-    ReadRoutePart(w, world.route);
+    config::ReadChild(w, "route", world.route);
     w.Finish();
     d.worlds.push_back(world);
   }

@@ -44,7 +44,7 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   }
 
   // Place and times.
-  ReadPlace(root, s.place);
+  config::ReadChild(root, "place", s.place);
   root.Required("teach", s.teach_datetime);
   CheckLocalDateTime(root, "teach", s.teach_datetime);
 
@@ -81,7 +81,7 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   repeats.Finish();
 
   // Route part, features, controller, speeds and limits.
-  ReadRoutePart(root, s.route);
+  config::ReadChild(root, "route", s.route);
   // `features` sets both; `localization_features` overrides the map's and localization's.
   root.Optional("features", s.features);
   root.Check(localization::IsFeatureKind(s.features), "features", localization::kFeatureKinds);

@@ -4,19 +4,9 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "config/yaml_archive.h"
+#include "sim/sun.h"
 
 namespace vtrb::scenarios {
-
-void ReadPlace(yaml::MapReader& root, sim::GeoLocation& place) {
-  yaml::MapReader map = root.Child("place");
-  config::Read(map, place);
-}
-
-void ReadRoutePart(yaml::MapReader& root, scenes::RoutePartConfig& route) {
-  yaml::MapReader map = root.Child("route");
-  config::Read(map, route);
-}
 
 void CheckLocalDateTime(const yaml::MapReader& map, const std::string& key,
                         const std::string& text) {

@@ -5,19 +5,9 @@
 #include <vector>
 
 #include "config/yaml_reader.h"
-#include "scenes/route.h"
 #include "sim/renderer_kind.h"
-#include "sim/sun.h"
 
 namespace vtrb::scenarios {
-
-/// Reads the optional `place` mapping of `root` ({latitude_deg, longitude_deg, utc_offset_h}) into
-/// `place`, checking the ranges.
-void ReadPlace(yaml::MapReader& root, sim::GeoLocation& place);
-
-/// Reads the optional `route` mapping of `root` ({from_m, length_m}) into `route`, checking the
-/// ranges.
-void ReadRoutePart(yaml::MapReader& root, scenes::RoutePartConfig& route);
 
 /// Fails on field `key` of `map` unless `text` is a local date-time "YYYY-MM-DD HH:MM".
 void CheckLocalDateTime(const yaml::MapReader& map, const std::string& key,

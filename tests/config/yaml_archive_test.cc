@@ -139,6 +139,23 @@ TEST(YamlArchive, ErrorsNameTheFileLineAndField) {
             "f.yaml:2:8: field 'inner.gain' must be at most 100 times scale");
 }
 
+TEST(YamlArchive, ReadChildReadsTheMappingUnderItsKeyOrKeepsTheValues) {
+  const auto read_child = [](const std::string& text) {
+    yaml::MapReader root(YAML::Load(text), "f.yaml", "");
+    Inner inner{.gain = 2.0, .steps = 3};
+    ReadChild(root, "inner", inner);
+    return inner;
+  };
+  EXPECT_EQ(read_child("other: 1\n"), (Inner{.gain = 2.0, .steps = 3}));
+  EXPECT_EQ(read_child("inner: {steps: 4}\n"), (Inner{.gain = 2.0, .steps = 4}));
+  try {
+    read_child("inner:\n  steps: 0\n");
+    FAIL() << "steps 0 read";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "f.yaml:2:10: field 'inner.steps' must be >= 1");
+  }
+}
+
 TEST(YamlArchive, QuotedEscapesWhatYamlNeeds) {
   EXPECT_EQ(YamlWriteArchive::Quoted("plain"), "\"plain\"");
   EXPECT_EQ(YamlWriteArchive::Quoted("q\"b\\"), "\"q\\\"b\\\\\"");
