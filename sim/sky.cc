@@ -53,6 +53,7 @@ constexpr double kUrbanGlowHorizonBrightening = 3.0;
 // equal solid angle), times azimuth steps; midpoint rule.
 constexpr int kGridBands = 32;
 constexpr int kGridAzimuths = 64;
+constexpr double kCellSolidAngle = (1.0 / kGridBands) * (2.0 * kPi / kGridAzimuths);
 
 // Real SH basis constants (l = 0, 1, 2) and the clamped-cosine band factors.
 constexpr double kSh0 = 0.282095;   // 1 / (2 sqrt(pi))
@@ -279,24 +280,37 @@ Sky::Sky(const Eigen::Vector3d& to_sun_world, const Config& config) : config_(co
           "a finite, non-zero vector");
   to_sun_ = to_sun_world.normalized();
   sun_elevation_deg_ = std::asin(std::clamp(to_sun_.z(), -1.0, 1.0)) * kRadToDeg;
-  const double t = config_.turbidity;
+  SetSun();
+  const Eigen::Vector2d zenith_xy = SetDistribution();
+  double preetham_horizontal_lx = 0.0;
+  const std::vector<SkyCell> cells = EvaluateGrid(preetham_horizontal_lx);
+  const double scale = TwilightScale(preetham_horizontal_lx);
+  Y_over_zenith_perez_ *= scale;
 
-  // Sun: spectral attenuation through the air mass of the refracted centre, faded over the disc.
+  // Blue hour: shift every direction's chromaticity so that the zenith moves to the blue-hour
+  // chromaticity as the sun sinks from +2 to -4 deg.
+  const double blue = 1.0 - SmoothStep(kBlueHourFullDeg, kBlueHourStartDeg, sun_elevation_deg_);
+  x_shift_ = blue * (kBlueHourX - zenith_xy.x());
+  y_shift_ = blue * (kBlueHourY - zenith_xy.y());
+  IntegrateLight(cells, scale);
+}
+
+void Sky::SetSun() {
+  // Spectral attenuation through the air mass of the refracted centre, faded over the disc.
   const double apparent_deg = sun_elevation_deg_ + RefractionDeg(sun_elevation_deg_);
   const double visible = VisibleDiscFraction(sun_elevation_deg_);
   if (visible > 0.0) {
-    const Eigen::Vector3d rgb = XyzToRgb(
-        SunDirectNormalXyz(KastenYoungAirMass(apparent_deg), OzoneAirMass(apparent_deg), t));
+    const Eigen::Vector3d rgb = XyzToRgb(SunDirectNormalXyz(
+        KastenYoungAirMass(apparent_deg), OzoneAirMass(apparent_deg), config_.turbidity));
     const double disc_solid_angle = 2.0 * kPi * (1.0 - std::cos(kSunAngularRadiusRad));
     sun_disc_radiance_ = ToFloat(rgb / disc_solid_angle);
     sun_illuminance_ = ToFloat(rgb * visible);
   }
-  const double sun_direct_horizontal_lx =
-      0.2126 * sun_illuminance_.x() + 0.7152 * sun_illuminance_.y() + 0.0722 * sun_illuminance_.z();
-  const double sun_horizontal_factor = std::max(0.0, to_sun_.z());
+}
 
-  // Sky distribution: the sun's own position by day, held on the horizon (same azimuth) once it
-  // has set.
+Eigen::Vector2d Sky::SetDistribution() {
+  // The sun's own position by day, held on the horizon (same azimuth) once it has set.
+  const double t = config_.turbidity;
   distribution_sun_ = to_sun_;
   if (distribution_sun_.z() < 0.0) {
     const Eigen::Vector2d horizontal = to_sun_.head<2>();
@@ -313,66 +327,58 @@ Sky::Sky(const Eigen::Vector3d& to_sun_world, const Config& config) : config_(co
   Y_over_zenith_perez_ = ZenithLuminance(t, sun_zenith) / PerezF(perez_Y_, 1.0, sun_zenith);
   x_over_zenith_perez_ = zenith_x / PerezF(perez_x_, 1.0, sun_zenith);
   y_over_zenith_perez_ = zenith_y / PerezF(perez_y_, 1.0, sun_zenith);
+  return {zenith_x, zenith_y};
+}
 
-  // Evaluate the unscaled Preetham sky on the grid: Y and chromaticity per cell, and Preetham's
-  // horizontal illuminance.
-  struct Cell {
-    Eigen::Vector3d direction;
-    double luminance;
-    double x;
-    double y;
-  };
-  std::vector<Cell> cells(kGridBands * kGridAzimuths);
-  const double cell_solid_angle = (1.0 / kGridBands) * (2.0 * kPi / kGridAzimuths);
-  double preetham_horizontal_lx = 0.0;
+std::vector<Sky::SkyCell> Sky::EvaluateGrid(double& preetham_horizontal_lx) const {
+  std::vector<SkyCell> cells(kGridBands * kGridAzimuths);
+  preetham_horizontal_lx = 0.0;
   for (int band = 0; band < kGridBands; ++band) {
     const double z = (band + 0.5) / kGridBands;
     const double r = std::sqrt(1.0 - z * z);
     for (int step = 0; step < kGridAzimuths; ++step) {
       const double phi = 2.0 * kPi * (step + 0.5) / kGridAzimuths;
-      Cell& cell = cells[band * kGridAzimuths + step];
+      SkyCell& cell = cells[band * kGridAzimuths + step];
       cell.direction = {r * std::cos(phi), r * std::sin(phi), z};
       const double gamma = std::acos(std::clamp(cell.direction.dot(distribution_sun_), -1.0, 1.0));
       cell.luminance = Y_over_zenith_perez_ * PerezF(perez_Y_, z, gamma);
       cell.x = x_over_zenith_perez_ * PerezF(perez_x_, z, gamma);
       cell.y = y_over_zenith_perez_ * PerezF(perez_y_, z, gamma);
-      preetham_horizontal_lx += cell.luminance * z * cell_solid_angle;
+      preetham_horizontal_lx += cell.luminance * z * kCellSolidAngle;
     }
   }
+  return cells;
+}
 
-  // Low sun and twilight: scale the luminance so that the sky's horizontal illuminance follows
-  // the reference curve less the direct sun (log-blended into Preetham's own from 0 to 20 deg).
-  double scale = 1.0;
-  if (sun_elevation_deg_ < kPreethamFromElevationDeg) {
-    const double reference_lx = ReferenceGlobalIlluminanceLx(sun_elevation_deg_);
-    const double reference_sky_lx =
-        std::max(reference_lx - sun_direct_horizontal_lx * sun_horizontal_factor,
-                 kMinSkyShareOfReference * reference_lx);
-    const double w = SmoothStep(0.0, kPreethamFromElevationDeg, sun_elevation_deg_);
-    const double target_lx =
-        std::exp((1.0 - w) * std::log(reference_sky_lx) + w * std::log(preetham_horizontal_lx));
-    scale = target_lx / preetham_horizontal_lx;
-  }
-  Y_over_zenith_perez_ *= scale;
+double Sky::TwilightScale(double preetham_horizontal_lx) const {
+  // Low sun and twilight: the sky's horizontal illuminance follows the reference curve less the
+  // direct sun (log-blended into Preetham's own from 0 to 20 deg).
+  if (sun_elevation_deg_ >= kPreethamFromElevationDeg) return 1.0;
+  const double sun_direct_horizontal_lx =
+      0.2126 * sun_illuminance_.x() + 0.7152 * sun_illuminance_.y() + 0.0722 * sun_illuminance_.z();
+  const double reference_lx = ReferenceGlobalIlluminanceLx(sun_elevation_deg_);
+  const double reference_sky_lx =
+      std::max(reference_lx - sun_direct_horizontal_lx * std::max(0.0, to_sun_.z()),
+               kMinSkyShareOfReference * reference_lx);
+  const double w = SmoothStep(0.0, kPreethamFromElevationDeg, sun_elevation_deg_);
+  const double target_lx =
+      std::exp((1.0 - w) * std::log(reference_sky_lx) + w * std::log(preetham_horizontal_lx));
+  return target_lx / preetham_horizontal_lx;
+}
 
-  // Blue hour: shift every direction's chromaticity so that the zenith moves to the blue-hour
-  // chromaticity as the sun sinks from +2 to -4 deg.
-  const double blue = 1.0 - SmoothStep(kBlueHourFullDeg, kBlueHourStartDeg, sun_elevation_deg_);
-  x_shift_ = blue * (kBlueHourX - zenith_x);
-  y_shift_ = blue * (kBlueHourY - zenith_y);
-
-  // Final sky radiance on the grid: horizontal illuminance and the SH projection of the upper
+void Sky::IntegrateLight(const std::vector<SkyCell>& cells, double scale) {
+  // The final sky radiance on the grid: horizontal illuminance and the SH projection of the upper
   // hemisphere.
   Eigen::Vector3d horizontal = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector3d, 9> sh;
   sh.fill(Eigen::Vector3d::Zero());
-  for (const Cell& cell : cells) {
+  for (const SkyCell& cell : cells) {
     const Eigen::Vector3d radiance =
         XyYToRgb(cell.x + x_shift_, cell.y + y_shift_, cell.luminance * scale) +
         NightRadiance(cell.direction.z());
-    horizontal += radiance * (cell.direction.z() * cell_solid_angle);
+    horizontal += radiance * (cell.direction.z() * kCellSolidAngle);
     const std::array<double, 9> basis = ShBasis(cell.direction);
-    for (int i = 0; i < 9; ++i) sh[i] += radiance * (basis[i] * cell_solid_angle);
+    for (int i = 0; i < 9; ++i) sh[i] += radiance * (basis[i] * kCellSolidAngle);
   }
   horizontal_sky_illuminance_ = ToFloat(horizontal);
 
@@ -380,7 +386,7 @@ Sky::Sky(const Eigen::Vector3d& to_sun_world, const Config& config) : config_(co
   // lower hemisphere, whose SH projection is analytic (only l = 0 and Y_1,0 are non-zero).
   const Eigen::Vector3d ground =
       config_.ground_albedo / kPi *
-      (horizontal + sun_illuminance_.cast<double>() * sun_horizontal_factor);
+      (horizontal + sun_illuminance_.cast<double>() * std::max(0.0, to_sun_.z()));
   ground_radiance_ = ToFloat(ground);
   sh[0] += ground * (kSh0 * 2.0 * kPi);
   sh[2] += ground * (-kSh1 * kPi);

@@ -116,6 +116,22 @@ class Sky {
   const std::array<Eigen::Vector3f, 9>& IrradianceSh() const { return irradiance_sh_; }
 
  private:
+  // A direction of the grid the constructor integrates over, with the unscaled Preetham sky's
+  // luminance and chromaticity there.
+  struct SkyCell {
+    Eigen::Vector3d direction;
+    double luminance;
+    double x;
+    double y;
+  };
+  // The constructor's parts, in order: the sun's disc and illuminance; the sky's distribution
+  // (returns the zenith's chromaticity); the grid (and Preetham's horizontal illuminance); the
+  // twilight scale of its luminance; the sky's illuminance, the ground and the irradiance SH.
+  void SetSun();
+  Eigen::Vector2d SetDistribution();
+  std::vector<SkyCell> EvaluateGrid(double& preetham_horizontal_lx) const;
+  double TwilightScale(double preetham_horizontal_lx) const;
+  void IntegrateLight(const std::vector<SkyCell>& cells, double scale);
   // Sky radiance (z >= 0, unit direction), RGB cd/m^2, before the night and urban glow terms.
   Eigen::Vector3d ScatteredSkyRadiance(const Eigen::Vector3d& direction) const;
   // Night sky and urban glow at height `z` (unit direction's z >= 0), RGB cd/m^2.
