@@ -142,6 +142,27 @@ void AddHeadlightFogGlow(const std::vector<float>& depth, const robot::StereoRig
   }
 }
 
+/// OpenGL window depth (read back bottom row first) as metres along the optical axis, between the
+/// near and far planes `n` and `f`; infinity where nothing was drawn.
+robot::DepthImage MetresAlongAxis(const std::vector<float>& window_depth,
+                                  const robot::StereoRig& rig, double n, double f) {
+  robot::DepthImage depth;
+  depth.width = rig.width();
+  depth.height = rig.height();
+  depth.metres.resize(window_depth.size());
+  for (int row = 0; row < rig.height(); ++row) {
+    const float* src =
+        window_depth.data() + static_cast<std::size_t>(rig.height() - 1 - row) * rig.width();
+    float* dst = depth.metres.data() + static_cast<std::size_t>(row) * rig.width();
+    for (int col = 0; col < rig.width(); ++col) {
+      const double z = src[col];
+      dst[col] = z >= 1.0 ? std::numeric_limits<float>::infinity()
+                          : static_cast<float>(n / (1.0 - z * (1.0 - n / f)));
+    }
+  }
+  return depth;
+}
+
 }  // namespace
 
 struct StereoRenderer::Impl {
@@ -158,6 +179,58 @@ struct StereoRenderer::Impl {
   ~Impl() {
     mjr_freeContext(&context);
     mjv_freeScene(&scene);
+  }
+
+  /// The scene's sun, sky light, fog and headlights for `lighting`.
+  void SetLights(const World& world, const Lighting& lighting) {
+    // Sun: aim its shadow box at the ground ahead of the vehicle, from far along the sun direction.
+    mjvLight& sun = scene.lights[scene_light_index[world.sun_light_id()]];
+    const Eigen::Vector3d focus =
+        world.T_world_vehicle() * Eigen::Vector3d(0.4 * world.config().shadow_half_width_m, 0, 0);
+    const Eigen::Vector3d to_sun = lighting.to_sun_world.normalized();
+    const Eigen::Vector3d sun_pos = focus + 200.0 * to_sun;
+    for (int k = 0; k < 3; ++k) {
+      sun.pos[k] = static_cast<float>(sun_pos[k]);
+      sun.dir[k] = static_cast<float>(-to_sun[k]);
+      sun.diffuse[k] = lighting.sun_diffuse[k];
+      sun.specular[k] = lighting.sun_specular[k];
+      sun.ambient[k] = 0.0f;
+    }
+    sun.castshadow = lighting.sun_casts_shadows ? 1 : 0;
+
+    // Sky: a shadowless light from above that carries the ambient light only.
+    mjvLight& sky = scene.lights[scene_light_index[world.sky_light_id()]];
+    for (int k = 0; k < 3; ++k) {
+      sky.ambient[k] = lighting.ambient[k];
+      sky.diffuse[k] = 0.0f;
+      sky.specular[k] = 0.0f;
+    }
+    sky.castshadow = 0;
+
+    // Fog: exponential, coloured like the sky near the horizon; set in GL at run time because
+    // MuJoCo sends only its linear fog range when the context is made, and keeps the colour in the
+    // context (it restores it after the shadow pass).
+    const bool fog = lighting.fog_density_per_m > 0.0;
+    scene.flags[mjRND_FOG] = fog ? 1 : 0;
+    for (int k = 0; k < 3; ++k) context.fogRGBA[k] = lighting.fog_rgb[k];
+    context.fogRGBA[3] = 1.0f;
+    glFogi(GL_FOG_MODE, GL_EXP);
+    glFogf(GL_FOG_DENSITY, static_cast<float>(lighting.fog_density_per_m));
+    glFogfv(GL_FOG_COLOR, context.fogRGBA);
+
+    // Headlights: drop them from the scene's light list when off.
+    if (!lighting.headlights_on) {
+      std::vector<mjvLight> kept;
+      for (int i = 0; i < world.model()->nlight; ++i) {
+        const int index = scene_light_index[i];
+        if (index < 0) continue;
+        const auto& ids = world.headlight_ids();
+        if (std::find(ids.begin(), ids.end(), i) != ids.end()) continue;
+        kept.push_back(scene.lights[index]);
+      }
+      for (std::size_t i = 0; i < kept.size(); ++i) scene.lights[i] = kept[i];
+      scene.nlight = static_cast<int>(kept.size());
+    }
   }
 };
 
@@ -226,55 +299,7 @@ robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& li
   r.scene.flags[mjRND_SKYBOX] = 0;  // the sky is painted from the lighting after read-back
   r.scene.flags[mjRND_REFLECTION] = 0;
 
-  // Sun: aim its shadow box at the ground ahead of the vehicle, from far along the sun direction.
-  mjvLight& sun = r.scene.lights[r.scene_light_index[world.sun_light_id()]];
-  const Pose3 T_world_vehicle = world.T_world_vehicle();
-  const Eigen::Vector3d focus =
-      T_world_vehicle * Eigen::Vector3d(0.4 * world.config().shadow_half_width_m, 0, 0);
-  const Eigen::Vector3d to_sun = lighting.to_sun_world.normalized();
-  const Eigen::Vector3d sun_pos = focus + 200.0 * to_sun;
-  for (int k = 0; k < 3; ++k) {
-    sun.pos[k] = static_cast<float>(sun_pos[k]);
-    sun.dir[k] = static_cast<float>(-to_sun[k]);
-    sun.diffuse[k] = lighting.sun_diffuse[k];
-    sun.specular[k] = lighting.sun_specular[k];
-    sun.ambient[k] = 0.0f;
-  }
-  sun.castshadow = lighting.sun_casts_shadows ? 1 : 0;
-
-  // Sky: a shadowless light from above that carries the ambient light only.
-  mjvLight& sky = r.scene.lights[r.scene_light_index[world.sky_light_id()]];
-  for (int k = 0; k < 3; ++k) {
-    sky.ambient[k] = lighting.ambient[k];
-    sky.diffuse[k] = 0.0f;
-    sky.specular[k] = 0.0f;
-  }
-  sky.castshadow = 0;
-
-  // Fog: exponential, coloured like the sky near the horizon; set in GL at run time because
-  // MuJoCo sends only its linear fog range when the context is made, and keeps the colour in the
-  // context (it restores it after the shadow pass).
-  const bool fog = lighting.fog_density_per_m > 0.0;
-  r.scene.flags[mjRND_FOG] = fog ? 1 : 0;
-  for (int k = 0; k < 3; ++k) r.context.fogRGBA[k] = lighting.fog_rgb[k];
-  r.context.fogRGBA[3] = 1.0f;
-  glFogi(GL_FOG_MODE, GL_EXP);
-  glFogf(GL_FOG_DENSITY, static_cast<float>(lighting.fog_density_per_m));
-  glFogfv(GL_FOG_COLOR, r.context.fogRGBA);
-
-  // Headlights: drop them from the scene's light list when off.
-  if (!lighting.headlights_on) {
-    std::vector<mjvLight> kept;
-    for (int i = 0; i < m->nlight; ++i) {
-      const int index = r.scene_light_index[i];
-      if (index < 0) continue;
-      const auto& ids = world.headlight_ids();
-      if (std::find(ids.begin(), ids.end(), i) != ids.end()) continue;
-      kept.push_back(r.scene.lights[index]);
-    }
-    for (std::size_t i = 0; i < kept.size(); ++i) r.scene.lights[i] = kept[i];
-    r.scene.nlight = static_cast<int>(kept.size());
-  }
+  r.SetLights(world, lighting);
 
   robot::StereoFrame frame;
   frame.t_ns = world.t_ns();
@@ -285,7 +310,7 @@ robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& li
   mjr_render(viewport, &r.scene, &r.context);
   mjr_readPixels(r.rgb.data(), r.depth.data(), viewport, &r.context);
   FlipRowsInto(r.rgb, frame.left);
-  const Eigen::Matrix3d R_world_left = (T_world_vehicle * rig.T_vehicle_left()).linear();
+  const Eigen::Matrix3d R_world_left = (world.T_world_vehicle() * rig.T_vehicle_left()).linear();
   PaintSky(r.depth, rig, R_world_left, lighting, frame.left);
   const double n = m->vis.map.znear * m->stat.extent;
   const double f = m->vis.map.zfar * m->stat.extent;
@@ -299,24 +324,7 @@ robot::StereoFrame StereoRenderer::Render(const World& world, const Lighting& li
     AddHeadlightFogGlow(r.depth, rig, headlight, beam_camera, lighting.fog_density_per_m,
                         config_.headlight_fog_glow, n, f, frame.left);
   }
-  if (config_.depth) {
-    // Window depth -> metres along the optical axis.
-    robot::DepthImage depth;
-    depth.width = rig.width();
-    depth.height = rig.height();
-    depth.metres.resize(r.depth.size());
-    for (int row = 0; row < rig.height(); ++row) {
-      const float* src =
-          r.depth.data() + static_cast<std::size_t>(rig.height() - 1 - row) * rig.width();
-      float* dst = depth.metres.data() + static_cast<std::size_t>(row) * rig.width();
-      for (int col = 0; col < rig.width(); ++col) {
-        const double z = src[col];
-        dst[col] = z >= 1.0 ? std::numeric_limits<float>::infinity()
-                            : static_cast<float>(n / (1.0 - z * (1.0 - n / f)));
-      }
-    }
-    frame.left_depth = std::move(depth);
-  }
+  if (config_.depth) frame.left_depth = MetresAlongAxis(r.depth, rig, n, f);
 
   // Right eye: same scene and lights, only the camera moves.
   mjv_updateCamera(m, d, &r.right_camera, &r.scene);
