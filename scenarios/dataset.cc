@@ -223,6 +223,21 @@ void WriteDisparityPng(const std::filesystem::path& path, const cv::Mat& dispari
                       std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
+cv::Mat DisparityOfDepth(const robot::DepthImage& depth, const robot::StereoRig& rig) {
+  cv::Mat disparity(depth.height, depth.width, CV_32F);
+  const double focal_baseline = rig.fu() * rig.baseline();
+  const localization::StereoMatcher::Config range;  // the depths SGBM's points may have
+  for (int v = 0; v < depth.height; ++v) {
+    float* row = disparity.ptr<float>(v);
+    for (int u = 0; u < depth.width; ++u) {
+      const double z = depth.metres[static_cast<std::size_t>(v) * depth.width + u];
+      const bool seen = std::isfinite(z) && z >= range.min_depth_m && z <= range.max_depth_m;
+      row[u] = seen ? static_cast<float>(focal_baseline / z) : 0.0f;
+    }
+  }
+  return disparity;
+}
+
 cv::Mat ReadDisparityPng(const std::filesystem::path& path) {
   const cv::Mat scaled = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
   if (scaled.empty() || scaled.type() != CV_16UC1) {
@@ -373,8 +388,8 @@ DatasetResult GenerateDataset(const Dataset& d, const std::filesystem::path& out
   for (std::size_t w = 0; w < d.worlds.size(); ++w) {
     sim::World world(generated[w], {});
     rig = world.rig();
-    sim::StereoCamera camera(world, {.renderer = d.renderer, .effects = d.camera_effects});
-    const localization::StereoMatcher stereo(world.rig(), {});
+    sim::StereoCamera camera(world,
+                             {.renderer = d.renderer, .depth = true, .effects = d.camera_effects});
     const scenes::Route& route = routes[w];
     const std::int64_t vertex_ns = std::llround(d.vertex_spacing_m / d.speed_mps * 1e9);
     for (std::size_t c = 0; c < d.conditions.size(); ++c) {
@@ -413,13 +428,14 @@ DatasetResult GenerateDataset(const Dataset& d, const std::filesystem::path& out
         const Eigen::Vector2d p = route.PointAt(s) + lateral.At(s) * left;
         world.PlaceVehicle(p.x(), p.y(), heading + jitter.At(s), d.settle_s);
 
-        // Render at the run's clock, camera effects, SGBM; write the left image and disparity.
+        // Render at the run's clock, camera effects; write the left image and the disparity of
+        // the left eye's ground-truth depth.
         const std::int64_t t_ns = vertex * vertex_ns;
         const robot::StereoFrame image = Capture(world, camera, lighting, start, t_ns);
-        const localization::DisparityMap disparity = stereo.Match(image.left, image.right);
         const int id = static_cast<int>(frames.size());
         WritePng(out / "frames" / (FrameStem(id) + "_left.png"), image.left);
-        WriteDisparityPng(out / "frames" / (FrameStem(id) + "_disparity.png"), disparity.disparity);
+        WriteDisparityPng(out / "frames" / (FrameStem(id) + "_disparity.png"),
+                          DisparityOfDepth(*image.left_depth, world.rig()));
 
         // Its ground truth.
         Frame frame{.run = run_id,
@@ -468,7 +484,7 @@ DatasetResult GenerateDataset(const Dataset& d, const std::filesystem::path& out
   nlohmann::json run_list = nlohmann::json::array();
   for (const Run& run : runs) run_list.push_back(run.info);
   const nlohmann::json manifest = {{"format", "vtrbench-dataset"},
-                                   {"version", 1},
+                                   {"version", 2},
                                    {"name", d.name},
                                    {"width", rig->width()},
                                    {"height", rig->height()},

@@ -7,12 +7,14 @@
 // smooth, seeded lateral offset from the route and a small heading jitter, its ground-truth pose
 // is read, and the stereo pair is rendered under the run's lighting, whose clock advances with the
 // distance at `speed_mps` as a drive's would, then put through the camera effects (flare,
-// exposure, noise seeded per run); SGBM gives the disparity. Pairs join frames of different runs
-// of the same world within `max_vertex_offset` vertices, as VT&R's pose graph pairs did.
+// exposure, noise seeded per run). The disparity is the left eye's ground-truth depth's, exact
+// where SGBM's would be missing or wrong (night, fog, flare, bare texture). Pairs join frames of
+// different runs of the same world within `max_vertex_offset` vertices, as VT&R's pose graph pairs
+// did.
 //
-// On-disk format, version 1 (the trainer reads exactly this):
+// On-disk format, version 2 (the trainer reads exactly this; version 1 held SGBM disparity):
 //
-//   DIR/dataset.json   {"format": "vtrbench-dataset", "version": 1, "name": .., "width": 512,
+//   DIR/dataset.json   {"format": "vtrbench-dataset", "version": 2, "name": .., "width": 512,
 //                       "height": 384,
 //                       "rig": {"fu", "fv", "cu", "cv", "baseline_m",
 //                               "T_vehicle_left": [16 numbers, row-major 4x4]},
@@ -29,7 +31,9 @@
 //                      whole route; vertex is the index along the run's route part (the same
 //                      index is the same place in every run of a world)
 //   DIR/frames/NNNNNN_left.png       8-bit RGB left image after the camera effects
-//   DIR/frames/NNNNNN_disparity.png  16-bit grey: round(disparity_px * 16), 0 = invalid (SGBM)
+//   DIR/frames/NNNNNN_disparity.png  16-bit grey: round(disparity_px * 16), 0 = invalid
+//                                    (sky, nearer than 0.1 m, farther than 400 m), from
+//                                    the rendered depth z: fu b / z
 //   DIR/pairs_train.csv, DIR/pairs_validation.csv
 //                      source,target,x,y,z,qw,qx,qy,qz = T_target_source, the pose of the source
 //                      vehicle frame in the target vehicle frame (p_target = T_target_source *
@@ -49,6 +53,11 @@
 #include "scenes/route.h"
 #include "sim/renderer_kind.h"
 #include "sim/sun.h"
+
+namespace vtrb::robot {
+struct DepthImage;
+class StereoRig;
+}  // namespace vtrb::robot
 
 namespace cv {
 class Mat;
@@ -105,7 +114,7 @@ struct DatasetResult {
   int train_pairs = 0;
   int validation_pairs = 0;
   double wall_s = 0.0;
-  double mean_frame_ms = 0.0;  ///< per frame: placement, render, effects, SGBM, PNG writing
+  double mean_frame_ms = 0.0;  ///< per frame: placement, render, effects, PNG writing
   std::uintmax_t bytes = 0;    ///< on disk under out/ when done
 };
 
@@ -117,6 +126,10 @@ DatasetResult GenerateDataset(const Dataset& dataset, const std::filesystem::pat
 /// Writes a disparity map (CV_32F, pixels, <= 0 invalid) as the dataset's 16-bit one-channel PNG
 /// of round(16 d), 0 where invalid; atomically. Throws std::runtime_error naming the path.
 void WriteDisparityPng(const std::filesystem::path& path, const cv::Mat& disparity);
+
+/// The left eye's disparity (CV_32F, pixels) of its ground-truth depth: fu b / z, 0 where z is
+/// outside SGBM's range of depths (the sky is +infinity).
+cv::Mat DisparityOfDepth(const robot::DepthImage& depth, const robot::StereoRig& rig);
 
 /// Reads a dataset disparity PNG back into CV_32F pixels (0 where invalid). Throws
 /// std::runtime_error naming the path when it is not a 16-bit one-channel PNG.

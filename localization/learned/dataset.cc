@@ -83,8 +83,10 @@ Dataset LoadDataset(const std::filesystem::path& directory) {
   try {
     const nlohmann::json meta = nlohmann::json::parse(meta_file);
     if (meta.value("format", "") != "vtrbench-dataset" ||
-        meta.value("version", nlohmann::json()) != 1) {
-      throw InputError(meta_path.string() + ": not a vtrbench-dataset of version 1");
+        meta.value("version", nlohmann::json()) != 2) {
+      throw InputError(meta_path.string() +
+                       ": not a vtrbench-dataset of version 2 (version 1 held SGBM disparity: "
+                       "generate it again)");
     }
     dataset.width = IntField(meta, "width", meta_path);
     dataset.height = IntField(meta, "height", meta_path);

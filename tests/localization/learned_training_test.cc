@@ -72,7 +72,7 @@ fs::path WriteTinyDataset(const fs::path& dir, int pairs) {
   }
   const Eigen::Matrix4d M = rig.T_vehicle_left().matrix();
   std::ofstream meta(dir / "dataset.json");
-  meta << "{\"format\": \"vtrbench-dataset\", \"version\": 1, \"width\": " << width
+  meta << "{\"format\": \"vtrbench-dataset\", \"version\": 2, \"width\": " << width
        << ", \"height\": " << height << ", \"rig\": {\"fu\": " << focal << ", \"fv\": " << focal
        << ", \"cu\": " << rig.cu() << ", \"cv\": " << rig.cv() << ", \"baseline_m\": " << baseline
        << ", \"T_vehicle_left\": [";

@@ -108,7 +108,7 @@ TEST_F(TinyDataset, HasTheDocumentedFiles) {
   std::ifstream in(out() / "dataset.json");
   const nlohmann::json manifest = nlohmann::json::parse(in);
   EXPECT_EQ(manifest.at("format"), "vtrbench-dataset");
-  EXPECT_EQ(manifest.at("version"), 1);
+  EXPECT_EQ(manifest.at("version"), 2);
   EXPECT_EQ(manifest.at("width"), 512);
   EXPECT_EQ(manifest.at("height"), 384);
   EXPECT_EQ(manifest.at("disparity_scale"), 16);
@@ -182,6 +182,62 @@ TEST_F(TinyDataset, PairsAreCrossRunNearbyAndCarryTheRelativePose) {
   for (int f : used["validation"]) EXPECT_EQ(used["train"].count(f), 0u) << f;
   for (int f : used["validation"]) EXPECT_GE(std::stoi(frames[f][4]), 3);
   for (int f : used["train"]) EXPECT_LE(std::stoi(frames[f][4]), 2);
+}
+
+/// Over a pair's source pixels with a point, the share whose |z' - z| / z is above 2%, where z' is
+/// the depth `T_target_source` (vehicle frames) gives the point in the target camera and z the
+/// target's own depth at the pixel it projects to. The points that leave the image or hide are left
+/// out.
+double DepthDisagreement(const cv::Mat& source, const cv::Mat& target, const Pose3& T_ts,
+                         const nlohmann::json& rig) {
+  const double fu = rig.at("fu"), fv = rig.at("fv"), cu = rig.at("cu"), cv = rig.at("cv");
+  const double baseline = rig.at("baseline_m");
+  Eigen::Matrix4d T_vehicle_left;
+  for (int i = 0; i < 16; ++i) T_vehicle_left(i / 4, i % 4) = rig.at("T_vehicle_left")[i];
+  const Pose3 T_vl(T_vehicle_left);
+  const Pose3 T_camera = T_vl.inverse() * T_ts * T_vl;
+  std::vector<double> disagreement;
+  for (int v = 0; v < source.rows; v += 4) {
+    for (int u = 0; u < source.cols; u += 4) {
+      const float d = source.at<float>(v, u);
+      if (d <= 0.0f) continue;
+      const double z = fu * baseline / d;
+      const Eigen::Vector3d p = T_camera * Eigen::Vector3d((u - cu) * z / fu, (v - cv) * z / fv, z);
+      const int tu = static_cast<int>(std::lround(fu * p.x() / p.z() + cu));
+      const int tv = static_cast<int>(std::lround(fv * p.y() / p.z() + cv));
+      if (p.z() <= 0.1 || tu < 0 || tv < 0 || tu >= target.cols || tv >= target.rows) continue;
+      const float seen = target.at<float>(tv, tu);
+      if (seen <= 0.0f) continue;
+      const double seen_z = fu * baseline / seen;
+      if (seen_z < 0.9 * p.z()) continue;  // hidden behind something nearer
+      disagreement.push_back(std::abs(seen_z - p.z()) / p.z());
+    }
+  }
+  EXPECT_GT(disagreement.size(), 1000u);
+  const auto off =
+      std::count_if(disagreement.begin(), disagreement.end(), [](double e) { return e > 0.02; });
+  return static_cast<double>(off) / std::max<std::size_t>(disagreement.size(), 1);
+}
+
+TEST_F(TinyDataset, TheGroundTruthPoseCarriesEachSourcePointOntoTheTargetsSurface) {
+  // The disparity is the rendered depth's, and the pairs' poses are the vehicles': a source
+  // point moved by the pose lands where the target sees a surface at the same depth, but for
+  // edges (2 to 3% of the points here). Without the motion four times as many disagree (on flat
+  // ground the depth of a row does not change with a step or a turn; everything else does).
+  std::ifstream in(out() / "dataset.json");
+  const nlohmann::json rig = nlohmann::json::parse(in).at("rig");
+  const auto disparity_of = [&](int frame) {
+    char stem[32];
+    std::snprintf(stem, sizeof stem, "%06d_disparity.png", frame);
+    return ReadDisparityPng(out() / "frames" / stem);
+  };
+  for (const auto& pair : ReadCsv(out() / "pairs_validation.csv", kPairsHeader)) {
+    const cv::Mat source = disparity_of(std::stoi(pair[0]));
+    const cv::Mat target = disparity_of(std::stoi(pair[1]));
+    const std::string name = pair[0] + " to " + pair[1];
+    EXPECT_LT(DepthDisagreement(source, target, PoseAt(pair, 2), rig), 0.04) << name;
+    EXPECT_GT(DepthDisagreement(source, target, Pose3::Identity(), rig), 0.07) << name;
+  }
 }
 
 TEST_F(TinyDataset, SameConfigGivesTheSameBytesThroughTheCli) {
