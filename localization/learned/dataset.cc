@@ -59,6 +59,31 @@ int IntField(const nlohmann::json& object, const char* key, const std::filesyste
 
 }  // namespace
 
+const char* LightingName(Lighting lighting) {
+  switch (lighting) {
+    case Lighting::kDay:
+      return "day";
+    case Lighting::kNight:
+      return "night";
+    case Lighting::kFog:
+      return "fog";
+    case Lighting::kLowSun:
+      return "low_sun";
+  }
+  return "?";
+}
+
+Lighting LightingOf(double sun_elevation_deg, double fog_density_per_m) {
+  if (fog_density_per_m > 0.0) return Lighting::kFog;
+  if (sun_elevation_deg < -6.0) return Lighting::kNight;
+  if (sun_elevation_deg < 15.0) return Lighting::kLowSun;
+  return Lighting::kDay;
+}
+
+Lighting PairLighting(Lighting source, Lighting target) {
+  return source == Lighting::kDay ? target : source;
+}
+
 std::filesystem::path Dataset::LeftImage(int frame) const {
   char name[32];
   std::snprintf(name, sizeof(name), "%06d_left.png", frame);
@@ -104,6 +129,18 @@ Dataset LoadDataset(const std::filesystem::path& directory) {
     dataset.T_vehicle_left.matrix() = matrix;
     dataset.disparity_scale = meta.at("disparity_scale").get<double>();
     dataset.frames = IntField(meta, "frames", meta_path);
+    // Each run's lighting, for its frames.
+    dataset.lighting.assign(dataset.frames, Lighting::kDay);
+    for (const nlohmann::json& run : meta.at("runs")) {
+      const int first = IntField(run, "first_frame", meta_path);
+      const int count = IntField(run, "frames", meta_path);
+      if (first < 0 || count < 0 || first + static_cast<long>(count) > dataset.frames) {
+        throw InputError(meta_path.string() + ": a run's frames lie outside [0, frames)");
+      }
+      const Lighting lighting = LightingOf(run.at("sun_elevation_deg").get<double>(),
+                                           run.at("fog_density_per_m").get<double>());
+      std::fill_n(dataset.lighting.begin() + first, count, lighting);
+    }
   } catch (const nlohmann::json::exception& error) {
     throw InputError(meta_path.string() + ": " + error.what());
   }

@@ -18,6 +18,18 @@ struct DatasetPair {
   Pose3 T_target_source = Pose3::Identity();
 };
 
+/// The lighting of a frame, as the training's validation groups it: fog (any fog density), night
+/// (the sun below -6 deg), low sun (below 15 deg) or day.
+enum class Lighting { kDay, kNight, kFog, kLowSun };
+inline constexpr int kLightings = 4;
+/// "day", "night", "fog" or "low_sun".
+const char* LightingName(Lighting lighting);
+/// The class of a frame taken with the sun at `sun_elevation_deg` in fog of `fog_density_per_m`.
+Lighting LightingOf(double sun_elevation_deg, double fog_density_per_m);
+/// The class of a pair against day: the other frame's when one of them is day's; day when both
+/// are; otherwise (two other conditions) the source's.
+Lighting PairLighting(Lighting source, Lighting target);
+
 /// A dataset on disk: the camera, the frames' files and the pairs.
 struct Dataset {
   std::filesystem::path directory;
@@ -27,6 +39,7 @@ struct Dataset {
   Pose3 T_vehicle_left = Pose3::Identity();
   double disparity_scale = 16.0;  ///< disparity PNG value per pixel of disparity
   int frames = 0;
+  std::vector<Lighting> lighting;  ///< per frame, from its run's conditions in dataset.json
   std::vector<DatasetPair> train;
   std::vector<DatasetPair> validation;
 

@@ -7,6 +7,7 @@
 
 #include "localization/learned/network.h"
 #include "localization/learned/trainer.h"
+#include "robot/pose.h"
 
 namespace vtrb::localization::learned {
 
@@ -116,5 +117,20 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
 /// frame): the inliers a localizer with a perfect pose would count.
 torch::Tensor CorrectKeypointMatches(const NetworkOutput& output, const PairBatch& batch,
                                      double tolerance_m);
+
+/// Matching as at inference and its check against the ground truth, for validation: keypoints
+/// and descriptors in both images of `output` (as CorrectKeypointMatches), mutual nearest
+/// neighbours by ZNCC, RANSAC on their 3D points as the localizer runs it (1000 iterations,
+/// 0.15 m), then of its inliers those whose target keypoint lies within `tolerance_px` (pixels
+/// of the network's input) of where the ground truth puts the source keypoint. Returns per pair
+/// that count, and the RANSAC pose's T_target_source in vehicle frames (the identity where RANSAC
+/// failed).
+struct VerifiedMatches {
+  std::vector<int> counts;
+  std::vector<Pose3> T_estimate;
+  std::vector<bool> estimated;
+};
+VerifiedMatches VerifyMatches(const NetworkOutput& output, const PairBatch& batch,
+                              double tolerance_px);
 
 }  // namespace vtrb::localization::learned

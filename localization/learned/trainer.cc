@@ -187,12 +187,27 @@ std::string HistoryCsv(const std::vector<EpochRecord>& history) {
   std::ostringstream csv;
   csv << "epoch,train_loss,validation_loss,validation_translation_m,validation_yaw_deg,"
          "validation_inliers,seconds,validation_keypoint,validation_correspondence,"
-         "validation_pose,validation_matches\n";
+         "validation_pose,validation_matches,validation_verified_matches\n";
   for (const EpochRecord& r : history) {
     csv << r.epoch << "," << r.train_loss << "," << r.validation_loss << ","
         << r.validation_translation_m << "," << r.validation_yaw_deg << "," << r.validation_inliers
         << "," << r.seconds << "," << r.validation_keypoint << "," << r.validation_correspondence
-        << "," << r.validation_pose << "," << r.validation_matches << "\n";
+        << "," << r.validation_pose << "," << r.validation_matches << ","
+        << r.validation_verified_matches << "\n";
+  }
+  return csv.str();
+}
+
+/// validation_by_lighting.csv: one line per epoch and lighting against day.
+std::string LightingCsv(const std::vector<EpochRecord>& history) {
+  std::ostringstream csv;
+  csv << "epoch,lighting,pairs,translation_m,yaw_deg,verified_matches\n";
+  for (const EpochRecord& r : history) {
+    for (int l = 0; l < kLightings; ++l) {
+      const LightingRecord& f = r.by_lighting[l];
+      csv << r.epoch << "," << LightingName(static_cast<Lighting>(l)) << "," << f.pairs << ","
+          << f.translation_m << "," << f.yaw_deg << "," << f.verified_matches << "\n";
+    }
   }
   return csv.str();
 }
@@ -332,7 +347,7 @@ torch::Tensor LossTag(const LossConfig& loss) {
 }
 
 /// The epochs' records in the checkpoint: one row each, in EpochRecord's order.
-constexpr int kHistoryColumns = 11;
+constexpr int kHistoryColumns = 12 + 4 * kLightings;
 
 torch::Tensor HistoryTensor(const std::vector<EpochRecord>& history) {
   torch::Tensor t =
@@ -349,8 +364,14 @@ torch::Tensor HistoryTensor(const std::vector<EpochRecord>& history) {
                                          r.validation_keypoint,
                                          r.validation_correspondence,
                                          r.validation_pose,
-                                         r.validation_matches};
-    for (int j = 0; j < kHistoryColumns; ++j) t[i][j] = row[j];
+                                         r.validation_matches,
+                                         r.validation_verified_matches};
+    for (int j = 0; j < 12; ++j) t[i][j] = row[j];
+    for (int l = 0; l < kLightings; ++l) {
+      const LightingRecord& f = r.by_lighting[l];
+      const double figures[4] = {double(f.pairs), f.translation_m, f.yaw_deg, f.verified_matches};
+      for (int j = 0; j < 4; ++j) t[i][12 + 4 * l + j] = figures[j];
+    }
   }
   return t;
 }
@@ -380,6 +401,14 @@ std::vector<EpochRecord> HistoryFromTensor(const torch::Tensor& t, const std::st
     r.validation_correspondence = t[i][8].item<double>();
     r.validation_pose = t[i][9].item<double>();
     r.validation_matches = t[i][10].item<double>();
+    r.validation_verified_matches = t[i][11].item<double>();
+    for (int l = 0; l < kLightings; ++l) {
+      LightingRecord& f = r.by_lighting[l];
+      f.pairs = EpochNumber(t[i][12 + 4 * l].item<double>(), name);  // a count, checked alike
+      f.translation_m = t[i][13 + 4 * l].item<double>();
+      f.yaw_deg = t[i][14 + 4 * l].item<double>();
+      f.verified_matches = t[i][15 + 4 * l].item<double>();
+    }
     history.push_back(r);
   }
   return history;
@@ -392,6 +421,76 @@ void CopyWeights(UNetImpl& from, UNetImpl& to) {
   for (auto& item : to.named_parameters()) item.value().copy_(source[item.key()]);
   const auto source_buffers = from.named_buffers();
   for (auto& item : to.named_buffers()) item.value().copy_(source_buffers[item.key()]);
+}
+
+/// The validation figures of `network` on `pairs`, centre-cropped (EpochRecord, less its epoch,
+/// training loss and time).
+EpochRecord Validate(UNet& network, const PairLoader& loader, const Dataset& dataset,
+                     const std::vector<DatasetPair>& pairs, const Crop& centre,
+                     const TrainerConfig& config) {
+  torch::NoGradGuard no_grad;
+  double validation_sum = 0.0, keypoint_sum = 0.0, correspondence_sum = 0.0, pose_sum = 0.0;
+  int validation_batches = 0;
+  std::vector<double> translation, yaw, inliers, matches, verified;
+  std::vector<Lighting> lighting;
+  for (std::size_t i = 0; i < pairs.size(); i += config.batch_size) {
+    const std::vector<DatasetPair> batch_pairs(
+        pairs.begin() + i, pairs.begin() + std::min(pairs.size(), i + config.batch_size));
+    const PairBatch batch = loader.Load(batch_pairs, std::vector<Crop>(batch_pairs.size(), centre),
+                                        std::vector<Crop>(batch_pairs.size(), centre));
+    const LossTerms terms = PairLoss(network, batch, config.loss, /*pose_loss=*/true);
+    const double loss = terms.total.item<double>();
+    if (std::isfinite(loss)) {
+      validation_sum += loss;
+      keypoint_sum += terms.keypoint.item<double>();
+      correspondence_sum += terms.correspondence.item<double>();
+      pose_sum += terms.pose.item<double>();
+      ++validation_batches;
+    }
+    const torch::Tensor correct = CorrectKeypointMatches(terms.output, batch, 0.15).cpu();
+    // 2 px of the full image, in pixels of the network's input.
+    const VerifiedMatches checked = VerifyMatches(terms.output, batch, 2.0 / config.input_divisor);
+    const torch::Tensor error =
+        torch::matmul(terms.T_estimate, batch.T_target_source.inverse()).cpu();
+    for (int64_t k = 0; k < error.size(0); ++k) {
+      translation.push_back(error[k].narrow(0, 0, 3).select(1, 3).norm().item<double>());
+      yaw.push_back(
+          std::abs(std::atan2(error[k][1][0].item<double>(), error[k][0][0].item<double>())) *
+          180.0 / M_PI);
+      inliers.push_back(terms.inliers[k].item<double>());
+      matches.push_back(correct[k].item<double>());
+      verified.push_back(checked.counts[k]);
+      const DatasetPair& pair = batch_pairs[k];
+      lighting.push_back(
+          PairLighting(dataset.lighting.at(pair.source), dataset.lighting.at(pair.target)));
+    }
+  }
+  EpochRecord record;
+  const double batches_seen = validation_batches > 0 ? validation_batches : NAN;
+  record.validation_loss = validation_sum / batches_seen;
+  record.validation_keypoint = keypoint_sum / batches_seen;
+  record.validation_correspondence = correspondence_sum / batches_seen;
+  record.validation_pose = pose_sum / batches_seen;
+  record.validation_translation_m = Median(translation);
+  record.validation_yaw_deg = Median(yaw);
+  record.validation_inliers = Median(inliers);
+  record.validation_matches =
+      matches.empty() ? NAN : std::accumulate(matches.begin(), matches.end(), 0.0) / matches.size();
+  record.validation_verified_matches = Median(verified);
+  for (int l = 0; l < kLightings; ++l) {
+    std::vector<double> t, y, v;
+    for (std::size_t k = 0; k < lighting.size(); ++k) {
+      if (static_cast<int>(lighting[k]) != l) continue;
+      t.push_back(translation[k]);
+      y.push_back(yaw[k]);
+      v.push_back(verified[k]);
+    }
+    record.by_lighting[l] = {.pairs = static_cast<int>(t.size()),
+                             .translation_m = t.empty() ? NAN : Median(t),
+                             .yaw_deg = y.empty() ? NAN : Median(y),
+                             .verified_matches = v.empty() ? NAN : Median(v)};
+  }
+  return record;
 }
 
 }  // namespace
@@ -561,54 +660,9 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
 
     // Validation: the same losses with the pose term on, in evaluation mode.
     network->eval();
-    EpochRecord record;
+    EpochRecord record = Validate(network, loader, dataset, validation, centre, config);
     record.epoch = epoch;
     record.train_loss = steps > 0 ? loss_sum / steps : NAN;
-    {
-      torch::NoGradGuard no_grad;
-      double validation_sum = 0.0, keypoint_sum = 0.0, correspondence_sum = 0.0, pose_sum = 0.0;
-      int validation_batches = 0;
-      std::vector<double> translation, yaw, inliers, matches;
-      for (std::size_t i = 0; i < validation.size(); i += config.batch_size) {
-        const std::vector<DatasetPair> batch_pairs(
-            validation.begin() + i,
-            validation.begin() + std::min(validation.size(), i + config.batch_size));
-        const PairBatch batch =
-            loader.Load(batch_pairs, std::vector<Crop>(batch_pairs.size(), centre),
-                        std::vector<Crop>(batch_pairs.size(), centre));
-        const LossTerms terms = PairLoss(network, batch, config.loss, /*pose_loss=*/true);
-        const double loss = terms.total.item<double>();
-        if (std::isfinite(loss)) {
-          validation_sum += loss;
-          keypoint_sum += terms.keypoint.item<double>();
-          correspondence_sum += terms.correspondence.item<double>();
-          pose_sum += terms.pose.item<double>();
-          ++validation_batches;
-        }
-        const torch::Tensor correct = CorrectKeypointMatches(terms.output, batch, 0.15).cpu();
-        const torch::Tensor error =
-            torch::matmul(terms.T_estimate, batch.T_target_source.inverse()).cpu();
-        for (int64_t k = 0; k < error.size(0); ++k) {
-          translation.push_back(error[k].narrow(0, 0, 3).select(1, 3).norm().item<double>());
-          yaw.push_back(
-              std::abs(std::atan2(error[k][1][0].item<double>(), error[k][0][0].item<double>())) *
-              180.0 / M_PI);
-          inliers.push_back(terms.inliers[k].item<double>());
-          matches.push_back(correct[k].item<double>());
-        }
-      }
-      const double batches_seen = validation_batches > 0 ? validation_batches : NAN;
-      record.validation_loss = validation_sum / batches_seen;
-      record.validation_keypoint = keypoint_sum / batches_seen;
-      record.validation_correspondence = correspondence_sum / batches_seen;
-      record.validation_pose = pose_sum / batches_seen;
-      record.validation_translation_m = Median(translation);
-      record.validation_yaw_deg = Median(yaw);
-      record.validation_inliers = Median(inliers);
-      record.validation_matches =
-          matches.empty() ? NAN
-                          : std::accumulate(matches.begin(), matches.end(), 0.0) / matches.size();
-    }
     record.seconds = std::chrono::duration<double>(Clock::now() - epoch_start).count();
     history.push_back(record);
 
@@ -621,6 +675,7 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
       SaveModel(network, out / "model.pt");  // the first epoch's model even when its loss is NaN
     }
     WriteFileAtomically(out / "history.csv", HistoryCsv(history));
+    WriteFileAtomically(out / "validation_by_lighting.csv", LightingCsv(history));
     const std::vector<unsigned char> png = LossCurvePng(history);
     WriteFileAtomically(out / "loss_curve.png",
                         std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));

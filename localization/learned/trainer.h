@@ -2,6 +2,7 @@
 // Training of the learned features on a vtrbench dataset (`vtrbench dataset`). No LibTorch in this
 // header: the trainer's tensors live in trainer.cc.
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -100,6 +101,14 @@ struct TrainerConfig {
   bool operator==(const TrainerConfig&) const = default;
 };
 
+/// Validation figures of the pairs of one lighting against day (learned/dataset.h, Lighting).
+struct LightingRecord {
+  int pairs = 0;
+  double translation_m = 0.0;     ///< median |t| of the SVD pose's error
+  double yaw_deg = 0.0;           ///< median |yaw| of the same
+  double verified_matches = 0.0;  ///< median of VerifyMatches' counts (2 px at full size)
+};
+
 /// One epoch's figures.
 struct EpochRecord {
   int epoch = 0;
@@ -117,6 +126,11 @@ struct EpochRecord {
   /// the ground truth within the localizer's 0.15 m (CorrectKeypointMatches). A mean, not a
   /// median: pairs with a night or fog frame, often without any, are a large share.
   double validation_matches = 0.0;
+  /// Median over the validation pairs of the matches found as at inference that survive RANSAC
+  /// and reproject within 2 px (of the full image) of their ground truth (VerifyMatches).
+  double validation_verified_matches = 0.0;
+  /// The same figures by the pairs' lighting against day: day, night, fog, low sun.
+  std::array<LightingRecord, 4> by_lighting{};
 };
 
 /// What a training run did.
@@ -136,9 +150,9 @@ struct TrainResult {
 
 /// Trains on the dataset in `data` and writes into `out`: checkpoint.pt after every epoch
 /// (model, optimiser, history; resumed from when present), model.pt (the best by validation loss,
-/// in the format of LoadModel), history.csv and loss_curve.png. Every file is written atomically.
-/// `progress` gets the fraction done and a status line. Throws vtrb::InputError on a bad dataset
-/// or a checkpoint of another configuration.
+/// in the format of LoadModel), history.csv, validation_by_lighting.csv and loss_curve.png. Every
+/// file is written atomically. `progress` gets the fraction done and a status line. Throws
+/// vtrb::InputError on a bad dataset or a checkpoint of another configuration.
 TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data,
                   const std::filesystem::path& out,
                   const std::function<void(double, const std::string&)>& progress = {});

@@ -45,13 +45,14 @@ std::filesystem::path TinyDataset() {
   camera.focal_px = 50.0;
   const vtrb::robot::StereoRig rig(camera);
   std::ofstream meta(dir / "dataset.json");
-  meta << "{\"format\": \"vtrbench-dataset\", \"version\": 1, \"width\": " << width
+  meta << "{\"format\": \"vtrbench-dataset\", \"version\": 2, \"width\": " << width
        << ", \"height\": " << height << ", \"rig\": {\"fu\": 50, \"fv\": 50, \"cu\": " << rig.cu()
        << ", \"cv\": " << rig.cv() << ", \"baseline_m\": " << rig.baseline()
        << ", \"T_vehicle_left\": [";
   const Eigen::Matrix4d T = rig.T_vehicle_left().matrix();
   for (int i = 0; i < 16; ++i) meta << (i ? "," : "") << T(i / 4, i % 4);
-  meta << "]}, \"disparity_scale\": 16, \"frames\": 2}";
+  meta << "]}, \"disparity_scale\": 16, \"frames\": 2, \"runs\": [{\"first_frame\": 0, "
+          "\"frames\": 2, \"sun_elevation_deg\": 40, \"fog_density_per_m\": 0}]}";
   return dir;
 }
 

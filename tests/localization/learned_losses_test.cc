@@ -136,6 +136,46 @@ TEST(CorrectKeypointMatches, CountsMatchesThatAgreeWithTheGroundTruth) {
   EXPECT_EQ(CorrectKeypointMatches(output, batch, 0.15)[0].item<int64_t>(), 0);
 }
 
+TEST(VerifyMatches, CountsRansacInliersWithinTheirPixelTolerance) {
+  // As above, with a pinhole that projects the points onto their pixels (f 250 at 5 m: x =
+  // (u - 32) / 50). All 16 matches survive RANSAC. A ground truth 1 cm off moves the true pixels
+  // by 0.5 px, within 2 px; 10 cm moves them 5 px, and none counts (RANSAC still succeeds: it
+  // sees only the matches).
+  torch::manual_seed(5);
+  UNet network(4, 1);
+  network->eval();
+  torch::NoGradGuard no_grad;
+  PairBatch batch;
+  batch.source_images = torch::rand({1, 3, 64, 64});
+  batch.target_images = batch.source_images.clone();
+  const torch::Tensor u =
+      torch::arange(64, torch::kFloat32).view({1, 1, 1, 64}).expand({1, 1, 64, 64});
+  const torch::Tensor v =
+      torch::arange(64, torch::kFloat32).view({1, 1, 64, 1}).expand({1, 1, 64, 64});
+  batch.source_points =
+      torch::cat({(u - 32) / 50, (v - 32) / 50, torch::full({1, 1, 64, 64}, 5.0f)}, 1);
+  batch.target_points = batch.source_points.clone();
+  batch.source_valid = torch::ones({1, 1, 64, 64});
+  batch.target_valid = batch.source_valid.clone();
+  batch.T_vehicle_camera = torch::eye(4);
+  batch.T_target_source = torch::eye(4).unsqueeze(0);
+  batch.intrinsics = {.fu = 250, .fv = 250, .cu = 32, .cv = 32, .baseline_m = 0.24};
+  batch.crop_origin = torch::zeros({1, 2});
+  const NetworkOutput output =
+      network->forward(torch::cat({batch.source_images, batch.target_images}, 0));
+  VerifiedMatches verified = VerifyMatches(output, batch, 2.0);
+  ASSERT_EQ(verified.counts.size(), 1u);
+  EXPECT_EQ(verified.counts[0], 16);
+  EXPECT_TRUE(verified.estimated[0]);
+  EXPECT_LT(verified.T_estimate[0].translation().norm(), 1e-4);
+  batch.T_target_source[0][0][3] = 0.01f;
+  EXPECT_EQ(VerifyMatches(output, batch, 2.0).counts[0], 16);
+  batch.T_target_source[0][0][3] = 0.1f;
+  verified = VerifyMatches(output, batch, 2.0);
+  EXPECT_EQ(verified.counts[0], 0);
+  EXPECT_TRUE(verified.estimated[0]);
+}
+
 TEST(SoftMatch, FindsAKnownShiftToSubPixel) {
   // A smooth random descriptor map (noise blurred over a few pixels, as encoder features are);
   // the source descriptors are read 3.4 columns left of and 2.7 rows above where the target has

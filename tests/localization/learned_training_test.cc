@@ -77,7 +77,12 @@ fs::path WriteTinyDataset(const fs::path& dir, int pairs) {
        << ", \"cu\": " << rig.cu() << ", \"cv\": " << rig.cv() << ", \"baseline_m\": " << baseline
        << ", \"T_vehicle_left\": [";
   for (int i = 0; i < 16; ++i) meta << (i ? "," : "") << M(i / 4, i % 4);
-  meta << "]}, \"disparity_scale\": 16, \"frames\": " << frame << "}";
+  meta << "]}, \"disparity_scale\": 16, \"frames\": " << frame << ", \"runs\": [";
+  // Two runs: the first half of the frames by day, the second at night.
+  meta << "{\"first_frame\": 0, \"frames\": " << frame / 2
+       << ", \"sun_elevation_deg\": 40, \"fog_density_per_m\": 0}, {\"first_frame\": " << frame / 2
+       << ", \"frames\": " << frame - frame / 2
+       << ", \"sun_elevation_deg\": -20, \"fog_density_per_m\": 0}]}";
   return dir;
 }
 
@@ -120,6 +125,9 @@ TEST(LoadDataset, ReadsTheFormatAndRejectsAnIncompleteOne) {
   EXPECT_EQ(dataset.validation.size(), 2u);
   EXPECT_EQ(dataset.width, 96);
   EXPECT_TRUE(fs::exists(dataset.LeftImage(15)));
+  ASSERT_EQ(dataset.lighting.size(), 16u);
+  EXPECT_EQ(dataset.lighting[7], Lighting::kDay);
+  EXPECT_EQ(dataset.lighting[8], Lighting::kNight);
   fs::remove(dir / "dataset.json");
   try {
     LoadDataset(dir);
@@ -127,6 +135,19 @@ TEST(LoadDataset, ReadsTheFormatAndRejectsAnIncompleteOne) {
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("dataset.json"), std::string::npos);
   }
+}
+
+TEST(Lighting, ClassesFollowTheTargetsDefinitions) {
+  EXPECT_EQ(LightingOf(-7.0, 0.03), Lighting::kFog);  // pre-dawn fog
+  EXPECT_EQ(LightingOf(40.0, 0.01), Lighting::kFog);
+  EXPECT_EQ(LightingOf(-6.5, 0.0), Lighting::kNight);
+  EXPECT_EQ(LightingOf(-5.5, 0.0), Lighting::kLowSun);
+  EXPECT_EQ(LightingOf(14.9, 0.0), Lighting::kLowSun);
+  EXPECT_EQ(LightingOf(15.0, 0.0), Lighting::kDay);
+  EXPECT_EQ(PairLighting(Lighting::kDay, Lighting::kNight), Lighting::kNight);
+  EXPECT_EQ(PairLighting(Lighting::kFog, Lighting::kDay), Lighting::kFog);
+  EXPECT_EQ(PairLighting(Lighting::kDay, Lighting::kDay), Lighting::kDay);
+  EXPECT_STREQ(LightingName(Lighting::kLowSun), "low_sun");
 }
 
 TEST(Train, AFewEpochsLowerTheLossAndResumeContinues) {
