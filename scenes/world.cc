@@ -51,6 +51,20 @@ std::vector<Eigen::Vector2d> DropStraightPoints(const std::vector<Eigen::Vector2
 }
 
 /// Writes the MJCF of a world's geometry and collects the obstacles' footprints.
+/// MJCF attributes of a cylinder of `radius` from (x0, y0, z0) to (x1, y1, z1).
+std::string CylinderGeom(double radius, double x0, double y0, double z0, double x1, double y1,
+                         double z1) {
+  return "type=\"cylinder\" size=\"" + MjcfNumber(radius) + "\" fromto=\"" +
+         MjcfVector(x0, y0, z0) + " " + MjcfVector(x1, y1, z1) + "\"";
+}
+
+/// MJCF attributes of a box of half sizes `half` at `pos`, turned by `yaw_rad` about z.
+std::string BoxGeom(const Eigen::Vector3d& half, const Eigen::Vector3d& pos, double yaw_rad) {
+  return "type=\"box\" size=\"" + MjcfVector(half.x(), half.y(), half.z()) + "\" pos=\"" +
+         MjcfVector(pos.x(), pos.y(), pos.z()) + "\" euler=\"0 0 " +
+         MjcfNumber(yaw_rad / kDegToRad) + "\"";
+}
+
 class Emitter {
  public:
   Emitter(const WorldDescription& description, const std::optional<TerrainGrid>& terrain)
@@ -194,6 +208,29 @@ class Emitter {
   const std::vector<Eigen::Vector3d>& street_lamps() const { return street_lamps_; }
 
  private:
+  /// An object with what its emitter needs: its geoms' name, index, base point, ground height
+  /// there, yaw and the unit vector along it.
+  struct Placement {
+    const SceneObject& object;
+    std::string name;
+    std::size_t index;
+    double x, y, ground, yaw;
+    Eigen::Vector2d forward;
+  };
+  void Box(const Placement& at);
+  void Building(const Placement& at);
+  void Sphere(const Placement& at);
+  void Pole(const Placement& at);
+  void Lamp(const Placement& at);
+  void Tree(const Placement& at);
+  void Bush(const Placement& at);
+  void Rock(const Placement& at);
+  void Car(const Placement& at);
+  void Fence(const Placement& at);
+  void TallGrass(const Placement& at);
+  void Road(const Placement& at);
+  void Marking(const Placement& at);
+
   /// A uniform draw in [0, 1) fixed by the world's seed, an object and a purpose.
   double Hash01(std::size_t index, int purpose) const {
     return static_cast<double>(
@@ -212,252 +249,283 @@ class Emitter {
 };
 
 void Emitter::Object(const SceneObject& object, std::size_t index) {
-  const std::string name = "obj_" + (object.name.empty() ? std::to_string(index) : object.name);
   const double x = object.position[0];
   const double y = object.position[1];
-  const double ground = Ground(x, y);
   const double yaw = object.yaw_deg * kDegToRad;
-  auto cylinder = [](double radius, double x0, double y0, double z0, double x1, double y1,
-                     double z1) {
-    return "type=\"cylinder\" size=\"" + MjcfNumber(radius) + "\" fromto=\"" +
-           MjcfVector(x0, y0, z0) + " " + MjcfVector(x1, y1, z1) + "\"";
-  };
-  auto box = [](const Eigen::Vector3d& half, const Eigen::Vector3d& pos, double yaw_rad) {
-    return "type=\"box\" size=\"" + MjcfVector(half.x(), half.y(), half.z()) + "\" pos=\"" +
-           MjcfVector(pos.x(), pos.y(), pos.z()) + "\" euler=\"0 0 " +
-           MjcfNumber(yaw_rad / kDegToRad) + "\"";
-  };
-  const Eigen::Vector2d forward(std::cos(yaw), std::sin(yaw));
-
+  const Placement at{.object = object,
+                     .name = "obj_" + (object.name.empty() ? std::to_string(index) : object.name),
+                     .index = index,
+                     .x = x,
+                     .y = y,
+                     .ground = Ground(x, y),
+                     .yaw = yaw,
+                     .forward = {std::cos(yaw), std::sin(yaw)}};
   switch (object.kind) {
-    case Kind::kBox: {
-      const Eigen::Vector3d half(0.5 * object.size[0], 0.5 * object.size[1], 0.5 * object.size[2]);
-      Geom(name, box(half, {x, y, ground + object.position[2]}, yaw), Material(object.texture),
-           true);
-      if (object.position[2] - half.z() < 2.0) Rectangle(name, {x, y}, half.head<2>(), yaw);
-      break;
-    }
-    case Kind::kBuilding: {
-      // Walls sunk a little into the ground (for slopes), and a darker roof slab.
-      const Eigen::Vector3d half(0.5 * object.size[0], 0.5 * object.size[1],
-                                 0.5 * object.size[2] + 0.25);
-      Geom(name, box(half, {x, y, ground + half.z() - 0.5}, yaw), Material(object.texture), true);
-      Geom(name + "_roof",
-           box({half.x() + 0.15, half.y() + 0.15, 0.12},
-               {x, y, ground + object.size[2] - 0.25 + 0.12}, yaw),
-           Material(TextureKind::kConcrete, {0.45, 0.43, 0.42}), false);
-      Rectangle(name, {x, y}, {half.x() + 0.15, half.y() + 0.15}, yaw);
-      break;
-    }
+    case Kind::kBox:
+      return Box(at);
+    case Kind::kBuilding:
+      return Building(at);
     case Kind::kSphere:
-      Geom(name,
-           "type=\"sphere\" size=\"" + MjcfNumber(object.radius_m) + "\" pos=\"" +
-               MjcfVector(x, y, ground + object.position[2]) + "\"",
-           Material(object.texture), true);
-      if (object.position[2] - object.radius_m < 2.0) Circle(name, x, y, object.radius_m);
-      break;
+      return Sphere(at);
     case Kind::kPole:
-      Geom(name, cylinder(object.radius_m, x, y, ground - 0.2, x, y, ground + object.height_m),
-           Material(object.texture), true);
-      Circle(name, x, y, object.radius_m);
-      break;
-    case Kind::kLamp: {
-      // Post, an arm reaching out along yaw_deg, and the lamp head at its end.
-      const double top = ground + object.height_m;
-      const Eigen::Vector2d tip = Eigen::Vector2d(x, y) + 1.4 * forward;
-      const std::string metal = Material(TextureKind::kMetal, {0.55, 0.57, 0.6});
-      Geom(name, cylinder(object.radius_m, x, y, ground - 0.2, x, y, top), metal, true);
-      Geom(name + "_arm",
-           "type=\"capsule\" size=\"0.045\" fromto=\"" + MjcfVector(x, y, top - 0.05) + " " +
-               MjcfVector(tip.x(), tip.y(), top + 0.1) + "\"",
-           metal, false);
-      Geom(name + "_head", box({0.35, 0.16, 0.08}, {tip.x(), tip.y(), top + 0.02}, yaw),
-           Material(TextureKind::kMetal, {0.3, 0.3, 0.32}), false);
-      // The lamp's light sits just under its head.
-      street_lamps_.emplace_back(tip.x(), tip.y(), top - 0.07);
-      Circle(name, x, y, object.radius_m);
-      break;
-    }
-    case Kind::kTree: {
-      // Trunk up into the crown, then overlapping foliage ellipsoids placed by the seed.
-      const double crown_base = 0.45 * object.height_m;
-      Geom(name + "_trunk",
-           cylinder(object.radius_m, x, y, ground - 0.2, x, y,
+      return Pole(at);
+    case Kind::kLamp:
+      return Lamp(at);
+    case Kind::kTree:
+      return Tree(at);
+    case Kind::kBush:
+      return Bush(at);
+    case Kind::kRock:
+      return Rock(at);
+    case Kind::kCar:
+      return Car(at);
+    case Kind::kFence:
+      return Fence(at);
+    case Kind::kTallGrass:
+      return TallGrass(at);
+    case Kind::kRoad:
+      return Road(at);
+    case Kind::kMarking:
+      return Marking(at);
+  }
+}
+
+void Emitter::Box(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  const Eigen::Vector3d half(0.5 * object.size[0], 0.5 * object.size[1], 0.5 * object.size[2]);
+  Geom(name, BoxGeom(half, {x, y, ground + object.position[2]}, yaw), Material(object.texture),
+       true);
+  if (object.position[2] - half.z() < 2.0) Rectangle(name, {x, y}, half.head<2>(), yaw);
+}
+
+void Emitter::Building(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  // Walls sunk a little into the ground (for slopes), and a darker roof slab.
+  const Eigen::Vector3d half(0.5 * object.size[0], 0.5 * object.size[1],
+                             0.5 * object.size[2] + 0.25);
+  Geom(name, BoxGeom(half, {x, y, ground + half.z() - 0.5}, yaw), Material(object.texture), true);
+  Geom(name + "_roof",
+       BoxGeom({half.x() + 0.15, half.y() + 0.15, 0.12},
+               {x, y, ground + object.size[2] - 0.25 + 0.12}, yaw),
+       Material(TextureKind::kConcrete, {0.45, 0.43, 0.42}), false);
+  Rectangle(name, {x, y}, {half.x() + 0.15, half.y() + 0.15}, yaw);
+}
+
+void Emitter::Sphere(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  Geom(name,
+       "type=\"sphere\" size=\"" + MjcfNumber(object.radius_m) + "\" pos=\"" +
+           MjcfVector(x, y, ground + object.position[2]) + "\"",
+       Material(object.texture), true);
+  if (object.position[2] - object.radius_m < 2.0) Circle(name, x, y, object.radius_m);
+}
+
+void Emitter::Pole(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  Geom(name, CylinderGeom(object.radius_m, x, y, ground - 0.2, x, y, ground + object.height_m),
+       Material(object.texture), true);
+  Circle(name, x, y, object.radius_m);
+}
+
+void Emitter::Lamp(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  // Post, an arm reaching out along yaw_deg, and the lamp head at its end.
+  const double top = ground + object.height_m;
+  const Eigen::Vector2d tip = Eigen::Vector2d(x, y) + 1.4 * forward;
+  const std::string metal = Material(TextureKind::kMetal, {0.55, 0.57, 0.6});
+  Geom(name, CylinderGeom(object.radius_m, x, y, ground - 0.2, x, y, top), metal, true);
+  Geom(name + "_arm",
+       "type=\"capsule\" size=\"0.045\" fromto=\"" + MjcfVector(x, y, top - 0.05) + " " +
+           MjcfVector(tip.x(), tip.y(), top + 0.1) + "\"",
+       metal, false);
+  Geom(name + "_head", BoxGeom({0.35, 0.16, 0.08}, {tip.x(), tip.y(), top + 0.02}, yaw),
+       Material(TextureKind::kMetal, {0.3, 0.3, 0.32}), false);
+  // The lamp's light sits just under its head.
+  street_lamps_.emplace_back(tip.x(), tip.y(), top - 0.07);
+  Circle(name, x, y, object.radius_m);
+}
+
+void Emitter::Tree(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  // Trunk up into the crown, then overlapping foliage ellipsoids placed by the seed.
+  const double crown_base = 0.45 * object.height_m;
+  Geom(name + "_trunk",
+       CylinderGeom(object.radius_m, x, y, ground - 0.2, x, y,
                     ground + crown_base + 0.3 * (object.height_m - crown_base)),
-           Material(TextureKind::kBark), true);
-      Circle(name + "_trunk", x, y, object.radius_m);
-      const double r = object.crown_radius_m;
-      const double crown_mid = 0.5 * (crown_base + object.height_m);
-      const double half_height = 0.5 * (object.height_m - crown_base);
-      double lowest = 1e9;
-      for (int k = 0; k < 3; ++k) {
-        const double a = 2.0 * std::numbers::pi * Hash01(index, 10 + k);
-        const double d = (k == 0 ? 0.0 : 0.45 * r);
-        const double dz = (k == 0 ? 0.0 : (Hash01(index, 20 + k) - 0.5) * half_height);
-        const double s = (k == 0 ? 1.0 : 0.7);
-        lowest = std::min(lowest, crown_mid + dz - s * half_height);
-        Geom(name + "_crown" + std::to_string(k),
-             "type=\"ellipsoid\" size=\"" + MjcfVector(s * r, s * r, s * half_height) +
-                 "\" pos=\"" +
-                 MjcfVector(x + d * std::cos(a), y + d * std::sin(a), ground + crown_mid + dz) +
-                 "\"",
-             Material(TextureKind::kFoliage), false);
-      }
-      // A crown low enough to sweep the camera counts as an obstacle.
-      if (lowest < 2.2) Circle(name + "_crown", x, y, 0.45 * r + 0.7 * r);
-      break;
+       Material(TextureKind::kBark), true);
+  Circle(name + "_trunk", x, y, object.radius_m);
+  const double r = object.crown_radius_m;
+  const double crown_mid = 0.5 * (crown_base + object.height_m);
+  const double half_height = 0.5 * (object.height_m - crown_base);
+  double lowest = 1e9;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2.0 * std::numbers::pi * Hash01(index, 10 + k);
+    const double d = (k == 0 ? 0.0 : 0.45 * r);
+    const double dz = (k == 0 ? 0.0 : (Hash01(index, 20 + k) - 0.5) * half_height);
+    const double s = (k == 0 ? 1.0 : 0.7);
+    lowest = std::min(lowest, crown_mid + dz - s * half_height);
+    Geom(name + "_crown" + std::to_string(k),
+         "type=\"ellipsoid\" size=\"" + MjcfVector(s * r, s * r, s * half_height) + "\" pos=\"" +
+             MjcfVector(x + d * std::cos(a), y + d * std::sin(a), ground + crown_mid + dz) + "\"",
+         Material(TextureKind::kFoliage), false);
+  }
+  // A crown low enough to sweep the camera counts as an obstacle.
+  if (lowest < 2.2) Circle(name + "_crown", x, y, 0.45 * r + 0.7 * r);
+}
+
+void Emitter::Bush(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  const double r = object.radius_m;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2.0 * std::numbers::pi * Hash01(index, 30 + k);
+    const double d = (k == 0 ? 0.0 : 0.35 * r);
+    const double s = (k == 0 ? 1.0 : 0.75);
+    Geom(name + "_" + std::to_string(k),
+         "type=\"ellipsoid\" size=\"" +
+             MjcfVector(s * r * 0.8, s * r * 0.8, s * 0.5 * object.height_m) + "\" pos=\"" +
+             MjcfVector(x + d * std::cos(a), y + d * std::sin(a), ground + 0.45 * object.height_m) +
+             "\"",
+         Material(TextureKind::kFoliage, {0.85, 0.95, 0.8}), k == 0);
+  }
+  Circle(name, x, y, r);
+}
+
+void Emitter::Rock(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  const double r = object.radius_m;
+  const double squash = 0.5 + 0.3 * Hash01(index, 40);
+  Geom(name,
+       "type=\"ellipsoid\" size=\"" +
+           MjcfVector(r, r * (0.7 + 0.3 * Hash01(index, 41)), r * squash) + "\" pos=\"" +
+           MjcfVector(x, y, ground + 0.3 * r * squash) + "\" euler=\"0 0 " +
+           MjcfNumber(360.0 * Hash01(index, 42)) + "\"",
+       Material(object.texture), true);
+  Circle(name, x, y, r);
+}
+
+void Emitter::Car(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  // Body, cabin with dark windows, four wheels.
+  const std::string paint = Material(TextureKind::kMetal, object.colour, 0.5);
+  Geom(name, BoxGeom({2.2, 0.9, 0.36}, {x, y, ground + 0.62}, yaw), paint, true);
+  const Eigen::Vector2d cabin = Eigen::Vector2d(x, y) - 0.25 * forward;
+  Geom(name + "_cabin", BoxGeom({1.15, 0.8, 0.3}, {cabin.x(), cabin.y(), ground + 1.27}, yaw),
+       Material(TextureKind::kFacade, {0.35, 0.38, 0.45}, 0.6), false);
+  const Eigen::Vector2d side(-forward.y(), forward.x());
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d c =
+        Eigen::Vector2d(x, y) + (k < 2 ? 1.35 : -1.35) * forward + (k % 2 == 0 ? 0.8 : -0.8) * side;
+    const Eigen::Vector2d a = c - 0.11 * side;
+    const Eigen::Vector2d b = c + 0.11 * side;
+    Geom(name + "_wheel" + std::to_string(k),
+         CylinderGeom(0.32, a.x(), a.y(), ground + 0.32, b.x(), b.y(), ground + 0.32),
+         Material(TextureKind::kMetal, {0.12, 0.12, 0.12}), false);
+  }
+  Rectangle(name, {x, y}, {2.25, 0.95}, yaw);
+}
+
+void Emitter::Fence(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  // Posts every 2.5 m, a top rail, a mid rail and a bottom wire.
+  const Eigen::Vector2d a(x, y);
+  const Eigen::Vector2d b(object.to[0], object.to[1]);
+  const double length = (b - a).norm();
+  const int posts = static_cast<int>(std::ceil(length / 2.5)) + 1;
+  const std::string metal = Material(TextureKind::kMetal);
+  for (int k = 0; k < posts; ++k) {
+    const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(k) / (posts - 1));
+    const double g = Ground(q.x(), q.y());
+    Geom(name + "_post" + std::to_string(k),
+         CylinderGeom(0.035, q.x(), q.y(), g - 0.2, q.x(), q.y(), g + object.height_m), metal,
+         true);
+  }
+  for (double h : {object.height_m - 0.02, 0.5 * object.height_m, 0.1}) {
+    Geom(name + "_rail" + MjcfNumber(h),
+         "type=\"capsule\" size=\"0.02\" fromto=\"" +
+             MjcfVector(a.x(), a.y(), Ground(a.x(), a.y()) + h) + " " +
+             MjcfVector(b.x(), b.y(), Ground(b.x(), b.y()) + h) + "\"",
+         metal, false);
+  }
+  Rectangle(name, 0.5 * (a + b), {0.5 * length, 0.05}, std::atan2(b.y() - a.y(), b.x() - a.x()));
+}
+
+void Emitter::TallGrass(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  // Clumps of upright blades in random directions, visual only (drivable). Each clump is one
+  // thin panel: a few per patch keep the world's geom count (render and physics cost) low.
+  const double area = std::numbers::pi * object.radius_m * object.radius_m;
+  const int clumps =
+      std::clamp(static_cast<int>(std::lround(area * object.density_per_m2 / 10.0)), 1, 40);
+  const std::string grass = Material(TextureKind::kGrass, {1.0, 0.95, 0.6});
+  for (int k = 0; k < clumps; ++k) {
+    const double angle = 2.0 * std::numbers::pi * Hash01(index, 1000 + 3 * k);
+    const double dist = object.radius_m * std::sqrt(Hash01(index, 1001 + 3 * k));
+    const double h = object.height_m * (0.7 + 0.5 * Hash01(index, 1002 + 3 * k));
+    const double px = x + dist * std::cos(angle);
+    const double py = y + dist * std::sin(angle);
+    Geom(name + "_" + std::to_string(k),
+         BoxGeom({0.45, 0.015, 0.5 * h}, {px, py, Ground(px, py) + 0.5 * h - 0.05}, 7.0 * angle),
+         grass, false);
+  }
+}
+
+void Emitter::Road(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  // Paving, then lines on it, then curbs beside it (with gaps for driveways).
+  const std::vector<Eigen::Vector2d> points =
+      SmoothRoute(object.points, object.closed,
+                  object.corner_radius_m < 0 ? 1.5 * object.width_m : object.corner_radius_m, 1.0);
+  const double length = Route(points).Length();
+  const double half = 0.5 * object.width_m;
+  // Each road a little above the one before, so that where roads meet (a track joining a
+  // street) one covers the other instead of the two flickering through each other; at most
+  // 8 mm, below the lines' 10 mm (later roads share the top layer).
+  const double layer = 0.002 * std::min(roads_++, 4);
+  Strip(name, points, {{0, length}}, 0.0, half, 0.02, layer, Material(object.texture), false);
+  const std::string white = Material(TextureKind::kPaint, {0.95, 0.95, 0.92});
+  const std::string yellow = Material(TextureKind::kPaint, {0.95, 0.78, 0.2});
+  if (object.centre_line) {
+    std::vector<std::array<double, 2>> dashes = {{0, length}};
+    if (object.dashed) {
+      dashes.clear();
+      for (double s = 0; s < length; s += 9.0) dashes.push_back({s, s + 3.0});
     }
-    case Kind::kBush: {
-      const double r = object.radius_m;
-      for (int k = 0; k < 3; ++k) {
-        const double a = 2.0 * std::numbers::pi * Hash01(index, 30 + k);
-        const double d = (k == 0 ? 0.0 : 0.35 * r);
-        const double s = (k == 0 ? 1.0 : 0.75);
-        Geom(name + "_" + std::to_string(k),
-             "type=\"ellipsoid\" size=\"" +
-                 MjcfVector(s * r * 0.8, s * r * 0.8, s * 0.5 * object.height_m) + "\" pos=\"" +
-                 MjcfVector(x + d * std::cos(a), y + d * std::sin(a),
-                            ground + 0.45 * object.height_m) +
-                 "\"",
-             Material(TextureKind::kFoliage, {0.85, 0.95, 0.8}), k == 0);
-      }
-      Circle(name, x, y, r);
-      break;
-    }
-    case Kind::kRock: {
-      const double r = object.radius_m;
-      const double squash = 0.5 + 0.3 * Hash01(index, 40);
-      Geom(name,
-           "type=\"ellipsoid\" size=\"" +
-               MjcfVector(r, r * (0.7 + 0.3 * Hash01(index, 41)), r * squash) + "\" pos=\"" +
-               MjcfVector(x, y, ground + 0.3 * r * squash) + "\" euler=\"0 0 " +
-               MjcfNumber(360.0 * Hash01(index, 42)) + "\"",
-           Material(object.texture), true);
-      Circle(name, x, y, r);
-      break;
-    }
-    case Kind::kCar: {
-      // Body, cabin with dark windows, four wheels.
-      const std::string paint = Material(TextureKind::kMetal, object.colour, 0.5);
-      Geom(name, box({2.2, 0.9, 0.36}, {x, y, ground + 0.62}, yaw), paint, true);
-      const Eigen::Vector2d cabin = Eigen::Vector2d(x, y) - 0.25 * forward;
-      Geom(name + "_cabin", box({1.15, 0.8, 0.3}, {cabin.x(), cabin.y(), ground + 1.27}, yaw),
-           Material(TextureKind::kFacade, {0.35, 0.38, 0.45}, 0.6), false);
-      const Eigen::Vector2d side(-forward.y(), forward.x());
-      for (int k = 0; k < 4; ++k) {
-        const Eigen::Vector2d c = Eigen::Vector2d(x, y) + (k < 2 ? 1.35 : -1.35) * forward +
-                                  (k % 2 == 0 ? 0.8 : -0.8) * side;
-        const Eigen::Vector2d a = c - 0.11 * side;
-        const Eigen::Vector2d b = c + 0.11 * side;
-        Geom(name + "_wheel" + std::to_string(k),
-             cylinder(0.32, a.x(), a.y(), ground + 0.32, b.x(), b.y(), ground + 0.32),
-             Material(TextureKind::kMetal, {0.12, 0.12, 0.12}), false);
-      }
-      Rectangle(name, {x, y}, {2.25, 0.95}, yaw);
-      break;
-    }
-    case Kind::kFence: {
-      // Posts every 2.5 m, a top rail, a mid rail and a bottom wire.
-      const Eigen::Vector2d a(x, y);
-      const Eigen::Vector2d b(object.to[0], object.to[1]);
-      const double length = (b - a).norm();
-      const int posts = static_cast<int>(std::ceil(length / 2.5)) + 1;
-      const std::string metal = Material(TextureKind::kMetal);
-      for (int k = 0; k < posts; ++k) {
-        const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(k) / (posts - 1));
-        const double g = Ground(q.x(), q.y());
-        Geom(name + "_post" + std::to_string(k),
-             cylinder(0.035, q.x(), q.y(), g - 0.2, q.x(), q.y(), g + object.height_m), metal,
-             true);
-      }
-      for (double h : {object.height_m - 0.02, 0.5 * object.height_m, 0.1}) {
-        Geom(name + "_rail" + MjcfNumber(h),
-             "type=\"capsule\" size=\"0.02\" fromto=\"" +
-                 MjcfVector(a.x(), a.y(), Ground(a.x(), a.y()) + h) + " " +
-                 MjcfVector(b.x(), b.y(), Ground(b.x(), b.y()) + h) + "\"",
-             metal, false);
-      }
-      Rectangle(name, 0.5 * (a + b), {0.5 * length, 0.05},
-                std::atan2(b.y() - a.y(), b.x() - a.x()));
-      break;
-    }
-    case Kind::kTallGrass: {
-      // Clumps of upright blades in random directions, visual only (drivable). Each clump is one
-      // thin panel: a few per patch keep the world's geom count (render and physics cost) low.
-      const double area = std::numbers::pi * object.radius_m * object.radius_m;
-      const int clumps =
-          std::clamp(static_cast<int>(std::lround(area * object.density_per_m2 / 10.0)), 1, 40);
-      const std::string grass = Material(TextureKind::kGrass, {1.0, 0.95, 0.6});
-      for (int k = 0; k < clumps; ++k) {
-        const double angle = 2.0 * std::numbers::pi * Hash01(index, 1000 + 3 * k);
-        const double dist = object.radius_m * std::sqrt(Hash01(index, 1001 + 3 * k));
-        const double h = object.height_m * (0.7 + 0.5 * Hash01(index, 1002 + 3 * k));
-        const double px = x + dist * std::cos(angle);
-        const double py = y + dist * std::sin(angle);
-        Geom(name + "_" + std::to_string(k),
-             box({0.45, 0.015, 0.5 * h}, {px, py, Ground(px, py) + 0.5 * h - 0.05}, 7.0 * angle),
-             grass, false);
-      }
-      break;
-    }
-    case Kind::kRoad: {
-      // Paving, then lines on it, then curbs beside it (with gaps for driveways).
-      const std::vector<Eigen::Vector2d> points = SmoothRoute(
-          object.points, object.closed,
-          object.corner_radius_m < 0 ? 1.5 * object.width_m : object.corner_radius_m, 1.0);
-      const double length = Route(points).Length();
-      const double half = 0.5 * object.width_m;
-      // Each road a little above the one before, so that where roads meet (a track joining a
-      // street) one covers the other instead of the two flickering through each other; at most
-      // 8 mm, below the lines' 10 mm (later roads share the top layer).
-      const double layer = 0.002 * std::min(roads_++, 4);
-      Strip(name, points, {{0, length}}, 0.0, half, 0.02, layer, Material(object.texture), false);
-      const std::string white = Material(TextureKind::kPaint, {0.95, 0.95, 0.92});
-      const std::string yellow = Material(TextureKind::kPaint, {0.95, 0.78, 0.2});
-      if (object.centre_line) {
-        std::vector<std::array<double, 2>> dashes = {{0, length}};
-        if (object.dashed) {
-          dashes.clear();
-          for (double s = 0; s < length; s += 9.0) dashes.push_back({s, s + 3.0});
-        }
-        Strip(name + "_centre", points, dashes, 0.0, 0.06, 0.01, 0.02 + layer, yellow, false);
-      }
-      if (object.edge_lines) {
-        for (double side : {-1.0, 1.0}) {
-          Strip(name + (side < 0 ? "_edge_r" : "_edge_l"), points, {{0, length}},
-                side * (half - 0.35), 0.07, 0.01, 0.02 + layer, white, false);
-        }
-      }
-      if (object.curbs) {
-        std::vector<std::array<double, 2>> kept;
-        double from = 0.0;
-        std::vector<std::array<double, 2>> gaps = object.curb_gaps_m;
-        std::sort(gaps.begin(), gaps.end());
-        for (const auto& gap : gaps) {
-          if (gap[0] > from) kept.push_back({from, gap[0]});
-          from = std::max(from, gap[1]);
-        }
-        if (from < length) kept.push_back({from, length});
-        const std::string concrete = Material(TextureKind::kConcrete, {0.85, 0.85, 0.85});
-        for (double side : {-1.0, 1.0}) {
-          Strip(name + (side < 0 ? "_curb_r" : "_curb_l"), points, kept, side * (half + 0.1), 0.1,
-                0.15, -0.01, concrete, true);
-        }
-      }
-      break;
-    }
-    case Kind::kMarking: {
-      const Route line(object.points);
-      std::vector<std::array<double, 2>> dashes = {{0, line.Length()}};
-      if (object.dashed) {
-        dashes.clear();
-        for (double s = 0; s < line.Length(); s += 1.2) dashes.push_back({s, s + 0.6});
-      }
-      Strip(name, object.points, dashes, 0.0, 0.5 * object.width_m, 0.01, 0.025,
-            Material(TextureKind::kPaint, object.colour), false);
-      break;
+    Strip(name + "_centre", points, dashes, 0.0, 0.06, 0.01, 0.02 + layer, yellow, false);
+  }
+  if (object.edge_lines) {
+    for (double side : {-1.0, 1.0}) {
+      Strip(name + (side < 0 ? "_edge_r" : "_edge_l"), points, {{0, length}}, side * (half - 0.35),
+            0.07, 0.01, 0.02 + layer, white, false);
     }
   }
+  if (object.curbs) {
+    std::vector<std::array<double, 2>> kept;
+    double from = 0.0;
+    std::vector<std::array<double, 2>> gaps = object.curb_gaps_m;
+    std::sort(gaps.begin(), gaps.end());
+    for (const auto& gap : gaps) {
+      if (gap[0] > from) kept.push_back({from, gap[0]});
+      from = std::max(from, gap[1]);
+    }
+    if (from < length) kept.push_back({from, length});
+    const std::string concrete = Material(TextureKind::kConcrete, {0.85, 0.85, 0.85});
+    for (double side : {-1.0, 1.0}) {
+      Strip(name + (side < 0 ? "_curb_r" : "_curb_l"), points, kept, side * (half + 0.1), 0.1, 0.15,
+            -0.01, concrete, true);
+    }
+  }
+}
+
+void Emitter::Marking(const Placement& at) {
+  const auto& [object, name, index, x, y, ground, yaw, forward] = at;
+  const Route line(object.points);
+  std::vector<std::array<double, 2>> dashes = {{0, line.Length()}};
+  if (object.dashed) {
+    dashes.clear();
+    for (double s = 0; s < line.Length(); s += 1.2) dashes.push_back({s, s + 0.6});
+  }
+  Strip(name, object.points, dashes, 0.0, 0.5 * object.width_m, 0.01, 0.025,
+        Material(TextureKind::kPaint, object.colour), false);
 }
 
 std::string Emitter::AssetsXml(const std::filesystem::path& directory) const {
