@@ -165,199 +165,246 @@ double Groove(double t, double width) {
   return t >= 0.0 && t < width ? std::sin(std::numbers::pi * t / width) : 0.0;
 }
 
+/// Patches of lush and dry grass, with fine blade streaks and dark gaps between tufts.
+Texel GrassTexel(double x, double y, std::uint64_t seed) {
+  const double patch = Fbm(x, y, 4, 3, seed);
+  const double blades = ValueNoise(x, y + 0.03 * ValueNoise(x, y, 16, seed + 5), 128, 24, seed + 1);
+  const double tufts = Fbm(x, y, 24, 3, seed + 2);
+  Rgb c = Lerp({0.16, 0.36, 0.08}, {0.42, 0.50, 0.18}, patch * 1.4 - 0.2);
+  c = Scale(c, 0.55 + 0.6 * blades * tufts + 0.25 * tufts);
+  // Relief: clumps stand up where the tufts are bright, blades within them; the dark gaps
+  // between tufts are low.
+  const double height = kGrassTuftM * tufts + kGrassBladeM * blades * tufts;
+  return {c, height, 0.7};
+}
+
+/// A texel of dirt at (x, y) of the tile.
+Texel DirtTexel(double x, double y, std::uint64_t seed) {
+  const double base = Fbm(x, y, 6, 5, seed);
+  const Cellular pebbles = Worley(x, y, 40, seed + 3);
+  Rgb c = Lerp({0.30, 0.22, 0.14}, {0.52, 0.42, 0.30}, base * 1.3 - 0.15);
+  if (pebbles.f1 < 0.22) c = Lerp(c, {0.62, 0.58, 0.52}, 0.6);
+  // Relief: lighter, drier clods a little higher; pebbles are caps over their pale discs.
+  const double height = kDirtClodM * base + kDirtPebbleM * Cap(pebbles.f1, 0.22);
+  return {c, height, 0.95};
+}
+
+/// Stones of varied grey-brown with dark seams.
+Texel GravelTexel(double x, double y, std::uint64_t seed) {
+  const Cellular stones = Worley(x, y, 48, seed);
+  const double tone = Hash01(static_cast<std::int64_t>(stones.id), 7, seed + 1);
+  Rgb c = Lerp({0.36, 0.34, 0.31}, {0.70, 0.66, 0.60}, tone);
+  const double grain = Fbm(x, y, 64, 2, seed + 2);
+  c = Scale(c, 0.75 + 0.4 * grain);
+  const double seam = std::clamp((stones.f2 - stones.f1) * 6.0, 0.0, 1.0);
+  // Relief: each stone a dome that falls to the seams, some stones standing higher than
+  // others, with a fine grain on their faces.
+  const double stand = 0.6 + 0.4 * Hash01(static_cast<std::int64_t>(stones.id), 13, seed + 1);
+  const double dome = Dome(std::clamp((stones.f2 - stones.f1) / 0.7, 0.0, 1.0));
+  const double height = kGravelStoneM * stand * dome + kGravelGrainM * grain;
+  return {Scale(c, 0.35 + 0.65 * seam), height, 0.8};
+}
+
+/// A texel of asphalt at (x, y) of the tile.
+Texel AsphaltTexel(double x, double y, std::uint64_t seed) {
+  const double speckle =
+      Hash01(static_cast<std::int64_t>(x * 1024), static_cast<std::int64_t>(y * 1024), seed);
+  const double stains = Fbm(x, y, 4, 4, seed + 1);
+  const Cellular grit = Worley(x, y, 96, seed + 2);
+  double g = 0.16 + 0.10 * stains + 0.12 * (speckle > 0.93 ? 1.0 : speckle * 0.3);
+  if (grit.f1 < 0.18) g += 0.10;
+  // Relief: the pale aggregate stands out of the binder as caps, the bright fines as
+  // grains; the aggregate's tops are polished by tyres.
+  const double height = kAsphaltAggregateM * Cap(grit.f1, 0.18) +
+                        kAsphaltFinesM * (speckle > 0.93 ? 1.0 : speckle * 0.3);
+  return {{g, g, g * 1.03}, height, grit.f1 < 0.18 ? 0.75 : 0.9};
+}
+
+/// A texel of concrete at (x, y) of the tile.
+Texel ConcreteTexel(double x, double y, std::uint64_t seed) {
+  const double base = Fbm(x, y, 8, 5, seed);
+  const double pores =
+      Hash01(static_cast<std::int64_t>(x * 512), static_cast<std::int64_t>(y * 512), seed + 1);
+  // Expansion joints in the middle of the tile's quarters, away from its wrap-around edges.
+  const double joint_x = std::fmod(x * 4.0 + 0.5, 1.0);
+  const double joint_y = std::fmod(y * 4.0 + 0.5, 1.0);
+  const double joint = (joint_x < 0.02 || joint_y < 0.02) ? 0.6 : 1.0;
+  const double g = (0.50 + 0.25 * base - (pores > 0.97 ? 0.15 : 0.0)) * joint;
+  // Relief: rounded grooves along the joints, pits at the pores, a gentle trowelled swell.
+  const double groove = std::max(Groove(joint_x, 0.02), Groove(joint_y, 0.02));
+  const double height =
+      kConcreteSwellM * base - kConcreteJointM * groove - (pores > 0.97 ? kConcretePoreM : 0.0);
+  return {{g, g * 0.98, g * 0.94}, height, 0.9};
+}
+
+/// A texel of brick at (x, y) of the tile.
+Texel BrickTexel(double x, double y, std::uint64_t seed) {
+  const double tile_m = NominalTileMetres(TextureKind::kBrick);
+
+  // Running bond: 8 courses, 4 bricks per course, offset by half a brick every other course.
+  const int course = static_cast<int>(std::floor(y * 8.0 + 0.5)) % 8;
+  const double shifted = x * 4.0 + (course % 2 == 0 ? 0.25 : 0.75);
+  const int brick = static_cast<int>(std::floor(shifted));
+  const double bx = shifted - brick;
+  const double by = std::fmod(y * 8.0 + 0.5, 1.0);
+  const bool mortar = bx < 0.05 || by < 0.1;
+  if (mortar) {
+    // Relief: the mortar lies recessed behind the bricks' faces, slightly rough.
+    const double sand = Fbm(x, y, 64, 2, seed);
+    return {Scale({0.72, 0.70, 0.64}, 0.8 + 0.3 * sand), -kBrickMortarM + kBrickGrainM * sand,
+            0.95};
+  }
+  const double tone = Hash01(brick % 4, course, seed + 1);
+  Rgb c = Lerp({0.45, 0.15, 0.10}, {0.70, 0.34, 0.22}, tone);
+  const double mottle = Fbm(x, y, 32, 3, seed + 2);
+  // Relief: each brick's face, its edges rounded down to the mortar over a few millimetres.
+  const double to_mortar_m = std::min((bx - 0.05) * 0.25 * tile_m, (1.0 - bx) * 0.25 * tile_m);
+  const double to_course_m = std::min((by - 0.1) * 0.125 * tile_m, (1.0 - by) * 0.125 * tile_m);
+  const double edge = Rise(std::min(to_mortar_m, to_course_m), kBrickBevelM);
+  const double height = -kBrickMortarM * (1.0 - edge) + kBrickGrainM * mottle;
+  return {Scale(c, 0.75 + 0.45 * mottle), height, 0.85};
+}
+
+/// Vertical furrows: noise stretched along y.
+Texel BarkTexel(double x, double y, std::uint64_t seed) {
+  const double warp = 0.1 * ValueNoise(x, y, 8, seed + 3);
+  const double ridges =
+      0.6 * ValueNoise(x + warp, y, 24, 3, seed) + 0.4 * ValueNoise(x + warp, y, 48, 6, seed + 4);
+  const double wave = std::abs(std::sin(ridges * 18.0));
+  const double furrow = std::pow(wave, 0.5);
+  Rgb c = Lerp({0.16, 0.11, 0.07}, {0.46, 0.36, 0.26}, furrow);
+  const double grain = Fbm(x, y, 64, 2, seed + 1);
+  // Relief: V-shaped grooves along the dark furrows between the raised plates.
+  const double height = kBarkGrooveM * wave + kBarkGrainM * grain;
+  return {Scale(c, 0.8 + 0.3 * grain), height, 0.9};
+}
+
+/// Clusters of leaves: cellular blobs lit on one side, dark holes between them.
+Texel FoliageTexel(double x, double y, std::uint64_t seed) {
+  const Cellular leaves = Worley(x, y, 32, seed);
+  const double tone = Hash01(static_cast<std::int64_t>(leaves.id), 3, seed + 1);
+  Rgb c = Lerp({0.07, 0.20, 0.05}, {0.30, 0.48, 0.14}, tone);
+  const double edge = std::clamp(1.0 - leaves.f1 * 1.3, 0.0, 1.0);
+  // Relief: each clump a dome over its bright blob, the holes between clumps deep.
+  const double height = kFoliageClumpM * Dome(edge);
+  return {Scale(c, 0.25 + 0.9 * edge), height, 0.6};
+}
+
+/// A texel of metal at (x, y) of the tile.
+Texel MetalTexel(double x, double y, std::uint64_t seed) {
+  const double brushed = ValueNoise(x, y, 256, 4, seed);
+  const double wear = Fbm(x, y, 8, 4, seed + 1);
+  const double g = 0.40 + 0.18 * brushed + 0.25 * wear;
+  // Relief: shallow dents and bulges of the sheet (pale, scuffed where it stands out) and
+  // the brushing's streaks; polished where worn.
+  const double height = kMetalDentM * wear + kMetalBrushM * brushed;
+  return {{g, g, g * 1.02}, height, 0.5 - 0.3 * wear};
+}
+
+/// A texel of facade at (x, y) of the tile.
+Texel FacadeTexel(double x, double y, std::uint64_t seed) {
+  const double tile_m = NominalTileMetres(TextureKind::kFacade);
+
+  // Concrete panels with two by two windows per tile: dark glass with a sky reflection that
+  // brightens upwards, framed, each pane a little different.
+  const double wx = std::fmod(x * 2.0, 1.0);
+  const double wy = std::fmod(y * 2.0, 1.0);
+  const int pane = static_cast<int>(x * 2.0) + 2 * static_cast<int>(y * 2.0);
+  const bool frame = wx > 0.22 && wx < 0.78 && wy > 0.25 && wy < 0.80;
+  const bool glass = wx > 0.25 && wx < 0.75 && wy > 0.28 && wy < 0.77;
+  // Relief of the window: the frame and, deeper, the glass stand back from the wall; each
+  // step rounded over a bevel (distances in metres within the window's cell).
+  const double cell_m = 0.5 * tile_m;
+  const double in_frame_m =
+      cell_m * std::min(std::min(wx - 0.22, 0.78 - wx), std::min(wy - 0.25, 0.80 - wy));
+  const double in_glass_m =
+      cell_m * std::min(std::min(wx - 0.25, 0.75 - wx), std::min(wy - 0.28, 0.77 - wy));
+  const double recess = -kFacadeFrameM * Rise(in_frame_m, kFacadeBevelM) -
+                        (kFacadeGlassM - kFacadeFrameM) * Rise(in_glass_m, kFacadeBevelM);
+  if (glass) {
+    const double tone = Hash01(pane, 11, seed);
+    const double reflection = 0.6 * (wy - 0.28) / 0.49 + 0.25 * Fbm(x, y, 16, 2, seed + 3);
+    return {Lerp({0.08, 0.10, 0.13}, {0.40, 0.46, 0.52}, 0.5 * tone + 0.5 * reflection), recess,
+            0.1};
+  }
+  if (frame) return {{0.20, 0.20, 0.21}, recess, 0.45};
+  // Panel joints run mid-tile, away from the wrap-around edges.
+  const double joint_y = std::fmod(y * 4.0 + 0.5, 1.0);
+  const double panel = (joint_y < 0.03 || std::abs(wx - 0.5) < 0.008) ? 0.7 : 1.0;
+  const double swell = Fbm(x, y, 12, 4, seed + 1);
+  const double g = (0.55 + 0.2 * swell) * panel;
+  // Relief of the wall: rounded grooves along the panel joints, a gentle swell of the cast
+  // concrete.
+  const double groove = std::max(Groove(joint_y, 0.03), Groove(wx - 0.492, 0.016));
+  const double height = recess - kFacadeJointM * groove + kFacadeSwellM * swell;
+  return {{g, g * 0.97, g * 0.92}, height, 0.85};
+}
+
+/// A texel of stone at (x, y) of the tile.
+Texel StoneTexel(double x, double y, std::uint64_t seed) {
+  const double tile_m = NominalTileMetres(TextureKind::kStone);
+
+  // Grey rock with cracks along cell edges and patches of lichen.
+  const Cellular cracks = Worley(x, y, 10, seed);
+  const double base = Fbm(x, y, 8, 5, seed + 1);
+  Rgb c = Lerp({0.30, 0.29, 0.27}, {0.62, 0.60, 0.56}, base * 1.3 - 0.15);
+  const double lichen = Fbm(x, y, 6, 3, seed + 2);
+  if (lichen > 0.62) c = Lerp(c, {0.55, 0.58, 0.30}, (lichen - 0.62) * 4.0);
+  const double crack = std::clamp((cracks.f2 - cracks.f1) * 10.0, 0.0, 1.0);
+  // Relief: each cell a facet tilted its own way, meeting the others in the cracks, which are
+  // sunk (the facet fades out towards them so the relief stays continuous); pale rock
+  // weathered proud, lichen a thin crust.
+  const double tilt_x = 2.0 * Hash01(static_cast<std::int64_t>(cracks.id), 17, seed + 3) - 1.0;
+  const double tilt_y = 2.0 * Hash01(static_cast<std::int64_t>(cracks.id), 19, seed + 3) - 1.0;
+  const double cell_m = 0.1 * tile_m;
+  const double facet_m = kStoneFacetSlope * cell_m * (tilt_x * cracks.dx + tilt_y * cracks.dy);
+  const double lip = Dome(crack);
+  const double height =
+      facet_m * lip - kStoneCrackM * (1.0 - lip) + kStoneWeatherM * base +
+      (lichen > 0.62 ? kStoneLichenM * std::min((lichen - 0.62) * 4.0, 1.0) : 0.0);
+  return {Scale(c, 0.45 + 0.55 * crack), height, lichen > 0.62 ? 0.95 : 0.8};
+}
+
+/// Near-white paint, worn through in spots to the dark surface underneath.
+Texel PaintTexel(double x, double y, std::uint64_t seed) {
+  const double wear = Fbm(x, y, 16, 4, seed);
+  const double grit =
+      Hash01(static_cast<std::int64_t>(x * 512), static_cast<std::int64_t>(y * 512), seed + 1);
+  // Relief: the paint layer stands on the road, its worn edges rounded; chips go through it.
+  const double layer = Rise(0.68 - wear, 0.04);
+  if (wear > 0.68 || grit > 0.985) return {{0.22, 0.22, 0.23}, 0.0, 0.9};
+  const double sheen = Fbm(x, y, 32, 2, seed + 2);
+  const double g = 0.82 + 0.15 * sheen;
+  return {{g, g, g * 0.98}, kPaintLayerM * layer + kPaintGrainM * sheen, 0.5};
+}
+
 /// The texel of `kind` at (x, y) in [0, 1)^2; `seed` is the kind's own (MakeSurface's kind_seed).
 Texel Sample(TextureKind kind, double x, double y, std::uint64_t seed) {
-  const double tile_m = NominalTileMetres(kind);
   switch (kind) {
-    case TextureKind::kGrass: {
-      // Patches of lush and dry grass, with fine blade streaks and dark gaps between tufts.
-      const double patch = Fbm(x, y, 4, 3, seed);
-      const double blades =
-          ValueNoise(x, y + 0.03 * ValueNoise(x, y, 16, seed + 5), 128, 24, seed + 1);
-      const double tufts = Fbm(x, y, 24, 3, seed + 2);
-      Rgb c = Lerp({0.16, 0.36, 0.08}, {0.42, 0.50, 0.18}, patch * 1.4 - 0.2);
-      c = Scale(c, 0.55 + 0.6 * blades * tufts + 0.25 * tufts);
-      // Relief: clumps stand up where the tufts are bright, blades within them; the dark gaps
-      // between tufts are low.
-      const double height = kGrassTuftM * tufts + kGrassBladeM * blades * tufts;
-      return {c, height, 0.7};
-    }
-    case TextureKind::kDirt: {
-      const double base = Fbm(x, y, 6, 5, seed);
-      const Cellular pebbles = Worley(x, y, 40, seed + 3);
-      Rgb c = Lerp({0.30, 0.22, 0.14}, {0.52, 0.42, 0.30}, base * 1.3 - 0.15);
-      if (pebbles.f1 < 0.22) c = Lerp(c, {0.62, 0.58, 0.52}, 0.6);
-      // Relief: lighter, drier clods a little higher; pebbles are caps over their pale discs.
-      const double height = kDirtClodM * base + kDirtPebbleM * Cap(pebbles.f1, 0.22);
-      return {c, height, 0.95};
-    }
-    case TextureKind::kGravel: {
-      // Stones of varied grey-brown with dark seams.
-      const Cellular stones = Worley(x, y, 48, seed);
-      const double tone = Hash01(static_cast<std::int64_t>(stones.id), 7, seed + 1);
-      Rgb c = Lerp({0.36, 0.34, 0.31}, {0.70, 0.66, 0.60}, tone);
-      const double grain = Fbm(x, y, 64, 2, seed + 2);
-      c = Scale(c, 0.75 + 0.4 * grain);
-      const double seam = std::clamp((stones.f2 - stones.f1) * 6.0, 0.0, 1.0);
-      // Relief: each stone a dome that falls to the seams, some stones standing higher than
-      // others, with a fine grain on their faces.
-      const double stand = 0.6 + 0.4 * Hash01(static_cast<std::int64_t>(stones.id), 13, seed + 1);
-      const double dome = Dome(std::clamp((stones.f2 - stones.f1) / 0.7, 0.0, 1.0));
-      const double height = kGravelStoneM * stand * dome + kGravelGrainM * grain;
-      return {Scale(c, 0.35 + 0.65 * seam), height, 0.8};
-    }
-    case TextureKind::kAsphalt: {
-      const double speckle =
-          Hash01(static_cast<std::int64_t>(x * 1024), static_cast<std::int64_t>(y * 1024), seed);
-      const double stains = Fbm(x, y, 4, 4, seed + 1);
-      const Cellular grit = Worley(x, y, 96, seed + 2);
-      double g = 0.16 + 0.10 * stains + 0.12 * (speckle > 0.93 ? 1.0 : speckle * 0.3);
-      if (grit.f1 < 0.18) g += 0.10;
-      // Relief: the pale aggregate stands out of the binder as caps, the bright fines as
-      // grains; the aggregate's tops are polished by tyres.
-      const double height = kAsphaltAggregateM * Cap(grit.f1, 0.18) +
-                            kAsphaltFinesM * (speckle > 0.93 ? 1.0 : speckle * 0.3);
-      return {{g, g, g * 1.03}, height, grit.f1 < 0.18 ? 0.75 : 0.9};
-    }
-    case TextureKind::kConcrete: {
-      const double base = Fbm(x, y, 8, 5, seed);
-      const double pores =
-          Hash01(static_cast<std::int64_t>(x * 512), static_cast<std::int64_t>(y * 512), seed + 1);
-      // Expansion joints in the middle of the tile's quarters, away from its wrap-around edges.
-      const double joint_x = std::fmod(x * 4.0 + 0.5, 1.0);
-      const double joint_y = std::fmod(y * 4.0 + 0.5, 1.0);
-      const double joint = (joint_x < 0.02 || joint_y < 0.02) ? 0.6 : 1.0;
-      const double g = (0.50 + 0.25 * base - (pores > 0.97 ? 0.15 : 0.0)) * joint;
-      // Relief: rounded grooves along the joints, pits at the pores, a gentle trowelled swell.
-      const double groove = std::max(Groove(joint_x, 0.02), Groove(joint_y, 0.02));
-      const double height =
-          kConcreteSwellM * base - kConcreteJointM * groove - (pores > 0.97 ? kConcretePoreM : 0.0);
-      return {{g, g * 0.98, g * 0.94}, height, 0.9};
-    }
-    case TextureKind::kBrick: {
-      // Running bond: 8 courses, 4 bricks per course, offset by half a brick every other course.
-      const int course = static_cast<int>(std::floor(y * 8.0 + 0.5)) % 8;
-      const double shifted = x * 4.0 + (course % 2 == 0 ? 0.25 : 0.75);
-      const int brick = static_cast<int>(std::floor(shifted));
-      const double bx = shifted - brick;
-      const double by = std::fmod(y * 8.0 + 0.5, 1.0);
-      const bool mortar = bx < 0.05 || by < 0.1;
-      if (mortar) {
-        // Relief: the mortar lies recessed behind the bricks' faces, slightly rough.
-        const double sand = Fbm(x, y, 64, 2, seed);
-        return {Scale({0.72, 0.70, 0.64}, 0.8 + 0.3 * sand), -kBrickMortarM + kBrickGrainM * sand,
-                0.95};
-      }
-      const double tone = Hash01(brick % 4, course, seed + 1);
-      Rgb c = Lerp({0.45, 0.15, 0.10}, {0.70, 0.34, 0.22}, tone);
-      const double mottle = Fbm(x, y, 32, 3, seed + 2);
-      // Relief: each brick's face, its edges rounded down to the mortar over a few millimetres.
-      const double to_mortar_m = std::min((bx - 0.05) * 0.25 * tile_m, (1.0 - bx) * 0.25 * tile_m);
-      const double to_course_m = std::min((by - 0.1) * 0.125 * tile_m, (1.0 - by) * 0.125 * tile_m);
-      const double edge = Rise(std::min(to_mortar_m, to_course_m), kBrickBevelM);
-      const double height = -kBrickMortarM * (1.0 - edge) + kBrickGrainM * mottle;
-      return {Scale(c, 0.75 + 0.45 * mottle), height, 0.85};
-    }
-    case TextureKind::kBark: {
-      // Vertical furrows: noise stretched along y.
-      const double warp = 0.1 * ValueNoise(x, y, 8, seed + 3);
-      const double ridges = 0.6 * ValueNoise(x + warp, y, 24, 3, seed) +
-                            0.4 * ValueNoise(x + warp, y, 48, 6, seed + 4);
-      const double wave = std::abs(std::sin(ridges * 18.0));
-      const double furrow = std::pow(wave, 0.5);
-      Rgb c = Lerp({0.16, 0.11, 0.07}, {0.46, 0.36, 0.26}, furrow);
-      const double grain = Fbm(x, y, 64, 2, seed + 1);
-      // Relief: V-shaped grooves along the dark furrows between the raised plates.
-      const double height = kBarkGrooveM * wave + kBarkGrainM * grain;
-      return {Scale(c, 0.8 + 0.3 * grain), height, 0.9};
-    }
-    case TextureKind::kFoliage: {
-      // Clusters of leaves: cellular blobs lit on one side, dark holes between them.
-      const Cellular leaves = Worley(x, y, 32, seed);
-      const double tone = Hash01(static_cast<std::int64_t>(leaves.id), 3, seed + 1);
-      Rgb c = Lerp({0.07, 0.20, 0.05}, {0.30, 0.48, 0.14}, tone);
-      const double edge = std::clamp(1.0 - leaves.f1 * 1.3, 0.0, 1.0);
-      // Relief: each clump a dome over its bright blob, the holes between clumps deep.
-      const double height = kFoliageClumpM * Dome(edge);
-      return {Scale(c, 0.25 + 0.9 * edge), height, 0.6};
-    }
-    case TextureKind::kMetal: {
-      const double brushed = ValueNoise(x, y, 256, 4, seed);
-      const double wear = Fbm(x, y, 8, 4, seed + 1);
-      const double g = 0.40 + 0.18 * brushed + 0.25 * wear;
-      // Relief: shallow dents and bulges of the sheet (pale, scuffed where it stands out) and
-      // the brushing's streaks; polished where worn.
-      const double height = kMetalDentM * wear + kMetalBrushM * brushed;
-      return {{g, g, g * 1.02}, height, 0.5 - 0.3 * wear};
-    }
-    case TextureKind::kFacade: {
-      // Concrete panels with two by two windows per tile: dark glass with a sky reflection that
-      // brightens upwards, framed, each pane a little different.
-      const double wx = std::fmod(x * 2.0, 1.0);
-      const double wy = std::fmod(y * 2.0, 1.0);
-      const int pane = static_cast<int>(x * 2.0) + 2 * static_cast<int>(y * 2.0);
-      const bool frame = wx > 0.22 && wx < 0.78 && wy > 0.25 && wy < 0.80;
-      const bool glass = wx > 0.25 && wx < 0.75 && wy > 0.28 && wy < 0.77;
-      // Relief of the window: the frame and, deeper, the glass stand back from the wall; each
-      // step rounded over a bevel (distances in metres within the window's cell).
-      const double cell_m = 0.5 * tile_m;
-      const double in_frame_m =
-          cell_m * std::min(std::min(wx - 0.22, 0.78 - wx), std::min(wy - 0.25, 0.80 - wy));
-      const double in_glass_m =
-          cell_m * std::min(std::min(wx - 0.25, 0.75 - wx), std::min(wy - 0.28, 0.77 - wy));
-      const double recess = -kFacadeFrameM * Rise(in_frame_m, kFacadeBevelM) -
-                            (kFacadeGlassM - kFacadeFrameM) * Rise(in_glass_m, kFacadeBevelM);
-      if (glass) {
-        const double tone = Hash01(pane, 11, seed);
-        const double reflection = 0.6 * (wy - 0.28) / 0.49 + 0.25 * Fbm(x, y, 16, 2, seed + 3);
-        return {Lerp({0.08, 0.10, 0.13}, {0.40, 0.46, 0.52}, 0.5 * tone + 0.5 * reflection), recess,
-                0.1};
-      }
-      if (frame) return {{0.20, 0.20, 0.21}, recess, 0.45};
-      // Panel joints run mid-tile, away from the wrap-around edges.
-      const double joint_y = std::fmod(y * 4.0 + 0.5, 1.0);
-      const double panel = (joint_y < 0.03 || std::abs(wx - 0.5) < 0.008) ? 0.7 : 1.0;
-      const double swell = Fbm(x, y, 12, 4, seed + 1);
-      const double g = (0.55 + 0.2 * swell) * panel;
-      // Relief of the wall: rounded grooves along the panel joints, a gentle swell of the cast
-      // concrete.
-      const double groove = std::max(Groove(joint_y, 0.03), Groove(wx - 0.492, 0.016));
-      const double height = recess - kFacadeJointM * groove + kFacadeSwellM * swell;
-      return {{g, g * 0.97, g * 0.92}, height, 0.85};
-    }
-    case TextureKind::kStone: {
-      // Grey rock with cracks along cell edges and patches of lichen.
-      const Cellular cracks = Worley(x, y, 10, seed);
-      const double base = Fbm(x, y, 8, 5, seed + 1);
-      Rgb c = Lerp({0.30, 0.29, 0.27}, {0.62, 0.60, 0.56}, base * 1.3 - 0.15);
-      const double lichen = Fbm(x, y, 6, 3, seed + 2);
-      if (lichen > 0.62) c = Lerp(c, {0.55, 0.58, 0.30}, (lichen - 0.62) * 4.0);
-      const double crack = std::clamp((cracks.f2 - cracks.f1) * 10.0, 0.0, 1.0);
-      // Relief: each cell a facet tilted its own way, meeting the others in the cracks, which are
-      // sunk (the facet fades out towards them so the relief stays continuous); pale rock
-      // weathered proud, lichen a thin crust.
-      const double tilt_x = 2.0 * Hash01(static_cast<std::int64_t>(cracks.id), 17, seed + 3) - 1.0;
-      const double tilt_y = 2.0 * Hash01(static_cast<std::int64_t>(cracks.id), 19, seed + 3) - 1.0;
-      const double cell_m = 0.1 * tile_m;
-      const double facet_m = kStoneFacetSlope * cell_m * (tilt_x * cracks.dx + tilt_y * cracks.dy);
-      const double lip = Dome(crack);
-      const double height =
-          facet_m * lip - kStoneCrackM * (1.0 - lip) + kStoneWeatherM * base +
-          (lichen > 0.62 ? kStoneLichenM * std::min((lichen - 0.62) * 4.0, 1.0) : 0.0);
-      return {Scale(c, 0.45 + 0.55 * crack), height, lichen > 0.62 ? 0.95 : 0.8};
-    }
-    case TextureKind::kPaint: {
-      // Near-white paint, worn through in spots to the dark surface underneath.
-      const double wear = Fbm(x, y, 16, 4, seed);
-      const double grit =
-          Hash01(static_cast<std::int64_t>(x * 512), static_cast<std::int64_t>(y * 512), seed + 1);
-      // Relief: the paint layer stands on the road, its worn edges rounded; chips go through it.
-      const double layer = Rise(0.68 - wear, 0.04);
-      if (wear > 0.68 || grit > 0.985) return {{0.22, 0.22, 0.23}, 0.0, 0.9};
-      const double sheen = Fbm(x, y, 32, 2, seed + 2);
-      const double g = 0.82 + 0.15 * sheen;
-      return {{g, g, g * 0.98}, kPaintLayerM * layer + kPaintGrainM * sheen, 0.5};
-    }
+    case TextureKind::kGrass:
+      return GrassTexel(x, y, seed);
+    case TextureKind::kDirt:
+      return DirtTexel(x, y, seed);
+    case TextureKind::kGravel:
+      return GravelTexel(x, y, seed);
+    case TextureKind::kAsphalt:
+      return AsphaltTexel(x, y, seed);
+    case TextureKind::kConcrete:
+      return ConcreteTexel(x, y, seed);
+    case TextureKind::kBrick:
+      return BrickTexel(x, y, seed);
+    case TextureKind::kBark:
+      return BarkTexel(x, y, seed);
+    case TextureKind::kFoliage:
+      return FoliageTexel(x, y, seed);
+    case TextureKind::kMetal:
+      return MetalTexel(x, y, seed);
+    case TextureKind::kFacade:
+      return FacadeTexel(x, y, seed);
+    case TextureKind::kStone:
+      return StoneTexel(x, y, seed);
+    case TextureKind::kPaint:
+      return PaintTexel(x, y, seed);
   }
   return {{1.0, 0.0, 1.0}, 0.0, 1.0};
 }
