@@ -441,178 +441,195 @@ nlohmann::json MergeSweep(const Sweep& sweep, const fs::path& out) {
   return merged;
 }
 
-SweepResult RunSweep(const Sweep& sweep, const SweepOptions& given) {
-  // Children get absolute paths (the runner's world files resolve relative to them).
-  SweepOptions options = given;
-  options.out = fs::absolute(given.out).lexically_normal();
-  auto log = [&](const std::string& line) {
-    if (options.log) options.log(line);
-  };
-  SweepResult result;
-  result.runs = static_cast<int>(sweep.runs.size());
-  RemoveStrayTemporaries(options.out);  // of runs killed before their rename
+namespace {
 
-  // The chosen repeat times, each one the sweep repeats at.
-  const std::set<std::string> chosen(options.repeats.begin(), options.repeats.end());
+/// The repeat time of a sweep run ("" when the run has none).
+std::string RepeatOf(const SweepRun& run) {
+  return run.params.contains("repeat") ? run.params.at("repeat").get<std::string>() : "";
+}
+
+/// The `--repeat` times chosen, each checked to be one the sweep repeats at.
+std::set<std::string> ChosenRepeats(const Sweep& sweep, const std::vector<std::string>& repeats) {
+  const std::set<std::string> chosen(repeats.begin(), repeats.end());
   if (!chosen.empty() && !sweep.split_repeats) {
     throw InputError("--repeat: " + sweep.file +
                      " does not split its repeats into runs (split_repeats: true)");
   }
-  const auto repeat_of = [&](const SweepRun& run) {
-    return run.params.contains("repeat") ? run.params.at("repeat").get<std::string>() : "";
-  };
   for (const std::string& repeat : chosen) {
     if (std::ranges::none_of(sweep.runs,
-                             [&](const SweepRun& run) { return repeat_of(run) == repeat; })) {
+                             [&](const SweepRun& run) { return RepeatOf(run) == repeat; })) {
       throw InputError("--repeat: '" + repeat + "' is not a repeat time of " + sweep.file +
-                       " (from '" + repeat_of(sweep.runs.front()) + "' to '" +
-                       repeat_of(sweep.runs.back()) + "')");
+                       " (from '" + RepeatOf(sweep.runs.front()) + "' to '" +
+                       RepeatOf(sweep.runs.back()) + "')");
     }
   }
+  return chosen;
+}
 
-  // The plan and every run's scenario (the same bytes on every call).
-  fs::create_directories(options.out / "runs");
+/// out/plan.json: every run's id, parameters and teach (the same bytes on every call).
+void WritePlan(const Sweep& sweep, const fs::path& out) {
   nlohmann::json plan = {{"name", sweep.name}, {"grid_keys", sweep.grid_keys}};
   for (const SweepRun& run : sweep.runs) {
     plan["runs"].push_back({{"id", run.id}, {"params", run.params}, {"teach", run.teach_id}});
   }
-  WriteFileAtomically(options.out / "plan.json", plan.dump(1) + "\n");
+  WriteFileAtomically(out / "plan.json", plan.dump(1) + "\n");
+}
 
-  // This shard's unfinished runs.
-  std::deque<std::size_t> queue;
-  for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
-    if (!InShard(i, options.shard)) continue;
-    if (!chosen.empty() && !chosen.contains(repeat_of(sweep.runs[i]))) continue;
-    ++result.in_shard;
-    const fs::path dir = options.out / "runs" / sweep.runs[i].id;
-    fs::create_directories(dir);
-    if (!fs::exists(dir / "run.yaml")) {
-      WriteFileAtomically(dir / "run.yaml", sweep.runs[i].scenario_yaml);
+/// Runs a shard's queue of runs as child processes, `jobs` at a time (RunSweep).
+class SweepScheduler {
+ public:
+  SweepScheduler(const Sweep& sweep, const SweepOptions& options, SweepResult& result)
+      : sweep_(sweep), options_(options), result_(result), parent_(::getpid()) {
+    ::gethostname(host_, sizeof(host_) - 1);
+  }
+
+  /// Writes each of this shard's runs' run.yaml and queues those not finished yet.
+  void Queue(const std::set<std::string>& chosen) {
+    for (std::size_t i = 0; i < sweep_.runs.size(); ++i) {
+      if (!InShard(i, options_.shard)) continue;
+      if (!chosen.empty() && !chosen.contains(RepeatOf(sweep_.runs[i]))) continue;
+      ++result_.in_shard;
+      const fs::path dir = RunDir(i);
+      fs::create_directories(dir);
+      if (!fs::exists(dir / "run.yaml")) {
+        WriteFileAtomically(dir / "run.yaml", sweep_.runs[i].scenario_yaml);
+      }
+      if (Finished(dir)) {
+        ++result_.already_finished;
+      } else {
+        queue_.push_back(i);
+      }
     }
-    if (Finished(dir)) {
-      ++result.already_finished;
-    } else {
-      queue.push_back(i);
+    done_ = result_.already_finished;
+  }
+  std::size_t queued() const { return queue_.size(); }
+
+  /// Starts runs while slots are free, and waits for any child to end, until none is left.
+  void Run() {
+    while (!queue_.empty() || !active_.empty()) {
+      StartWhileFree();
+      if (active_.empty()) {
+        // Only runs that another process holds are left: wait for it, then look again.
+        if (busy_runs_.empty()) break;
+        ++result_.busy;
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+        Requeue();
+        continue;
+      }
+      WaitForChild();
     }
   }
-  log("sweep " + sweep.name + ": " + std::to_string(result.runs) + " runs; shard " +
-      std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count) +
-      (chosen.empty() ? ""
-                      : ", " + std::to_string(chosen.size()) +
-                            (chosen.size() == 1 ? " repeat time" : " repeat times")) +
-      ": " + std::to_string(result.in_shard) + " runs, " + std::to_string(result.already_finished) +
-      " finished, " + std::to_string(queue.size()) + " to run, " + std::to_string(options.jobs) +
-      " at a time");
 
-  // Start runs while slots are free; wait for any child to end.
+ private:
   struct Active {
     std::size_t run;
     int lock_fd;
     Clock::time_point start;
   };
-  std::map<pid_t, Active> active;
-  std::vector<std::size_t> busy_runs;
-  const std::string executable = options.executable.string();
-  const pid_t parent = ::getpid();
-  char host[256] = "?";
-  ::gethostname(host, sizeof(host) - 1);
-  int done = result.already_finished;
-  // A run whose teach one of this sweep's children is still teaching would only wait for it in
-  // its slot: while a run of another teach (or of a saved one) can take the slot, it stays queued.
-  const auto being_taught = [&](std::size_t run_index) {
-    const std::string& teach_id = sweep.runs[run_index].teach_id;
-    return sweep.share_teach &&
-           std::ranges::any_of(active,
+
+  fs::path RunDir(std::size_t i) const { return options_.out / "runs" / sweep_.runs[i].id; }
+  void Log(const std::string& line) const {
+    if (options_.log) options_.log(line);
+  }
+  void Requeue() {
+    for (const std::size_t i : busy_runs_) queue_.push_back(i);
+    busy_runs_.clear();
+  }
+
+  /// A run whose teach one of this sweep's children is still teaching would only wait for it in
+  /// its slot: while a run of another teach (or of a saved one) can take the slot, it stays queued.
+  bool BeingTaught(std::size_t run_index) const {
+    const std::string& teach_id = sweep_.runs[run_index].teach_id;
+    return sweep_.share_teach &&
+           std::ranges::any_of(active_,
                                [&](const auto& child) {
-                                 return sweep.runs[child.second.run].teach_id == teach_id;
+                                 return sweep_.runs[child.second.run].teach_id == teach_id;
                                }) &&
-           !fs::exists(SavedTeachFile(options.out / "teaches" / teach_id));
-  };
-  while (!queue.empty() || !active.empty()) {
-    while (!queue.empty() && static_cast<int>(active.size()) < options.jobs) {
-      auto next = std::ranges::find_if(queue, std::not_fn(being_taught));
-      if (next == queue.end()) next = queue.begin();
+           !fs::exists(SavedTeachFile(options_.out / "teaches" / teach_id));
+  }
+
+  void StartWhileFree() {
+    while (!queue_.empty() && static_cast<int>(active_.size()) < options_.jobs) {
+      auto next = std::ranges::find_if(queue_, [&](std::size_t i) { return !BeingTaught(i); });
+      if (next == queue_.end()) next = queue_.begin();
       const std::size_t i = *next;
-      queue.erase(next);
-      const SweepRun& run = sweep.runs[i];
-      const fs::path dir = options.out / "runs" / run.id;
+      queue_.erase(next);
+      const fs::path dir = RunDir(i);
 
       // Lock the run; a live process elsewhere holds it: come back to it later.
       const int lock_fd = ::open((dir / "lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
       if (lock_fd < 0) throw std::runtime_error((dir / "lock").string() + ": cannot open");
       if (::flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
         ::close(lock_fd);
-        busy_runs.push_back(i);
+        busy_runs_.push_back(i);
         continue;
       }
       if (Finished(dir)) {  // finished by another process meanwhile
         ::close(lock_fd);
-        ++result.already_finished;
-        ++done;
+        ++result_.already_finished;
+        ++done_;
         continue;
       }
-
-      // The child: dies with the sweep, keeps the lock, writes its output to log.txt.
-      const std::string yaml_path = (dir / "run.yaml").string();
-      const std::string out_path = dir.string();
-      const std::string log_path = (dir / "log.txt").string();
-      const std::string teach_path = (options.out / "teaches" / run.teach_id).string();
-      std::vector<char*> argv = {const_cast<char*>(executable.c_str()), const_cast<char*>("run"),
-                                 const_cast<char*>(yaml_path.c_str()), const_cast<char*>("--out"),
-                                 const_cast<char*>(out_path.c_str())};
-      if (sweep.share_teach) {
-        argv.push_back(const_cast<char*>("--teach"));
-        argv.push_back(const_cast<char*>(teach_path.c_str()));
-      }
-      argv.push_back(nullptr);
-      std::fflush(nullptr);
-      const pid_t pid = ::fork();
-      if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-      if (pid == 0) {
-        ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-        if (::getppid() != parent) ::_exit(127);
-        const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-        if (log_fd >= 0) {
-          ::dup2(log_fd, STDOUT_FILENO);
-          ::dup2(log_fd, STDERR_FILENO);
-        }
-        ::fcntl(lock_fd, F_SETFD, 0);
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-      }
-      AppendLine(dir / "attempts.log", "start " + NowUtc() + " host " + host + " pid " +
-                                           std::to_string(pid) + " shard " +
-                                           std::to_string(options.shard.index) + "/" +
-                                           std::to_string(options.shard.count));
-      active[pid] = {i, lock_fd, Clock::now()};
-      log("started " + run.id + " (pid " + std::to_string(pid) + ")");
+      Start(i, lock_fd);
     }
+  }
 
-    // Runs that another process holds: wait for it, then look again.
-    if (active.empty()) {
-      if (busy_runs.empty()) break;
-      ++result.busy;
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
-      for (const std::size_t i : busy_runs) queue.push_back(i);
-      busy_runs.clear();
-      continue;
+  /// The child: dies with the sweep, keeps the lock, writes its output to log.txt.
+  void Start(std::size_t i, int lock_fd) {
+    const SweepRun& run = sweep_.runs[i];
+    const fs::path dir = RunDir(i);
+    const std::string executable = options_.executable.string();
+    const std::string yaml_path = (dir / "run.yaml").string();
+    const std::string out_path = dir.string();
+    const std::string log_path = (dir / "log.txt").string();
+    const std::string teach_path = (options_.out / "teaches" / run.teach_id).string();
+    std::vector<char*> argv = {const_cast<char*>(executable.c_str()), const_cast<char*>("run"),
+                               const_cast<char*>(yaml_path.c_str()), const_cast<char*>("--out"),
+                               const_cast<char*>(out_path.c_str())};
+    if (sweep_.share_teach) {
+      argv.push_back(const_cast<char*>("--teach"));
+      argv.push_back(const_cast<char*>(teach_path.c_str()));
     }
+    argv.push_back(nullptr);
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+    if (pid == 0) {
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent_) ::_exit(127);
+      const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      if (log_fd >= 0) {
+        ::dup2(log_fd, STDOUT_FILENO);
+        ::dup2(log_fd, STDERR_FILENO);
+      }
+      ::fcntl(lock_fd, F_SETFD, 0);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    AppendLine(dir / "attempts.log", "start " + NowUtc() + " host " + host_ + " pid " +
+                                         std::to_string(pid) + " shard " +
+                                         std::to_string(options_.shard.index) + "/" +
+                                         std::to_string(options_.shard.count));
+    active_[pid] = {i, lock_fd, Clock::now()};
+    Log("started " + run.id + " (pid " + std::to_string(pid) + ")");
+  }
 
-    // Wait for a child to end, with its peak resident size.
+  /// Waits for a child to end and records how it went, with its peak resident size.
+  void WaitForChild() {
     int status = 0;
     struct rusage usage {};
     const pid_t pid = ::wait4(-1, &status, 0, &usage);
     if (pid < 0) {
-      if (errno == EINTR) continue;
+      if (errno == EINTR) return;
       throw std::runtime_error(std::string("wait4: ") + std::strerror(errno));
     }
-    const auto it = active.find(pid);
-    if (it == active.end()) continue;
+    const auto it = active_.find(pid);
+    if (it == active_.end()) return;
     const Active ended = it->second;
-    active.erase(it);
+    active_.erase(it);
     ::close(ended.lock_fd);
-    const SweepRun& run = sweep.runs[ended.run];
-    const fs::path dir = options.out / "runs" / run.id;
+    const SweepRun& run = sweep_.runs[ended.run];
+    const fs::path dir = RunDir(ended.run);
     const double wall_s = std::chrono::duration<double>(Clock::now() - ended.start).count();
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     const long peak_rss_mb = usage.ru_maxrss / 1024;  // Linux reports kilobytes
@@ -622,18 +639,56 @@ SweepResult RunSweep(const Sweep& sweep, const SweepOptions& given) {
     std::snprintf(seconds, sizeof(seconds), "%.0f s, peak RSS %ld MB", wall_s, peak_rss_mb);
     // Exit 3: the run finished, and an expectation it sets failed (its summary says which).
     if ((code == 0 || code == 3) && Finished(dir)) {
-      ++result.ran;
-      ++done;
-      log("[" + std::to_string(done) + "/" + std::to_string(result.in_shard) + "] finished " +
+      ++result_.ran;
+      ++done_;
+      Log("[" + std::to_string(done_) + "/" + std::to_string(result_.in_shard) + "] finished " +
           run.id + " in " + seconds + ": " + Outcome(dir));
     } else {
-      result.failed.push_back(run.id);
-      log("FAILED " + run.id + " (exit " + std::to_string(code) + ", see " +
+      result_.failed.push_back(run.id);
+      Log("FAILED " + run.id + " (exit " + std::to_string(code) + ", see " +
           (dir / "log.txt").string() + ")");
     }
-    for (const std::size_t i : busy_runs) queue.push_back(i);
-    busy_runs.clear();
+    Requeue();
   }
+
+  const Sweep& sweep_;
+  const SweepOptions& options_;
+  SweepResult& result_;
+  const pid_t parent_;
+  char host_[256] = "?";
+  std::deque<std::size_t> queue_;
+  std::map<pid_t, Active> active_;
+  std::vector<std::size_t> busy_runs_;
+  int done_ = 0;
+};
+
+}  // namespace
+
+SweepResult RunSweep(const Sweep& sweep, const SweepOptions& given) {
+  // Children get absolute paths (the runner's world files resolve relative to them).
+  SweepOptions options = given;
+  options.out = fs::absolute(given.out).lexically_normal();
+  SweepResult result;
+  result.runs = static_cast<int>(sweep.runs.size());
+  RemoveStrayTemporaries(options.out);  // of runs killed before their rename
+  const std::set<std::string> chosen = ChosenRepeats(sweep, options.repeats);
+  fs::create_directories(options.out / "runs");
+  WritePlan(sweep, options.out);
+
+  SweepScheduler scheduler(sweep, options, result);
+  scheduler.Queue(chosen);
+  if (options.log) {
+    options.log("sweep " + sweep.name + ": " + std::to_string(result.runs) + " runs; shard " +
+                std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count) +
+                (chosen.empty() ? ""
+                                : ", " + std::to_string(chosen.size()) +
+                                      (chosen.size() == 1 ? " repeat time" : " repeat times")) +
+                ": " + std::to_string(result.in_shard) + " runs, " +
+                std::to_string(result.already_finished) + " finished, " +
+                std::to_string(scheduler.queued()) + " to run, " + std::to_string(options.jobs) +
+                " at a time");
+  }
+  scheduler.Run();
 
   // Merge when the whole sweep (every shard) is finished.
   bool all = true;
