@@ -32,22 +32,10 @@ Scenario LoadScenario(const std::filesystem::path& file) {
   return ParseScenario(yaml::LoadFile(file), file.string());
 }
 
-Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
-  yaml::MapReader root(document, file, "");
-  Scenario s;
-  root.Required("name", s.name);
-  root.Required("world", s.world);
-  try {
-    scenes::ResolveWorldFile(s.world);
-  } catch (const InputError& e) {
-    root.Check(false, "world", std::string("a shipped world or a world file (") + e.what() + ")");
-  }
+namespace {
 
-  // Place and times.
-  config::ReadChild(root, "place", s.place);
-  root.Required("teach", s.teach_datetime);
-  CheckLocalDateTime(root, "teach", s.teach_datetime);
-
+/// The repeat times: a list of date-times, or a date with start, end and step (minutes).
+void ReadRepeats(yaml::MapReader& root, Scenario& s) {
   // Repeats: a list of date-times, or a date with start, end and step.
   yaml::MapReader repeats = root.Child("repeats", true);
   if (repeats.Has("datetimes")) {
@@ -79,9 +67,10 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
     }
   }
   repeats.Finish();
+}
 
-  // Route part, features, controller, speeds and limits.
-  config::ReadChild(root, "route", s.route);
+/// The features of VO and of the map and localization, the model and its options.
+void ReadFeatures(yaml::MapReader& root, Scenario& s) {
   // `features` sets both; `localization_features` overrides the map's and localization's.
   root.Optional("features", s.features);
   root.Check(localization::IsFeatureKind(s.features), "features", localization::kFeatureKinds);
@@ -101,6 +90,10 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Check(localization::IsFeatureBudget(s.localization_max_features),
              "localization_max_features", "1 to 10000");
   root.Optional("keypoints_with_depth", s.keypoints_with_depth);
+}
+
+/// Wheel odometry, the gyro and how VO uses them; VO keyframes; localization's inliers.
+void ReadOdometry(yaml::MapReader& root, Scenario& s) {
   root.Optional("wheel_odometry", s.wheel_odometry);
   root.Optional("gyro", s.gyro);
   root.Check(!s.gyro || s.wheel_odometry, "gyro", "false, or true with wheel_odometry: true");
@@ -118,6 +111,10 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   root.Optional("localization_min_inliers", s.localization_min_inliers);
   root.Check(s.localization_min_inliers >= 3 && s.localization_min_inliers <= 1000,
              "localization_min_inliers", "3 to 1000");
+}
+
+/// The path tracker: its type, speed, gains and limits.
+void ReadController(yaml::MapReader& root, Scenario& s) {
   yaml::MapReader control = root.Child("controller");
   control.Optional("type", s.controller.type);
   control.Check(s.controller.type == "mpc" || s.controller.type == "geometric", "type",
@@ -143,15 +140,10 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   } catch (const InputError& e) {
     root.Fail("controller", std::string("is not valid: ") + e.what());
   }
-  root.Optional("teach_speed_mps", s.teach_speed_mps);
-  root.Check(s.teach_speed_mps > 0.05 && s.teach_speed_mps <= 3, "teach_speed_mps",
-             "in (0.05, 3] m/s");
-  root.Optional("corridor_m", s.corridor_m);
-  root.Check(s.corridor_m > 0.1 && s.corridor_m <= 10, "corridor_m", "in (0.1, 10] m");
-  root.Optional("camera_rate_hz", s.camera_rate_hz);
-  root.Check(s.camera_rate_hz >= 1 && s.camera_rate_hz <= 50, "camera_rate_hz", "in [1, 50] Hz");
-  root.Optional("start_offset_m", s.start_offset_m);
-  root.Check(s.start_offset_m >= 0 && s.start_offset_m <= 1, "start_offset_m", "in [0, 1] m");
+}
+
+/// The seeds, the lighting (headlights, fog) and the camera.
+void ReadSeedsLightingAndCamera(yaml::MapReader& root, Scenario& s) {
   yaml::MapReader seeds = root.Child("seeds");
   seeds.Optional("teach", s.teach_seed);
   seeds.Optional("repeats", s.repeat_seed);
@@ -171,6 +163,43 @@ Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
   camera.Optional("effects", s.camera_effects);
   camera.Optional("noise_seed", s.noise_seed);
   camera.Finish();
+}
+
+}  // namespace
+
+Scenario ParseScenario(const YAML::Node& document, const std::string& file) {
+  yaml::MapReader root(document, file, "");
+  Scenario s;
+  root.Required("name", s.name);
+  root.Required("world", s.world);
+  try {
+    scenes::ResolveWorldFile(s.world);
+  } catch (const InputError& e) {
+    root.Check(false, "world", std::string("a shipped world or a world file (") + e.what() + ")");
+  }
+
+  // Place and times.
+  config::ReadChild(root, "place", s.place);
+  root.Required("teach", s.teach_datetime);
+  CheckLocalDateTime(root, "teach", s.teach_datetime);
+
+  ReadRepeats(root, s);
+
+  // Route part, features, odometry, controller, speeds and limits.
+  config::ReadChild(root, "route", s.route);
+  ReadFeatures(root, s);
+  ReadOdometry(root, s);
+  ReadController(root, s);
+  root.Optional("teach_speed_mps", s.teach_speed_mps);
+  root.Check(s.teach_speed_mps > 0.05 && s.teach_speed_mps <= 3, "teach_speed_mps",
+             "in (0.05, 3] m/s");
+  root.Optional("corridor_m", s.corridor_m);
+  root.Check(s.corridor_m > 0.1 && s.corridor_m <= 10, "corridor_m", "in (0.1, 10] m");
+  root.Optional("camera_rate_hz", s.camera_rate_hz);
+  root.Check(s.camera_rate_hz >= 1 && s.camera_rate_hz <= 50, "camera_rate_hz", "in [1, 50] Hz");
+  root.Optional("start_offset_m", s.start_offset_m);
+  root.Check(s.start_offset_m >= 0 && s.start_offset_m <= 1, "start_offset_m", "in [0, 1] m");
+  ReadSeedsLightingAndCamera(root, s);
   yaml::MapReader check = root.Child("prior_check");
   config::Read(check, s.prior_check);
   root.Optional("images_per_repeat", s.images_per_repeat);
