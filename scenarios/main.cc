@@ -18,7 +18,9 @@
 #include <vector>
 
 #include "localization/features/extractor_factory.h"
+#include "localization/learned/dataset.h"
 #include "localization/learned/learned_extractor.h"
+#include "localization/learned/trainer.h"
 #include "robot/util/allocator.h"
 #include "robot/util/atomic_file.h"
 #include "robot/util/input_error.h"
@@ -404,6 +406,47 @@ class TrainCommand final : public Command {
   std::string out_;
 };
 
+class EvaluateCommand final : public Command {
+ public:
+  explicit EvaluateCommand(CLI::App& root)
+      : Command(root, "evaluate",
+                "A learned model's validation figures on a dataset, by lighting against day") {
+    app_->add_option("train", file_, "Training YAML file (crops, batch, validation subset, losses)")
+        ->required();
+    app_->add_option("--data", data_, "Dataset directory (vtrbench dataset)")->required();
+    app_->add_option("--model", model_, "vtrbench model file")->required();
+  }
+
+  int Run() override {
+    namespace learned = vtrb::localization::learned;
+    const learned::EpochRecord r =
+        learned::EvaluateModel(vtrb::scenarios::LoadTrainConfig(file_), data_, model_);
+    nlohmann::json by_lighting;
+    for (int l = 0; l < learned::kLightings; ++l) {
+      const learned::LightingRecord& f = r.by_lighting[l];
+      by_lighting[learned::LightingName(static_cast<learned::Lighting>(l))] = {
+          {"pairs", f.pairs},
+          {"translation_m", f.translation_m},
+          {"yaw_deg", f.yaw_deg},
+          {"verified_matches", f.verified_matches}};
+    }
+    std::cout << nlohmann::json{{"validation_loss", r.validation_loss},
+                                {"translation_m", r.validation_translation_m},
+                                {"yaw_deg", r.validation_yaw_deg},
+                                {"matches", r.validation_matches},
+                                {"verified_matches", r.validation_verified_matches},
+                                {"by_lighting", by_lighting}}
+                     .dump(1)
+              << "\n";
+    return 0;
+  }
+
+ private:
+  std::string file_;
+  std::string data_;
+  std::string model_;
+};
+
 class ExportModelCommand final : public Command {
  public:
   explicit ExportModelCommand(CLI::App& root)
@@ -638,6 +681,7 @@ int Main(int argc, char** argv) {
   commands.push_back(std::make_unique<RunCommand>(app));
   commands.push_back(std::make_unique<CompareCommand>(app));
   commands.push_back(std::make_unique<TrainCommand>(app));
+  commands.push_back(std::make_unique<EvaluateCommand>(app));
   commands.push_back(std::make_unique<ExportModelCommand>(app));
   commands.push_back(std::make_unique<DatasetCommand>(app));
   commands.push_back(std::make_unique<WorldCommand>(app));

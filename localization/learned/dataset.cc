@@ -74,14 +74,18 @@ const char* LightingName(Lighting lighting) {
 }
 
 Lighting LightingOf(double sun_elevation_deg, double fog_density_per_m) {
-  if (fog_density_per_m > 0.0) return Lighting::kFog;
+  // Fog as meteorology defines it: a visibility (Koschmieder's 3.912 / density) under 1 km. The
+  // pre-dawn rule's thin tails on either side are haze.
+  if (fog_density_per_m * 1000.0 > 3.912) return Lighting::kFog;
   if (sun_elevation_deg < -6.0) return Lighting::kNight;
   if (sun_elevation_deg < 15.0) return Lighting::kLowSun;
   return Lighting::kDay;
 }
 
-Lighting PairLighting(Lighting source, Lighting target) {
-  return source == Lighting::kDay ? target : source;
+std::optional<Lighting> PairLighting(Lighting source, Lighting target) {
+  if (source == Lighting::kDay) return target;
+  if (target == Lighting::kDay) return source;
+  return std::nullopt;
 }
 
 std::filesystem::path Dataset::LeftImage(int frame) const {

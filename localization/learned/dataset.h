@@ -3,6 +3,7 @@
 // README, "Training data"). No LibTorch here.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,8 @@ struct DatasetPair {
   Pose3 T_target_source = Pose3::Identity();
 };
 
-/// The lighting of a frame, as the training's validation groups it: fog (any fog density), night
+/// The lighting of a frame, as the training's validation groups it: fog (a visibility under 1 km,
+/// a density above 0.0039 per metre), night
 /// (the sun below -6 deg), low sun (below 15 deg) or day.
 enum class Lighting { kDay, kNight, kFog, kLowSun };
 inline constexpr int kLightings = 4;
@@ -26,9 +28,9 @@ inline constexpr int kLightings = 4;
 const char* LightingName(Lighting lighting);
 /// The class of a frame taken with the sun at `sun_elevation_deg` in fog of `fog_density_per_m`.
 Lighting LightingOf(double sun_elevation_deg, double fog_density_per_m);
-/// The class of a pair against day: the other frame's when one of them is day's; day when both
-/// are; otherwise (two other conditions) the source's.
-Lighting PairLighting(Lighting source, Lighting target);
+/// The class of a pair against day: the other frame's when one of them is day's, day when both
+/// are; none for two other conditions (night against fog, say).
+std::optional<Lighting> PairLighting(Lighting source, Lighting target);
 
 /// A dataset on disk: the camera, the frames' files and the pairs.
 struct Dataset {

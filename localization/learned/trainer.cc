@@ -423,6 +423,23 @@ void CopyWeights(UNetImpl& from, UNetImpl& to) {
   for (auto& item : to.named_buffers()) item.value().copy_(source_buffers[item.key()]);
 }
 
+/// The validation pairs: a subset of the dataset's, fixed by the seed.
+std::vector<DatasetPair> ValidationPairs(const Dataset& dataset, const TrainerConfig& config) {
+  std::vector<DatasetPair> validation = dataset.validation;
+  std::shuffle(validation.begin(), validation.end(), std::mt19937_64(config.seed));
+  if (config.validation_pairs > 0 &&
+      static_cast<int>(validation.size()) > config.validation_pairs) {
+    validation.resize(config.validation_pairs);
+  }
+  return validation;
+}
+
+/// The validation crop: the middle of the network's input.
+Crop CentreCrop(const PairLoader& loader, const TrainerConfig& config) {
+  return {(loader.input_width() - config.crop_width) / 2,
+          (loader.input_height() - config.crop_height) / 2};
+}
+
 /// The validation figures of `network` on `pairs`, centre-cropped (EpochRecord, less its epoch,
 /// training loss and time).
 EpochRecord Validate(UNet& network, const PairLoader& loader, const Dataset& dataset,
@@ -432,7 +449,7 @@ EpochRecord Validate(UNet& network, const PairLoader& loader, const Dataset& dat
   double validation_sum = 0.0, keypoint_sum = 0.0, correspondence_sum = 0.0, pose_sum = 0.0;
   int validation_batches = 0;
   std::vector<double> translation, yaw, inliers, matches, verified;
-  std::vector<Lighting> lighting;
+  std::vector<std::optional<Lighting>> lighting;
   for (std::size_t i = 0; i < pairs.size(); i += config.batch_size) {
     const std::vector<DatasetPair> batch_pairs(
         pairs.begin() + i, pairs.begin() + std::min(pairs.size(), i + config.batch_size));
@@ -480,7 +497,7 @@ EpochRecord Validate(UNet& network, const PairLoader& loader, const Dataset& dat
   for (int l = 0; l < kLightings; ++l) {
     std::vector<double> t, y, v;
     for (std::size_t k = 0; k < lighting.size(); ++k) {
-      if (static_cast<int>(lighting[k]) != l) continue;
+      if (lighting[k] != static_cast<Lighting>(l)) continue;
       t.push_back(translation[k]);
       y.push_back(yaw[k]);
       v.push_back(verified[k]);
@@ -586,14 +603,8 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
 
   // The validation pairs and their crops are fixed: a seeded subset, centred crops.
   PairLoader loader(dataset, config, device);
-  std::vector<DatasetPair> validation = dataset.validation;
-  std::shuffle(validation.begin(), validation.end(), std::mt19937_64(config.seed));
-  if (config.validation_pairs > 0 &&
-      static_cast<int>(validation.size()) > config.validation_pairs) {
-    validation.resize(config.validation_pairs);
-  }
-  const Crop centre{(loader.input_width() - config.crop_width) / 2,
-                    (loader.input_height() - config.crop_height) / 2};
+  const std::vector<DatasetPair> validation = ValidationPairs(dataset, config);
+  const Crop centre = CentreCrop(loader, config);
 
   const int first_epoch = static_cast<int>(history.size()) + 1;
   if (result.resumed && static_cast<int>(history.size()) - best_epoch >= config.patience_epochs) {
@@ -703,6 +714,21 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
   result.best_epoch = best_epoch;
   result.best_validation_loss = best;
   return result;
+}
+
+EpochRecord EvaluateModel(const TrainerConfig& given, const std::filesystem::path& data,
+                          const std::filesystem::path& model) {
+  UNet network = LoadModel(model);
+  TrainerConfig config = given;
+  config.width = network->width();
+  config.input_divisor = network->input_divisor();
+  config.Validate();
+  const Dataset dataset = LoadDataset(data);
+  if (config.threads > 0) torch::set_num_threads(config.threads);
+  network->eval();
+  const PairLoader loader(dataset, config, torch::kCPU);
+  const std::vector<DatasetPair> validation = ValidationPairs(dataset, config);
+  return Validate(network, loader, dataset, validation, CentreCrop(loader, config), config);
 }
 
 }  // namespace vtrb::localization::learned

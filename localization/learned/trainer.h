@@ -129,7 +129,8 @@ struct EpochRecord {
   /// Median over the validation pairs of the matches found as at inference that survive RANSAC
   /// and reproject within 2 px (of the full image) of their ground truth (VerifyMatches).
   double validation_verified_matches = 0.0;
-  /// The same figures by the pairs' lighting against day: day, night, fog, low sun.
+  /// The same figures for the pairs of day against day, night, fog and low sun (PairLighting;
+  /// pairs of two other conditions are in none).
   std::array<LightingRecord, 4> by_lighting{};
 };
 
@@ -156,5 +157,12 @@ struct TrainResult {
 TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data,
                   const std::filesystem::path& out,
                   const std::function<void(double, const std::string&)>& progress = {});
+
+/// The validation figures of the model file `model` on the validation pairs of the dataset in
+/// `data`, as Train's epochs compute them with `config`'s crops, batch, subset and losses (the
+/// model's own width and input divisor): an EpochRecord without epoch, training loss or time.
+/// Throws vtrb::InputError on a bad dataset or model file.
+EpochRecord EvaluateModel(const TrainerConfig& config, const std::filesystem::path& data,
+                          const std::filesystem::path& model);
 
 }  // namespace vtrb::localization::learned

@@ -139,7 +139,8 @@ TEST(LoadDataset, ReadsTheFormatAndRejectsAnIncompleteOne) {
 
 TEST(Lighting, ClassesFollowTheTargetsDefinitions) {
   EXPECT_EQ(LightingOf(-7.0, 0.03), Lighting::kFog);  // pre-dawn fog
-  EXPECT_EQ(LightingOf(40.0, 0.01), Lighting::kFog);
+  EXPECT_EQ(LightingOf(40.0, 0.005), Lighting::kFog);
+  EXPECT_EQ(LightingOf(7.7, 0.00015), Lighting::kLowSun);  // the fog rule's tail: haze
   EXPECT_EQ(LightingOf(-6.5, 0.0), Lighting::kNight);
   EXPECT_EQ(LightingOf(-5.5, 0.0), Lighting::kLowSun);
   EXPECT_EQ(LightingOf(14.9, 0.0), Lighting::kLowSun);
@@ -147,6 +148,7 @@ TEST(Lighting, ClassesFollowTheTargetsDefinitions) {
   EXPECT_EQ(PairLighting(Lighting::kDay, Lighting::kNight), Lighting::kNight);
   EXPECT_EQ(PairLighting(Lighting::kFog, Lighting::kDay), Lighting::kFog);
   EXPECT_EQ(PairLighting(Lighting::kDay, Lighting::kDay), Lighting::kDay);
+  EXPECT_FALSE(PairLighting(Lighting::kNight, Lighting::kFog).has_value());
   EXPECT_STREQ(LightingName(Lighting::kLowSun), "low_sun");
 }
 
@@ -179,6 +181,22 @@ TEST(Train, AFewEpochsLowerTheLossAndResumeContinues) {
   EXPECT_LT(rows[7][2], 0.5 * rows[2][2]);
   // The validation pose error is below the pairs' motion (0.05 to 0.14 m) at the end.
   EXPECT_LT(rows[7][3], 0.05);
+
+  // EvaluateModel on the best model gives its epoch's validation (the file holds float16
+  // weights, so within a few percent). Of the four validation pairs two are of day frames and
+  // two of night frames: night against night is in no group (the groups are against day).
+  const auto best = *std::min_element(rows.begin(), rows.end(),
+                                      [](const auto& a, const auto& b) { return a[2] < b[2]; });
+  const EpochRecord evaluated = EvaluateModel(config, data, out / "model.pt");
+  EXPECT_NEAR(evaluated.validation_loss, best[2], 0.05 * best[2]);
+  EXPECT_LT(evaluated.validation_translation_m, 0.05);
+  EXPECT_EQ(evaluated.by_lighting[static_cast<int>(Lighting::kDay)].pairs, 2);
+  EXPECT_EQ(evaluated.by_lighting[static_cast<int>(Lighting::kNight)].pairs, 0);
+  EXPECT_EQ(evaluated.by_lighting[static_cast<int>(Lighting::kFog)].pairs, 0);
+  std::ifstream lighting_csv(out / "validation_by_lighting.csv");
+  std::string header;
+  std::getline(lighting_csv, header);
+  EXPECT_EQ(header, "epoch,lighting,pairs,translation_m,yaw_deg,verified_matches");
 
   // A new run started from the trained model (fine tuning) validates like it from its first
   // epoch, far better than the first epoch from random weights.
