@@ -5,23 +5,29 @@
 
 namespace vtrb::localization::learned {
 
-SoftMatches SoftMatch(const torch::Tensor& source_descriptors, const torch::Tensor& target_dense,
-                      double temperature) {
+torch::Tensor ZnccLogits(const torch::Tensor& source_descriptors, const torch::Tensor& target_dense,
+                         double temperature) {
   const int64_t batch = target_dense.size(0);
   const int64_t channels = target_dense.size(1);
-  const int64_t height = target_dense.size(2);
-  const int64_t width = target_dense.size(3);
   VTRB_CHECK(source_descriptors.size(1) == channels);
-
-  // ZNCC of every source descriptor with every target pixel's, [B, N, H W], without normalising
-  // the dense map: a normalised source descriptor s sums to zero, so s . (t - mean(t)) = s . t
-  // and ZNCC = s . t / (C std(t)). Only the per-pixel deviation of the target is needed.
-  const torch::Tensor target_flat = target_dense.reshape({batch, channels, height * width});
+  // Without normalising the dense map: a normalised source descriptor s sums to zero, so
+  // s . (t - mean(t)) = s . t and ZNCC = s . t / (C std(t)). Only the per-pixel deviation of the
+  // target is needed.
+  const torch::Tensor target_flat = target_dense.reshape({batch, channels, -1});
   const torch::Tensor mean = target_flat.mean(1, /*keepdim=*/true);
   const torch::Tensor mean_square = (target_flat * target_flat).mean(1, /*keepdim=*/true);
   const torch::Tensor deviation = (mean_square - mean * mean).clamp_min(0.0).add(1e-8).sqrt();
-  const torch::Tensor logits = torch::bmm(source_descriptors.transpose(1, 2), target_flat) /
-                               (deviation * (static_cast<double>(channels) * temperature));
+  return torch::bmm(source_descriptors.transpose(1, 2), target_flat) /
+         (deviation * (static_cast<double>(channels) * temperature));
+}
+
+SoftMatches SoftMatch(const torch::Tensor& source_descriptors, const torch::Tensor& target_dense,
+                      double temperature) {
+  const int64_t channels = target_dense.size(1);
+  const int64_t height = target_dense.size(2);
+  const int64_t width = target_dense.size(3);
+
+  const torch::Tensor logits = ZnccLogits(source_descriptors, target_dense, temperature);
   const torch::Tensor weights = torch::softmax(logits, -1);
 
   // The match: softmax-weighted mean of the target's pixel coordinates.
@@ -233,8 +239,8 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
   const torch::Tensor keypoints = WindowKeypoints(source.keypoint_logits);
   const torch::Tensor descriptors = DescriptorsAt(source.encoder, keypoints, width, height);
   const torch::Tensor source_scores = SampleAt(source.scores, keypoints, width, height).squeeze(1);
-  const SoftMatches matches =
-      SoftMatch(descriptors, DenseDescriptors(target.encoder, width, height), config.temperature);
+  const torch::Tensor target_dense = DenseDescriptors(target.encoder, width, height);
+  const SoftMatches matches = SoftMatch(descriptors, target_dense, config.temperature);
   const torch::Tensor target_scores =
       SampleAt(target.scores, matches.points, width, height).squeeze(1);
   const torch::Tensor weights = 0.5 * (matches.zncc + 1.0) * source_scores * target_scores;
@@ -289,13 +295,30 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
                                    config.pose_weight_yaw * xi.select(1, 5).pow(2);
     if (pose_loss) terms.pose = per_pair.mean();
   }
-  // Correspondence loss: where the ground truth puts each source keypoint in the target crop,
-  // kept where it is inside the crop and visible there.
+  // Correspondence loss: where the ground truth puts each source keypoint, and each of
+  // `correspondence_points` more source pixels drawn at random among those with a point, in the
+  // target crop; kept where it is inside the crop and visible there.
   terms.correspondence = torch::zeros({}, weights.options());
   if (config.correspondence_weight > 0.0) {
+    torch::Tensor logits = matches.logits;
+    torch::Tensor points = source_camera;
+    torch::Tensor has_point = source_valid;
+    if (config.correspondence_points > 0) {
+      const torch::Tensor drawn = torch::multinomial(
+          batch.source_valid.reshape({batch_size, -1}) + 1e-6, config.correspondence_points,
+          /*replacement=*/false);  // [B, K] pixel indices
+      const torch::Tensor pixels =
+          torch::stack({drawn.remainder(width), drawn.div(width, "floor")}, -1).to(weights.dtype());
+      logits = torch::cat({logits, ZnccLogits(DescriptorsAt(source.encoder, pixels, width, height),
+                                              target_dense, config.temperature)},
+                          1);
+      points = torch::cat(
+          {points, SampleAt(batch.source_points, pixels, width, height).transpose(1, 2)}, 1);
+      has_point = torch::cat(
+          {has_point, SampleAt(batch.source_valid, pixels, width, height).squeeze(1) > 0.999}, 1);
+    }
     const torch::Tensor in_target =
-        Transform(CameraMotion(batch.T_target_source, batch.T_vehicle_camera), source_camera)
-            .detach();
+        Transform(CameraMotion(batch.T_target_source, batch.T_vehicle_camera), points).detach();
     const torch::Tensor pixels = ProjectToCrop(in_target, batch.intrinsics, batch.crop_origin);
     const torch::Tensor u = pixels.select(2, 0), v = pixels.select(2, 1);
     const torch::Tensor inside = (u >= 0) & (u <= width - 1) & (v >= 0) & (v <= height - 1);
@@ -306,9 +329,9 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
         SampleAt(batch.target_valid, clamped, width, height).squeeze(1) > 0.999;
     const torch::Tensor depth = in_target.select(2, 2);
     const torch::Tensor visible = seen_valid & ((seen_depth - depth).abs() < 0.05 * depth + 0.1);
-    const torch::Tensor mask = (source_valid & inside & visible).to(weights.dtype());
+    const torch::Tensor mask = (has_point & inside & visible).to(weights.dtype());
     terms.correspondence =
-        config.correspondence_weight * CorrespondenceLoss(matches.logits, clamped, mask, width);
+        config.correspondence_weight * CorrespondenceLoss(logits, clamped, mask, width);
   }
   terms.total = terms.keypoint + terms.pose + terms.correspondence;
   return terms;

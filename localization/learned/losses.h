@@ -18,6 +18,11 @@ struct SoftMatches {
   torch::Tensor logits;  ///< [B, N, H W] the softmax's input: ZNCC / temperature
 };
 
+/// The soft matcher's logits: the ZNCC of each source descriptor ([B, C, N], normalised) with
+/// every target pixel's ([B, C, H, W], normalised or not) over `temperature`: [B, N, H W].
+torch::Tensor ZnccLogits(const torch::Tensor& source_descriptors, const torch::Tensor& target_dense,
+                         double temperature);
+
 /// Dense soft matching: for each source descriptor ([B, C, N], normalised), the softmax over its
 /// ZNCC with every target pixel's descriptor ([B, C, H, W], DenseDescriptors: normalised or not,
 /// the ZNCC normalises) at `temperature`; the match is the softmax-weighted mean of the target

@@ -28,6 +28,8 @@ void LossConfig::Validate() const {
   CheckField(outlier_tolerance_m > 0.0, "outlier_tolerance_m", "> 0");
   CheckField(min_pose_inliers >= 3, "min_pose_inliers", ">= 3");
   CheckField(correspondence_weight >= 0.0, "correspondence_weight", ">= 0");
+  CheckField(correspondence_points >= 0 && correspondence_points <= 4096, "correspondence_points",
+             "in [0, 4096]");
 }
 
 void TrainerConfig::Validate() const {
@@ -340,10 +342,11 @@ torch::Tensor CheckpointTag(const TrainerConfig& config) {
 
 /// The loss settings, stored with a checkpoint: a resumed run with others judges its best anew.
 torch::Tensor LossTag(const LossConfig& loss) {
-  return torch::tensor({loss.temperature, loss.keypoint_weight, loss.pose_weight_x,
-                        loss.pose_weight_y, loss.pose_weight_yaw, loss.outlier_tolerance_m,
-                        double(loss.min_pose_inliers), loss.correspondence_weight},
-                       torch::kFloat64);
+  return torch::tensor(
+      {loss.temperature, loss.keypoint_weight, loss.pose_weight_x, loss.pose_weight_y,
+       loss.pose_weight_yaw, loss.outlier_tolerance_m, double(loss.min_pose_inliers),
+       loss.correspondence_weight, double(loss.correspondence_points)},
+      torch::kFloat64);
 }
 
 /// The epochs' records in the checkpoint: one row each, in EpochRecord's order.

@@ -27,6 +27,10 @@ struct LossConfig {
   /// known; it supervises the descriptors directly, which the keypoint loss does only through
   /// the slope of the 3D point map.
   double correspondence_weight = 0.0;
+  /// Source pixels with a point drawn at random per pair (without replacement) that the
+  /// correspondence loss supervises besides the keypoints: the keypoints are one per 16x16
+  /// window, so a crop of 192x144 has only 108.
+  int correspondence_points = 0;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -38,6 +42,7 @@ struct LossConfig {
     a->Visit(VTRB_NVP(outlier_tolerance_m));
     a->Visit(VTRB_NVP(min_pose_inliers));
     a->Visit(VTRB_NVP(correspondence_weight));
+    a->Visit(VTRB_NVP(correspondence_points));
   }
   /// Checks the ranges; throws vtrb::FieldError naming the field.
   void Validate() const;

@@ -403,6 +403,22 @@ TEST(Train, TheCorrespondenceLossFallsWithIndependentCrops) {
   EXPECT_LT(rows[3][1], 0.9 * rows[0][1]);
 }
 
+TEST(Train, TheCorrespondenceLossFallsWithDensePoints) {
+  // 64 random source pixels with a point a pair besides the 12 keypoints of a 64x48 crop.
+  const fs::path data = WriteTinyDataset(fs::temp_directory_path() / "vtrb_learned_data_dense", 16);
+  const fs::path out = fs::temp_directory_path() / "vtrb_learned_train_dense";
+  fs::remove_all(out);
+  TrainerConfig config = CorrespondenceOnlyConfig();
+  config.loss.correspondence_points = 64;
+  ASSERT_EQ(Train(config, data, out).epochs_run, 4);
+  const std::vector<std::vector<double>> rows = ReadHistory(out);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_LT(rows[3][1], 0.9 * rows[0][1]);
+  EXPECT_GT(rows[3][8], 0.0);  // the validation's correspondence term
+  config.loss.correspondence_points = 5000;
+  EXPECT_THROW(config.Validate(), InputError);
+}
+
 TEST(Validate, NamesTheField) {
   TrainerConfig config = TinyConfig();
   config.crop_width = 50;
