@@ -78,19 +78,11 @@ TwistCommand SkidSteerTwist(const WheelSpeeds& wheels, const GrizzlyParams& para
           .angular_radps = (right - left) / (params.effective_track_factor * params.track_m)};
 }
 
-GrizzlyMjcf MakeGrizzlyMjcf(const GrizzlyParams& params, const StereoRig& rig) {
-  params.Validate();
-  const GrizzlyParams& p = params;
-  GrizzlyMjcf mjcf;
+namespace {
 
-  // Materials: yellow body, dark tyres with a light hub marker so that wheel rotation shows.
-  mjcf.assets =
-      "    <material name=\"grizzly_paint\" rgba=\"0.95 0.72 0.05 1\" specular=\"0.4\" "
-      "shininess=\"0.3\"/>\n"
-      "    <material name=\"grizzly_black\" rgba=\"0.08 0.08 0.08 1\" specular=\"0.1\"/>\n"
-      "    <material name=\"grizzly_metal\" rgba=\"0.55 0.55 0.58 1\" specular=\"0.5\"/>\n";
-
-  // Chassis on a free joint; a mast carries the stereo camera.
+/// The chassis on a free joint, and the mast that carries the stereo camera's housing. Leaves the
+/// root body open.
+std::string ChassisXml(const GrizzlyParams& p, const StereoRig& rig) {
   const double half_l = 0.5 * p.chassis_length_m;
   const double half_w = 0.5 * p.chassis_width_m;
   const double half_h = 0.5 * p.chassis_height_m;
@@ -114,24 +106,34 @@ GrizzlyMjcf MakeGrizzlyMjcf(const GrizzlyParams& params, const StereoRig& rig) {
       << MjcfVector(0.03, 0.5 * rig.baseline() + 0.06, 0.03) << "\" pos=\""
       << MjcfVector(eye.x() - 0.06, eye_mid_y, eye.z())
       << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\" material=\"grizzly_black\"/>\n";
+  return body.str();
+}
 
-  // Stereo eyes: MuJoCo cameras look along their -z with +y up; xyaxes gives their x and y axes.
+/// The stereo eyes. MuJoCo cameras look along their -z with +y up; xyaxes gives their x and y
+/// axes.
+std::string CamerasXml(const StereoRig& rig) {
   const Eigen::Matrix3d R = rig.T_vehicle_left().linear();
   const Eigen::Vector3d cam_x = R.col(0);
   const Eigen::Vector3d cam_up = -R.col(1);
   const std::string xyaxes = MjcfVector(cam_x.x(), cam_x.y(), cam_x.z()) + " " +
                              MjcfVector(cam_up.x(), cam_up.y(), cam_up.z());
+  const Eigen::Vector3d eye = rig.config().left_position_vehicle;
   const Eigen::Vector3d right_eye = rig.T_vehicle_right().translation();
+  std::ostringstream body;
   for (const auto& [name, pos] : {std::pair{GrizzlyNames::kLeftCamera, eye},
                                   std::pair{GrizzlyNames::kRightCamera, right_eye}}) {
     body << "      <camera name=\"" << name << "\" pos=\"" << MjcfVector(pos.x(), pos.y(), pos.z())
          << "\" xyaxes=\"" << xyaxes << "\" fovy=\"" << MjcfNumber(rig.VerticalFovDeg())
          << "\"/>\n";
   }
+  return body.str();
+}
 
-  // Headlights: two spotlights on the front of the chassis; the renderer decides when they shine.
-  const HeadlightConfig& h = p.headlight;
+/// Two spotlights on the front of the chassis, with their lamp housings; the renderer decides
+/// when they shine.
+std::string HeadlightsXml(const HeadlightConfig& h) {
   const double tilt = h.tilt_down_deg * kDegToRad;
+  std::ostringstream body;
   for (const auto& [name, side] : {std::pair{GrizzlyNames::kHeadlightLeft, 1.0},
                                    std::pair{GrizzlyNames::kHeadlightRight, -1.0}}) {
     body << "      <light name=\"" << name << "\" mode=\"fixed\" directional=\"false\" "
@@ -147,33 +149,40 @@ GrizzlyMjcf MakeGrizzlyMjcf(const GrizzlyParams& params, const StereoRig& rig) {
          << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\" "
             "material=\"grizzly_metal\"/>\n";
   }
+  return body.str();
+}
 
-  // Wheels: a sphere for contact (one contact point, no edge chatter), a cylinder for looks.
-  // Robot collision geoms use contype 2 / conaffinity 1: they touch the world but not each other.
+/// One wheel `tag` at (x, y) of its parent body: a sphere for contact (one contact point, no edge
+/// chatter), a cylinder for looks and a hub marker so that its rotation shows. Robot collision
+/// geoms use contype 2 / conaffinity 1: they touch the world but not each other.
+std::string WheelXml(const GrizzlyParams& p, const char* tag, double x, double y,
+                     const char* indent) {
+  std::ostringstream w;
+  w << indent << "<body name=\"grizzly_wheel_" << tag << "\" pos=\"" << MjcfVector(x, y, 0)
+    << "\">\n"
+    << indent << "  <joint name=\"grizzly_wheel_" << tag
+    << "\" type=\"hinge\" axis=\"0 1 0\" damping=\"0.5\"/>\n"
+    << indent << "  <geom name=\"grizzly_tyre_" << tag << "\" type=\"sphere\" size=\""
+    << MjcfNumber(p.wheel_radius_m) << "\" mass=\"" << MjcfNumber(p.wheel_mass_kg)
+    << "\" friction=\"" << MjcfNumber(p.wheel_friction)
+    << " 0.005 0.0001\" condim=\"3\" contype=\"2\" conaffinity=\"1\" "
+    << "group=\"3\" rgba=\"0 0 0 0\"/>\n"
+    << indent << "  <geom type=\"cylinder\" size=\"" << MjcfNumber(p.wheel_radius_m) << " "
+    << MjcfNumber(0.5 * p.wheel_width_m) << "\" euler=\"90 0 0\" mass=\"0\" contype=\"0\" "
+    << "conaffinity=\"0\" group=\"1\" material=\"grizzly_black\"/>\n"
+    << indent << "  <geom type=\"box\" size=\""
+    << MjcfVector(0.5 * p.wheel_radius_m, 0.5 * p.wheel_width_m + 0.005, 0.04)
+    << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\" material=\"grizzly_metal\"/>\n"
+    << indent << "</body>\n";
+  return w.str();
+}
+
+/// The front axle on a passive roll joint, carrying the front wheels; the rear wheels on the
+/// chassis. Closes the root body.
+std::string AxlesXml(const GrizzlyParams& p) {
   const double half_base = 0.5 * p.wheelbase_m;
   const double half_track = 0.5 * p.track_m;
-  auto wheel = [&](const char* tag, double x, double y, const char* indent) {
-    std::ostringstream w;
-    w << indent << "<body name=\"grizzly_wheel_" << tag << "\" pos=\"" << MjcfVector(x, y, 0)
-      << "\">\n"
-      << indent << "  <joint name=\"grizzly_wheel_" << tag
-      << "\" type=\"hinge\" axis=\"0 1 0\" damping=\"0.5\"/>\n"
-      << indent << "  <geom name=\"grizzly_tyre_" << tag << "\" type=\"sphere\" size=\""
-      << MjcfNumber(p.wheel_radius_m) << "\" mass=\"" << MjcfNumber(p.wheel_mass_kg)
-      << "\" friction=\"" << MjcfNumber(p.wheel_friction)
-      << " 0.005 0.0001\" condim=\"3\" contype=\"2\" conaffinity=\"1\" "
-      << "group=\"3\" rgba=\"0 0 0 0\"/>\n"
-      << indent << "  <geom type=\"cylinder\" size=\"" << MjcfNumber(p.wheel_radius_m) << " "
-      << MjcfNumber(0.5 * p.wheel_width_m) << "\" euler=\"90 0 0\" mass=\"0\" contype=\"0\" "
-      << "conaffinity=\"0\" group=\"1\" material=\"grizzly_black\"/>\n"
-      << indent << "  <geom type=\"box\" size=\""
-      << MjcfVector(0.5 * p.wheel_radius_m, 0.5 * p.wheel_width_m + 0.005, 0.04)
-      << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"1\" material=\"grizzly_metal\"/>\n"
-      << indent << "</body>\n";
-    return w.str();
-  };
-
-  // Front axle on a passive roll joint, carrying the front wheels; rear wheels on the chassis.
+  std::ostringstream body;
   body
       << "      <body name=\"grizzly_front_axle\" pos=\"" << MjcfVector(half_base, 0, 0) << "\">\n"
       << "        <joint name=\"grizzly_axle_roll\" type=\"hinge\" axis=\"1 0 0\" limited=\"true\" "
@@ -183,13 +192,15 @@ GrizzlyMjcf MakeGrizzlyMjcf(const GrizzlyParams& params, const StereoRig& rig) {
       << MjcfVector(0.08, half_track - 0.5 * p.wheel_width_m - 0.01, 0.06) << "\" mass=\""
       << MjcfNumber(p.front_axle_mass_kg)
       << "\" contype=\"0\" conaffinity=\"0\" group=\"1\" material=\"grizzly_black\"/>\n"
-      << wheel("fl", 0, half_track, "        ") << wheel("fr", 0, -half_track, "        ")
-      << "      </body>\n"
-      << wheel("rl", -half_base, half_track, "      ")
-      << wheel("rr", -half_base, -half_track, "      ") << "    </body>\n";
-  mjcf.body = body.str();
+      << WheelXml(p, "fl", 0, half_track, "        ")
+      << WheelXml(p, "fr", 0, -half_track, "        ") << "      </body>\n"
+      << WheelXml(p, "rl", -half_base, half_track, "      ")
+      << WheelXml(p, "rr", -half_base, -half_track, "      ") << "    </body>\n";
+  return body.str();
+}
 
-  // Velocity-controlled wheel motors with speed and torque limits.
+/// Velocity-controlled wheel motors with speed and torque limits.
+std::string ActuatorsXml(const GrizzlyParams& p) {
   std::ostringstream actuators;
   const char* tags[] = {"fl", "fr", "rl", "rr"};
   for (int i = 0; i < 4; ++i) {
@@ -200,7 +211,23 @@ GrizzlyMjcf MakeGrizzlyMjcf(const GrizzlyParams& params, const StereoRig& rig) {
               << "\" forcelimited=\"true\" forcerange=\"" << MjcfNumber(-p.wheel_torque_limit_nm)
               << " " << MjcfNumber(p.wheel_torque_limit_nm) << "\"/>\n";
   }
-  mjcf.actuators = actuators.str();
+  return actuators.str();
+}
+
+}  // namespace
+
+GrizzlyMjcf MakeGrizzlyMjcf(const GrizzlyParams& params, const StereoRig& rig) {
+  params.Validate();
+  GrizzlyMjcf mjcf;
+  // Materials: yellow body, dark tyres with a light hub marker so that wheel rotation shows.
+  mjcf.assets =
+      "    <material name=\"grizzly_paint\" rgba=\"0.95 0.72 0.05 1\" specular=\"0.4\" "
+      "shininess=\"0.3\"/>\n"
+      "    <material name=\"grizzly_black\" rgba=\"0.08 0.08 0.08 1\" specular=\"0.1\"/>\n"
+      "    <material name=\"grizzly_metal\" rgba=\"0.55 0.55 0.58 1\" specular=\"0.5\"/>\n";
+  mjcf.body = ChassisXml(params, rig) + CamerasXml(rig) + HeadlightsXml(params.headlight) +
+              AxlesXml(params);
+  mjcf.actuators = ActuatorsXml(params);
   return mjcf;
 }
 
