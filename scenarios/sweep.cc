@@ -169,53 +169,90 @@ std::string Outcome(const fs::path& run_dir) {
 
 }  // namespace
 
-Sweep LoadSweep(const fs::path& file) {
-  const YAML::Node document = yaml::LoadFile(file);
-  yaml::MapReader root(document, file.string(), "");
-  Sweep sweep;
-  sweep.file = file.string();
-  root.Required("name", sweep.name);
-  root.Check(!sweep.name.empty() && Sanitize(sweep.name) == sweep.name, "name",
-             "a non-empty name of letters, digits, '.', '_' and '-'");
+namespace {
 
-  // The base scenario: a file (relative to the sweep file) or an inline mapping.
-  YAML::Node base;
-  std::string base_file = file.string();
-  if (!document.IsMap() || !document["scenario"].IsDefined()) root.Fail("scenario", "is required");
-  if (document["scenario"].IsScalar()) {
-    std::string path;
-    root.Required("scenario", path);
-    fs::path resolved = fs::path(path).is_absolute() ? fs::path(path) : file.parent_path() / path;
-    base_file = resolved.string();
-    std::error_code error;  // a name the file system cannot look up (too long) is missing too
-    if (!fs::is_regular_file(resolved, error)) {
-      root.Check(false, "scenario",
-                 "a scenario file or a mapping ('" + base_file + "' is missing)");
+/// Reads a sweep file into its runs (LoadSweep): the base scenario, the grid, and each point's
+/// runs.
+class SweepLoader {
+ public:
+  explicit SweepLoader(const fs::path& file)
+      : file_(file), document_(yaml::LoadFile(file)), root_(document_, file.string(), "") {
+    sweep_.file = file.string();
+    base_file_ = file.string();
+  }
+
+  Sweep Load() {
+    root_.Required("name", sweep_.name);
+    root_.Check(!sweep_.name.empty() && Sanitize(sweep_.name) == sweep_.name, "name",
+                "a non-empty name of letters, digits, '.', '_' and '-'");
+    ReadBase();
+    // Overrides of the base's repeats, and how repeats make runs.
+    if (document_["repeats"].IsDefined()) {
+      root_.Child("repeats");  // checks that it is a mapping; the scenario reader checks its fields
+      base_["repeats"] = YAML::Clone(document_["repeats"]);
     }
-    base = yaml::LoadFile(resolved);
-  } else {
-    root.Child("scenario", true);  // checks that it is a mapping
-    base = YAML::Clone(document["scenario"]);
-  }
-  if (!base.IsMap()) root.Fail("scenario", "must be a scenario file or a mapping");
+    root_.Optional("split_repeats", sweep_.split_repeats);
+    root_.Optional("share_teach", sweep_.share_teach);
+    ReadGrid();
+    root_.Finish();
 
-  // Overrides of the base's repeats, and how repeats make runs.
-  if (document["repeats"].IsDefined()) {
-    root.Child("repeats");  // checks that it is a mapping; the scenario reader checks its fields
-    base["repeats"] = YAML::Clone(document["repeats"]);
-  }
-  root.Optional("split_repeats", sweep.split_repeats);
-  root.Optional("share_teach", sweep.share_teach);
+    // Expand the grid's product, first key outermost (odometer order, last key fastest).
+    std::vector<std::size_t> index(sweep_.grid_keys.size(), 0);
+    for (bool more = true; more;) {
+      AddPoint(index);
+      more = false;
+      for (std::size_t k = index.size(); k-- > 0;) {
+        if (++index[k] < grid_values_[k].size()) {
+          more = true;
+          break;
+        }
+        index[k] = 0;
+      }
+    }
 
-  // The grid: dotted scenario fields, each with a non-empty list of values.
-  std::vector<std::vector<std::string>> grid_parts;
-  std::vector<YAML::Node> grid_values;
-  std::vector<YAML::Node> grid_key_nodes;
-  if (document["grid"].IsDefined() && !document["grid"].IsNull()) {
-    root.Child("grid");  // checks that it is a mapping
-    for (const auto& item : document["grid"]) {
+    // Ids must be unique (two points that generate the same scenario are one run).
+    std::map<std::string, std::size_t> seen;
+    for (const SweepRun& run : sweep_.runs) {
+      if (!seen.emplace(run.id, 0).second) {
+        throw InputError(sweep_.file + ": field 'grid': two points generate the same run '" +
+                         run.id + "' (a repeated value?)");
+      }
+    }
+    return std::move(sweep_);
+  }
+
+ private:
+  /// The base scenario: a file (relative to the sweep file) or an inline mapping.
+  void ReadBase() {
+    if (!document_.IsMap() || !document_["scenario"].IsDefined()) {
+      root_.Fail("scenario", "is required");
+    }
+    if (document_["scenario"].IsScalar()) {
+      std::string path;
+      root_.Required("scenario", path);
+      const fs::path resolved =
+          fs::path(path).is_absolute() ? fs::path(path) : file_.parent_path() / path;
+      base_file_ = resolved.string();
+      std::error_code error;  // a name the file system cannot look up (too long) is missing too
+      if (!fs::is_regular_file(resolved, error)) {
+        root_.Check(false, "scenario",
+                    "a scenario file or a mapping ('" + base_file_ + "' is missing)");
+      }
+      base_ = yaml::LoadFile(resolved);
+    } else {
+      root_.Child("scenario", true);  // checks that it is a mapping
+      base_ = YAML::Clone(document_["scenario"]);
+    }
+    if (!base_.IsMap()) root_.Fail("scenario", "must be a scenario file or a mapping");
+  }
+
+  /// The grid: dotted scenario fields, each with a non-empty list of values.
+  void ReadGrid() {
+    if (!document_["grid"].IsDefined() || document_["grid"].IsNull()) return;
+    root_.Child("grid");  // checks that it is a mapping
+    for (const auto& item : document_["grid"]) {
       const std::string key = item.first.Scalar();
-      const std::string where = yaml::Where(file.string(), item.first);
+      const std::string where = yaml::Where(file_.string(), item.first);
       const std::vector<std::string> parts = SplitDots(key);
       bool valid = !parts.empty();
       for (const auto& part : parts) valid = valid && !part.empty() && Sanitize(part) == part;
@@ -226,126 +263,116 @@ Sweep LoadSweep(const fs::path& file) {
       if (!item.second.IsSequence() || item.second.size() == 0) {
         throw InputError(where + ": field 'grid." + key + "' must be a non-empty list of values");
       }
-      sweep.grid_keys.push_back(key);
-      grid_parts.push_back(parts);
-      grid_values.push_back(item.second);
-      grid_key_nodes.push_back(item.first);
+      sweep_.grid_keys.push_back(key);
+      grid_parts_.push_back(parts);
+      grid_values_.push_back(item.second);
+      grid_key_nodes_.push_back(item.first);
     }
   }
-  root.Finish();
 
-  // Expand the grid's product, first key outermost.
-  std::vector<std::size_t> index(sweep.grid_keys.size(), 0);
-  for (bool more = true; more;) {
-    YAML::Node scenario = YAML::Clone(base);
+  /// The runs of the grid point `index`: one, or one per repeat time.
+  void AddPoint(const std::vector<std::size_t>& index) {
+    YAML::Node scenario = YAML::Clone(base_);
     nlohmann::json params = nlohmann::json::object();
     std::string slug;
     for (std::size_t k = 0; k < index.size(); ++k) {
-      const YAML::Node value = grid_values[k][index[k]];
-      SetField(scenario, grid_parts[k], 0, value);
-      params[sweep.grid_keys[k]] = YamlToJson(value);
-      slug += (slug.empty() ? "" : "_") + grid_parts[k].back() + "-" + SlugOf(value);
+      const YAML::Node value = grid_values_[k][index[k]];
+      SetField(scenario, grid_parts_[k], 0, value);
+      params[sweep_.grid_keys[k]] = YamlToJson(value);
+      slug += (slug.empty() ? "" : "_") + grid_parts_[k].back() + "-" + SlugOf(value);
     }
     AbsoluteWorldFile(scenario);
-
-    // Validate the point's scenario; errors name the sweep file and the point.
-    auto validate = [&](const YAML::Node& node, const std::string& point) {
-      try {
-        return ParseScenario(node, base_file);
-      } catch (const InputError& e) {
-        // A grid field's fault: name its line in the sweep file (the value came from there).
-        const std::string inner = e.what();
-        std::string what = inner;  // the message without its "file[:line:col]: " prefix
-        if (what.rfind(base_file, 0) == 0) {
-          const std::size_t colon = what.find(": ", base_file.size());
-          if (colon != std::string::npos) what = what.substr(colon + 2);
-        }
-        for (std::size_t k = 0; k < grid_parts.size(); ++k) {
-          const std::string& top = grid_parts[k].front();
-          if (what.find("'" + sweep.grid_keys[k] + "'") != std::string::npos ||
-              what.find("'" + top + "'") != std::string::npos ||
-              what.find("'" + top + ".") != std::string::npos) {
-            throw InputError(yaml::Where(file.string(), grid_key_nodes[k]) + ": field 'grid." +
-                             sweep.grid_keys[k] + "', run '" + point + "': " + what);
-          }
-        }
-        // Otherwise the base scenario's (its message names its file and line).
-        throw InputError(yaml::Where(file.string(), document["scenario"]) + ": field 'scenario'" +
-                         ", run '" + point + "': " + inner);
-      }
-    };
-    scenario["name"] = sweep.name + (slug.empty() ? "" : "_" + Sanitize(slug));
-    const Scenario parsed = validate(scenario, slug.empty() ? sweep.name : slug);
-
-    // One run per point, or one per repeat time.
-    const std::string group = slug.empty() ? sweep.name : Sanitize(slug);
-    auto add_run = [&](YAML::Node node, nlohmann::json run_params, const std::string& run_slug,
-                       const Scenario& run_scenario) {
-      SweepRun run;
-      run.group = group;
-      run.params = std::move(run_params);
-      run.scenario_yaml = "# generated by vtrbench sweep from " + sweep.file + "\n" + Emit(node);
-      // The id leaves the expectations out: changed bounds check the same runs anew.
-      YAML::Node identity = YAML::Clone(node);
-      identity.remove("expectations");
-      const std::string readable = Sanitize(run_slug).substr(0, 80);
-      run.id = (readable.empty() ? "run" : readable) + "-" + Hex8(Emit(identity));
-      run.teach_id = "teach-" + Hex8(TeachSettingsYaml(run_scenario));
-      run.expectations = run_scenario.expectations;
-      sweep.runs.push_back(std::move(run));
-    };
-    if (sweep.split_repeats) {
-      // A run of one repeat checks the per-repeat bounds that select it; the bounds over all
-      // repeats, and whether each selects some, are the group's.
-      if (!parsed.expectations.empty()) sweep.group_expectations[group] = parsed.expectations;
-      for (const RepeatSpec& repeat : parsed.repeats) {
-        YAML::Node node = YAML::Clone(scenario);
-        if (node["expectations"].IsDefined()) {
-          const std::string datetime =
-              repeat.datetime.substr(0, 10) + "T" + repeat.datetime.substr(11);
-          const std::string yaml =
-              ExpectationsYaml(ForOneRepeat(parsed.expectations, repeat.label, datetime), 0);
-          if (yaml.empty()) {
-            node.remove("expectations");
-          } else {
-            node["expectations"] = YAML::Load(yaml);
-          }
-        }
-        YAML::Node repeats(YAML::NodeType::Map);
-        repeats["datetimes"].push_back(repeat.datetime);
-        node["repeats"] = repeats;
-        const std::string run_slug = slug + (slug.empty() ? "" : "_") + "at-" + repeat.datetime;
-        node["name"] = sweep.name + "_" + Sanitize(run_slug);
-        const Scenario run_scenario = validate(node, run_slug);
-        nlohmann::json run_params = params;
-        run_params["repeat"] = repeat.datetime;
-        add_run(node, run_params, run_slug, run_scenario);
-      }
-    } else {
-      add_run(scenario, params, slug, parsed);
+    scenario["name"] = sweep_.name + (slug.empty() ? "" : "_" + Sanitize(slug));
+    const Scenario parsed = Parse(scenario, slug.empty() ? sweep_.name : slug);
+    const std::string group = slug.empty() ? sweep_.name : Sanitize(slug);
+    if (!sweep_.split_repeats) {
+      AddRun(group, scenario, params, slug, parsed);
+      return;
     }
-
-    // Next point (odometer order, last key fastest).
-    more = false;
-    for (std::size_t k = index.size(); k-- > 0;) {
-      if (++index[k] < grid_values[k].size()) {
-        more = true;
-        break;
+    // A run of one repeat checks the per-repeat bounds that select it; the bounds over all
+    // repeats, and whether each selects some, are the group's.
+    if (!parsed.expectations.empty()) sweep_.group_expectations[group] = parsed.expectations;
+    for (const RepeatSpec& repeat : parsed.repeats) {
+      YAML::Node node = YAML::Clone(scenario);
+      if (node["expectations"].IsDefined()) {
+        const std::string datetime =
+            repeat.datetime.substr(0, 10) + "T" + repeat.datetime.substr(11);
+        const std::string yaml =
+            ExpectationsYaml(ForOneRepeat(parsed.expectations, repeat.label, datetime), 0);
+        if (yaml.empty()) {
+          node.remove("expectations");
+        } else {
+          node["expectations"] = YAML::Load(yaml);
+        }
       }
-      index[k] = 0;
+      YAML::Node repeats(YAML::NodeType::Map);
+      repeats["datetimes"].push_back(repeat.datetime);
+      node["repeats"] = repeats;
+      const std::string run_slug = slug + (slug.empty() ? "" : "_") + "at-" + repeat.datetime;
+      node["name"] = sweep_.name + "_" + Sanitize(run_slug);
+      nlohmann::json run_params = params;
+      run_params["repeat"] = repeat.datetime;
+      AddRun(group, node, run_params, run_slug, Parse(node, run_slug));
     }
   }
 
-  // Ids must be unique (two points that generate the same scenario are one run).
-  std::map<std::string, std::size_t> seen;
-  for (const SweepRun& run : sweep.runs) {
-    if (!seen.emplace(run.id, 0).second) {
-      throw InputError(sweep.file + ": field 'grid': two points generate the same run '" + run.id +
-                       "' (a repeated value?)");
+  void AddRun(const std::string& group, const YAML::Node& node, nlohmann::json params,
+              const std::string& slug, const Scenario& scenario) {
+    SweepRun run;
+    run.group = group;
+    run.params = std::move(params);
+    run.scenario_yaml = "# generated by vtrbench sweep from " + sweep_.file + "\n" + Emit(node);
+    // The id leaves the expectations out: changed bounds check the same runs anew.
+    YAML::Node identity = YAML::Clone(node);
+    identity.remove("expectations");
+    const std::string readable = Sanitize(slug).substr(0, 80);
+    run.id = (readable.empty() ? "run" : readable) + "-" + Hex8(Emit(identity));
+    run.teach_id = "teach-" + Hex8(TeachSettingsYaml(scenario));
+    run.expectations = scenario.expectations;
+    sweep_.runs.push_back(std::move(run));
+  }
+
+  /// A point's scenario, validated; errors name the sweep file and the point.
+  Scenario Parse(const YAML::Node& node, const std::string& point) const {
+    try {
+      return ParseScenario(node, base_file_);
+    } catch (const InputError& e) {
+      // A grid field's fault: name its line in the sweep file (the value came from there).
+      const std::string inner = e.what();
+      std::string what = inner;  // the message without its "file[:line:col]: " prefix
+      if (what.rfind(base_file_, 0) == 0) {
+        const std::size_t colon = what.find(": ", base_file_.size());
+        if (colon != std::string::npos) what = what.substr(colon + 2);
+      }
+      for (std::size_t k = 0; k < grid_parts_.size(); ++k) {
+        const std::string& top = grid_parts_[k].front();
+        if (what.find("'" + sweep_.grid_keys[k] + "'") != std::string::npos ||
+            what.find("'" + top + "'") != std::string::npos ||
+            what.find("'" + top + ".") != std::string::npos) {
+          throw InputError(yaml::Where(file_.string(), grid_key_nodes_[k]) + ": field 'grid." +
+                           sweep_.grid_keys[k] + "', run '" + point + "': " + what);
+        }
+      }
+      // Otherwise the base scenario's (its message names its file and line).
+      throw InputError(yaml::Where(file_.string(), document_["scenario"]) +
+                       ": field 'scenario', run '" + point + "': " + inner);
     }
   }
-  return sweep;
-}
+
+  const fs::path file_;
+  const YAML::Node document_;
+  yaml::MapReader root_;
+  Sweep sweep_;
+  std::string base_file_;
+  YAML::Node base_;
+  std::vector<std::vector<std::string>> grid_parts_;
+  std::vector<YAML::Node> grid_values_;
+  std::vector<YAML::Node> grid_key_nodes_;
+};
+
+}  // namespace
+
+Sweep LoadSweep(const fs::path& file) { return SweepLoader(file).Load(); }
 
 Shard ParseShard(const std::string& text, const std::string& option) {
   Shard shard;
