@@ -80,148 +80,224 @@ void ReadColour(yaml::MapReader& map, std::array<double, 3>& colour) {
             "three values in [0, 1]");
 }
 
-/// Reads one object. A `prototype` (of a generator) has no position: the generator places it.
-SceneObject ReadObject(yaml::MapReader& map, bool prototype) {
-  SceneObject object;
-  std::string kind;
-  map.Required("kind", kind);
-  map.Optional("name", object.name);
-  std::string allowed = "one of";
-  bool found = false;
-  for (const auto& [k, name] : KindNames()) {
-    allowed += " " + name;
-    if (name == kind) {
-      object.kind = k;
-      found = true;
-    }
-  }
-  map.Check(found, "kind", allowed);
-  auto read_xy = [&] {
-    if (prototype) return;
-    std::array<double, 2> xy{};
-    map.Required("position", xy);
-    object.position = {xy[0], xy[1], 0.0};
-  };
+/// Reads one object's fields, kind by kind. A `prototype` (of a generator) has no position: the
+/// generator places it. Each kind reads only its own fields, so a field of another kind is
+/// reported as unknown.
+class ObjectReader {
+ public:
+  ObjectReader(yaml::MapReader& map, bool prototype) : map_(map), prototype_(prototype) {}
 
-  // Each kind reads only its own fields, so a field of another kind is reported as unknown.
-  switch (object.kind) {
-    case Kind::kBox:
-      if (!prototype) map.Required("position", object.position);
-      map.Required("size", object.size);
-      map.Optional("yaw_deg", object.yaw_deg);
-      map.Check(std::ranges::all_of(object.size, [](double s) { return s > 0 && s < 500; }), "size",
-                "three lengths in (0, 500) m");
-      object.texture = ReadTexture(map, "texture", TextureKind::kConcrete);
-      break;
-    case Kind::kBuilding:
-      read_xy();
-      map.Required("size", object.size);
-      map.Optional("yaw_deg", object.yaw_deg);
-      map.Check(std::ranges::all_of(object.size, [](double s) { return s > 1 && s < 500; }), "size",
-                "three lengths in (1, 500) m");
-      object.texture = ReadTexture(map, "texture", TextureKind::kFacade);
-      break;
-    case Kind::kSphere:
-      if (!prototype) map.Required("position", object.position);
-      map.Required("radius_m", object.radius_m);
-      map.Check(object.radius_m > 0 && object.radius_m < 100, "radius_m", "in (0, 100) m");
-      object.texture = ReadTexture(map, "texture", TextureKind::kMetal);
-      break;
-    case Kind::kPole:
-      read_xy();
-      ReadRange(map, "height_m", object.height_m, 0, 100, " m");
-      ReadRange(map, "radius_m", object.radius_m, 0, 5, " m");
-      object.texture = ReadTexture(map, "texture", TextureKind::kMetal);
-      break;
-    case Kind::kLamp:
-      read_xy();
-      object.height_m = 6.0;
-      object.radius_m = 0.09;
-      ReadRange(map, "height_m", object.height_m, 2, 30, " m");
-      map.Optional("yaw_deg", object.yaw_deg);
-      object.texture = TextureKind::kMetal;
-      break;
-    case Kind::kTree:
-      read_xy();
-      object.height_m = 7.0;
-      object.radius_m = 0.2;
-      ReadRange(map, "height_m", object.height_m, 1, 60, " m");
-      ReadRange(map, "trunk_radius_m", object.radius_m, 0.02, 3, " m");
-      ReadRange(map, "crown_radius_m", object.crown_radius_m, 0.2, 20, " m");
-      object.texture = TextureKind::kBark;
-      break;
-    case Kind::kBush:
-      read_xy();
-      object.radius_m = 0.8;
-      object.height_m = 1.0;
-      ReadRange(map, "radius_m", object.radius_m, 0.1, 10, " m");
-      ReadRange(map, "height_m", object.height_m, 0.1, 6, " m");
-      object.texture = TextureKind::kFoliage;
-      break;
-    case Kind::kRock:
-      read_xy();
-      object.radius_m = 0.6;
-      ReadRange(map, "radius_m", object.radius_m, 0.05, 10, " m");
-      object.texture = ReadTexture(map, "texture", TextureKind::kStone);
-      break;
-    case Kind::kCar:
-      read_xy();
-      map.Optional("yaw_deg", object.yaw_deg);
-      ReadColour(map, object.colour);
-      object.texture = TextureKind::kMetal;
-      break;
-    case Kind::kFence: {
-      std::array<double, 2> from{};
-      map.Required("from", from);
-      map.Required("to", object.to);
-      object.position = {from[0], from[1], 0.0};
-      object.height_m = 1.8;
-      ReadRange(map, "height_m", object.height_m, 0.2, 10, " m");
-      map.Check(std::hypot(object.to[0] - from[0], object.to[1] - from[1]) > 0.5, "to",
-                "at least 0.5 m from 'from'");
-      object.texture = TextureKind::kMetal;
-      break;
+  SceneObject Read() {
+    ReadKind();
+    switch (object_.kind) {
+      case Kind::kBox:
+        Box();
+        break;
+      case Kind::kBuilding:
+        Building();
+        break;
+      case Kind::kSphere:
+        Sphere();
+        break;
+      case Kind::kPole:
+        Pole();
+        break;
+      case Kind::kLamp:
+        Lamp();
+        break;
+      case Kind::kTree:
+        Tree();
+        break;
+      case Kind::kBush:
+        Bush();
+        break;
+      case Kind::kRock:
+        Rock();
+        break;
+      case Kind::kCar:
+        Car();
+        break;
+      case Kind::kFence:
+        Fence();
+        break;
+      case Kind::kTallGrass:
+        TallGrass();
+        break;
+      case Kind::kRoad:
+        Road();
+        break;
+      case Kind::kMarking:
+        Marking();
+        break;
     }
-    case Kind::kTallGrass:
-      read_xy();
-      object.radius_m = 3.0;
-      object.height_m = 0.8;
-      ReadRange(map, "radius_m", object.radius_m, 0.2, 30, " m");
-      ReadRange(map, "height_m", object.height_m, 0.1, 3, " m");
-      ReadRange(map, "density_per_m2", object.density_per_m2, 0, 20, " per m^2");
-      object.texture = TextureKind::kGrass;
-      break;
-    case Kind::kRoad:
-      object.points = ReadPoints(map, "points", 2);
-      ReadRange(map, "width_m", object.width_m, 1, 50, " m");
-      map.Optional("corner_radius_m", object.corner_radius_m);
-      map.Check(object.corner_radius_m <= 200, "corner_radius_m", "at most 200 m");
-      map.Optional("closed", object.closed);
-      map.Optional("centre_line", object.centre_line);
-      map.Optional("dashed", object.dashed);
-      map.Optional("edge_lines", object.edge_lines);
-      map.Optional("curbs", object.curbs);
-      map.Optional("curb_gaps_m", object.curb_gaps_m);
-      map.Check(std::ranges::all_of(object.curb_gaps_m, [](const auto& g) { return g[1] > g[0]; }),
-                "curb_gaps_m", "a list of [from, to] arc lengths with to > from");
-      object.texture = ReadTexture(map, "texture", TextureKind::kAsphalt);
-      break;
-    case Kind::kMarking:
-      object.points = ReadPoints(map, "points", 2);
-      object.width_m = 0.12;
-      object.colour = {0.92, 0.92, 0.88};
-      ReadRange(map, "width_m", object.width_m, 0.01, 5, " m");
-      map.Optional("dashed", object.dashed);
-      ReadColour(map, object.colour);
-      object.texture = TextureKind::kPaint;
-      break;
+    if (prototype_) {
+      map_.Check(object_.kind != Kind::kRoad && object_.kind != Kind::kFence, "kind",
+                 "an object a generator can place (not a road or a fence)");
+    }
+    map_.Finish();
+    return object_;
   }
-  if (prototype) {
-    map.Check(object.kind != Kind::kRoad && object.kind != Kind::kFence, "kind",
-              "an object a generator can place (not a road or a fence)");
+
+ private:
+  void ReadKind() {
+    std::string kind;
+    map_.Required("kind", kind);
+    map_.Optional("name", object_.name);
+    std::string allowed = "one of";
+    bool found = false;
+    for (const auto& [k, name] : KindNames()) {
+      allowed += " " + name;
+      if (name == kind) {
+        object_.kind = k;
+        found = true;
+      }
+    }
+    map_.Check(found, "kind", allowed);
   }
-  map.Finish();
-  return object;
+
+  /// A position on the ground, [x, y].
+  void ReadXy() {
+    if (prototype_) return;
+    std::array<double, 2> xy{};
+    map_.Required("position", xy);
+    object_.position = {xy[0], xy[1], 0.0};
+  }
+
+  /// A position in space, [x, y, z].
+  void ReadXyz() {
+    if (!prototype_) map_.Required("position", object_.position);
+  }
+
+  void ReadSize(double min_m, const std::string& expected) {
+    map_.Required("size", object_.size);
+    map_.Optional("yaw_deg", object_.yaw_deg);
+    map_.Check(std::ranges::all_of(object_.size, [&](double s) { return s > min_m && s < 500; }),
+               "size", expected);
+  }
+
+  void Box() {
+    ReadXyz();
+    ReadSize(0, "three lengths in (0, 500) m");
+    object_.texture = ReadTexture(map_, "texture", TextureKind::kConcrete);
+  }
+
+  void Building() {
+    ReadXy();
+    ReadSize(1, "three lengths in (1, 500) m");
+    object_.texture = ReadTexture(map_, "texture", TextureKind::kFacade);
+  }
+
+  void Sphere() {
+    ReadXyz();
+    map_.Required("radius_m", object_.radius_m);
+    map_.Check(object_.radius_m > 0 && object_.radius_m < 100, "radius_m", "in (0, 100) m");
+    object_.texture = ReadTexture(map_, "texture", TextureKind::kMetal);
+  }
+
+  void Pole() {
+    ReadXy();
+    ReadRange(map_, "height_m", object_.height_m, 0, 100, " m");
+    ReadRange(map_, "radius_m", object_.radius_m, 0, 5, " m");
+    object_.texture = ReadTexture(map_, "texture", TextureKind::kMetal);
+  }
+
+  void Lamp() {
+    ReadXy();
+    object_.height_m = 6.0;
+    object_.radius_m = 0.09;
+    ReadRange(map_, "height_m", object_.height_m, 2, 30, " m");
+    map_.Optional("yaw_deg", object_.yaw_deg);
+    object_.texture = TextureKind::kMetal;
+  }
+
+  void Tree() {
+    ReadXy();
+    object_.height_m = 7.0;
+    object_.radius_m = 0.2;
+    ReadRange(map_, "height_m", object_.height_m, 1, 60, " m");
+    ReadRange(map_, "trunk_radius_m", object_.radius_m, 0.02, 3, " m");
+    ReadRange(map_, "crown_radius_m", object_.crown_radius_m, 0.2, 20, " m");
+    object_.texture = TextureKind::kBark;
+  }
+
+  void Bush() {
+    ReadXy();
+    object_.radius_m = 0.8;
+    object_.height_m = 1.0;
+    ReadRange(map_, "radius_m", object_.radius_m, 0.1, 10, " m");
+    ReadRange(map_, "height_m", object_.height_m, 0.1, 6, " m");
+    object_.texture = TextureKind::kFoliage;
+  }
+
+  void Rock() {
+    ReadXy();
+    object_.radius_m = 0.6;
+    ReadRange(map_, "radius_m", object_.radius_m, 0.05, 10, " m");
+    object_.texture = ReadTexture(map_, "texture", TextureKind::kStone);
+  }
+
+  void Car() {
+    ReadXy();
+    map_.Optional("yaw_deg", object_.yaw_deg);
+    ReadColour(map_, object_.colour);
+    object_.texture = TextureKind::kMetal;
+  }
+
+  void Fence() {
+    std::array<double, 2> from{};
+    map_.Required("from", from);
+    map_.Required("to", object_.to);
+    object_.position = {from[0], from[1], 0.0};
+    object_.height_m = 1.8;
+    ReadRange(map_, "height_m", object_.height_m, 0.2, 10, " m");
+    map_.Check(std::hypot(object_.to[0] - from[0], object_.to[1] - from[1]) > 0.5, "to",
+               "at least 0.5 m from 'from'");
+    object_.texture = TextureKind::kMetal;
+  }
+
+  void TallGrass() {
+    ReadXy();
+    object_.radius_m = 3.0;
+    object_.height_m = 0.8;
+    ReadRange(map_, "radius_m", object_.radius_m, 0.2, 30, " m");
+    ReadRange(map_, "height_m", object_.height_m, 0.1, 3, " m");
+    ReadRange(map_, "density_per_m2", object_.density_per_m2, 0, 20, " per m^2");
+    object_.texture = TextureKind::kGrass;
+  }
+
+  void Road() {
+    object_.points = ReadPoints(map_, "points", 2);
+    ReadRange(map_, "width_m", object_.width_m, 1, 50, " m");
+    map_.Optional("corner_radius_m", object_.corner_radius_m);
+    map_.Check(object_.corner_radius_m <= 200, "corner_radius_m", "at most 200 m");
+    map_.Optional("closed", object_.closed);
+    map_.Optional("centre_line", object_.centre_line);
+    map_.Optional("dashed", object_.dashed);
+    map_.Optional("edge_lines", object_.edge_lines);
+    map_.Optional("curbs", object_.curbs);
+    map_.Optional("curb_gaps_m", object_.curb_gaps_m);
+    map_.Check(std::ranges::all_of(object_.curb_gaps_m, [](const auto& g) { return g[1] > g[0]; }),
+               "curb_gaps_m", "a list of [from, to] arc lengths with to > from");
+    object_.texture = ReadTexture(map_, "texture", TextureKind::kAsphalt);
+  }
+
+  void Marking() {
+    object_.points = ReadPoints(map_, "points", 2);
+    object_.width_m = 0.12;
+    object_.colour = {0.92, 0.92, 0.88};
+    ReadRange(map_, "width_m", object_.width_m, 0.01, 5, " m");
+    map_.Optional("dashed", object_.dashed);
+    ReadColour(map_, object_.colour);
+    object_.texture = TextureKind::kPaint;
+  }
+
+  yaml::MapReader& map_;
+  bool prototype_;
+  SceneObject object_;
+};
+
+SceneObject ReadObject(yaml::MapReader& map, bool prototype) {
+  return ObjectReader(map, prototype).Read();
 }
 
 ObjectGenerator ReadGenerator(yaml::MapReader& map) {
