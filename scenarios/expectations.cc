@@ -119,67 +119,78 @@ std::string Tolerance::Text() const {
                      : "abs " + ShortNumber(absolute);
 }
 
-Expectations ReadExpectations(yaml::MapReader& map) {
-  Expectations e;
-  // Per-repeat bounds, each over the repeats its `select` names.
-  for (yaml::MapReader& item : map.ChildList("repeats")) {
-    RepeatExpectation r;
-    item.Required("name", r.name);
-    item.Check(!r.name.empty(), "name", "a non-empty name");
-    yaml::MapReader select = item.Child("select");
-    select.Optional("labels", r.select.labels);
-    select.Optional("from", r.select.from);
-    select.Optional("to", r.select.to);
-    select.Check(
-        r.select.from.empty() == r.select.to.empty(), r.select.from.empty() ? "to" : "from",
-        "given together with '" + std::string(r.select.from.empty() ? "from" : "to") + "'");
-    if (!r.select.from.empty()) {
-      select.Check(MinutesOfDay(r.select.from) >= 0, "from", "a local time HH:MM");
-      select.Check(MinutesOfDay(r.select.to) >= 0, "to", "a local time HH:MM");
-    }
-    select.Finish();
-    bool autonomous = true;
-    if (item.Optional("autonomous", autonomous)) r.autonomous = autonomous;
-    // Bounds in metres and seconds, >= 0.
-    for (auto [key, field] :
-         {std::pair{"max_rmse_m", &r.max_rmse_m}, std::pair{"max_error_m", &r.max_error_m},
-          std::pair{"max_vo_distance_during_failures_m", &r.max_vo_distance_during_failures_m},
-          std::pair{"min_median_inliers", &r.min_median_inliers},
-          std::pair{"max_wall_s", &r.max_wall_s}}) {
-      double value = 0.0;
-      if (item.Optional(key, value)) {
-        item.Check(value >= 0.0, key, ">= 0");
-        *field = value;
-      }
-    }
-    double rate = 0.0;
-    if (item.Optional("max_failure_rate", rate)) {
-      item.Check(rate >= 0.0 && rate <= 1.0, "max_failure_rate", "in [0, 1] (failures/attempts)");
-      r.max_failure_rate = rate;
-    }
-    item.Finish();
-    e.repeats.push_back(std::move(r));
-  }
+namespace {
 
-  // Bounds over all repeats.
+RepeatSelector ReadSelector(yaml::MapReader& item) {
+  RepeatSelector selector;
+  yaml::MapReader select = item.Child("select");
+  select.Optional("labels", selector.labels);
+  select.Optional("from", selector.from);
+  select.Optional("to", selector.to);
+  select.Check(selector.from.empty() == selector.to.empty(), selector.from.empty() ? "to" : "from",
+               "given together with '" + std::string(selector.from.empty() ? "from" : "to") + "'");
+  if (!selector.from.empty()) {
+    select.Check(MinutesOfDay(selector.from) >= 0, "from", "a local time HH:MM");
+    select.Check(MinutesOfDay(selector.to) >= 0, "to", "a local time HH:MM");
+  }
+  select.Finish();
+  return selector;
+}
+
+/// A per-repeat bound over the repeats its `select` names.
+RepeatExpectation ReadRepeatExpectation(yaml::MapReader& item) {
+  RepeatExpectation r;
+  item.Required("name", r.name);
+  item.Check(!r.name.empty(), "name", "a non-empty name");
+  r.select = ReadSelector(item);
+  bool autonomous = true;
+  if (item.Optional("autonomous", autonomous)) r.autonomous = autonomous;
+  // Bounds in metres and seconds, >= 0.
+  for (auto [key, field] :
+       {std::pair{"max_rmse_m", &r.max_rmse_m}, std::pair{"max_error_m", &r.max_error_m},
+        std::pair{"max_vo_distance_during_failures_m", &r.max_vo_distance_during_failures_m},
+        std::pair{"min_median_inliers", &r.min_median_inliers},
+        std::pair{"max_wall_s", &r.max_wall_s}}) {
+    double value = 0.0;
+    if (item.Optional(key, value)) {
+      item.Check(value >= 0.0, key, ">= 0");
+      *field = value;
+    }
+  }
+  double rate = 0.0;
+  if (item.Optional("max_failure_rate", rate)) {
+    item.Check(rate >= 0.0 && rate <= 1.0, "max_failure_rate", "in [0, 1] (failures/attempts)");
+    r.max_failure_rate = rate;
+  }
+  item.Finish();
+  return r;
+}
+
+/// Bounds over all repeats.
+OverallExpectation ReadOverall(yaml::MapReader& map) {
+  OverallExpectation o;
   yaml::MapReader overall = map.Child("overall");
   double value = 0.0;
   if (overall.Optional("max_mean_rmse_m", value)) {
     overall.Check(value >= 0.0, "max_mean_rmse_m", ">= 0 m");
-    e.overall.max_mean_rmse_m = value;
+    o.max_mean_rmse_m = value;
   }
   if (overall.Optional("max_failure_rate", value)) {
     overall.Check(value >= 0.0 && value <= 1.0, "max_failure_rate", "in [0, 1]");
-    e.overall.max_failure_rate = value;
+    o.max_failure_rate = value;
   }
   int count = 0;
   if (overall.Optional("min_autonomous", count)) {
     overall.Check(count >= 0, "min_autonomous", ">= 0 repeats");
-    e.overall.min_autonomous = count;
+    o.min_autonomous = count;
   }
   overall.Finish();
+  return o;
+}
 
-  // Tolerances of `vtrbench diff`: per metric, {abs: x} or {rel: fraction}.
+/// The tolerances of `vtrbench diff`: per metric, {abs: x} or {rel: fraction}.
+std::map<std::string, Tolerance> ReadRegression(yaml::MapReader& map) {
+  std::map<std::string, Tolerance> tolerances;
   yaml::MapReader regression = map.Child("regression");
   for (const DiffMetric& metric : DiffMetrics()) {
     if (!regression.Has(metric.name)) continue;
@@ -198,9 +209,21 @@ Expectations ReadExpectations(yaml::MapReader& map) {
     tolerance.Check(t.absolute >= 0.0, "abs", ">= 0");
     tolerance.Check(t.relative >= 0.0 && t.relative <= 10.0, "rel", "in [0, 10]");
     tolerance.Finish();
-    e.regression[metric.name] = t;
+    tolerances[metric.name] = t;
   }
   regression.Finish();
+  return tolerances;
+}
+
+}  // namespace
+
+Expectations ReadExpectations(yaml::MapReader& map) {
+  Expectations e;
+  for (yaml::MapReader& item : map.ChildList("repeats")) {
+    e.repeats.push_back(ReadRepeatExpectation(item));
+  }
+  e.overall = ReadOverall(map);
+  e.regression = ReadRegression(map);
   map.Finish();
   return e;
 }
