@@ -272,95 +272,119 @@ float SrgbToLinear(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
-}  // namespace
+/// Moves a mesh from geom `g`'s frame to the world frame; texture coordinates stay those of its
+/// own frame.
+void ToWorldFrame(Mesh& mesh, const mjData* d, int g) {
+  const Eigen::Vector3f pos =
+      Eigen::Vector3d(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2])
+          .cast<float>();
+  const Eigen::Matrix3f R =
+      Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g)
+          .cast<float>();
+  for (HdrVertex& v : mesh.vertices) {
+    const Vector3f p = R * Eigen::Map<const Vector3f>(v.position.data()) + pos;
+    const Vector3f n = R * Eigen::Map<const Vector3f>(v.normal.data());
+    const Vector3f t = R * Eigen::Map<const Vector3f>(v.tangent.data());
+    v.position = {p.x(), p.y(), p.z()};
+    v.normal = {n.x(), n.y(), n.z()};
+    v.tangent = {t.x(), t.y(), t.z(), v.tangent[3]};
+  }
+}
 
-HdrScene BuildHdrScene(const mjModel* m, const mjData* d, const HdrScene::Config& config) {
-  HdrScene scene;
+/// Gathers the scene geom by geom: materials shared by (material, colour), static geometry in
+/// batches per (material, cell), moving geometry in one batch per geom.
+class SceneBuilder {
+ public:
+  SceneBuilder(const mjModel* m, const mjData* d, const HdrScene::Config& config)
+      : m_(m), d_(d), config_(config) {}
 
-  // Materials: one per MuJoCo material, and one for the plain colour of each geom without one.
-  std::map<std::tuple<int, float, float, float>, int> material_of;  // (matid, rgb) -> index
-  auto material_for = [&](int g) {
-    const int matid = m->geom_matid[g];
-    const float* rgba = matid >= 0 ? m->mat_rgba + 4 * matid : m->geom_rgba + 4 * g;
-    const auto key = std::make_tuple(matid, rgba[0], rgba[1], rgba[2]);
-    auto [it, added] = material_of.try_emplace(key, static_cast<int>(scene.materials.size()));
-    if (added) {
-      HdrMaterial material;
-      for (int k = 0; k < 3; ++k) material.tint[k] = SrgbToLinear(rgba[k]);
-      if (matid >= 0) {
-        material.specular = m->mat_specular[matid];
-        const int tex = m->mat_texid[matid];
-        if (tex >= 0 && m->tex_type[tex] == mjTEXTURE_2D) {
-          material.texture = tex;
-          material.texture_name = m->names + m->name_texadr[tex];
-          // MuJoCo's renderer maps a uniform 2D texture as s = 0.5 * texrepeat * x (metres):
-          // one tile over 2 / texrepeat metres. The same here, so both show the same texture.
-          const double repeat = m->mat_texrepeat[2 * matid];
-          material.tile_m = repeat > 0 ? 2.0 / repeat : 2.0;
-        }
-      }
-      scene.materials.push_back(material);
-    }
-    return it->second;
-  };
+  HdrScene Build() {
+    for (int g = 0; g < m_->ngeom; ++g) AddGeom(g);
+    for (const auto& [key, mesh] : static_meshes_) Append(mesh, std::get<0>(key), -1);
+    return std::move(scene_);
+  }
 
-  // Static geometry, gathered per (material, cell); moving geometry, one batch per geom.
-  std::map<std::tuple<int, int, int>, Mesh> static_meshes;
-  auto append = [&](const Mesh& mesh, int material, int geom) {
-    HdrBatch batch{.material = material,
-                   .first = static_cast<std::uint32_t>(scene.indices.size()),
-                   .count = static_cast<std::uint32_t>(mesh.indices.size()),
-                   .geom = geom};
-    const auto base = static_cast<std::uint32_t>(scene.vertices.size());
-    for (const HdrVertex& v : mesh.vertices) {
-      scene.vertices.push_back(v);
-      batch.bounds.extend(Eigen::Map<const Vector3f>(v.position.data()));
+ private:
+  void AddGeom(int g) {
+    if (m_->geom_group[g] > 2 || m_->geom_rgba[4 * g + 3] <= 0.01f) return;
+    if (m_->geom_matid[g] >= 0 && m_->mat_rgba[4 * m_->geom_matid[g] + 3] <= 0.01f) return;
+    const int material = MaterialFor(g);
+    const float per_m = static_cast<float>(1.0 / scene_.materials[material].tile_m);
+    Mesh mesh = GeomMesh(m_, g, per_m, config_);
+    if (mesh.indices.empty()) return;
+    if (m_->geom_bodyid[g] != 0) {
+      Append(mesh, material, g);
+      return;
     }
-    for (std::uint32_t i : mesh.indices) scene.indices.push_back(base + i);
-    if (batch.count > 0) scene.batches.push_back(batch);
-  };
-  for (int g = 0; g < m->ngeom; ++g) {
-    if (m->geom_group[g] > 2 || m->geom_rgba[4 * g + 3] <= 0.01f) continue;
-    if (m->geom_matid[g] >= 0 && m->mat_rgba[4 * m->geom_matid[g] + 3] <= 0.01f) continue;
-    const int material = material_for(g);
-    const float per_m = static_cast<float>(1.0 / scene.materials[material].tile_m);
-    Mesh mesh = GeomMesh(m, g, per_m, config);
-    if (mesh.indices.empty()) continue;
-    if (m->geom_bodyid[g] != 0) {
-      append(mesh, material, g);
-      continue;
+    ToWorldFrame(mesh, d_, g);
+    // Large geoms (planes, heightfields) keep a batch of their own.
+    if (m_->geom_type[g] == mjGEOM_PLANE || m_->geom_type[g] == mjGEOM_HFIELD) {
+      Append(mesh, material, -1);
+      return;
     }
-    // A static geom: to the world frame (texture coordinates stay those of its own frame).
-    const Eigen::Vector3f pos =
-        Eigen::Vector3d(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2])
-            .cast<float>();
-    const Eigen::Matrix3f R =
-        Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g)
-            .cast<float>();
-    for (HdrVertex& v : mesh.vertices) {
-      const Vector3f p = R * Eigen::Map<const Vector3f>(v.position.data()) + pos;
-      const Vector3f n = R * Eigen::Map<const Vector3f>(v.normal.data());
-      const Vector3f t = R * Eigen::Map<const Vector3f>(v.tangent.data());
-      v.position = {p.x(), p.y(), p.z()};
-      v.normal = {n.x(), n.y(), n.z()};
-      v.tangent = {t.x(), t.y(), t.z(), v.tangent[3]};
-    }
-    const auto cell = [&](float x) {
-      return static_cast<int>(std::floor(x / static_cast<float>(config.batch_cell_m)));
+    const auto cell = [&](mjtNum x) {
+      return static_cast<int>(
+          std::floor(static_cast<float>(x) / static_cast<float>(config_.batch_cell_m)));
     };
-    // Large geoms (planes, heightfields, buildings) keep a batch of their own.
-    const bool large = m->geom_type[g] == mjGEOM_PLANE || m->geom_type[g] == mjGEOM_HFIELD;
-    if (large) {
-      append(mesh, material, -1);
-      continue;
-    }
-    Mesh& target = static_meshes[{material, cell(pos.x()), cell(pos.y())}];
+    Mesh& target =
+        static_meshes_[{material, cell(d_->geom_xpos[3 * g]), cell(d_->geom_xpos[3 * g + 1])}];
     const auto base = static_cast<std::uint32_t>(target.vertices.size());
     target.vertices.insert(target.vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
     for (std::uint32_t i : mesh.indices) target.indices.push_back(base + i);
   }
-  for (const auto& [key, mesh] : static_meshes) append(mesh, std::get<0>(key), -1);
-  return scene;
+
+  /// The material of geom `g`: one per MuJoCo material, and one for the plain colour of each geom
+  /// without one.
+  int MaterialFor(int g) {
+    const int matid = m_->geom_matid[g];
+    const float* rgba = matid >= 0 ? m_->mat_rgba + 4 * matid : m_->geom_rgba + 4 * g;
+    const auto key = std::make_tuple(matid, rgba[0], rgba[1], rgba[2]);
+    auto [it, added] = material_of_.try_emplace(key, static_cast<int>(scene_.materials.size()));
+    if (!added) return it->second;
+    HdrMaterial material;
+    for (int k = 0; k < 3; ++k) material.tint[k] = SrgbToLinear(rgba[k]);
+    if (matid >= 0) {
+      material.specular = m_->mat_specular[matid];
+      const int tex = m_->mat_texid[matid];
+      if (tex >= 0 && m_->tex_type[tex] == mjTEXTURE_2D) {
+        material.texture = tex;
+        material.texture_name = m_->names + m_->name_texadr[tex];
+        // MuJoCo's renderer maps a uniform 2D texture as s = 0.5 * texrepeat * x (metres): one
+        // tile over 2 / texrepeat metres. The same here, so both show the same texture.
+        const double repeat = m_->mat_texrepeat[2 * matid];
+        material.tile_m = repeat > 0 ? 2.0 / repeat : 2.0;
+      }
+    }
+    scene_.materials.push_back(material);
+    return it->second;
+  }
+
+  void Append(const Mesh& mesh, int material, int geom) {
+    HdrBatch batch{.material = material,
+                   .first = static_cast<std::uint32_t>(scene_.indices.size()),
+                   .count = static_cast<std::uint32_t>(mesh.indices.size()),
+                   .geom = geom};
+    const auto base = static_cast<std::uint32_t>(scene_.vertices.size());
+    for (const HdrVertex& v : mesh.vertices) {
+      scene_.vertices.push_back(v);
+      batch.bounds.extend(Eigen::Map<const Vector3f>(v.position.data()));
+    }
+    for (std::uint32_t i : mesh.indices) scene_.indices.push_back(base + i);
+    if (batch.count > 0) scene_.batches.push_back(batch);
+  }
+
+  const mjModel* m_;
+  const mjData* d_;
+  const HdrScene::Config& config_;
+  HdrScene scene_;
+  std::map<std::tuple<int, float, float, float>, int> material_of_;  // (matid, rgb) -> index
+  std::map<std::tuple<int, int, int>, Mesh> static_meshes_;          // (material, cell) -> mesh
+};
+
+}  // namespace
+
+HdrScene BuildHdrScene(const mjModel* m, const mjData* d, const HdrScene::Config& config) {
+  return SceneBuilder(m, d, config).Build();
 }
 
 }  // namespace vtrb::sim
