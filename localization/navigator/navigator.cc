@@ -188,6 +188,95 @@ PathState Navigator::Relate(const Pose3& T_map_vehicle) const {
   return relation;
 }
 
+Navigator::Attempt Navigator::LocalizeKeyframe(const StereoFeatures& features) {
+  Attempt a;
+  a.guided = ever_localized_ && (state_.localized || state_.vo_distance_since_localization_m <
+                                                         config_.prior_check.guided_vo_m);
+  const auto localize = [&](bool guided_by_prior) {
+    return localizer_.Localize(features, T_map_keyframe_,
+                               ever_localized_ ? std::optional(state_.vertex.index) : std::nullopt,
+                               guided_by_prior);
+  };
+  const auto estimate_of = [&](const LocalizationResult& localization) {
+    return localizer_.T_map_vertices()[localization.vertex.index] * localization.T_vertex_live;
+  };
+  a.result = localize(a.guided);
+  ++state_.attempts;
+  a.T_map_estimate = estimate_of(a.result);
+  // Before the first success the prior is only the start guess: nothing to check against, so the
+  // first is taken as it comes, or, with a confirmation distance, waits for one.
+  const double confirm_m = config_.prior_check.reacquire_distance_m;
+  a.refused =
+      a.result.success && (ever_localized_ ? !AgreesWithPrior(a.T_map_estimate) : confirm_m > 0.0);
+  // A refused one is taken after all when a waiting refused localization, moved by VO's motion
+  // since, lands on it: the one just before (confirm_m 0), or one confirm_m to 4 confirm_m of VO
+  // travel back; and, with a reacquisition bound, not far beyond what VO can have drifted.
+  a.confirmed = a.refused && ConfirmedByWaiting(a.T_map_estimate);
+  // An unguided match that lost the place, near enough to the last localization taken: matched
+  // again guided by the prior, and taken if that answer agrees with it; or, refused where the
+  // unguided match found nothing, standing for the keyframe with guided_retry_reacquires.
+  if (!a.guided && ever_localized_ && (!a.result.success || (a.refused && !a.confirmed)) &&
+      state_.vo_distance_since_localization_m < config_.prior_check.guided_retry_vo_m) {
+    const bool unguided_found_nothing = !a.result.success;
+    const LocalizationResult retry = localize(true);
+    const Pose3 T_map_retry = estimate_of(retry);
+    ++state_.guided_retries;
+    const bool agrees = retry.success && AgreesWithPrior(T_map_retry);
+    if (agrees ||
+        (retry.success && unguided_found_nothing && config_.prior_check.guided_retry_reacquires)) {
+      a.result = retry;
+      a.T_map_estimate = T_map_retry;
+      a.refused = !agrees;
+      a.confirmed = a.refused && ConfirmedByWaiting(a.T_map_estimate);
+      a.guided = true;
+      a.retry = true;
+    }
+  }
+  return a;
+}
+
+void Navigator::UpdateWaiting(Attempt& a) {
+  const double confirm_m = config_.prior_check.reacquire_distance_m;
+  if (a.refused) {
+    if (a.confirmed) {
+      a.refused = false;
+      waiting_.clear();
+    } else {
+      if (confirm_m == 0.0) waiting_.clear();  // only the one just before counts
+      waiting_.push_back({a.T_map_estimate, T_map_keyframe_, vo_distance_m_});
+      while (vo_distance_m_ - waiting_.front().vo_m > 4.0 * confirm_m) waiting_.pop_front();
+    }
+  } else if (a.result.success || confirm_m == 0.0) {
+    // Taken: the wait ends. A plain failure ends it too ("in a row"), unless confirmations are
+    // over a distance, along which failures come and go.
+    waiting_.clear();
+  }
+}
+
+void Navigator::Take(const Attempt& a, const Pose3& T_map_prior) {
+  Pose3 T_map_estimate = a.T_map_estimate;
+  if (ever_localized_ && !a.confirmed && config_.prior_check.heading_gain < 1.0) {
+    T_map_estimate = WithHeadingBlended(T_map_prior, T_map_estimate);
+  }
+  // The window of corrections: a reacquisition or the first localization starts a new one,
+  // without its own move (which no bound checked).
+  const double window_m = config_.prior_check.correction_window_m;
+  if (a.confirmed || !ever_localized_) {
+    corrections_.clear();
+  } else if (window_m > 0.0) {
+    corrections_.push_back(
+        {PlanarMove(T_map_estimate),
+         config_.prior_check.correction_per_vo_m * state_.vo_distance_since_localization_m,
+         vo_distance_m_});
+    while (vo_distance_m_ - corrections_.front().vo_m > window_m) corrections_.pop_front();
+  }
+  T_map_keyframe_ = T_map_estimate;
+  if (!a.retry) unretried_vo_m_ = vo_distance_m_;
+  state_.localized = true;
+  state_.vo_distance_since_localization_m = 0.0;
+  ever_localized_ = true;
+}
+
 NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
   NavigatorUpdate update;
   state_.vo_distance_since_localization_m += vo.T_previous_live.translation().norm();
@@ -197,99 +286,27 @@ NavigatorUpdate Navigator::Update(const VoUpdate& vo) {
   if (vo.keyframe) {
     T_map_keyframe_ = T_map_keyframe_ * vo.keyframe->T_previous_keyframe;
     const Pose3 T_map_prior = T_map_keyframe_;
-    bool guided = ever_localized_ && (state_.localized || state_.vo_distance_since_localization_m <
-                                                              config_.prior_check.guided_vo_m);
-    const auto localize = [&](bool guided_by_prior) {
-      return localizer_.Localize(
-          vo.keyframe->features, T_map_keyframe_,
-          ever_localized_ ? std::optional(state_.vertex.index) : std::nullopt, guided_by_prior);
-    };
-    LocalizationResult result = localize(guided);
-    ++state_.attempts;
-    const auto estimate_of = [&](const LocalizationResult& localization) {
-      return localizer_.T_map_vertices()[localization.vertex.index] * localization.T_vertex_live;
-    };
-    Pose3 T_map_estimate = estimate_of(result);
-    // Before the first success the prior is only the start guess: nothing to check against, so
-    // the first is taken as it comes, or, with a confirmation distance, waits for one.
-    const double confirm_m = config_.prior_check.reacquire_distance_m;
-    bool refused =
-        result.success && (ever_localized_ ? !AgreesWithPrior(T_map_estimate) : confirm_m > 0.0);
-    // A refused one is taken after all when a waiting refused localization, moved by VO's motion
-    // since, lands on it: the one just before (confirm_m 0), or one confirm_m to 4 confirm_m of VO
-    // travel back; and, with a reacquisition bound, not far beyond what VO can have drifted.
-    bool confirmed = refused && ConfirmedByWaiting(T_map_estimate);
-    // An unguided match that lost the place, near enough to the last localization taken: matched
-    // again guided by the prior, and taken if that answer agrees with it; or, refused where the
-    // unguided match found nothing, standing for the keyframe with guided_retry_reacquires.
-    if (!guided && ever_localized_ && (!result.success || (refused && !confirmed)) &&
-        state_.vo_distance_since_localization_m < config_.prior_check.guided_retry_vo_m) {
-      const bool unguided_found_nothing = !result.success;
-      const LocalizationResult retry = localize(true);
-      const Pose3 T_map_retry = estimate_of(retry);
-      ++state_.guided_retries;
-      const bool agrees = retry.success && AgreesWithPrior(T_map_retry);
-      if (agrees || (retry.success && unguided_found_nothing &&
-                     config_.prior_check.guided_retry_reacquires)) {
-        result = retry;
-        T_map_estimate = T_map_retry;
-        refused = !agrees;
-        confirmed = refused && ConfirmedByWaiting(T_map_estimate);
-        guided = true;
-        update.retry = true;
-      }
-    }
-    if (refused) {
-      if (confirmed) {
-        refused = false;
-        waiting_.clear();
-      } else {
-        if (confirm_m == 0.0) waiting_.clear();  // only the one just before counts
-        waiting_.push_back({T_map_estimate, T_map_keyframe_, vo_distance_m_});
-        while (vo_distance_m_ - waiting_.front().vo_m > 4.0 * confirm_m) waiting_.pop_front();
-      }
-    } else if (result.success || confirm_m == 0.0) {
-      // Taken: the wait ends. A plain failure ends it too ("in a row"), unless confirmations are
-      // over a distance, along which failures come and go.
-      waiting_.clear();
-    }
-    if (update.retry && !refused) ++state_.guided_retries_taken;
-    if (refused) {
+    Attempt a = LocalizeKeyframe(vo.keyframe->features);
+    UpdateWaiting(a);
+    if (a.retry && !a.refused) ++state_.guided_retries_taken;
+    if (a.refused) {
       ++state_.refused;  // the search stays around the last vertex
     } else {
-      state_.vertex = result.vertex;
+      state_.vertex = a.result.vertex;
     }
-    if (result.success && !refused) {
-      if (ever_localized_ && !confirmed && config_.prior_check.heading_gain < 1.0) {
-        T_map_estimate = WithHeadingBlended(T_map_prior, T_map_estimate);
-      }
-      // The window of corrections: a reacquisition or the first localization starts a new one,
-      // without its own move (which no bound checked).
-      const double window_m = config_.prior_check.correction_window_m;
-      if (confirmed || !ever_localized_) {
-        corrections_.clear();
-      } else if (window_m > 0.0) {
-        corrections_.push_back(
-            {PlanarMove(T_map_estimate),
-             config_.prior_check.correction_per_vo_m * state_.vo_distance_since_localization_m,
-             vo_distance_m_});
-        while (vo_distance_m_ - corrections_.front().vo_m > window_m) corrections_.pop_front();
-      }
-      T_map_keyframe_ = T_map_estimate;
-      if (!update.retry) unretried_vo_m_ = vo_distance_m_;
-      state_.localized = true;
-      state_.vo_distance_since_localization_m = 0.0;
-      ever_localized_ = true;
+    if (a.result.success && !a.refused) {
+      Take(a, T_map_prior);
     } else {
       ++state_.failures;
       state_.localized = false;
     }
-    update.localization = result;
-    update.refused = refused;
-    update.guided = guided;
-    update.reacquired = confirmed;
+    update.localization = a.result;
+    update.refused = a.refused;
+    update.guided = a.guided;
+    update.retry = a.retry;
+    update.reacquired = a.confirmed;
     update.T_vertex_prior =
-        localizer_.T_map_vertices()[result.vertex.index].inverse() * T_map_prior;
+        localizer_.T_map_vertices()[a.result.vertex.index].inverse() * T_map_prior;
   }
 
   // The live estimate and its relation to the path.

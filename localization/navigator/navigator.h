@@ -105,6 +105,23 @@ class Navigator {
   /// vo_distance_m_ at the last localization taken that was not a guided retry's answer.
   double unretried_vo_m_ = 0.0;
 
+  /// A keyframe's localization as the prior check judged it.
+  struct Attempt {
+    LocalizationResult result;
+    Pose3 T_map_estimate = Pose3::Identity();
+    bool guided = false;     ///< matched guided by the prior
+    bool retry = false;      ///< a guided retry's answer
+    bool refused = false;    ///< not taken: it disagrees with the prior (or waits to be confirmed)
+    bool confirmed = false;  ///< refused, yet confirmed by a waiting one: a reacquisition
+  };
+  /// Localizes a keyframe against the map, matched again guided by the prior where the check
+  /// allows, and judges the answer against the prior.
+  Attempt LocalizeKeyframe(const StereoFeatures& features);
+  /// The refused localizations waiting for confirmation, after `attempt`; a confirmed one is taken.
+  void UpdateWaiting(Attempt& attempt);
+  /// Takes a successful, unrefused localization: the keyframe estimate moves to it.
+  void Take(const Attempt& attempt, const Pose3& T_map_prior);
+
   double HeadingAt(double distance_m) const;
   /// How far a localized keyframe pose moves the VO-propagated one in the ground plane (map x, y).
   Eigen::Vector2d PlanarMove(const Pose3& T_map_estimate) const;
