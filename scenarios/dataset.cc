@@ -17,6 +17,7 @@
 
 #include "config/yaml_archive.h"
 #include "config/yaml_reader.h"
+#include "localization/learned/dataset.h"
 #include "localization/stereo/stereo_matcher.h"
 #include "robot/util/atomic_file.h"
 #include "robot/util/check.h"
@@ -33,6 +34,7 @@ namespace vtrb::scenarios {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+namespace learned = localization::learned;
 
 /// One frame in memory: where it is and its ground truth.
 struct Frame {
@@ -108,16 +110,9 @@ std::string PoseFields(const Pose3& T) {
   return text;
 }
 
-/// Frame file name stem, "000123".
-std::string FrameStem(int frame) {
-  char text[16];
-  std::snprintf(text, sizeof text, "%06d", frame);
-  return text;
-}
-
 /// The split of a position along a run's route part: 0 train, 1 validation, -1 in the guard band
 /// at a border between train and validation blocks.
-int SplitAt(const Dataset& d, double s_m) {
+int SplitAt(const DatasetConfig& d, double s_m) {
   const auto block_of = [&](double s) {
     return static_cast<long>(std::floor(s / d.validation_block_m));
   };
@@ -136,7 +131,8 @@ int SplitAt(const Dataset& d, double s_m) {
 
 /// Samples `count` pairs of `split` (0 train, 1 validation): a source frame of the split, a
 /// target in another run of the same world within max_vertex_offset vertices, in the same split.
-std::vector<std::pair<int, int>> SamplePairs(const Dataset& d, const std::vector<Frame>& frames,
+std::vector<std::pair<int, int>> SamplePairs(const DatasetConfig& d,
+                                             const std::vector<Frame>& frames,
                                              const std::vector<Run>& runs,
                                              const std::vector<int>& frame_split, int split,
                                              int count, std::mt19937_64& rng) {
@@ -205,24 +201,6 @@ std::uintmax_t DirectoryBytes(const std::filesystem::path& dir) {
 
 }  // namespace
 
-void WriteDisparityPng(const std::filesystem::path& path, const cv::Mat& disparity) {
-  cv::Mat scaled(disparity.size(), CV_16UC1);
-  for (int v = 0; v < disparity.rows; ++v) {
-    const float* in = disparity.ptr<float>(v);
-    std::uint16_t* row = scaled.ptr<std::uint16_t>(v);
-    for (int u = 0; u < disparity.cols; ++u) {
-      const double d = in[u] > 0.0f ? std::round(in[u] * 16.0) : 0.0;
-      row[u] = static_cast<std::uint16_t>(std::clamp(d, 0.0, 65535.0));
-    }
-  }
-  std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", scaled, png)) {
-    throw std::runtime_error(path.string() + ": PNG encoding failed");
-  }
-  WriteFileAtomically(path,
-                      std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-}
-
 cv::Mat DisparityOfDepth(const robot::DepthImage& depth, const robot::StereoRig& rig) {
   cv::Mat disparity(depth.height, depth.width, CV_32F);
   const double focal_baseline = rig.fu() * rig.baseline();
@@ -238,30 +216,10 @@ cv::Mat DisparityOfDepth(const robot::DepthImage& depth, const robot::StereoRig&
   return disparity;
 }
 
-cv::Mat ReadDisparityPng(const std::filesystem::path& path) {
-  const cv::Mat scaled = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (scaled.empty() || scaled.type() != CV_16UC1) {
-    throw std::runtime_error(path.string() + ": not a 16-bit one-channel PNG");
-  }
-  cv::Mat disparity;
-  scaled.convertTo(disparity, CV_32F, 1.0 / 16.0);
-  return disparity;
-}
+namespace {
 
-Dataset LoadDataset(const std::filesystem::path& file) {
-  Dataset d;
-  {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    d.yaml_text = text.str();
-  }
-  yaml::MapReader root(yaml::LoadFile(file), file.string(), "");
-  root.Required("name", d.name);
-  config::ReadChild(root, "place", d.place);
-  root.Optional("allow_test_worlds", d.allow_test_worlds);
-
-  // Worlds and the parts of their routes.
+/// The worlds and the parts of their routes; only training worlds unless allowed.
+void ReadWorlds(yaml::MapReader& root, DatasetConfig& d) {
   std::vector<yaml::MapReader> worlds = root.ChildList("worlds");
   root.Check(!worlds.empty(), "worlds", "a non-empty list of {world, route}");
   for (yaml::MapReader& w : worlds) {
@@ -283,8 +241,10 @@ Dataset LoadDataset(const std::filesystem::path& file) {
     w.Finish();
     d.worlds.push_back(world);
   }
+}
 
-  // Conditions.
+/// The conditions each world is driven in: at least two.
+void ReadConditions(yaml::MapReader& root, DatasetConfig& d) {
   std::vector<yaml::MapReader> conditions = root.ChildList("conditions");
   root.Check(!conditions.empty(), "conditions",
              "a non-empty list of {datetime, headlights, fog_density_per_m}");
@@ -306,8 +266,10 @@ Dataset LoadDataset(const std::filesystem::path& file) {
   }
   root.Check(d.conditions.size() >= 2, "conditions",
              "at least two conditions (pairs join different runs of a world)");
+}
 
-  // Sampling along the route.
+/// Sampling along the route, and how the frames are made.
+void ReadSampling(yaml::MapReader& root, DatasetConfig& d) {
   root.Optional("vertex_spacing_m", d.vertex_spacing_m);
   root.Check(d.vertex_spacing_m >= 0.1 && d.vertex_spacing_m <= 10, "vertex_spacing_m",
              "in [0.1, 10] m");
@@ -323,8 +285,10 @@ Dataset LoadDataset(const std::filesystem::path& file) {
   root.Check(d.settle_s >= 0.05 && d.settle_s <= 5, "settle_s", "in [0.05, 5] s");
   root.Optional("camera_effects", d.camera_effects);
   ReadRenderer(root, "renderer", d.renderer);
+}
 
-  // Pairs and the validation split.
+/// The pairs and the validation split.
+void ReadPairs(yaml::MapReader& root, DatasetConfig& d) {
   yaml::MapReader pairs = root.Child("pairs");
   pairs.Optional("train", d.train_pairs);
   pairs.Check(d.train_pairs >= 0 && d.train_pairs <= 10'000'000, "train", "in [0, 10000000]");
@@ -346,12 +310,33 @@ Dataset LoadDataset(const std::filesystem::path& file) {
   validation.Check(d.validation_guard_m >= 0 && 2 * d.validation_guard_m < d.validation_block_m,
                    "guard_m", ">= 0 m and less than half of block_m");
   validation.Finish();
+}
+
+}  // namespace
+
+DatasetConfig LoadDatasetConfig(const std::filesystem::path& file) {
+  DatasetConfig d;
+  {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    d.yaml_text = text.str();
+  }
+  yaml::MapReader root(yaml::LoadFile(file), file.string(), "");
+  root.Required("name", d.name);
+  config::ReadChild(root, "place", d.place);
+  root.Optional("allow_test_worlds", d.allow_test_worlds);
+
+  ReadWorlds(root, d);
+  ReadConditions(root, d);
+  ReadSampling(root, d);
+  ReadPairs(root, d);
   root.Optional("seed", d.seed);
   root.Finish();
   return d;
 }
 
-DatasetResult GenerateDataset(const Dataset& d, const std::filesystem::path& out,
+DatasetResult GenerateDataset(const DatasetConfig& d, const std::filesystem::path& out,
                               const std::function<void(double, const std::string&)>& progress) {
   const auto started = Clock::now();
   // The old completion marker goes first: from here on DIR is incomplete until the end.
@@ -433,9 +418,9 @@ DatasetResult GenerateDataset(const Dataset& d, const std::filesystem::path& out
         const std::int64_t t_ns = vertex * vertex_ns;
         const robot::StereoFrame image = Capture(world, camera, lighting, start, t_ns);
         const int id = static_cast<int>(frames.size());
-        WritePng(out / "frames" / (FrameStem(id) + "_left.png"), image.left);
-        WriteDisparityPng(out / "frames" / (FrameStem(id) + "_disparity.png"),
-                          DisparityOfDepth(*image.left_depth, world.rig()));
+        WritePng(learned::LeftImagePath(out, id), image.left);
+        learned::WriteDisparityPng(learned::DisparityImagePath(out, id),
+                                   DisparityOfDepth(*image.left_depth, world.rig()));
 
         // Its ground truth.
         Frame frame{.run = run_id,
@@ -483,8 +468,8 @@ DatasetResult GenerateDataset(const Dataset& d, const std::filesystem::path& out
   }
   nlohmann::json run_list = nlohmann::json::array();
   for (const Run& run : runs) run_list.push_back(run.info);
-  const nlohmann::json manifest = {{"format", "vtrbench-dataset"},
-                                   {"version", 2},
+  const nlohmann::json manifest = {{"format", learned::kDatasetFormat},
+                                   {"version", learned::kDatasetVersion},
                                    {"name", d.name},
                                    {"width", rig->width()},
                                    {"height", rig->height()},
@@ -495,7 +480,7 @@ DatasetResult GenerateDataset(const Dataset& d, const std::filesystem::path& out
                                      {"cv", rig->cv()},
                                      {"baseline_m", rig->baseline()},
                                      {"T_vehicle_left", T_vehicle_left}}},
-                                   {"disparity_scale", 16},
+                                   {"disparity_scale", learned::kDisparityScale},
                                    {"vertex_spacing_m", d.vertex_spacing_m},
                                    {"max_vertex_offset", d.max_vertex_offset},
                                    {"frames", frames.size()},

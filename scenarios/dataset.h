@@ -12,36 +12,10 @@
 // different runs of the same world within `max_vertex_offset` vertices, as VT&R's pose graph pairs
 // did.
 //
-// On-disk format, version 2 (the trainer reads exactly this; version 1 held SGBM disparity):
-//
-//   DIR/dataset.json   {"format": "vtrbench-dataset", "version": 2, "name": .., "width": 512,
-//                       "height": 384,
-//                       "rig": {"fu", "fv", "cu", "cv", "baseline_m",
-//                               "T_vehicle_left": [16 numbers, row-major 4x4]},
-//                       "disparity_scale": 16, "vertex_spacing_m": ..,
-//                       "frames": N, "train_pairs": n, "validation_pairs": m,
-//                       "runs": [{"run", "world", "datetime": "YYYY-MM-DDTHH:MM",
-//                                 "fog_density_per_m", "headlights", "sun_elevation_deg",
-//                                 "frames", "first_frame"}, ...],
-//                       "config": the dataset YAML file's text}
-//                      (fog, headlights and sun elevation as in effect at the run's start)
-//   DIR/frames.csv     frame,run,world,datetime,vertex,route_m,x,y,z,qw,qx,qy,qz
-//                      T_world_vehicle (ground truth) of frames 0..N-1; datetime is the frame's
-//                      local time "YYYY-MM-DDTHH:MM:SS"; route_m is the distance along the world's
-//                      whole route; vertex is the index along the run's route part (the same
-//                      index is the same place in every run of a world)
-//   DIR/frames/NNNNNN_left.png       8-bit RGB left image after the camera effects
-//   DIR/frames/NNNNNN_disparity.png  16-bit grey: round(disparity_px * 16), 0 = invalid
-//                                    (sky, nearer than 0.1 m, farther than 400 m), from
-//                                    the rendered depth z: fu b / z
-//   DIR/pairs_train.csv, DIR/pairs_validation.csv
-//                      source,target,x,y,z,qw,qx,qy,qz = T_target_source, the pose of the source
-//                      vehicle frame in the target vehicle frame (p_target = T_target_source *
-//                      p_source; metres)
-//
-// Every file is written to a temporary name and renamed; dataset.json is written last, so its
-// presence means the dataset is complete. A run into an existing DIR first removes dataset.json,
-// then regenerates everything (no resume). Same config = byte-identical CSVs and PNGs.
+// The images, ground truth and pairs are written in the training data's format, which
+// localization/learned/dataset.h owns and documents. A run into an existing DIR first removes
+// dataset.json, then regenerates everything (no resume). Same config = byte-identical CSVs and
+// PNGs.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -78,8 +52,8 @@ struct DatasetWorld {
   scenes::RoutePartConfig route;  ///< the part of the world's route driven
 };
 
-/// A dataset description, as read from YAML.
-struct Dataset {
+/// A dataset description, as read from YAML: what `vtrbench dataset` generates.
+struct DatasetConfig {
   std::string name;
   sim::GeoLocation place{43.7822, -79.4661, -4.0};
   std::vector<DatasetWorld> worlds;
@@ -106,7 +80,7 @@ struct Dataset {
 };
 
 /// Reads a dataset file. Bad input throws vtrb::InputError with file:line:col and the field.
-Dataset LoadDataset(const std::filesystem::path& file);
+DatasetConfig LoadDatasetConfig(const std::filesystem::path& file);
 
 /// What a generation did.
 struct DatasetResult {
@@ -120,19 +94,11 @@ struct DatasetResult {
 
 /// Generates the dataset into `out` (format above). `progress` (may be empty) gets the fraction
 /// done and a status line.
-DatasetResult GenerateDataset(const Dataset& dataset, const std::filesystem::path& out,
+DatasetResult GenerateDataset(const DatasetConfig& dataset, const std::filesystem::path& out,
                               const std::function<void(double, const std::string&)>& progress);
-
-/// Writes a disparity map (CV_32F, pixels, <= 0 invalid) as the dataset's 16-bit one-channel PNG
-/// of round(16 d), 0 where invalid; atomically. Throws std::runtime_error naming the path.
-void WriteDisparityPng(const std::filesystem::path& path, const cv::Mat& disparity);
 
 /// The left eye's disparity (CV_32F, pixels) of its ground-truth depth: fu b / z, 0 where z is
 /// outside SGBM's range of depths (the sky is +infinity).
 cv::Mat DisparityOfDepth(const robot::DepthImage& depth, const robot::StereoRig& rig);
-
-/// Reads a dataset disparity PNG back into CV_32F pixels (0 where invalid). Throws
-/// std::runtime_error naming the path when it is not a 16-bit one-channel PNG.
-cv::Mat ReadDisparityPng(const std::filesystem::path& path);
 
 }  // namespace vtrb::scenarios

@@ -479,7 +479,7 @@ class DatasetCommand final : public Command {
   }
 
   int Run() override {
-    const auto dataset = vtrb::scenarios::LoadDataset(file_);
+    const auto dataset = vtrb::scenarios::LoadDatasetConfig(file_);
     const auto result = vtrb::scenarios::GenerateDataset(dataset, out_, MakeProgress());
     std::cout << nlohmann::json{{"frames", result.frames},
                                 {"train_pairs", result.train_pairs},

@@ -5,8 +5,11 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "robot/util/atomic_file.h"
 #include "robot/util/input_error.h"
 
 namespace vtrb::localization::learned {
@@ -88,16 +91,52 @@ std::optional<Lighting> PairLighting(Lighting source, Lighting target) {
   return std::nullopt;
 }
 
-std::filesystem::path Dataset::LeftImage(int frame) const {
+std::filesystem::path LeftImagePath(const std::filesystem::path& directory, int frame) {
   char name[32];
   std::snprintf(name, sizeof(name), "%06d_left.png", frame);
   return directory / "frames" / name;
 }
 
-std::filesystem::path Dataset::DisparityImage(int frame) const {
+std::filesystem::path DisparityImagePath(const std::filesystem::path& directory, int frame) {
   char name[32];
   std::snprintf(name, sizeof(name), "%06d_disparity.png", frame);
   return directory / "frames" / name;
+}
+
+void WriteDisparityPng(const std::filesystem::path& path, const cv::Mat& disparity) {
+  cv::Mat scaled(disparity.size(), CV_16UC1);
+  for (int v = 0; v < disparity.rows; ++v) {
+    const float* in = disparity.ptr<float>(v);
+    std::uint16_t* row = scaled.ptr<std::uint16_t>(v);
+    for (int u = 0; u < disparity.cols; ++u) {
+      const double d = in[u] > 0.0f ? std::round(in[u] * double(kDisparityScale)) : 0.0;
+      row[u] = static_cast<std::uint16_t>(std::clamp(d, 0.0, 65535.0));
+    }
+  }
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", scaled, png)) {
+    throw std::runtime_error(path.string() + ": PNG encoding failed");
+  }
+  WriteFileAtomically(path,
+                      std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+
+cv::Mat ReadDisparityPng(const std::filesystem::path& path) {
+  const cv::Mat scaled = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  if (scaled.empty() || scaled.type() != CV_16UC1) {
+    throw std::runtime_error(path.string() + ": not a 16-bit one-channel PNG");
+  }
+  cv::Mat disparity;
+  scaled.convertTo(disparity, CV_32F, 1.0 / kDisparityScale);
+  return disparity;
+}
+
+std::filesystem::path Dataset::LeftImage(int frame) const {
+  return LeftImagePath(directory, frame);
+}
+
+std::filesystem::path Dataset::DisparityImage(int frame) const {
+  return DisparityImagePath(directory, frame);
 }
 
 Dataset LoadDataset(const std::filesystem::path& directory) {
@@ -111,8 +150,8 @@ Dataset LoadDataset(const std::filesystem::path& directory) {
   dataset.directory = directory;
   try {
     const nlohmann::json meta = nlohmann::json::parse(meta_file);
-    if (meta.value("format", "") != "vtrbench-dataset" ||
-        meta.value("version", nlohmann::json()) != 2) {
+    if (meta.value("format", "") != kDatasetFormat ||
+        meta.value("version", nlohmann::json()) != kDatasetVersion) {
       throw InputError(meta_path.string() +
                        ": not a vtrbench-dataset of version 2 (version 1 held SGBM disparity: "
                        "generate it again)");

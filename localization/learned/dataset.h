@@ -1,6 +1,35 @@
 #pragma once
-// Reading the training data written by `vtrbench dataset` (the format is documented in the
-// README, "Training data"). No LibTorch here.
+// The on-disk format of the training data, version 2 (version 1 held SGBM disparity). This module
+// owns it: `vtrbench dataset` (scenarios/dataset.h) writes it with the names and codecs below, and
+// the trainer reads it with LoadDataset.
+//
+//   DIR/dataset.json   {"format": "vtrbench-dataset", "version": 2, "name": .., "width": 512,
+//                       "height": 384,
+//                       "rig": {"fu", "fv", "cu", "cv", "baseline_m",
+//                               "T_vehicle_left": [16 numbers, row-major 4x4]},
+//                       "disparity_scale": 16, "vertex_spacing_m": ..,
+//                       "frames": N, "train_pairs": n, "validation_pairs": m,
+//                       "runs": [{"run", "world", "datetime": "YYYY-MM-DDTHH:MM",
+//                                 "fog_density_per_m", "headlights", "sun_elevation_deg",
+//                                 "frames", "first_frame"}, ...],
+//                       "config": the dataset YAML file's text}
+//                      (fog, headlights and sun elevation as in effect at the run's start)
+//   DIR/frames.csv     frame,run,world,datetime,vertex,route_m,x,y,z,qw,qx,qy,qz
+//                      T_world_vehicle (ground truth) of frames 0..N-1; datetime is the frame's
+//                      local time "YYYY-MM-DDTHH:MM:SS"; route_m is the distance along the world's
+//                      whole route; vertex is the index along the run's route part (the same
+//                      index is the same place in every run of a world)
+//   DIR/frames/NNNNNN_left.png       8-bit RGB left image after the camera effects
+//   DIR/frames/NNNNNN_disparity.png  16-bit grey: round(disparity_px * 16), 0 = invalid
+//                                    (sky, nearer than 0.1 m, farther than 400 m), from
+//                                    the rendered depth z: fu b / z
+//   DIR/pairs_train.csv, DIR/pairs_validation.csv
+//                      source,target,x,y,z,qw,qx,qy,qz = T_target_source, the pose of the source
+//                      vehicle frame in the target vehicle frame (p_target = T_target_source *
+//                      p_source; metres)
+//
+// Every file is written to a temporary name and renamed; dataset.json is written last, so its
+// presence means the dataset is complete. No LibTorch here.
 
 #include <filesystem>
 #include <optional>
@@ -9,7 +38,28 @@
 
 #include "robot/pose.h"
 
+namespace cv {
+class Mat;
+}
+
 namespace vtrb::localization::learned {
+
+/// dataset.json's "format" and "version".
+inline constexpr char kDatasetFormat[] = "vtrbench-dataset";
+inline constexpr int kDatasetVersion = 2;
+/// Disparity PNG value per pixel of disparity.
+inline constexpr int kDisparityScale = 16;
+
+/// DIR/frames/NNNNNN_left.png and DIR/frames/NNNNNN_disparity.png of frame `frame`.
+std::filesystem::path LeftImagePath(const std::filesystem::path& directory, int frame);
+std::filesystem::path DisparityImagePath(const std::filesystem::path& directory, int frame);
+
+/// Writes a disparity map (CV_32F, pixels, <= 0 invalid) as the dataset's 16-bit one-channel PNG
+/// of round(16 d), 0 where invalid; atomically. Throws std::runtime_error naming the path.
+void WriteDisparityPng(const std::filesystem::path& path, const cv::Mat& disparity);
+/// Reads a dataset disparity PNG back into CV_32F pixels (0 where invalid). Throws
+/// std::runtime_error naming the path when it is not a 16-bit one-channel PNG.
+cv::Mat ReadDisparityPng(const std::filesystem::path& path);
 
 /// One training pair: two frames and the ground-truth pose of the source vehicle frame in the
 /// target's (p_target = T_target_source p_source).
@@ -39,7 +89,7 @@ struct Dataset {
   int height = 0;
   double fu = 0.0, fv = 0.0, cu = 0.0, cv = 0.0, baseline_m = 0.0;
   Pose3 T_vehicle_left = Pose3::Identity();
-  double disparity_scale = 16.0;  ///< disparity PNG value per pixel of disparity
+  double disparity_scale = kDisparityScale;  ///< disparity PNG value per pixel of disparity
   int frames = 0;
   std::vector<Lighting> lighting;  ///< per frame, from its run's conditions in dataset.json
   std::vector<DatasetPair> train;

@@ -1,4 +1,4 @@
-// libFuzzer target: vtrb::scenarios::LoadDataset on arbitrary bytes.
+// libFuzzer target: vtrb::scenarios::LoadDatasetConfig on arbitrary bytes.
 
 #include <cstddef>
 #include <cstdint>
@@ -8,6 +8,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return vtrb::fuzz::LoadInput(data, size, "dataset.yaml", [](const std::filesystem::path& file) {
-    vtrb::scenarios::LoadDataset(file);
+    vtrb::scenarios::LoadDatasetConfig(file);
   });
 }

@@ -18,6 +18,7 @@
 #include <sstream>
 #include <thread>
 
+#include "localization/learned/dataset.h"
 #include "localization/stereo/stereo_matcher.h"
 #include "robot/pose.h"
 #include "robot/stereo_rig.h"
@@ -28,6 +29,9 @@
 
 namespace vtrb::scenarios {
 namespace {
+
+using localization::learned::ReadDisparityPng;
+using localization::learned::WriteDisparityPng;
 
 std::filesystem::path TestDir(const std::string& name) {
   return vtrb::testing::FreshDir("dataset_" + name);
@@ -77,7 +81,8 @@ class TinyDataset : public ::testing::Test {
   static void SetUpTestSuite() {
     try {
       dir_ = new std::filesystem::path(TestDir("tiny_" + std::to_string(::getpid())));
-      result_ = new DatasetResult(GenerateDataset(LoadDataset(TinyConfig()), *dir_ / "out", {}));
+      result_ =
+          new DatasetResult(GenerateDataset(LoadDatasetConfig(TinyConfig()), *dir_ / "out", {}));
     } catch (const std::exception& e) {
       setup_error_ = e.what();  // reported by SetUp: a failure here would count as a skip
     }
@@ -330,12 +335,12 @@ TEST(Dataset, DisparityPngKeepsSgbmDisparityToASixteenthOfAPixel) {
   EXPECT_GT(valid, disparity.rows * disparity.cols / 2);
 }
 
-/// Writes `text` as a dataset file and expects LoadDataset to fail naming `line` and `field`.
+/// Writes `text` as a dataset file and expects LoadDatasetConfig to fail naming `line` and `field`.
 void ExpectInputError(const std::string& text, const std::string& line, const std::string& field) {
   const auto file = TestDir("bad") / "bad.yaml";
   std::ofstream(file) << text;
   try {
-    LoadDataset(file);
+    LoadDatasetConfig(file);
     FAIL() << "no error for\n" << text;
   } catch (const InputError& e) {
     const std::string message = e.what();
@@ -366,7 +371,7 @@ TEST(Dataset, BadFilesNameLineAndField) {
   std::ofstream(own) << head << "worlds:\n  - {world: " << (worlds / "for_training.yaml").string()
                      << "}\n"
                      << conditions;
-  EXPECT_EQ(LoadDataset(own).worlds.at(0).world, (worlds / "for_training.yaml").string());
+  EXPECT_EQ(LoadDatasetConfig(own).worlds.at(0).world, (worlds / "for_training.yaml").string());
   // So are the shipped test worlds, which say nothing, and the training worlds say so.
   EXPECT_FALSE(scenes::LoadWorldDescription(scenes::ResolveWorldFile("campus")).training);
   EXPECT_TRUE(scenes::LoadWorldDescription(scenes::ResolveWorldFile("train_yard")).training);
@@ -381,8 +386,8 @@ TEST(Dataset, BadFilesNameLineAndField) {
 }
 
 TEST(Dataset, ShippedConfigUsesOnlyTrainingWorlds) {
-  const Dataset d = LoadDataset(std::filesystem::path(VTRB_TEST_DATA_DIR) / ".." / ".." /
-                                "scenarios" / "dataset_train.yaml");
+  const DatasetConfig d = LoadDatasetConfig(std::filesystem::path(VTRB_TEST_DATA_DIR) / ".." /
+                                            ".." / "scenarios" / "dataset_train.yaml");
   ASSERT_FALSE(d.worlds.empty());
   EXPECT_FALSE(d.allow_test_worlds);
   for (const DatasetWorld& w : d.worlds) {

@@ -3,7 +3,7 @@
 # with headlights, pre-dawn and dawn fog, low sun (flare) morning and evening, and day. 140-141
 # vertices x 22 runs = 3091 frames (1.34 GB, 9 min 41 s here); pairs join different runs of a
 # world within 3 vertices (1.5 m). Never list a test world here (campus, field, parking_lot, offroad,
-# proving_ground): LoadDataset refuses them.
+# proving_ground): LoadDatasetConfig refuses them.
 # Sun elevations (vtrbench sun): Aug 3 05:30 -7.0 deg, 06:00 -2.3, 07:00 7.7, 19:30 10.8,
 # 20:30 0.5; Oct 15 08:15 6.6, 17:45 7.6.
 name: dataset_train
