@@ -7,8 +7,10 @@
 namespace vtrb::scenarios {
 
 /// Reads a training YAML (`vtrbench train`): every field of localization::learned::TrainerConfig,
-/// with the loss weights under `loss:`; absent fields keep their defaults. Throws vtrb::InputError
-/// naming the file, line and field on unknown keys, wrong types and out-of-range values.
+/// with the loss weights under `loss:`; absent fields keep their defaults, or with `base: FILE`
+/// (relative to this file) the values FILE gives them, so a variant names only what it changes.
+/// Throws vtrb::InputError naming the file, line and field on unknown keys, wrong types,
+/// out-of-range values and a missing or cyclic base.
 localization::learned::TrainerConfig LoadTrainConfig(const std::filesystem::path& file);
 
 /// The YAML of a training configuration, as LoadTrainConfig reads it (written next to the model).

@@ -403,9 +403,9 @@ TEST(TrainConfig, ShippedFileRoundTripsAndAnInitialModelIsRelativeToItsFile) {
   EXPECT_EQ(config.width, 8);
   EXPECT_EQ(config.input_divisor, 2);
   EXPECT_TRUE(config.initial_model.empty());
-  // The fine-tuning file starts from the shipped model.
-  const localization::learned::TrainerConfig finetune =
-      LoadTrainConfig(shipped.parent_path() / "train_learned_finetune.yaml");
+  // The fine-tuning variant starts from the shipped model.
+  const auto variants = shipped.parent_path() / "studies" / "learned_training_variants";
+  const localization::learned::TrainerConfig finetune = LoadTrainConfig(variants / "finetune.yaml");
   EXPECT_TRUE(std::filesystem::equivalent(
       finetune.initial_model,
       shipped.parent_path() / ".." / "localization" / "learned" / "model" / "unet_m8.pt"));
@@ -432,14 +432,12 @@ TEST(TrainConfig, ShippedFileRoundTripsAndAnInitialModelIsRelativeToItsFile) {
   EXPECT_TRUE(odd_read.independent_crops);
   EXPECT_EQ(odd_read.initial_model, odd.initial_model);
   EXPECT_FALSE(config.independent_crops);
-  // The independent-crops file fine-tunes the shipped model.
-  const localization::learned::TrainerConfig crops =
-      LoadTrainConfig(shipped.parent_path() / "train_learned_crops.yaml");
+  // The independent-crops variant fine-tunes the shipped model.
+  const localization::learned::TrainerConfig crops = LoadTrainConfig(variants / "crops.yaml");
   EXPECT_TRUE(crops.independent_crops);
   EXPECT_TRUE(std::filesystem::equivalent(crops.initial_model, finetune.initial_model));
   // The full-size file fine-tunes it at the scale the localizer runs it.
-  const localization::learned::TrainerConfig full =
-      LoadTrainConfig(shipped.parent_path() / "train_learned_full.yaml");
+  const localization::learned::TrainerConfig full = LoadTrainConfig(variants / "full.yaml");
   EXPECT_EQ(full.input_divisor, 1);
   EXPECT_EQ(full.width, config.width);
   EXPECT_TRUE(std::filesystem::equivalent(full.initial_model, finetune.initial_model));
@@ -454,6 +452,40 @@ TEST(TrainConfig, ShippedFileRoundTripsAndAnInitialModelIsRelativeToItsFile) {
     EXPECT_NE(message.find("bad.yaml:2:"), std::string::npos) << message;
     EXPECT_NE(message.find("initial_modle"), std::string::npos) << message;
   }
+}
+
+TEST(TrainConfig, ABaseFileGivesTheValuesItsVariantDoesNotChange) {
+  const auto dir = TestDir("train_config_base");
+  std::filesystem::create_directories(dir / "variants");
+  std::ofstream(dir / "base.yaml") << "width: 8\nlearning_rate: 5.0e-4\ninitial_model: m.pt\n"
+                                      "loss:\n  temperature: 0.02\n  keypoint_weight: 3\n";
+  std::ofstream(dir / "variants" / "v.yaml")
+      << "base: ../base.yaml\nlearning_rate: 1.0e-4\nloss:\n  keypoint_weight: 1\n";
+  const localization::learned::TrainerConfig v = LoadTrainConfig(dir / "variants" / "v.yaml");
+  EXPECT_EQ(v.width, 8);                      // from the base
+  EXPECT_DOUBLE_EQ(v.learning_rate, 1.0e-4);  // the variant's
+  EXPECT_DOUBLE_EQ(v.loss.temperature, 0.02);
+  EXPECT_DOUBLE_EQ(v.loss.keypoint_weight, 1.0);
+  EXPECT_EQ(v.crop_width, localization::learned::TrainerConfig{}.crop_width);  // neither's
+  // The base's initial model stays relative to the base, not to the variant.
+  EXPECT_EQ(v.initial_model, (dir / "m.pt").lexically_normal().string());
+
+  // A missing base and a cycle are errors naming the file, line and key.
+  const auto expect_error = [&](const std::filesystem::path& file, const std::string& where) {
+    try {
+      LoadTrainConfig(file);
+      FAIL() << "no error for " << file;
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(where), std::string::npos) << message;
+      EXPECT_NE(message.find("base"), std::string::npos) << message;
+    }
+  };
+  std::ofstream(dir / "missing.yaml") << "width: 8\nbase: nowhere.yaml\n";
+  expect_error(dir / "missing.yaml", "missing.yaml:2:");
+  std::ofstream(dir / "a.yaml") << "base: b.yaml\n";
+  std::ofstream(dir / "b.yaml") << "base: a.yaml\n";
+  expect_error(dir / "a.yaml", ".yaml:1:");
 }
 
 }  // namespace
