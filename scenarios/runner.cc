@@ -736,6 +736,48 @@ controller::TaughtPath TaughtPathFor(const Taught& taught, bool oracle) {
   return controller::TaughtPath(taught_map, {});
 }
 
+/// Readies DIR for a run: creates it, drops an earlier run's partial summary unless its repeats
+/// are kept (it is rewritten after the next repeat), and removes the temporaries of writers
+/// killed before their rename.
+void PrepareOutput(const std::filesystem::path& out, bool keeps_repeats) {
+  std::filesystem::create_directories(out);
+  if (!keeps_repeats) std::filesystem::remove(out / "summary.json.partial");
+  RemoveStrayTemporaries(out);
+}
+
+/// The summary's teach block.
+nlohmann::json TeachJson(const Scenario& scenario, const Taught& taught, bool loaded,
+                         const MapDrift& map_drift) {
+  return {{"datetime",
+           scenario.teach_datetime.substr(0, 10) + "T" + scenario.teach_datetime.substr(11, 5)},
+          {"distance_m", taught.distance_m},
+          {"keyframes", taught.keyframes},
+          {"loaded", loaded},
+          {"map_drift", MapDriftJson(map_drift)}};
+}
+
+/// Runs the scenario's repeats after those already in `repeats` (kept from an earlier run),
+/// appending each one's row and calling `after_each` then. Each repeat's start offset is drawn in
+/// turn from the repeat seed, also for the repeats kept from before.
+void RunRepeats(const RepeatContext& c, nlohmann::json& repeats,
+                const std::function<void(double, const std::string&)>& report,
+                const std::function<void()>& after_each) {
+  const Scenario& scenario = c.scenario;
+  const double total_work = 1.0 + scenario.repeats.size();
+  std::mt19937_64 offsets(scenario.repeat_seed);
+  if (!repeats.empty()) {
+    report(1.0 / total_work, "kept " + std::to_string(repeats.size()) + " finished repeats");
+  }
+  for (std::size_t r = 0; r < scenario.repeats.size(); ++r) {
+    const double offset_draw = 2.0 * static_cast<double>(offsets() >> 11) * 0x1.0p-53 - 1.0;
+    if (r < repeats.size()) continue;
+    repeats.push_back(RunRepeat(c, r, offset_draw, [&](double along) {
+      report((1.0 + r + along) / total_work, "repeat " + scenario.repeats[r].label);
+    }));
+    after_each();
+  }
+}
+
 }  // namespace
 
 std::string TeachSettingsYaml(const Scenario& scenario) {
@@ -780,12 +822,9 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   TeachFolder teach_folder(scenario, options, report);
   // The repeats an earlier run of the same scenario into DIR finished before it was killed.
   nlohmann::json repeats = FinishedRepeats(scenario, options);
+  PrepareOutput(options.out, !repeats.empty());
 
   // The world, the part of its route to teach, the simulator, the renderer and the front end.
-  std::filesystem::create_directories(options.out);
-  // An earlier run's partial summary, unless its repeats are kept (rewritten after the next one).
-  if (repeats.empty()) std::filesystem::remove(options.out / "summary.json.partial");
-  RemoveStrayTemporaries(options.out);  // of writers killed before their rename
   const scenes::GeneratedWorld generated =
       LoadAndGenerateWorld(scenario.world, options.out / "world");
   const scenes::Route route = RoutePart(generated.route, scenario.route);
@@ -820,13 +859,7 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
                           {"scenario", scenario.name},
                           {"scene", generated.name},
                           {"oracle", options.oracle},
-                          {"teach",
-                           {{"datetime", scenario.teach_datetime.substr(0, 10) + "T" +
-                                             scenario.teach_datetime.substr(11, 5)},
-                            {"distance_m", taught.distance_m},
-                            {"keyframes", taught.keyframes},
-                            {"loaded", teach_loaded},
-                            {"map_drift", MapDriftJson(map_drift)}}},
+                          {"teach", TeachJson(scenario, taught, teach_loaded, map_drift)},
                           {"repeats", repeats},
                           {"wall_s", SecondsSince(wall_start)}};
   };
@@ -842,19 +875,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
                               .front_end = front_end,
                               .taught = taught,
                               .taught_path = taught_path};
-  std::mt19937_64 offsets(scenario.repeat_seed);
-  if (!repeats.empty()) {
-    report(1.0 / total_work, "kept " + std::to_string(repeats.size()) + " finished repeats");
-  }
-  for (std::size_t r = 0; r < scenario.repeats.size(); ++r) {
-    // Each repeat's start offset is drawn in turn, also for the repeats kept from before.
-    const double offset_draw = 2.0 * static_cast<double>(offsets() >> 11) * 0x1.0p-53 - 1.0;
-    if (r < repeats.size()) continue;
-    repeats.push_back(RunRepeat(context, r, offset_draw, [&](double along) {
-      report((1.0 + r + along) / total_work, "repeat " + scenario.repeats[r].label);
-    }));
-    WriteFileAtomically(partial_summary, summary_of().dump(2) + "\n");
-  }
+  RunRepeats(context, repeats, report,
+             [&] { WriteFileAtomically(partial_summary, summary_of().dump(2) + "\n"); });
 
   nlohmann::json summary = summary_of();
   if (!scenario.expectations.empty()) {
