@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -348,8 +349,17 @@ TEST(Sweep, ShippedSweepsLoad) {
     }
     EXPECT_EQ(variant.runs.front().teach_id, variant.runs.back().teach_id);  // taught once
   };
-  const auto load = [&](const std::string& suffix) {
-    return LoadSweep(dir / ("sweep_paper_lighting_change_learned_" + suffix + ".yaml"));
+  // Each variant's sweep lies in its study's folder.
+  const std::map<std::string, std::string> study = {
+      {"guided", "learned_guided"},
+      {"guided_retry", "learned_guided_retry"},
+      {"retry_reacquire_window", "learned_retry_reacquire_window"},
+      {"wheel_scale", "learned_wheel_scale"},
+      {"gyro_yaw", "learned_gyro_yaw_60m"},
+      {"heading_gain", "learned_heading_gain"},
+      {"ignore_retries", "learned_ignore_retries"}};
+  const auto load = [&](const std::string& variant) {
+    return LoadSweep(dir / "studies" / study.at(variant) / "sweep.yaml");
   };
   // The prior-check variants of the study: the same teach.
   expect_variant(load("guided"), learned_paper, {{"prior_check.guided_vo_m", 10}}, true);

@@ -1,4 +1,4 @@
-# sweep_paper_lighting_change_learned_heading_gain: sweep_paper_lighting_change_learned_gyro_yaw.yaml
+# learned_heading_gain/sweep.yaml: scenarios/studies/learned_gyro_yaw_60m/sweep.yaml
 # (the paper's lighting-change study on the whole campus loop, 40 repeat times, learned features
 # for the map and localization, SIFT for VO with the wheels' distance and the gyro's heading,
 # guided retries that reacquire, the window of corrections, bounded reacquisitions) with each
@@ -10,12 +10,12 @@
 # had drifted so far that the full 3D check refused correct localizations. The teach is the
 # gyro_yaw sweep's (the same teach id). Results: README, "The whole loop at dusk" and "The
 # heading-gain study, repeat by repeat".
-#   vtrbench sweep scenarios/sweep_paper_lighting_change_learned_heading_gain.yaml --out out/paper_learned --jobs 2
+#   vtrbench sweep scenarios/studies/learned_heading_gain/sweep.yaml --out out/paper_learned --jobs 2
 #   vtrbench report out/paper_learned
 # A few repeat times at a time into the same folder (a later call without --repeat runs the rest):
-#   vtrbench sweep scenarios/sweep_paper_lighting_change_learned_heading_gain.yaml --out out/paper_learned --repeat "2021-08-09 06:45" --repeat "2021-08-03 12:04" --jobs 2
+#   vtrbench sweep scenarios/studies/learned_heading_gain/sweep.yaml --out out/paper_learned --repeat "2021-08-09 06:45" --repeat "2021-08-03 12:04" --jobs 2
 name: paper_lighting_change_learned_heading_gain
-scenario: paper_lighting_change.yaml
+scenario: ../../paper_lighting_change.yaml
 split_repeats: true
 grid:
   localization_features: [learned]

@@ -1,4 +1,4 @@
-# sweep_paper_lighting_change_learned_gyro_yaw: sweep_paper_lighting_change_learned_wheel_scale.yaml
+# learned_gyro_yaw_60m/sweep.yaml: scenarios/studies/learned_wheel_scale/sweep.yaml
 # (the paper's lighting-change study on the whole campus loop, 40 repeat times, learned features
 # for the map and localization, SIFT for VO with the wheels' distance, guided retries that
 # reacquire and the window of corrections) with VO's heading from the gyro (vo_gyro_yaw), in the
@@ -7,10 +7,10 @@
 # in 30 m, and confirmed wrong localizations, a metre off, reacquired an estimate that was right.
 # VO is part of the teach, so this sweep teaches its own.
 # Results: README, "Dusk, 20:51".
-#   vtrbench sweep scenarios/sweep_paper_lighting_change_learned_gyro_yaw.yaml --out out/paper_learned --jobs 2
+#   vtrbench sweep scenarios/studies/learned_gyro_yaw_60m/sweep.yaml --out out/paper_learned --jobs 2
 #   vtrbench report out/paper_learned
 name: paper_lighting_change_learned_gyro_yaw
-scenario: paper_lighting_change.yaml
+scenario: ../../paper_lighting_change.yaml
 split_repeats: true
 grid:
   localization_features: [learned]

@@ -1,4 +1,4 @@
-# sweep_paper_lighting_change_learned_retry_reacquire_window: sweep_paper_lighting_change_learned.yaml
+# learned_retry_reacquire_window/sweep.yaml: sweep_paper_lighting_change_learned.yaml
 # (the paper's lighting-change study on the whole campus loop, 40 repeat times, learned features
 # for the map and localization, SIFT for VO) with three prior-check options together:
 # - guided retries up to 10 m of VO since the last localization taken (guided_retry_vo_m);
@@ -8,10 +8,10 @@
 # The prior check is not part of the teach, so these runs share the teach of
 # sweep_paper_lighting_change_learned.yaml: give both the same --out and it is taught once.
 # Results: README, "Retries that reacquire, and the window".
-#   vtrbench sweep scenarios/sweep_paper_lighting_change_learned_retry_reacquire_window.yaml --out out/paper_learned --jobs 2
+#   vtrbench sweep scenarios/studies/learned_retry_reacquire_window/sweep.yaml --out out/paper_learned --jobs 2
 #   vtrbench report out/paper_learned
 name: paper_lighting_change_learned_retry_reacquire_window
-scenario: paper_lighting_change.yaml
+scenario: ../../paper_lighting_change.yaml
 split_repeats: true
 grid:
   localization_features: [learned]

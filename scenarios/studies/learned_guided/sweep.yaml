@@ -1,4 +1,4 @@
-# sweep_paper_lighting_change_learned_guided: sweep_paper_lighting_change_learned.yaml (the
+# learned_guided/sweep.yaml: sweep_paper_lighting_change_learned.yaml (the
 # paper's lighting-change study on the whole campus loop, 40 repeat times, learned features for
 # the map and localization, SIFT for VO) with localization matching kept guided by the VO prior
 # for 10 m of VO after a failure or a refusal (prior_check.guided_vo_m). The prior check is not
@@ -7,10 +7,10 @@
 # Of the four repeats run with it here, 12:04 and 08-09 03:57 drove the loop (they leave the
 # corridor unguided) and 08-09 06:45 and 05:50 did not (they drive it unguided): README, "Guided
 # for 10 m".
-#   vtrbench sweep scenarios/sweep_paper_lighting_change_learned_guided.yaml --out out/paper_learned --jobs 2
+#   vtrbench sweep scenarios/studies/learned_guided/sweep.yaml --out out/paper_learned --jobs 2
 #   vtrbench report out/paper_learned
 name: paper_lighting_change_learned_guided
-scenario: paper_lighting_change.yaml
+scenario: ../../paper_lighting_change.yaml
 split_repeats: true
 grid:
   localization_features: [learned]

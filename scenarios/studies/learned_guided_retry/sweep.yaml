@@ -1,4 +1,4 @@
-# sweep_paper_lighting_change_learned_guided_retry: sweep_paper_lighting_change_learned.yaml (the
+# learned_guided_retry/sweep.yaml: sweep_paper_lighting_change_learned.yaml (the
 # paper's lighting-change study on the whole campus loop, 40 repeat times, learned features for
 # the map and localization, SIFT for VO) with a guided retry: after a failure or a refusal each
 # keyframe is matched unguided first, and matched again guided by the VO prior when that match
@@ -6,10 +6,10 @@
 # (prior_check.guided_retry_vo_m). The prior check is not part of the teach, so these runs share
 # the teach of sweep_paper_lighting_change_learned.yaml: give both the same --out and it is taught
 # once. Results: README, "Guided retries".
-#   vtrbench sweep scenarios/sweep_paper_lighting_change_learned_guided_retry.yaml --out out/paper_learned --jobs 2
+#   vtrbench sweep scenarios/studies/learned_guided_retry/sweep.yaml --out out/paper_learned --jobs 2
 #   vtrbench report out/paper_learned
 name: paper_lighting_change_learned_guided_retry
-scenario: paper_lighting_change.yaml
+scenario: ../../paper_lighting_change.yaml
 split_repeats: true
 grid:
   localization_features: [learned]
