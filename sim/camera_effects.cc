@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "robot/util/hash.h"
 #include "robot/util/input_error.h"
 #include "sim/sensor_math.h"
 
@@ -107,12 +108,9 @@ CameraEffects::CameraEffects(const Config& config) : config_(config) {
 }
 
 void CameraEffects::Reset() {
-  // Two streams from one seed: the right eye's seed is the left's, scrambled (SplitMix64 step).
-  std::uint64_t z = config_.noise.seed + 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  // Two streams from one seed: the right eye's seed is the left's, mixed.
   rng_left_.seed(config_.noise.seed);
-  rng_right_.seed(z ^ (z >> 31));
+  rng_right_.seed(Mix64(config_.noise.seed));
   gain_ = 1.0;
   last_t_ns_.reset();
 }

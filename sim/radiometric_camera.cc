@@ -8,6 +8,7 @@
 #include <string>
 
 #include "robot/util/check.h"
+#include "robot/util/hash.h"
 #include "robot/util/input_error.h"
 #include "sim/sensor_math.h"
 
@@ -153,13 +154,10 @@ RadiometricCamera::RadiometricCamera(const Config& config, const robot::StereoRi
 }
 
 void RadiometricCamera::Reset() {
-  // Two streams from one seed: the right eye's seed is the left's, scrambled (SplitMix64 step).
+  // Two streams from one seed: the right eye's seed is the left's, mixed.
   const std::uint64_t seed = config_.sensor.seed;
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   rng_[0].seed(seed);
-  rng_[1].seed(z ^ (z >> 31));
+  rng_[1].seed(Mix64(seed));
 
   // No exposure history.
   const Exposure& x = config_.exposure;
