@@ -104,13 +104,9 @@ TEST(CorrespondenceLoss, IsSmallAtTheTrueMatchesAndLargeElsewhere) {
             0.0f);
 }
 
-TEST(CorrectKeypointMatches, CountsMatchesThatAgreeWithTheGroundTruth) {
-  // The same image as source and target: every keypoint matches itself. With the true relative
-  // pose (identity) all 16 matches are correct; with a pose 1 m off, none is.
-  torch::manual_seed(5);
-  UNet network(4, 1);
-  network->eval();
-  torch::NoGradGuard no_grad;
+/// One pair of a random 64x64 image with itself: points on a plane 5 m ahead, x = (u - 32) / 50
+/// and y = (v - 32) / 50, all valid, the identity as the true pose and the camera mount.
+PairBatch SelfPair() {
   PairBatch batch;
   batch.source_images = torch::rand({1, 3, 64, 64});
   batch.target_images = batch.source_images.clone();
@@ -125,6 +121,17 @@ TEST(CorrectKeypointMatches, CountsMatchesThatAgreeWithTheGroundTruth) {
   batch.target_valid = batch.source_valid.clone();
   batch.T_vehicle_camera = torch::eye(4);
   batch.T_target_source = torch::eye(4).unsqueeze(0);
+  return batch;
+}
+
+TEST(CorrectKeypointMatches, CountsMatchesThatAgreeWithTheGroundTruth) {
+  // The same image as source and target: every keypoint matches itself. With the true relative
+  // pose (identity) all 16 matches are correct; with a pose 1 m off, none is.
+  torch::manual_seed(5);
+  UNet network(4, 1);
+  network->eval();
+  torch::NoGradGuard no_grad;
+  PairBatch batch = SelfPair();
   const NetworkOutput output =
       network->forward(torch::cat({batch.source_images, batch.target_images}, 0));
   EXPECT_EQ(CorrectKeypointMatches(output, batch, 0.15)[0].item<int64_t>(), 16);
@@ -145,20 +152,7 @@ TEST(VerifyMatches, CountsRansacInliersWithinTheirPixelTolerance) {
   UNet network(4, 1);
   network->eval();
   torch::NoGradGuard no_grad;
-  PairBatch batch;
-  batch.source_images = torch::rand({1, 3, 64, 64});
-  batch.target_images = batch.source_images.clone();
-  const torch::Tensor u =
-      torch::arange(64, torch::kFloat32).view({1, 1, 1, 64}).expand({1, 1, 64, 64});
-  const torch::Tensor v =
-      torch::arange(64, torch::kFloat32).view({1, 1, 64, 1}).expand({1, 1, 64, 64});
-  batch.source_points =
-      torch::cat({(u - 32) / 50, (v - 32) / 50, torch::full({1, 1, 64, 64}, 5.0f)}, 1);
-  batch.target_points = batch.source_points.clone();
-  batch.source_valid = torch::ones({1, 1, 64, 64});
-  batch.target_valid = batch.source_valid.clone();
-  batch.T_vehicle_camera = torch::eye(4);
-  batch.T_target_source = torch::eye(4).unsqueeze(0);
+  PairBatch batch = SelfPair();
   batch.intrinsics = {.fu = 250, .fv = 250, .cu = 32, .cv = 32, .baseline_m = 0.24};
   batch.crop_origin = torch::zeros({1, 2});
   const NetworkOutput output =
