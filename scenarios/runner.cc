@@ -263,7 +263,7 @@ void SaveTaught(const Taught& taught, const std::string& settings,
   nlohmann::json path = nlohmann::json::array();
   for (const Eigen::Vector2d& p : taught.path_gt) path.push_back({p.x(), p.y()});
   const nlohmann::json file = {
-      {"format", "vtrbench teach"},    {"version", 1},
+      {"format", "vtrbench teach"},    {"version", kTeachFileVersion},
       {"settings", settings},          {"distance_m", taught.distance_m},
       {"keyframes", taught.keyframes}, {"T_world_map", PoseJson(taught.T_world_map)},
       {"T_world_vertex", vertices},    {"path_gt", path}};
@@ -302,12 +302,13 @@ std::optional<Taught> LoadTaught(const std::string& settings, const std::filesys
   if (!json.is_object() || text_of("format") != "vtrbench teach") {
     throw InputError(file.string() + ": not a vtrbench teach file");
   }
-  if (json.value("version", nlohmann::json()) != 1) {
+  if (json.value("version", nlohmann::json()) != kTeachFileVersion) {
     throw InputError(file.string() + ": teach file version " +
                      json.value("version", nlohmann::json()).dump() +
-                     ", this build reads version 1");
+                     ", this build reads version " + std::to_string(kTeachFileVersion) +
+                     ": remove the folder to teach again");
   }
-  const std::string saved_settings = WithoutPriorCheckLine(text_of("settings"));
+  const std::string saved_settings = text_of("settings");
   if (saved_settings != settings) {
     throw InputError(file.string() + ": holds the teach of other settings (" +
                      FirstDifference(settings, saved_settings) +
@@ -793,7 +794,8 @@ std::string TeachSettingsYaml(const Scenario& scenario) {
   teach.repeat_seed = defaults.repeat_seed;
   teach.images_per_repeat = defaults.images_per_repeat;
   teach.expectations = defaults.expectations;
-  std::string yaml = WithoutPriorCheckLine(ScenarioYaml(teach));
+  teach.prior_check = defaults.prior_check;
+  std::string yaml = ScenarioYaml(teach);
   // The contents of the world file and of a learned model, not only their names.
   yaml += "# world file:\n" + ReadFileBytes(scenes::ResolveWorldFile(scenario.world));
   const auto uses = [&](const char* kind) {

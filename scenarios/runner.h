@@ -26,9 +26,9 @@ struct RunOptions {
 };
 
 /// The settings a teach depends on: the scenario as YAML with the fields only repeats read
-/// (repeats, controller, localization inliers, corridor, start offsets and their seed, images) at
-/// their defaults and without the prior check, plus a world file's contents. Two scenarios with
-/// the same text teach the same map.
+/// (repeats, controller, localization inliers, the prior check, corridor, start offsets and their
+/// seed, images, expectations) at their defaults, plus a world file's contents and a learned
+/// model's hash. Two scenarios with the same text teach the same map.
 std::string TeachSettingsYaml(const Scenario& scenario);
 
 /// Runs a scenario in lock step: teaches the route once with the scripted driver (building and

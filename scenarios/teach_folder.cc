@@ -42,15 +42,6 @@ std::filesystem::path FailedTeachFile(const std::filesystem::path& dir) {
   return dir / "teach_failed.json";
 }
 
-std::string WithoutPriorCheckLine(std::string settings) {
-  const std::size_t scenario_end = settings.find("\n# world file:");
-  const std::size_t line = settings.find("\nprior_check: {");
-  if (line == std::string::npos || line >= scenario_end) return settings;
-  const std::size_t line_end = settings.find('\n', line + 1);
-  settings.erase(line + 1, line_end == std::string::npos ? std::string::npos : line_end - line);
-  return settings;
-}
-
 void RecordFailedTeach(const std::filesystem::path& dir, const std::string& settings,
                        const std::string& error) {
   const nlohmann::json file = {
@@ -69,7 +60,7 @@ void ThrowIfTeachFailed(const std::filesystem::path& dir, const std::string& set
       !json.contains("settings") || !json["settings"].is_string()) {
     throw InputError(file.string() + ": not a vtrbench failed-teach record (damaged?)");
   }
-  if (WithoutPriorCheckLine(json["settings"].get<std::string>()) != settings) {
+  if (json["settings"].get<std::string>() != settings) {
     throw InputError(file.string() + ": records the failed teach of other settings; give this " +
                      "scenario another teach folder");
   }

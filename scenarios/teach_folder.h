@@ -21,11 +21,10 @@ class TeachLock {
   int fd_ = -1;
 };
 
-/// Teach settings without the scenario's prior_check line. Only repeats check localizations, so
-/// the teach settings leave the line out, and fields added to the check change no teach; settings
-/// saved before (teach.json, teach_failed.json) have it, at its defaults then, and are compared
-/// without it. Only the scenario part is searched, not the world file appended after it.
-std::string WithoutPriorCheckLine(std::string settings);
+/// teach.json's "version". Version 2 keys a teach by the whole scenario with the fields only
+/// repeats read (the prior check among them) at their defaults; version 1 left the prior check's
+/// line out of the text.
+inline constexpr int kTeachFileVersion = 2;
 
 /// The file of a teach folder written last, atomically: the teach's settings and ground truth. A
 /// folder holds a complete teach exactly when it exists.

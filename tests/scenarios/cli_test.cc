@@ -333,10 +333,11 @@ TEST(Cli, RunsSharingATeachFolderTeachOnceAndRepeatAsIfTheyHadTaught) {
       "route: {from_m: 0, length_m: 4}\nfeatures: orb\ncamera_rate_hz: 5\nimages_per_repeat: 0\n";
   const std::string noon = "teach: \"2021-08-03 12:00\"\n";
   std::ofstream(dir / "tiny.yaml") << "name: tiny\n" << noon << tiny;
-  // Another controller: only the repeats change.
+  // Another controller and another prior check: only the repeats change.
   std::ofstream(dir / "slow.yaml")
       << "name: slow\n"
-      << noon << tiny << "controller: {type: mpc, max_speed_mps: 0.5}\n";
+      << noon << tiny
+      << "controller: {type: mpc, max_speed_mps: 0.5}\nprior_check: {max_correction_m: 0.5}\n";
   const auto run = [&](const std::string& scenario, const std::string& out,
                        const std::string& teach) {
     return RunCli("run " + (dir / scenario).string() + " --out " + (dir / out).string() +
@@ -376,23 +377,22 @@ TEST(Cli, RunsSharingATeachFolderTeachOnceAndRepeatAsIfTheyHadTaught) {
     EXPECT_EQ(repeat.at("wrong_localizations_taken").get<int>(), wrong_taken) << r;
   }
 
-  // A teach saved when the teach settings still held the prior check's line (at its defaults)
-  // loads too, and repeats the same.
-  std::filesystem::copy(dir / "teach", dir / "legacy", std::filesystem::copy_options::recursive);
-  nlohmann::json legacy =
+  // The teach settings hold the prior check at its defaults, whatever the scenario's; a teach file
+  // of version 1 (which keyed its settings otherwise) is refused, naming the file and the version.
+  const nlohmann::json saved =
       nlohmann::json::parse(vtrb::testing::ReadFile(dir / "teach" / "teach.json"));
-  std::string settings = legacy.at("settings").get<std::string>();
-  ASSERT_EQ(settings.find("prior_check"), std::string::npos);
-  // Where it was: the last line of the scenario, before the world file.
-  settings.insert(settings.find("# world file:"),
-                  "prior_check: {max_correction_m: 0.3, planar: false}\n");
-  legacy["settings"] = settings;
+  EXPECT_EQ(saved.at("version"), 2);
+  EXPECT_NE(saved.at("settings").get<std::string>().find("\nprior_check: {max_correction_m: 0.3,"),
+            std::string::npos);
+  std::filesystem::copy(dir / "teach", dir / "legacy", std::filesystem::copy_options::recursive);
+  nlohmann::json legacy = saved;
+  legacy["version"] = 1;
   std::ofstream(dir / "legacy" / "teach.json") << legacy.dump();
   const Result old_teach = run("tiny.yaml", "old_teach", "legacy");
-  ASSERT_EQ(old_teach.exit_code, 0) << old_teach.output;
-  EXPECT_TRUE(SummaryOf(dir / "old_teach").at("teach").at("loaded").get<bool>());
-  EXPECT_EQ(Comparable(SummaryOf(dir / "old_teach")).dump(),
-            Comparable(SummaryOf(dir / "alone")).dump());
+  EXPECT_EQ(old_teach.exit_code, 2) << old_teach.output;
+  EXPECT_NE(old_teach.output.find("teach.json: teach file version 1, this build reads version 2"),
+            std::string::npos)
+      << old_teach.output;
 
   // The runs' maps are the teach folder's, linked.
   EXPECT_TRUE(

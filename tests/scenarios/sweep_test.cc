@@ -185,13 +185,13 @@ TEST(Sweep, TeachSettingsFollowTheWorldFileAndTheLearnedModel) {
   ::unsetenv("VTRB_LEARNED_MODEL");
 }
 
-TEST(Sweep, TeachSettingsLeaveOutThePriorCheck) {
+TEST(Sweep, TeachSettingsHoldThePriorCheckAtItsDefaults) {
   const fs::path dir = WriteSweep("teach_check", "name: c\nscenario: base.yaml\n").parent_path();
   Scenario scenario;
   scenario.world = (dir / "world.yaml").string();
   std::ofstream(scenario.world) << "name: a\n";
   const std::string settings = TeachSettingsYaml(scenario);
-  EXPECT_EQ(settings.find("prior_check"), std::string::npos) << settings;
+  EXPECT_NE(settings.find("\nprior_check: {max_correction_m: 0.3,"), std::string::npos) << settings;
   EXPECT_NE(settings.find("\nlocalization_features: "), std::string::npos) << settings;
   scenario.prior_check.max_correction_m = 0.15;
   scenario.prior_check.guided_retry_vo_m = 10.0;

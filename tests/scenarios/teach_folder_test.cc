@@ -89,12 +89,6 @@ TEST(FailedTeach, ARecordStopsLaterRunsOfTheSameSettingsWithItsError) {
             std::string::npos)
       << other;
 
-  // Recorded when the settings still held the prior check's line: compared without it.
-  RecordFailedTeach(dir,
-                    "world: campus\nprior_check: {planar: false}\nteach: \"2021-08-03 12:00\"\n",
-                    "teach did not reach the route's end");
-  EXPECT_EQ(MessageOf<std::runtime_error>([&] { ThrowIfTeachFailed(dir, settings); }), same);
-
   // Damaged: an input error naming the file.
   std::ofstream(dir / "teach_failed.json") << "{\"format\": \"vtrbench fail";
   const std::string damaged = MessageOf<InputError>([&] { ThrowIfTeachFailed(dir, settings); });
@@ -105,17 +99,6 @@ TEST(FailedTeach, ARecordStopsLaterRunsOfTheSameSettingsWithItsError) {
   // Deleted, as the message says: teaching may go on.
   std::filesystem::remove(dir / "teach_failed.json");
   ThrowIfTeachFailed(dir, settings);
-}
-
-TEST(TeachSettings, WithoutPriorCheckLineDropsThatLineOfTheScenarioOnly) {
-  const std::string scenario = "name: teach\nworld: campus\n";
-  const std::string world = "# world file:\nname: w\nprior_check: {kept: 1}\n";
-  EXPECT_EQ(WithoutPriorCheckLine(scenario + "prior_check: {max_correction_m: 0.3}\n" + world),
-            scenario + world);
-  EXPECT_EQ(WithoutPriorCheckLine(scenario + "teach: x\nprior_check: {planar: false}"),
-            scenario + "teach: x\n");
-  EXPECT_EQ(WithoutPriorCheckLine(scenario + world), scenario + world);  // in the world file
-  EXPECT_EQ(WithoutPriorCheckLine(scenario), scenario);
 }
 
 }  // namespace
