@@ -1,0 +1,3 @@
+base: dense_correspondence.yaml
+validation_pairs: 600
+threads: 2
