@@ -242,7 +242,8 @@ void ExpectDenseVersionOf(const Comparison& base, const Comparison& dense) {
 
 TEST(Compare, ShippedDenseComparisonIsTheQuickOneWithFinerWindowsAndABudget) {
   const Comparison quick = LoadComparison(ShippedScenarios() / "compare_quick.yaml");
-  const Comparison dense = LoadComparison(ShippedScenarios() / "compare_quick_dense.yaml");
+  const Comparison dense =
+      LoadComparison(ShippedScenarios() / "studies/learned_dense_keypoints/compare.yaml");
   ExpectDenseVersionOf(quick, dense);
   // The same drives: they are seeded by their place in the lists.
   EXPECT_EQ(dense.repeat, quick.repeat);
@@ -250,7 +251,8 @@ TEST(Compare, ShippedDenseComparisonIsTheQuickOneWithFinerWindowsAndABudget) {
 
 TEST(Compare, ShippedWholeLoopDenseComparisonIsTheCampusOneAtNightAndLowSun) {
   const Comparison campus = LoadComparison(ShippedScenarios() / "compare_campus.yaml");
-  const Comparison dense = LoadComparison(ShippedScenarios() / "compare_campus_dense.yaml");
+  const Comparison dense =
+      LoadComparison(ShippedScenarios() / "studies/compare_campus_dense/compare.yaml");
   ExpectDenseVersionOf(campus, dense);
   // Night and the low sun only; the night drive is the first in both lists, so the same drive.
   EXPECT_EQ(dense.repeat, std::vector<std::string>({"03:00", "07:16"}));
@@ -259,7 +261,8 @@ TEST(Compare, ShippedWholeLoopDenseComparisonIsTheCampusOneAtNightAndLowSun) {
 
 TEST(Compare, ShippedWholeLoopDenseComparisonAt2200IsTheCampusOneAtThatTimeAlone) {
   const Comparison campus = LoadComparison(ShippedScenarios() / "compare_campus.yaml");
-  const Comparison dense = LoadComparison(ShippedScenarios() / "compare_campus_dense_2200.yaml");
+  const Comparison dense =
+      LoadComparison(ShippedScenarios() / "studies/compare_campus_dense/compare_2200.yaml");
   ExpectDenseVersionOf(campus, dense);
   EXPECT_EQ(dense.repeat, std::vector<std::string>({"22:00"}));
   EXPECT_EQ(campus.repeat.back(), "22:00");

@@ -306,7 +306,7 @@ TEST(Sweep, ShippedSweepsLoad) {
   EXPECT_NE(learned.runs.front().scenario_yaml.find("vo_wheel_check: true"), std::string::npos);
   // Its dense variant: 2x2 windows and 4000 keypoints for the map and localization, everything
   // else the same, another teach.
-  const Sweep dense = LoadSweep(dir / "sweep_paper_quick_learned_dense.yaml");
+  const Sweep dense = LoadSweep(dir / "studies/paper_quick_learned_dense/sweep.yaml");
   ASSERT_EQ(dense.runs.size(), learned.runs.size());
   for (std::size_t i = 0; i < dense.runs.size(); ++i) {
     nlohmann::json params = dense.runs[i].params;
