@@ -168,7 +168,8 @@ class ObjectReader {
     if (!prototype_) map_.Required("position", object_.position);
   }
 
-  void ReadSize(double min_m, const std::string& expected) {
+  /// The three lengths of a box, each above min_m, and its yaw.
+  void ReadSizeAndYaw(double min_m, const std::string& expected) {
     map_.Required("size", object_.size);
     map_.Optional("yaw_deg", object_.yaw_deg);
     map_.Check(std::ranges::all_of(object_.size, [&](double s) { return s > min_m && s < 500; }),
@@ -177,13 +178,13 @@ class ObjectReader {
 
   void Box() {
     ReadXyz();
-    ReadSize(0, "three lengths in (0, 500) m");
+    ReadSizeAndYaw(0, "three lengths in (0, 500) m");
     object_.texture = ReadTexture(map_, "texture", TextureKind::kConcrete);
   }
 
   void Building() {
     ReadXy();
-    ReadSize(1, "three lengths in (1, 500) m");
+    ReadSizeAndYaw(1, "three lengths in (1, 500) m");
     object_.texture = ReadTexture(map_, "texture", TextureKind::kFacade);
   }
 

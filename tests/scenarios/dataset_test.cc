@@ -232,9 +232,7 @@ TEST_F(TinyDataset, TheGroundTruthPoseCarriesEachSourcePointOntoTheTargetsSurfac
   std::ifstream in(out() / "dataset.json");
   const nlohmann::json rig = nlohmann::json::parse(in).at("rig");
   const auto disparity_of = [&](int frame) {
-    char stem[32];
-    std::snprintf(stem, sizeof stem, "%06d_disparity.png", frame);
-    return ReadDisparityPng(out() / "frames" / stem);
+    return ReadDisparityPng(localization::learned::DisparityImagePath(out(), frame));
   };
   for (const auto& pair : ReadCsv(out() / "pairs_validation.csv", kPairsHeader)) {
     const cv::Mat source = disparity_of(std::stoi(pair[0]));
