@@ -1,8 +1,14 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "localization/map/pose_graph.h"
+#include "robot/pose.h"
 
 namespace vtrb::scenarios {
 
@@ -43,5 +49,25 @@ void RecordFailedTeach(const std::filesystem::path& dir, const std::string& sett
 /// error when it was of `settings` (delete the file to teach again), vtrb::InputError when it was
 /// of other settings or the file is damaged. Does nothing when there is none.
 void ThrowIfTeachFailed(const std::filesystem::path& dir, const std::string& settings);
+
+/// What a teach leaves for the repeats: the map and the ground truth to score them against.
+struct Taught {
+  localization::PoseGraph map;
+  std::vector<Eigen::Vector2d> path_gt;   ///< ground-truth teach path, world x, y every 5 cm
+  Pose3 T_world_map = Pose3::Identity();  ///< ground truth of the first keyframe
+  std::vector<Pose3> T_world_vertex;      ///< ground truth of the keyframes (the map's vertices)
+  double distance_m = 0.0;                ///< driven, on ground truth
+  int keyframes = 0;
+};
+
+/// Saves a teach into `dir`: the map, then teach.json (the teach's settings and its ground truth;
+/// JSON numbers round-trip doubles exactly), each atomically; teach.json's presence marks a
+/// complete teach.
+void SaveTaught(const Taught& taught, const std::string& settings,
+                const std::filesystem::path& dir);
+
+/// The teach saved in `dir` when it has one. Throws vtrb::InputError naming the file when it is
+/// unreadable, damaged, of another version, or holds the teach of other settings than `settings`.
+std::optional<Taught> LoadTaught(const std::string& settings, const std::filesystem::path& dir);
 
 }  // namespace vtrb::scenarios

@@ -11,10 +11,13 @@
 #include <cstring>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
 #include <utility>
+
+#include "robot/util/input_error.h"
 
 namespace vtrb {
 
@@ -109,6 +112,14 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
     discard("cannot rename the temporary file into place");
   }
   SyncFolder(path.parent_path());
+}
+
+std::string ReadFileBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot read");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
 }
 
 int RemoveStrayTemporaries(const std::filesystem::path& dir) {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
 #include <string_view>
 
 namespace vtrb {
@@ -13,6 +14,10 @@ namespace vtrb {
 /// and a file once renamed survives a power cut. Throws std::runtime_error naming the path on
 /// failure (the temporary file is removed).
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
+
+/// The whole of the file `path`, byte for byte. Throws vtrb::InputError naming it when it cannot be
+/// read.
+std::string ReadFileBytes(const std::filesystem::path& path);
 
 /// Removes, under `dir` and its subfolders, the temporary files of WriteFileAtomically that
 /// writers on this machine which no longer run left behind (killed before their rename); those of

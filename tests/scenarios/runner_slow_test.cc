@@ -21,6 +21,10 @@ std::filesystem::path OutDir(const std::string& name) {
 nlohmann::json WithoutWallTimes(nlohmann::json summary) {
   summary.erase("wall_s");
   for (auto& repeat : summary.at("repeats")) repeat.erase("wall_s");
+  // Each check carries its repeat's wall time, for the JUnit report.
+  if (summary.contains("expectations")) {
+    for (auto& check : summary["expectations"].at("checks")) check.erase("time_s");
+  }
   return summary;
 }
 
