@@ -378,30 +378,30 @@ torch::Tensor CorrectKeypointMatches(const NetworkOutput& output, const PairBatc
 }
 
 VerifiedMatches VerifyMatches(const NetworkOutput& output, const PairBatch& batch,
-                              double tolerance_px) {
+                              double temperature, double tolerance_px) {
   const int height = static_cast<int>(batch.source_images.size(2));
   const int width = static_cast<int>(batch.source_images.size(3));
   const int64_t batch_size = batch.source_images.size(0);
   const auto [source, target] = SplitPairs(output, batch_size);
-  const torch::Tensor source_keypoints = WindowKeypoints(source.keypoint_logits);
-  const torch::Tensor target_keypoints = WindowKeypoints(target.keypoint_logits);
-  const torch::Tensor zncc =
-      torch::bmm(DescriptorsAt(source.encoder, source_keypoints, width, height).transpose(1, 2),
-                 DescriptorsAt(target.encoder, target_keypoints, width, height));
-  const torch::Tensor best_target = zncc.argmax(2).cpu();  // [B, N]
-  const torch::Tensor best_source = zncc.argmax(1).cpu();
 
-  // Camera-frame points and validity at both images' keypoints; where the ground truth puts each
-  // source keypoint in the target crop.
-  const auto camera_points = [&](const torch::Tensor& points, const torch::Tensor& keypoints) {
-    return SampleAt(points, keypoints, width, height).transpose(1, 2);  // [B, N, 3]
-  };
-  const torch::Tensor source_camera = camera_points(batch.source_points, source_keypoints);
-  const torch::Tensor target_camera = camera_points(batch.target_points, target_keypoints);
-  const torch::Tensor source_valid =
-      (SampleAt(batch.source_valid, source_keypoints, width, height).squeeze(1) > 0.999).cpu();
-  const torch::Tensor target_valid =
-      (SampleAt(batch.target_valid, target_keypoints, width, height).squeeze(1) > 0.999).cpu();
+  // The paper's inference: each source keypoint's match is the soft-argmax of its ZNCC softmax
+  // over every target pixel.
+  const torch::Tensor keypoints = WindowKeypoints(source.keypoint_logits);
+  const torch::Tensor matched =
+      SoftMatch(DescriptorsAt(source.encoder, keypoints, width, height),
+                DenseDescriptors(target.encoder, width, height), temperature)
+          .points;
+
+  // Camera-frame points and validity at both ends of each match; where the ground truth puts
+  // each source keypoint in the target crop.
+  const torch::Tensor source_camera =
+      SampleAt(batch.source_points, keypoints, width, height).transpose(1, 2);  // [B, N, 3]
+  const torch::Tensor target_camera =
+      SampleAt(batch.target_points, matched, width, height).transpose(1, 2);
+  const torch::Tensor valid_tensor =
+      ((SampleAt(batch.source_valid, keypoints, width, height).squeeze(1) > 0.999) &
+       (SampleAt(batch.target_valid, matched, width, height).squeeze(1) > 0.999))
+          .cpu();
   const torch::Tensor truth_tensor =
       ProjectToCrop(
           Transform(CameraMotion(batch.T_target_source, batch.T_vehicle_camera), source_camera),
@@ -409,15 +409,12 @@ VerifiedMatches VerifyMatches(const NetworkOutput& output, const PairBatch& batc
           .cpu();
   const torch::Tensor source_tensor = Transform(batch.T_vehicle_camera, source_camera).cpu();
   const torch::Tensor target_tensor = Transform(batch.T_vehicle_camera, target_camera).cpu();
-  const torch::Tensor target_keypoints_cpu = target_keypoints.cpu();
+  const torch::Tensor matched_cpu = matched.cpu();
   const auto truth = truth_tensor.accessor<float, 3>();
   const auto source_vehicle = source_tensor.accessor<float, 3>();
   const auto target_vehicle = target_tensor.accessor<float, 3>();
-  const auto target_pixels = target_keypoints_cpu.accessor<float, 3>();
-  const auto to_target = best_target.accessor<int64_t, 2>();
-  const auto to_source = best_source.accessor<int64_t, 2>();
-  const auto source_ok = source_valid.accessor<bool, 2>();
-  const auto target_ok = target_valid.accessor<bool, 2>();
+  const auto target_pixels = matched_cpu.accessor<float, 3>();
+  const auto valid = valid_tensor.accessor<bool, 2>();
 
   const RansacPoseEstimator ransac({.iterations = 1000,
                                     .inlier_tolerance_m = 0.15,
@@ -427,20 +424,19 @@ VerifiedMatches VerifyMatches(const NetworkOutput& output, const PairBatch& batc
   VerifiedMatches verified;
   for (int64_t b = 0; b < batch_size; ++b) {
     std::vector<Eigen::Vector3d> from, to;
-    std::vector<std::pair<int64_t, int64_t>> pairs;
-    for (int64_t i = 0; i < best_target.size(1); ++i) {
-      const int64_t j = to_target[b][i];
-      if (to_source[b][j] != i || !source_ok[b][i] || !target_ok[b][j]) continue;
+    std::vector<int64_t> index;
+    for (int64_t i = 0; i < matched.size(1); ++i) {
+      if (!valid[b][i]) continue;
       from.emplace_back(source_vehicle[b][i][0], source_vehicle[b][i][1], source_vehicle[b][i][2]);
-      to.emplace_back(target_vehicle[b][j][0], target_vehicle[b][j][1], target_vehicle[b][j][2]);
-      pairs.emplace_back(i, j);
+      to.emplace_back(target_vehicle[b][i][0], target_vehicle[b][i][1], target_vehicle[b][i][2]);
+      index.push_back(i);
     }
     const PoseEstimate estimate = ransac.Estimate(from, to);
     int count = 0;
     for (const int k : estimate.inliers) {
-      const auto [i, j] = pairs[k];
-      const double du = target_pixels[b][j][0] - truth[b][i][0];
-      const double dv = target_pixels[b][j][1] - truth[b][i][1];
+      const int64_t i = index[k];
+      const double du = target_pixels[b][i][0] - truth[b][i][0];
+      const double dv = target_pixels[b][i][1] - truth[b][i][1];
       if (std::hypot(du, dv) <= tolerance_px) ++count;
     }
     verified.counts.push_back(estimate.success ? count : 0);

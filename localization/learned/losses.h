@@ -123,19 +123,19 @@ LossTerms PairLoss(UNet& network, const PairBatch& batch, const LossConfig& conf
 torch::Tensor CorrectKeypointMatches(const NetworkOutput& output, const PairBatch& batch,
                                      double tolerance_m);
 
-/// Matching as at inference and its check against the ground truth, for validation: keypoints
-/// and descriptors in both images of `output` (as CorrectKeypointMatches), mutual nearest
-/// neighbours by ZNCC, RANSAC on their 3D points as the localizer runs it (1000 iterations,
-/// 0.15 m), then of its inliers those whose target keypoint lies within `tolerance_px` (pixels
-/// of the network's input) of where the ground truth puts the source keypoint. Returns per pair
-/// that count, and the RANSAC pose's T_target_source in vehicle frames (the identity where RANSAC
-/// failed).
+/// Matching as at inference in the paper, and its check against the ground truth, for
+/// validation: each source keypoint of `output` (as CorrectKeypointMatches) is matched densely,
+/// to the soft-argmax of its ZNCC softmax at `temperature` over every target pixel (SoftMatch),
+/// then RANSAC runs on the matches' 3D points as the localizer runs it (1000 iterations, 0.15 m),
+/// and of its inliers those count whose match lies within `tolerance_px` (pixels of the network's
+/// input) of where the ground truth puts the source keypoint. Returns per pair that count, and the
+/// RANSAC pose's T_target_source in vehicle frames (the identity where RANSAC failed).
 struct VerifiedMatches {
   std::vector<int> counts;
   std::vector<Pose3> T_estimate;
   std::vector<bool> estimated;
 };
 VerifiedMatches VerifyMatches(const NetworkOutput& output, const PairBatch& batch,
-                              double tolerance_px);
+                              double temperature, double tolerance_px);
 
 }  // namespace vtrb::localization::learned

@@ -469,7 +469,8 @@ EpochRecord Validate(UNet& network, const PairLoader& loader, const Dataset& dat
     }
     const torch::Tensor correct = CorrectKeypointMatches(terms.output, batch, 0.15).cpu();
     // 2 px of the full image, in pixels of the network's input.
-    const VerifiedMatches checked = VerifyMatches(terms.output, batch, 2.0 / config.input_divisor);
+    const VerifiedMatches checked =
+        VerifyMatches(terms.output, batch, config.loss.temperature, 2.0 / config.input_divisor);
     const torch::Tensor error =
         torch::matmul(terms.T_estimate, batch.T_target_source.inverse()).cpu();
     for (int64_t k = 0; k < error.size(0); ++k) {

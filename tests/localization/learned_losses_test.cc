@@ -145,27 +145,30 @@ TEST(CorrectKeypointMatches, CountsMatchesThatAgreeWithTheGroundTruth) {
 
 TEST(VerifyMatches, CountsRansacInliersWithinTheirPixelTolerance) {
   // As above, with a pinhole that projects the points onto their pixels (f 250 at 5 m: x =
-  // (u - 32) / 50). All 16 matches survive RANSAC. A ground truth 1 cm off moves the true pixels
+  // (u - 32) / 50); each keypoint's dense match lands within 0.6 px of it. All 16 matches survive
+  // RANSAC. A ground truth 1 cm off moves the true pixels
   // by 0.5 px, within 2 px; 10 cm moves them 5 px, and none counts (RANSAC still succeeds: it
   // sees only the matches).
   torch::manual_seed(5);
   UNet network(4, 1);
-  network->eval();
+  // Batch statistics: a fresh network's running ones leave its channels unnormalised, and the
+  // largest would swamp every ZNCC.
+  network->train();
   torch::NoGradGuard no_grad;
   PairBatch batch = SelfPair();
   batch.intrinsics = {.fu = 250, .fv = 250, .cu = 32, .cv = 32, .baseline_m = 0.24};
   batch.crop_origin = torch::zeros({1, 2});
   const NetworkOutput output =
       network->forward(torch::cat({batch.source_images, batch.target_images}, 0));
-  VerifiedMatches verified = VerifyMatches(output, batch, 2.0);
+  VerifiedMatches verified = VerifyMatches(output, batch, 0.01, 2.0);
   ASSERT_EQ(verified.counts.size(), 1u);
   EXPECT_EQ(verified.counts[0], 16);
   EXPECT_TRUE(verified.estimated[0]);
-  EXPECT_LT(verified.T_estimate[0].translation().norm(), 1e-4);
+  EXPECT_LT(verified.T_estimate[0].translation().norm(), 5e-3);  // 0.6 px is 1.2 cm at 5 m
   batch.T_target_source[0][0][3] = 0.01f;
-  EXPECT_EQ(VerifyMatches(output, batch, 2.0).counts[0], 16);
+  EXPECT_EQ(VerifyMatches(output, batch, 0.01, 2.0).counts[0], 16);
   batch.T_target_source[0][0][3] = 0.1f;
-  verified = VerifyMatches(output, batch, 2.0);
+  verified = VerifyMatches(output, batch, 0.01, 2.0);
   EXPECT_EQ(verified.counts[0], 0);
   EXPECT_TRUE(verified.estimated[0]);
 }
