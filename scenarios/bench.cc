@@ -54,9 +54,9 @@ localization::StereoFrontEnd::Config FrontEndConfig(const BenchRequest& request)
   return {.vo = {.kind = request.features,
                  .max_features = request.max_features,
                  .model = request.model,
-                 .learned_input_divisor = request.learned_input_divisor,
-                 .learned_keypoint_window = request.learned_keypoint_window,
-                 .learned_white_balance = defaults.learned_white_balance},
+                 .learned = {.input_divisor = request.learned.input_divisor,
+                             .keypoint_window = request.learned.keypoint_window,
+                             .white_balance = defaults.learned.white_balance}},
           .keypoints_with_depth = defaults.keypoints_with_depth};
 }
 

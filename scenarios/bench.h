@@ -3,6 +3,7 @@
 #include <map>
 #include <string>
 
+#include "localization/features/learned_options.h"
 #include "sim/stereo_camera.h"
 #include "sim/world.h"
 
@@ -14,10 +15,9 @@ struct BenchRequest {
   std::string features = "sift";  ///< extractor of the feature stages (localization::kFeatureKinds)
   int max_features = 1000;        ///< the strongest keypoints kept, 1 to 10000
   std::filesystem::path model;    ///< the feature model (FeatureExtractorConfig::model)
-  /// The learned network's input divisor and keypoint window (FeatureExtractorConfig's
-  /// learned_input_divisor and learned_keypoint_window).
-  int learned_input_divisor = 0;
-  int learned_keypoint_window = 16;
+  /// The learned network's options (FeatureExtractorConfig::learned); the white balance is a
+  /// scenario's default.
+  localization::LearnedOptions learned;
   int width = 512;
   int height = 384;
   int frames = 30;  ///< stereo pairs rendered while driving along the route

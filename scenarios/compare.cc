@@ -79,13 +79,7 @@ Comparison LoadComparison(const std::filesystem::path& file) {
   root.Optional("rematch_radius_px", c.rematch_radius_px);
   root.Check(c.rematch_radius_px >= 0 && c.rematch_radius_px <= 200, "rematch_radius_px",
              "0 (off) or a radius up to 200 px");
-  root.Optional("learned_input_divisor", c.learned_input_divisor);
-  root.Check(localization::IsLearnedInputDivisor(c.learned_input_divisor), "learned_input_divisor",
-             "0 (the model's), 1 or 2");
-  root.Optional("learned_keypoint_window", c.learned_keypoint_window);
-  root.Check(localization::IsLearnedKeypointWindow(c.learned_keypoint_window),
-             "learned_keypoint_window", "16, 8, 4 or 2");
-  root.Optional("learned_white_balance", c.learned_white_balance);
+  ReadLearnedOptions(root, c.learned);
   root.Optional("keypoints_with_depth", c.keypoints_with_depth);
   ReadRenderer(root, "renderer", c.renderer);
   root.Optional("max_features", c.max_features);
@@ -110,9 +104,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
         .kind = kind,
         .max_features = c.max_features,
         .model = c.model,
-        .learned_input_divisor = c.learned_input_divisor,
-        .learned_keypoint_window = c.learned_keypoint_window,
-        .learned_white_balance = c.learned_white_balance};
+        .learned = c.learned};
   };
   localization::StereoFrontEnd front_end(rig, {.vo = extractor_config(c.features.front()),
                                                .keypoints_with_depth = c.keypoints_with_depth});
@@ -318,9 +310,9 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
                    {"refine_matches", c.refine_matches},
                    {"rematch_radius_px", c.rematch_radius_px},
                    {"model", c.model},
-                   {"learned_input_divisor", c.learned_input_divisor},
-                   {"learned_keypoint_window", c.learned_keypoint_window},
-                   {"learned_white_balance", c.learned_white_balance},
+                   {"learned_input_divisor", c.learned.input_divisor},
+                   {"learned_keypoint_window", c.learned.keypoint_window},
+                   {"learned_white_balance", c.learned.white_balance},
                    {"keypoints_with_depth", c.keypoints_with_depth},
                    {"renderer", sim::RendererName(c.renderer)},
                    {"max_features", c.max_features}};

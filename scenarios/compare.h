@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "localization/features/learned_options.h"
 #include "scenes/route.h"
 #include "sim/renderer_kind.h"
 #include "sim/sun.h"
@@ -40,14 +41,9 @@ struct Comparison {
   /// The feature model file of the learned and torchscript kinds (FeatureExtractorConfig::model;
   /// empty: the shipped learned model).
   std::string model;
-  /// The learned network's input is the image divided by this: 1 or 2, 0 the model's own
-  /// (LearnedExtractorConfig::input_divisor).
-  int learned_input_divisor = 0;
-  /// The learned keypoint block's window, 16, 8, 4 or 2 (LearnedExtractorConfig::keypoint_window).
-  int learned_keypoint_window = 16;
-  /// Grey-world white balance of the learned network's input
-  /// (LearnedExtractorConfig::white_balance).
-  bool learned_white_balance = false;
+  /// The learned network's options (keys learned_input_divisor, learned_keypoint_window and
+  /// learned_white_balance).
+  localization::LearnedOptions learned;
   /// Keypoints only where stereo gives a depth (StereoMatcher::DepthMask): every kind's
   /// keypoint budget is spent on keypoints that get a landmark.
   bool keypoints_with_depth = false;

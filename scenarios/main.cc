@@ -276,10 +276,10 @@ class BenchCommand final : public Command {
     app_->add_option("--size", size_, "Image size WxH")->capture_default_str();
     app_->add_option("--frames", bench_.frames, "Stereo pairs to time")->capture_default_str();
     app_->add_option("--renderer", renderer_, "hdr or mujoco")->capture_default_str();
-    app_->add_option("--learned-input-divisor", bench_.learned_input_divisor,
+    app_->add_option("--learned-input-divisor", bench_.learned.input_divisor,
                      "Learned network's input divisor: 0 (the model's), 1 or 2")
         ->capture_default_str();
-    app_->add_option("--learned-keypoint-window", bench_.learned_keypoint_window,
+    app_->add_option("--learned-keypoint-window", bench_.learned.keypoint_window,
                      "Learned keypoint window: 16, 8, 4 or 2")
         ->capture_default_str();
   }

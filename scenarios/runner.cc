@@ -106,9 +106,7 @@ localization::StereoFrontEnd MakeFrontEnd(const robot::StereoRig& rig, const Sce
         .kind = kind,
         .max_features = max_features,
         .model = scenario.model,
-        .learned_input_divisor = scenario.learned_input_divisor,
-        .learned_keypoint_window = scenario.learned_keypoint_window,
-        .learned_white_balance = scenario.learned_white_balance};
+        .learned = scenario.learned};
   };
   const int vo_budget = localization::FeatureExtractorConfig{}.max_features;
   localization::StereoFrontEnd::Config config{

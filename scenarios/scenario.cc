@@ -79,13 +79,7 @@ void ReadFeatures(yaml::MapReader& root, Scenario& s) {
   root.Check(localization::IsFeatureKind(s.localization_features), "localization_features",
              localization::kFeatureKinds);
   ReadFeatureModel(root, {s.features, s.localization_features}, s.model);
-  root.Optional("learned_input_divisor", s.learned_input_divisor);
-  root.Check(localization::IsLearnedInputDivisor(s.learned_input_divisor), "learned_input_divisor",
-             "0 (the model's), 1 or 2");
-  root.Optional("learned_keypoint_window", s.learned_keypoint_window);
-  root.Check(localization::IsLearnedKeypointWindow(s.learned_keypoint_window),
-             "learned_keypoint_window", "16, 8, 4 or 2");
-  root.Optional("learned_white_balance", s.learned_white_balance);
+  ReadLearnedOptions(root, s.learned);
   root.Optional("localization_max_features", s.localization_max_features);
   root.Check(localization::IsFeatureBudget(s.localization_max_features),
              "localization_max_features", "1 to 10000");
@@ -222,12 +216,12 @@ std::string ScenarioYaml(const Scenario& s) {
   out << "route: {from_m: " << MjcfNumber(s.route.from_m)
       << ", length_m: " << MjcfNumber(s.route.length_m) << "}\nfeatures: " << s.features
       << "\nlocalization_features: " << s.localization_features
-      << "\nlearned_input_divisor: " << s.learned_input_divisor
-      << "\nlearned_keypoint_window: " << s.learned_keypoint_window;
+      << "\nlearned_input_divisor: " << s.learned.input_divisor
+      << "\nlearned_keypoint_window: " << s.learned.keypoint_window;
   // Written only when set, so that the files (and teach keys) of the scenarios before it stay as
   // they were; so is vo_gyro_yaw below.
   if (!s.model.empty()) out << "\nmodel: " << nlohmann::json(s.model).dump();
-  if (s.learned_white_balance) out << "\nlearned_white_balance: true";
+  if (s.learned.white_balance) out << "\nlearned_white_balance: true";
   if (s.localization_max_features != Scenario{}.localization_max_features) {
     out << "\nlocalization_max_features: " << s.localization_max_features;
   }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "controller/tracker_factory.h"
+#include "localization/features/learned_options.h"
 #include "localization/navigator/prior_check.h"
 #include "scenarios/expectations.h"
 #include "scenes/route.h"
@@ -39,14 +40,9 @@ struct Scenario {
   /// model or the paper's published weights (empty: the shipped model), for torchscript features
   /// the module (required).
   std::string model;
-  /// The learned network's input is the image divided by this: 1 or 2, 0 the model's own
-  /// (LearnedExtractorConfig::input_divisor).
-  int learned_input_divisor = 0;
-  /// The learned keypoint block's window, 16, 8, 4 or 2 (LearnedExtractorConfig::keypoint_window).
-  int learned_keypoint_window = 16;
-  /// Grey-world white balance of the learned network's input
-  /// (LearnedExtractorConfig::white_balance).
-  bool learned_white_balance = false;
+  /// The learned network's options (keys learned_input_divisor, learned_keypoint_window and
+  /// learned_white_balance).
+  localization::LearnedOptions learned;
   /// The map's and localization's keypoint budget, 1 to 10000 (FeatureExtractorConfig::
   /// max_features); VO keeps 1000. With the learned extractor's 2x2 windows a budget of 4000 gives
   /// more inliers at night and at low sun (README, "Learned features"), at ~0.2 s of matching per

@@ -219,9 +219,9 @@ std::unique_ptr<FeatureExtractor> MakeFeatureExtractor(const FeatureExtractorCon
     Require(!config.colour_constant, "colour_constant", "false for learned features");
     return MakeLearnedExtractor({.model = config.model,
                                  .max_features = config.max_features,
-                                 .input_divisor = config.learned_input_divisor,
-                                 .keypoint_window = config.learned_keypoint_window,
-                                 .white_balance = config.learned_white_balance});
+                                 .input_divisor = config.learned.input_divisor,
+                                 .keypoint_window = config.learned.keypoint_window,
+                                 .white_balance = config.learned.white_balance});
   }
   if (config.kind == "torchscript") {
     Require(!config.colour_constant, "colour_constant", "false for torchscript features");

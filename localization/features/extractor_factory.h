@@ -5,6 +5,7 @@
 #include <string>
 
 #include "localization/features/features.h"
+#include "localization/features/learned_options.h"
 
 namespace vtrb::localization {
 
@@ -25,15 +26,8 @@ struct FeatureExtractorConfig {
   /// The model file: for "learned", a vtrbench model or the paper's published weights (empty: the
   /// shipped model); for "torchscript", the TorchScript module (required).
   std::filesystem::path model;
-  /// The learned network's input is the image divided by this, 1 or 2 (0: the model's own;
-  /// LearnedExtractorConfig::input_divisor).
-  int learned_input_divisor = 0;
-  /// The learned keypoint block's window in the network's pixels, 16, 8, 4 or 2
-  /// (LearnedExtractorConfig::keypoint_window).
-  int learned_keypoint_window = 16;
-  /// Grey-world white balance of the learned network's input
-  /// (LearnedExtractorConfig::white_balance).
-  bool learned_white_balance = false;
+  /// The learned network's options (LearnedOptions).
+  LearnedOptions learned;
 
   /// SIFT settings (OpenCV's names and defaults).
   struct Sift {

@@ -211,7 +211,7 @@ TEST(LearnedExtractor, WhiteBalanceTakesATintOutBeforeTheNetwork) {
   }
   const auto plain = MakeFeatureExtractor({.kind = "learned", .model = path});
   const auto balanced =
-      MakeFeatureExtractor({.kind = "learned", .model = path, .learned_white_balance = true});
+      MakeFeatureExtractor({.kind = "learned", .model = path, .learned = {.white_balance = true}});
   const Features reference = plain->Extract(grey);
   // The largest keypoint shift and descriptor difference from the grey image's features.
   const auto distance = [&](const Features& f) {
@@ -268,7 +268,7 @@ TEST(LearnedExtractor, AHalfSizeModelRunOnTheFullImageGivesOneKeypointPer16x16Wi
   UNet network = HalfSizeNetwork();
   SaveModel(network, path);
   const auto extractor =
-      MakeFeatureExtractor({.kind = "learned", .model = path, .learned_input_divisor = 1});
+      MakeFeatureExtractor({.kind = "learned", .model = path, .learned = {.input_divisor = 1}});
   const robot::RgbImage image = PatternImage();
   const Features features = extractor->Extract(image);
   ASSERT_EQ(features.size(), 8u * 6u);
@@ -286,7 +286,7 @@ TEST(LearnedExtractor, AHalfSizeModelRunOnTheFullImageGivesOneKeypointPer16x16Wi
   // Sides that are multiples of 16 now do; a divisor other than 0, 1 or 2 is refused.
   EXPECT_EQ(extractor->Extract(robot::RgbImage(112, 96)).size(), 7u * 6u);
   try {
-    MakeFeatureExtractor({.kind = "learned", .model = path, .learned_input_divisor = 3});
+    MakeFeatureExtractor({.kind = "learned", .model = path, .learned = {.input_divisor = 3}});
     ADD_FAILURE() << "no error";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("learned_input_divisor"), std::string::npos);
@@ -301,15 +301,14 @@ TEST(LearnedExtractor, ASmallerKeypointWindowGivesMoreKeypointsAndKeepsTheBestSc
   // On the full image, 8x8 windows: 16 x 12 keypoints, each in its window.
   const auto all = MakeFeatureExtractor({.kind = "learned",
                                          .model = path,
-                                         .learned_input_divisor = 1,
-                                         .learned_keypoint_window = 8})
+                                         .learned = {.input_divisor = 1, .keypoint_window = 8}})
                        ->Extract(image);
   ASSERT_EQ(all.size(), 16u * 12u);
   ExpectEachKeypointInItsWindow(all, 8, 16);
   EXPECT_LT(cv::norm(all.field->At(all.keypoints, 0), all.descriptors, cv::NORM_INF), 1e-5);
   // At the model's half size, 8x8 windows of the network are 16x16 of the image.
   const auto half =
-      MakeFeatureExtractor({.kind = "learned", .model = path, .learned_keypoint_window = 8})
+      MakeFeatureExtractor({.kind = "learned", .model = path, .learned = {.keypoint_window = 8}})
           ->Extract(image);
   ASSERT_EQ(half.size(), 8u * 6u);
   ExpectEachKeypointInItsWindow(half, 16, 8);
@@ -317,8 +316,7 @@ TEST(LearnedExtractor, ASmallerKeypointWindowGivesMoreKeypointsAndKeepsTheBestSc
   const auto best = MakeFeatureExtractor({.kind = "learned",
                                           .max_features = 50,
                                           .model = path,
-                                          .learned_input_divisor = 1,
-                                          .learned_keypoint_window = 8})
+                                          .learned = {.input_divisor = 1, .keypoint_window = 8}})
                         ->Extract(image);
   ASSERT_EQ(best.size(), 50u);
   std::vector<float> scores = all.scores;
@@ -333,7 +331,7 @@ TEST(LearnedExtractor, ASmallerKeypointWindowGivesMoreKeypointsAndKeepsTheBestSc
     }
   }
   try {
-    MakeFeatureExtractor({.kind = "learned", .model = path, .learned_keypoint_window = 12});
+    MakeFeatureExtractor({.kind = "learned", .model = path, .learned = {.keypoint_window = 12}});
     ADD_FAILURE() << "no error";
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("learned_keypoint_window"), std::string::npos);
@@ -348,8 +346,7 @@ TEST(LearnedExtractor, AMaskKeepsTheBestScoredKeypointsInsideIt) {
   const FeatureExtractorConfig config{.kind = "learned",
                                       .max_features = 50,
                                       .model = path,
-                                      .learned_input_divisor = 1,
-                                      .learned_keypoint_window = 8};
+                                      .learned = {.input_divisor = 1, .keypoint_window = 8}};
   const auto extractor = MakeFeatureExtractor(config);
   auto unlimited = config;
   unlimited.max_features = 1000;

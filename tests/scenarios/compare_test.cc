@@ -156,19 +156,19 @@ TEST(Compare, MatcherSettingsAreReadAndChecked) {
   EXPECT_TRUE(set.refine_matches);
   std::ofstream(dir / "unrefined.yaml") << head << "refine_matches: false\n";
   EXPECT_FALSE(LoadComparison(dir / "unrefined.yaml").refine_matches);
-  EXPECT_EQ(set.learned_input_divisor, 0);
+  EXPECT_EQ(set.learned.input_divisor, 0);
   std::ofstream(dir / "full_size.yaml") << head << "learned_input_divisor: 1\n";
-  EXPECT_EQ(LoadComparison(dir / "full_size.yaml").learned_input_divisor, 1);
+  EXPECT_EQ(LoadComparison(dir / "full_size.yaml").learned.input_divisor, 1);
   std::ofstream(dir / "bad_divisor.yaml") << head << "learned_input_divisor: 3\n";
   EXPECT_THROW(LoadComparison(dir / "bad_divisor.yaml"), InputError);
-  EXPECT_EQ(set.learned_keypoint_window, 16);
+  EXPECT_EQ(set.learned.keypoint_window, 16);
   std::ofstream(dir / "window.yaml") << head << "learned_keypoint_window: 8\n";
-  EXPECT_EQ(LoadComparison(dir / "window.yaml").learned_keypoint_window, 8);
+  EXPECT_EQ(LoadComparison(dir / "window.yaml").learned.keypoint_window, 8);
   std::ofstream(dir / "bad_window.yaml") << head << "learned_keypoint_window: 12\n";
   EXPECT_THROW(LoadComparison(dir / "bad_window.yaml"), InputError);
-  EXPECT_FALSE(set.learned_white_balance);
+  EXPECT_FALSE(set.learned.white_balance);
   std::ofstream(dir / "balanced.yaml") << head << "learned_white_balance: true\n";
-  EXPECT_TRUE(LoadComparison(dir / "balanced.yaml").learned_white_balance);
+  EXPECT_TRUE(LoadComparison(dir / "balanced.yaml").learned.white_balance);
   std::ofstream(dir / "bad_balance.yaml") << head << "learned_white_balance: grey\n";
   EXPECT_THROW(LoadComparison(dir / "bad_balance.yaml"), InputError);
   EXPECT_FALSE(set.keypoints_with_depth);
@@ -206,8 +206,8 @@ TEST(Compare, ShippedCampusComparisonLoads) {
   EXPECT_EQ(c.repeat, std::vector<std::string>(
                           {"03:00", "05:50", "07:16", "12:00", "16:00", "19:57", "22:00"}));
   EXPECT_EQ(c.features, std::vector<std::string>({"sift", "orb", "learned"}));
-  EXPECT_EQ(c.learned_input_divisor, 1);
-  EXPECT_EQ(c.learned_keypoint_window, 4);
+  EXPECT_EQ(c.learned.input_divisor, 1);
+  EXPECT_EQ(c.learned.keypoint_window, 4);
   EXPECT_TRUE(c.keypoints_with_depth);
   EXPECT_TRUE(LoadComparison(ShippedScenarios() / "compare_quick.yaml").keypoints_with_depth);
 }
@@ -224,7 +224,7 @@ void ExpectDenseVersionOf(const Comparison& base, const Comparison& dense) {
   EXPECT_EQ(dense.seed, base.seed);
   EXPECT_EQ(dense.route, base.route);
   EXPECT_EQ(dense.keyframe_spacing_m, base.keyframe_spacing_m);
-  EXPECT_EQ(dense.learned_input_divisor, base.learned_input_divisor);
+  EXPECT_EQ(dense.learned.input_divisor, base.learned.input_divisor);
   EXPECT_EQ(dense.keypoints_with_depth, base.keypoints_with_depth);
   EXPECT_EQ(dense.speed_mps, base.speed_mps);
   EXPECT_EQ(dense.matcher_ratio, base.matcher_ratio);
@@ -232,9 +232,9 @@ void ExpectDenseVersionOf(const Comparison& base, const Comparison& dense) {
   EXPECT_EQ(dense.joint_window, base.joint_window);
   EXPECT_EQ(dense.refine_matches, base.refine_matches);
   EXPECT_EQ(dense.rematch_radius_px, base.rematch_radius_px);
-  EXPECT_EQ(dense.learned_white_balance, base.learned_white_balance);
-  EXPECT_EQ(base.learned_keypoint_window, 4);
-  EXPECT_EQ(dense.learned_keypoint_window, 2);
+  EXPECT_EQ(dense.learned.white_balance, base.learned.white_balance);
+  EXPECT_EQ(base.learned.keypoint_window, 4);
+  EXPECT_EQ(dense.learned.keypoint_window, 2);
   EXPECT_EQ(base.max_features, 1000);
   EXPECT_EQ(dense.max_features, 4000);
   EXPECT_EQ(dense.features, std::vector<std::string>({"sift", "learned"}));

@@ -137,10 +137,10 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.features, "orb");
   EXPECT_EQ(b.localization_features, "sift");
-  EXPECT_EQ(b.learned_input_divisor, 1);
-  EXPECT_EQ(b.learned_keypoint_window, 8);
-  EXPECT_TRUE(b.learned_white_balance);
-  EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).learned_white_balance);
+  EXPECT_EQ(b.learned.input_divisor, 1);
+  EXPECT_EQ(b.learned.keypoint_window, 8);
+  EXPECT_TRUE(b.learned.white_balance);
+  EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).learned.white_balance);
   EXPECT_EQ(b.localization_max_features, 4000);
   EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).localization_max_features, 1000);
   EXPECT_TRUE(b.keypoints_with_depth);
