@@ -36,6 +36,58 @@ std::string MessageOf(F f) {
   return "";
 }
 
+/// A teach of three keyframes 1 m apart with no features, and its ground truth.
+Taught ThreeKeyframes() {
+  Taught taught;
+  Pose3 step = Pose3::Identity();
+  step.translation().x() = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    taught.map.AddKeyframe(localization::PoseGraph::kTeachRun, i * 100'000'000LL, {}, step);
+    Pose3 T = Pose3::Identity();
+    T.translation() = Eigen::Vector3d(10.0 + i, -2.5, 0.125);
+    taught.T_world_vertex.push_back(T);
+  }
+  taught.T_world_map = taught.T_world_vertex.front();
+  taught.path_gt = {{10.0, -2.5}, {11.0 / 3.0, 0.1}, {12.0, -2.5}};
+  taught.distance_m = 2.0000000000000004;
+  taught.keyframes = 3;
+  return taught;
+}
+
+TEST(TaughtFile, ReadsBackWhatWasSavedAndRefusesOtherSettings) {
+  const auto dir = TempDir("taught");
+  std::filesystem::create_directories(dir);
+  EXPECT_FALSE(LoadTaught("a: 1\n", dir).has_value());  // nothing saved yet
+
+  const Taught saved = ThreeKeyframes();
+  SaveTaught(saved, "a: 1\nb: 2\n", dir);
+  const std::optional<Taught> loaded = LoadTaught("a: 1\nb: 2\n", dir);
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_TRUE(loaded->map == saved.map);
+  EXPECT_EQ(loaded->path_gt, saved.path_gt);  // doubles exactly
+  EXPECT_EQ(loaded->distance_m, saved.distance_m);
+  EXPECT_EQ(loaded->keyframes, 3);
+  ASSERT_EQ(loaded->T_world_vertex.size(), 3u);
+  EXPECT_TRUE(loaded->T_world_vertex[2].matrix() == saved.T_world_vertex[2].matrix());
+  EXPECT_TRUE(loaded->T_world_map.matrix() == saved.T_world_map.matrix());
+
+  // Other settings: refused, naming the file and the first line that differs.
+  const std::string other =
+      MessageOf<InputError>([&] { LoadTaught("a: 1\nb: 3\n", dir); });
+  EXPECT_NE(other.find("teach.json: holds the teach of other settings ('b: 3' here, 'b: 2' "
+                       "there)"),
+            std::string::npos)
+      << other;
+
+  // A map that lost a keyframe no longer matches the ground truth.
+  Taught short_map = saved;
+  short_map.map = localization::PoseGraph();
+  short_map.map.AddKeyframe(localization::PoseGraph::kTeachRun, 0, {}, Pose3::Identity());
+  SaveTaught(short_map, "a: 1\n", dir);
+  const std::string mismatch = MessageOf<InputError>([&] { LoadTaught("a: 1\n", dir); });
+  EXPECT_NE(mismatch.find("its keyframes do not match"), std::string::npos) << mismatch;
+}
+
 TEST(TeachLock, ASecondHolderWaitsUntilTheFirstLetsGo) {
   const auto dir = TempDir("lock") / "teach";
   std::optional<TeachLock> first;
