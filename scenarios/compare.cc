@@ -101,10 +101,7 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
   // The front end runs the first kind's extractor; the others run on its disparity and mask.
   const auto extractor_config = [&](const std::string& kind) {
     return localization::FeatureExtractorConfig{
-        .kind = kind,
-        .max_features = c.max_features,
-        .model = c.model,
-        .learned = c.learned};
+        .kind = kind, .max_features = c.max_features, .model = c.model, .learned = c.learned};
   };
   localization::StereoFrontEnd front_end(rig, {.vo = extractor_config(c.features.front()),
                                                .keypoints_with_depth = c.keypoints_with_depth});

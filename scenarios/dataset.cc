@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -12,7 +11,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 
 #include "config/yaml_archive.h"
@@ -316,13 +314,8 @@ void ReadPairs(yaml::MapReader& root, DatasetConfig& d) {
 
 DatasetConfig LoadDatasetConfig(const std::filesystem::path& file) {
   DatasetConfig d;
-  {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    d.yaml_text = text.str();
-  }
   yaml::MapReader root(yaml::LoadFile(file), file.string(), "");
+  d.yaml_text = ReadFileBytes(file);
   root.Required("name", d.name);
   config::ReadChild(root, "place", d.place);
   root.Optional("allow_test_worlds", d.allow_test_worlds);

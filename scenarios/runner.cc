@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
-#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -102,11 +100,10 @@ std::optional<Pose3> OdometryForVo(std::optional<robot::WheelOdometry>& odometry
 /// localization's own when its kind or budget differ.
 localization::StereoFrontEnd MakeFrontEnd(const robot::StereoRig& rig, const Scenario& scenario) {
   const auto extractor = [&](const std::string& kind, int max_features) {
-    return localization::FeatureExtractorConfig{
-        .kind = kind,
-        .max_features = max_features,
-        .model = scenario.model,
-        .learned = scenario.learned};
+    return localization::FeatureExtractorConfig{.kind = kind,
+                                                .max_features = max_features,
+                                                .model = scenario.model,
+                                                .learned = scenario.learned};
   };
   const int vo_budget = localization::FeatureExtractorConfig{}.max_features;
   localization::StereoFrontEnd::Config config{

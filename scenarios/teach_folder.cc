@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cstring>
 #include <limits>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -88,11 +87,8 @@ void RecordFailedTeach(const std::filesystem::path& dir, const std::string& sett
 
 void ThrowIfTeachFailed(const std::filesystem::path& dir, const std::string& settings) {
   const std::filesystem::path file = FailedTeachFile(dir);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return;
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  const nlohmann::json json = nlohmann::json::parse(bytes.str(), nullptr, false);
+  if (!std::filesystem::exists(file)) return;
+  const nlohmann::json json = nlohmann::json::parse(ReadFileBytes(file), nullptr, false);
   if (!json.is_object() || json.value("format", "") != "vtrbench failed teach" ||
       !json.contains("settings") || !json["settings"].is_string()) {
     throw InputError(file.string() + ": not a vtrbench failed-teach record (damaged?)");

@@ -84,7 +84,7 @@ void SaveModel(UNet& network, const std::filesystem::path& path) {
 
 UNet LoadModel(const std::filesystem::path& path) {
   const std::string name = "model file '" + path.string() + "'";
-  const std::string bytes = ReadWholeFile(path, name);
+  const std::string bytes = ReadFileBytes(path, name);
   if (!IsTensorFile(bytes)) {
     if (IsTorchSaveFile(path)) return LoadReferenceWeights(path);
     if (bytes.substr(0, 4) == std::string_view("PK\3\4", 4)) {

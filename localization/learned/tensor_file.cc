@@ -2,8 +2,6 @@
 
 #include <cstdint>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -178,18 +176,6 @@ std::map<std::string, torch::Tensor> DecodeTensorFile(std::string_view bytes,
   }
   if (in.left() != 0) in.Fail("end", std::to_string(in.left()) + " bytes after the last tensor");
   return tensors;
-}
-
-std::string ReadWholeFile(const std::filesystem::path& path, const std::string& name) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
-    throw InputError(
-        name + (std::filesystem::exists(path, error) ? ": not a regular file" : ": no such file"));
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.is_open() || in.bad()) throw InputError(name + ": cannot be read");
-  return bytes;
 }
 
 }  // namespace vtrb::localization::learned

@@ -48,8 +48,4 @@ bool IsTensorFile(std::string_view bytes);
 std::map<std::string, torch::Tensor> DecodeTensorFile(std::string_view bytes,
                                                       const std::string& name);
 
-/// The whole file at `path` (DecodeTensorFile takes it), or throws vtrb::InputError naming it by
-/// `name` when it is missing, not a regular file or unreadable.
-std::string ReadWholeFile(const std::filesystem::path& path, const std::string& name);
-
 }  // namespace vtrb::localization::learned

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "localization/learned/tensor_file.h"
+#include "robot/util/atomic_file.h"
 #include "robot/util/input_error.h"
 
 namespace vtrb::localization::learned {
@@ -757,7 +758,7 @@ std::map<std::string, torch::Tensor> StateDict(const Value& top, const std::stri
 
 std::map<std::string, torch::Tensor> ReadTorchStateDict(const std::filesystem::path& path) {
   const std::string name = "torch file '" + path.string() + "'";
-  const std::string bytes = ReadWholeFile(path, name);
+  const std::string bytes = ReadFileBytes(path, name);
   CheckZip(bytes, name);
   try {
     caffe2::serialize::PyTorchStreamReader reader(std::make_shared<BytesReadAdapter>(bytes));
@@ -788,7 +789,7 @@ std::map<std::string, torch::Tensor> ReadTorchStateDict(const std::filesystem::p
 bool IsTorchSaveFile(const std::filesystem::path& path) {
   try {
     const std::string name = "torch file '" + path.string() + "'";
-    const std::string bytes = ReadWholeFile(path, name);
+    const std::string bytes = ReadFileBytes(path, name);
     if (!bytes.empty() && static_cast<unsigned char>(bytes[0]) == 0x80) return true;  // PROTO
     CheckZip(bytes, name);
     caffe2::serialize::PyTorchStreamReader reader(std::make_shared<BytesReadAdapter>(bytes));

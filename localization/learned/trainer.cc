@@ -549,7 +549,7 @@ TrainResult Train(const TrainerConfig& config, const std::filesystem::path& data
   const std::filesystem::path checkpoint_path = out / "checkpoint.pt";
   if (std::filesystem::exists(checkpoint_path)) {
     const std::string name = "training checkpoint '" + checkpoint_path.string() + "'";
-    const std::string bytes = ReadWholeFile(checkpoint_path, name);
+    const std::string bytes = ReadFileBytes(checkpoint_path, name);
     if (!IsTensorFile(bytes)) {
       throw InputError(name +
                        ": not a vtrbench tensor file (a LibTorch archive of an older "

@@ -131,8 +131,8 @@ struct EpochRecord {
   /// the ground truth within the localizer's 0.15 m (CorrectKeypointMatches). A mean, not a
   /// median: pairs with a night or fog frame, often without any, are a large share.
   double validation_matches = 0.0;
-  /// Median over the validation pairs of the dense matches (the paper's inference) that survive RANSAC
-  /// and reproject within 2 px (of the full image) of their ground truth (VerifyMatches).
+  /// Median over the validation pairs of the dense matches (the paper's inference) that survive
+  /// RANSAC and reproject within 2 px (of the full image) of their ground truth (VerifyMatches).
   double validation_verified_matches = 0.0;
   /// The same figures for the pairs of day against day, night, fog and low sun (PairLighting;
   /// pairs of two other conditions are in none).

@@ -114,11 +114,17 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
   SyncFolder(path.parent_path());
 }
 
-std::string ReadFileBytes(const std::filesystem::path& path) {
+std::string ReadFileBytes(const std::filesystem::path& path, const std::string& name) {
+  const std::string named = name.empty() ? path.string() : name;
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw InputError(
+        named + (std::filesystem::exists(path, error) ? ": not a regular file" : ": no such file"));
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot read");
   std::ostringstream bytes;
   bytes << in.rdbuf();
+  if (!in.is_open() || in.bad()) throw InputError(named + ": cannot be read");
   return bytes.str();
 }
 

@@ -15,9 +15,9 @@ namespace vtrb {
 /// failure (the temporary file is removed).
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
-/// The whole of the file `path`, byte for byte. Throws vtrb::InputError naming it when it cannot be
-/// read.
-std::string ReadFileBytes(const std::filesystem::path& path);
+/// The whole of the file `path`, byte for byte. Throws vtrb::InputError naming it by `name` (empty:
+/// its path) when it is missing, not a regular file or unreadable.
+std::string ReadFileBytes(const std::filesystem::path& path, const std::string& name = "");
 
 /// Removes, under `dir` and its subfolders, the temporary files of WriteFileAtomically that
 /// writers on this machine which no longer run left behind (killed before their rename); those of

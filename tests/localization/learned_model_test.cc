@@ -299,10 +299,10 @@ TEST(LearnedExtractor, ASmallerKeypointWindowGivesMoreKeypointsAndKeepsTheBestSc
   SaveModel(network, path);
   const robot::RgbImage image = PatternImage();
   // On the full image, 8x8 windows: 16 x 12 keypoints, each in its window.
-  const auto all = MakeFeatureExtractor({.kind = "learned",
-                                         .model = path,
-                                         .learned = {.input_divisor = 1, .keypoint_window = 8}})
-                       ->Extract(image);
+  const auto all =
+      MakeFeatureExtractor(
+          {.kind = "learned", .model = path, .learned = {.input_divisor = 1, .keypoint_window = 8}})
+          ->Extract(image);
   ASSERT_EQ(all.size(), 16u * 12u);
   ExpectEachKeypointInItsWindow(all, 8, 16);
   EXPECT_LT(cv::norm(all.field->At(all.keypoints, 0), all.descriptors, cv::NORM_INF), 1e-5);

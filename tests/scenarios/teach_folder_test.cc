@@ -72,8 +72,7 @@ TEST(TaughtFile, ReadsBackWhatWasSavedAndRefusesOtherSettings) {
   EXPECT_TRUE(loaded->T_world_map.matrix() == saved.T_world_map.matrix());
 
   // Other settings: refused, naming the file and the first line that differs.
-  const std::string other =
-      MessageOf<InputError>([&] { LoadTaught("a: 1\nb: 3\n", dir); });
+  const std::string other = MessageOf<InputError>([&] { LoadTaught("a: 1\nb: 3\n", dir); });
   EXPECT_NE(other.find("teach.json: holds the teach of other settings ('b: 3' here, 'b: 2' "
                        "there)"),
             std::string::npos)
