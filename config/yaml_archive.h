@@ -9,8 +9,10 @@
 
 #include <charconv>
 #include <cmath>
+#include <concepts>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <type_traits>
 
 #include "config/yaml_reader.h"
@@ -42,6 +44,16 @@ concept Serializable = requires(T& config, detail::ProbeArchive* a) {
   config.Serialize(a);
 };
 
+/// An enum the archives read and write by name. Argument-dependent lookup finds, beside the
+/// enum, `std::string_view EnumName(E)`, `bool EnumFromName(std::string_view, E&)` and
+/// `std::string_view EnumNames(E)` (what is allowed, for errors: "hdr or mujoco").
+template <typename T>
+concept NamedEnum = std::is_enum_v<T> && requires(T value, std::string_view text) {
+  { EnumName(value) } -> std::convertible_to<std::string_view>;
+  { EnumFromName(text, value) } -> std::same_as<bool>;
+  { EnumNames(value) } -> std::convertible_to<std::string_view>;
+};
+
 /// A Config with a Validate() const member that throws FieldError.
 template <typename T>
 concept Validatable = requires(const T& config) {
@@ -64,6 +76,12 @@ class YamlReadArchive {
     } else if constexpr (detail::IsOptional<T>::value) {
       typename T::value_type value{};
       if (map_.Optional(field.name, value)) *field.value = value;
+    } else if constexpr (NamedEnum<T>) {
+      std::string name;
+      if (map_.Optional(field.name, name)) {
+        map_.Check(EnumFromName(name, *field.value), field.name,
+                   std::string(EnumNames(*field.value)));
+      }
     } else {
       map_.Optional(field.name, *field.value);
     }
@@ -81,6 +99,22 @@ void Read(yaml::MapReader& map, Config& config) {
   YamlReadArchive archive(map);
   config.Serialize(&archive);
   map.Finish();
+  if constexpr (Validatable<Config>) {
+    try {
+      config.Validate();
+    } catch (const FieldError& e) {
+      map.Check(false, e.field(), e.allowed());
+    }
+  }
+}
+
+/// Reads `config`'s fields from `map` and validates them as Read does, but leaves `map`'s other
+/// keys to its owner (no Finish): for a Config whose fields sit in the mapping of the Config
+/// that holds it (whose Serialize calls `config.Serialize(a)`).
+template <Serializable Config>
+void ReadFields(yaml::MapReader& map, Config& config) {
+  YamlReadArchive archive(map);
+  config.Serialize(&archive);
   if constexpr (Validatable<Config>) {
     try {
       config.Validate();
@@ -140,6 +174,8 @@ class YamlWriteArchive {
       char text[64];
       const auto end = std::to_chars(text, text + sizeof(text), value).ptr;
       return std::string(text, end);
+    } else if constexpr (NamedEnum<V>) {
+      return std::string(EnumName(value));
     } else if constexpr (std::is_same_v<V, std::string>) {
       return Quoted(value);
     } else if constexpr (detail::kIsSequence<V>) {

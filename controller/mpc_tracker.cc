@@ -7,13 +7,12 @@
 #include "robot/util/angle.h"
 #include "robot/util/check.h"
 #include "robot/util/input_error.h"
+#include "robot/util/name_value.h"
 
 namespace vtrb::controller {
 namespace {
 
-void Require(bool ok, const char* field, const char* allowed) {
-  if (!ok) throw InputError(std::string("mpc tracker: field '") + field + "' must be " + allowed);
-}
+void Require(bool ok, const char* field, const char* allowed) { CheckField(ok, field, allowed); }
 
 /// Unicycle with constant (v, omega) over dt, midpoint heading: the model and its Jacobians.
 Eigen::Vector3d Step(const Eigen::Vector3d& x, double v, double omega, double dt) {
@@ -79,7 +78,11 @@ void MpcTracker::Config::Validate() const {
 }
 
 MpcTracker::MpcTracker(const Config& config) : config_(config), solver_(config.qp) {
-  config.Validate();
+  try {
+    config.Validate();
+  } catch (const FieldError& e) {
+    throw InputError(std::string("mpc tracker: ") + e.what());
+  }
   // Horizon steps: one control period, then step_s.
   dt_.assign(config.horizon_steps, config.step_s);
   dt_[0] = 1.0 / config.rate_hz;

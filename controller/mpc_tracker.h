@@ -59,7 +59,8 @@ class MpcTracker final : public PathTracker {
 
     bool operator==(const Config&) const = default;
 
-    /// Throws vtrb::InputError naming the field when a value is out of range.
+    /// Throws vtrb::FieldError (an InputError) naming the field when a value is out of range;
+    /// the speed schedule and QP solver throw InputError naming theirs.
     void Validate() const;
   };
 

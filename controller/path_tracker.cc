@@ -5,14 +5,12 @@
 #include <string>
 
 #include "robot/util/input_error.h"
+#include "robot/util/name_value.h"
 
 namespace vtrb::controller {
 namespace {
 
-void Require(bool ok, const char* field, const char* allowed) {
-  if (!ok)
-    throw InputError(std::string("geometric tracker: field '") + field + "' must be " + allowed);
-}
+void Require(bool ok, const char* field, const char* allowed) { CheckField(ok, field, allowed); }
 
 }  // namespace
 
@@ -29,7 +27,13 @@ void GeometricTracker::Config::Validate() const {
   Require(stop_tolerance_m >= 0 && stop_tolerance_m <= 0.5, "stop_tolerance_m", "in [0, 0.5] m");
 }
 
-GeometricTracker::GeometricTracker(const Config& config) : config_(config) { config.Validate(); }
+GeometricTracker::GeometricTracker(const Config& config) : config_(config) {
+  try {
+    config.Validate();
+  } catch (const FieldError& e) {
+    throw InputError(std::string("geometric tracker: ") + e.what());
+  }
+}
 
 robot::TwistCommand GeometricTracker::Update(const PathError& error) {
   return Control(error, config_.speed_mps);

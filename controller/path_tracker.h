@@ -23,7 +23,7 @@ class GeometricTracker final : public PathTracker {
 
     bool operator==(const Config&) const = default;
 
-    /// Throws vtrb::InputError naming the field when a value is out of range.
+    /// Throws vtrb::FieldError (an InputError) naming the field when a value is out of range.
     void Validate() const;
   };
 

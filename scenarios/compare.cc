@@ -67,19 +67,8 @@ Comparison LoadComparison(const std::filesystem::path& file) {
              "in [0.1, 10] m");
   root.Optional("speed_mps", c.speed_mps);
   root.Check(c.speed_mps > 0.05 && c.speed_mps <= 3, "speed_mps", "in (0.05, 3] m/s");
-  if (root.Has("matcher_ratio")) {
-    double ratio = 0.0;
-    root.Required("matcher_ratio", ratio);
-    root.Check(ratio > 0 && ratio <= 1, "matcher_ratio", "in (0, 1]");
-    c.matcher_ratio = ratio;
-  }
-  root.Optional("matcher_mutual", c.matcher_mutual);
-  root.Optional("joint_window", c.joint_window);
-  root.Optional("refine_matches", c.refine_matches);
-  root.Optional("rematch_radius_px", c.rematch_radius_px);
-  root.Check(c.rematch_radius_px >= 0 && c.rematch_radius_px <= 200, "rematch_radius_px",
-             "0 (off) or a radius up to 200 px");
-  ReadLearnedOptions(root, c.learned);
+  config::ReadFields(root, c.localizer);
+  config::ReadFields(root, c.learned);
   root.Optional("keypoints_with_depth", c.keypoints_with_depth);
   ReadRenderer(root, "renderer", c.renderer);
   root.Optional("max_features", c.max_features);
@@ -199,14 +188,8 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
       c.teach.size());
   for (std::size_t t = 0; t < c.teach.size(); ++t) {
     for (const std::string& f : c.features) {
-      localization::Localizer::Config config;
-      config.matcher = localization::MatcherConfigFor(f);
-      if (c.matcher_ratio) config.matcher.ratio = *c.matcher_ratio;
-      config.matcher.mutual = c.matcher_mutual;
-      config.joint_window = c.joint_window;
-      if (!c.refine_matches) config.refinement.radius_px = 0.0;
-      config.rematch_radius_px = c.rematch_radius_px;
-      localizers[t][f] = std::make_unique<localization::Localizer>(maps[t].at(f), rig, config);
+      localizers[t][f] = std::make_unique<localization::Localizer>(
+          maps[t].at(f), rig, localization::LocalizerConfigFor(c.localizer, f));
     }
   }
   // keyframes.csv: one row per repeat keyframe, teach condition and feature type.
@@ -291,28 +274,29 @@ nlohmann::json RunComparison(const Comparison& c, const std::filesystem::path& o
       median_errors.push_back(error_row);
       median_matches.push_back(matches_row);
     }
-    features[f] = {{"teach", c.teach},
-                   {"repeat", c.repeat},
-                   {"median_inliers", median},
-                   {"success_rate", success},
-                   {"keyframes", keyframe_counts},
-                   {"wrong_pose_rate", wrong_rates},
-                   {"median_error_m", median_errors},
-                   {"median_matches", median_matches},
-                   {"median_live_features", median_live},
-                   {"matcher",
-                    {{"ratio", c.matcher_ratio.value_or(localization::MatcherConfigFor(f).ratio)},
-                     {"mutual", c.matcher_mutual}}},
-                   {"joint_window", c.joint_window},
-                   {"refine_matches", c.refine_matches},
-                   {"rematch_radius_px", c.rematch_radius_px},
-                   {"model", c.model},
-                   {"learned_input_divisor", c.learned.input_divisor},
-                   {"learned_keypoint_window", c.learned.keypoint_window},
-                   {"learned_white_balance", c.learned.white_balance},
-                   {"keypoints_with_depth", c.keypoints_with_depth},
-                   {"renderer", sim::RendererName(c.renderer)},
-                   {"max_features", c.max_features}};
+    features[f] = {
+        {"teach", c.teach},
+        {"repeat", c.repeat},
+        {"median_inliers", median},
+        {"success_rate", success},
+        {"keyframes", keyframe_counts},
+        {"wrong_pose_rate", wrong_rates},
+        {"median_error_m", median_errors},
+        {"median_matches", median_matches},
+        {"median_live_features", median_live},
+        {"matcher",
+         {{"ratio", c.localizer.matcher_ratio.value_or(localization::MatcherConfigFor(f).ratio)},
+          {"mutual", c.localizer.matcher_mutual}}},
+        {"joint_window", c.localizer.joint_window},
+        {"refine_matches", c.localizer.refine_matches},
+        {"rematch_radius_px", c.localizer.rematch_radius_px},
+        {"model", c.model},
+        {"learned_input_divisor", c.learned.input_divisor},
+        {"learned_keypoint_window", c.learned.keypoint_window},
+        {"learned_white_balance", c.learned.white_balance},
+        {"keypoints_with_depth", c.keypoints_with_depth},
+        {"renderer", sim::RendererName(c.renderer)},
+        {"max_features", c.max_features}};
   }
   nlohmann::json median_offsets = nlohmann::json::array();
   for (std::size_t t = 0; t < c.teach.size(); ++t) {

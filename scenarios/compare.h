@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "localization/features/learned_options.h"
+#include "localization/navigator/localizer_settings.h"
 #include "scenes/route.h"
 #include "sim/renderer_kind.h"
 #include "sim/sun.h"
@@ -26,18 +27,8 @@ struct Comparison {
   scenes::RoutePartConfig route;    ///< the part of the world's route driven
   double keyframe_spacing_m = 0.3;  ///< a keyframe every this much of driving
   double speed_mps = 0.8;
-  /// The localizer's descriptor matcher for every feature: Lowe's ratio (1 turns the test off);
-  /// unset, each feature's own (MatcherConfigFor: 0.8 for SIFT and ORB, none for learned).
-  std::optional<double> matcher_ratio;
-  bool matcher_mutual = true;  ///< the mutual check
-  /// The localizer's window mode (Localizer::Config::joint_window): one alignment of the pooled
-  /// window, or each vertex on its own.
-  bool joint_window = true;
-  /// Refinement of learned matches off the keypoint grid (Localizer::Config::refinement).
-  bool refine_matches = true;
-  /// A second, guided pass from each successful estimate (Localizer::Config::rematch_radius_px;
-  /// pixels, 0: off).
-  double rematch_radius_px = 0.0;
+  /// The localizers' settings (the same keys as a scenario's).
+  localization::LocalizerSettings localizer;
   /// The feature model file of the learned and torchscript kinds (FeatureExtractorConfig::model;
   /// empty: the shipped learned model).
   std::string model;

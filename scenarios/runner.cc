@@ -81,7 +81,7 @@ void StepWithOdometry(sim::World& world, std::int64_t duration_ns,
 std::optional<robot::Gyro> GyroFor(const Scenario& scenario, std::uint64_t drive) {
   if (!scenario.gyro) return std::nullopt;
   // Its own stream, apart from the camera noise seeded by the same number.
-  return robot::Gyro({.seed = (scenario.noise_seed + drive) ^ 0x67797230ULL});
+  return robot::Gyro({.seed = (scenario.camera.noise_seed + drive) ^ 0x67797230ULL});
 }
 
 /// The scenario's wheel odometry for a drive, if it has one.
@@ -159,13 +159,13 @@ Taught Teach(const Scenario& scenario, const scenes::Route& route, sim::World& w
   const double dt_s = frame_ns * 1e-9;
   const Eigen::Vector2d start = route.PointAt(0.0);
   world.PlaceVehicle(start.x(), start.y(), route.HeadingAt(0.0));
-  TeachDriver driver(route, {.speed_mps = scenario.teach_speed_mps, .seed = scenario.teach_seed});
+  TeachDriver driver(route, {.speed_mps = scenario.teach_speed_mps, .seed = scenario.seeds.teach});
   localization::VisualOdometry teach_vo(VoConfig(scenario));
   std::optional<robot::WheelOdometry> teach_odometry = WheelOdometryFor(scenario, world);
   std::optional<robot::Gyro> teach_gyro = GyroFor(scenario, 0);
   Taught taught;
   const sim::LocalDateTime teach_start = sim::ParseLocalDateTime(scenario.teach_datetime);
-  camera.Restart(scenario.noise_seed);
+  camera.Restart(scenario.camera.noise_seed);
   const double teach_limit_s = 3.0 * route.Length() / scenario.teach_speed_mps + 30.0;
   while (!driver.finished() && world.t_ns() * 1e-9 < teach_limit_s) {
     const Pose3 T_world_vehicle = world.T_world_vehicle();
@@ -452,12 +452,12 @@ struct RepeatStack {
   std::unique_ptr<controller::PathTracker> tracker;
 };
 
-/// The navigator of a repeat: the localizer with the matcher of the localization features and
-/// the scenario's inlier minimum, and the scenario's prior check.
+/// The navigator of a repeat: the localizer of the scenario's settings for the localization
+/// features, and the scenario's prior check.
 localization::Navigator::Config NavigatorConfig(const Scenario& scenario) {
   localization::Navigator::Config config;
-  config.localizer.matcher = localization::MatcherConfigFor(scenario.localization_features);
-  config.localizer.ransac.min_inliers = scenario.localization_min_inliers;
+  config.localizer =
+      localization::LocalizerConfigFor(scenario.localizer, scenario.localization_features);
   config.prior_check = scenario.prior_check;
   return config;
 }
@@ -498,7 +498,7 @@ nlohmann::json RunRepeat(const RepeatContext& c, std::size_t r, double offset_dr
   const std::filesystem::path dir = c.options.out / ("repeat_" + std::to_string(r));
   std::filesystem::create_directories(dir);
   const sim::LocalDateTime repeat_start = sim::ParseLocalDateTime(spec.datetime);
-  c.camera.Restart(scenario.noise_seed + r + 1);
+  c.camera.Restart(scenario.camera.noise_seed + r + 1);
   const auto frame_ns = FrameNs(scenario);
   const double dt_s = frame_ns * 1e-9;
 
@@ -632,7 +632,7 @@ void RunRepeats(const RepeatContext& c, nlohmann::json& repeats,
                 const std::function<void()>& after_each) {
   const Scenario& scenario = c.scenario;
   const double total_work = 1.0 + scenario.repeats.size();
-  std::mt19937_64 offsets(scenario.repeat_seed);
+  std::mt19937_64 offsets(scenario.seeds.repeats);
   if (!repeats.empty()) {
     report(1.0 / total_work, "kept " + std::to_string(repeats.size()) + " finished repeats");
   }
@@ -654,11 +654,11 @@ std::string TeachSettingsYaml(const Scenario& scenario) {
   const Scenario defaults;
   teach.name = "teach";
   teach.repeats.clear();
-  teach.localization_min_inliers = defaults.localization_min_inliers;
+  teach.localizer = defaults.localizer;
   teach.controller = defaults.controller;
   teach.corridor_m = defaults.corridor_m;
   teach.start_offset_m = defaults.start_offset_m;
-  teach.repeat_seed = defaults.repeat_seed;
+  teach.seeds.repeats = defaults.seeds.repeats;
   teach.images_per_repeat = defaults.images_per_repeat;
   teach.expectations = defaults.expectations;
   teach.prior_check = defaults.prior_check;
@@ -698,8 +698,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
       LoadAndGenerateWorld(scenario.world, options.out / "world");
   const scenes::Route route = RoutePart(generated.route, scenario.route);
   sim::World world(generated, {});
-  sim::StereoCamera camera(world,
-                           {.renderer = scenario.renderer, .effects = scenario.camera_effects});
+  sim::StereoCamera camera(
+      world, {.renderer = scenario.camera.renderer, .effects = scenario.camera.effects});
   localization::StereoFrontEnd front_end = MakeFrontEnd(world.rig(), scenario);
   WriteFileAtomically(options.out / "scenario.yaml", ScenarioYaml(scenario));
   const double total_work = 1.0 + scenario.repeats.size();
@@ -708,8 +708,8 @@ nlohmann::json RunScenario(const Scenario& scenario, const RunOptions& options) 
   // there).
   const bool teach_loaded = teach_folder.loaded();
   report(0.0, teach_loaded ? "teach loaded" : "teach");
-  const sim::SceneLighting scene_lighting =
-      MakeSceneLighting(scenario.place, scenario.headlights, scenario.fog_density_per_m);
+  const sim::SceneLighting scene_lighting = MakeSceneLighting(
+      scenario.place, scenario.lighting.headlights, scenario.lighting.fog_density_per_m);
   const Taught taught = teach_folder.Take([&] {
     return Teach(scenario, route, world, camera, scene_lighting, front_end,
                  [&](double fraction) { report(fraction / total_work, "teach"); });

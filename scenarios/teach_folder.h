@@ -27,10 +27,10 @@ class TeachLock {
   int fd_ = -1;
 };
 
-/// teach.json's "version". Version 2 keys a teach by the whole scenario with the fields only
-/// repeats read (the prior check among them) at their defaults; version 1 left the prior check's
-/// line out of the text.
-inline constexpr int kTeachFileVersion = 2;
+/// teach.json's "version". Version 3 keys a teach by the whole scenario, as the config archive
+/// writes it (config::Write: every field, block mappings), with the fields only repeats read at
+/// their defaults; version 2 by the hand-written scenario text, version 1 without the prior check.
+inline constexpr int kTeachFileVersion = 3;
 
 /// The file of a teach folder written last, atomically: the teach's settings and ground truth. A
 /// folder holds a complete teach exactly when it exists.

@@ -37,16 +37,6 @@ void ReadFeatureModel(yaml::MapReader& root, const std::vector<std::string>& kin
   root.Check(std::filesystem::is_regular_file(model), "model", "an existing model file");
 }
 
-void ReadLearnedOptions(yaml::MapReader& root, localization::LearnedOptions& options) {
-  root.Optional("learned_input_divisor", options.input_divisor);
-  root.Check(localization::IsLearnedInputDivisor(options.input_divisor), "learned_input_divisor",
-             "0 (the model's), 1 or 2");
-  root.Optional("learned_keypoint_window", options.keypoint_window);
-  root.Check(localization::IsLearnedKeypointWindow(options.keypoint_window),
-             "learned_keypoint_window", "16, 8, 4 or 2");
-  root.Optional("learned_white_balance", options.white_balance);
-}
-
 void ReadRenderer(yaml::MapReader& map, const std::string& key, sim::RendererKind& kind) {
   std::string name(sim::RendererName(kind));
   if (!map.Optional(key, name)) return;

@@ -5,7 +5,6 @@
 #include <vector>
 
 #include "config/yaml_reader.h"
-#include "localization/features/learned_options.h"
 #include "sim/renderer_kind.h"
 
 namespace vtrb::scenarios {
@@ -20,10 +19,6 @@ void CheckLocalDateTime(const yaml::MapReader& map, const std::string& key,
 /// feature kinds the file uses.
 void ReadFeatureModel(yaml::MapReader& root, const std::vector<std::string>& kinds,
                       std::string& model);
-
-/// Reads the optional fields learned_input_divisor, learned_keypoint_window and
-/// learned_white_balance of `root` into `options`, checking their values.
-void ReadLearnedOptions(yaml::MapReader& root, localization::LearnedOptions& options);
 
 /// Reads the optional renderer field `key` of `map` ("hdr" or "mujoco") into `kind`.
 void ReadRenderer(yaml::MapReader& map, const std::string& key, sim::RendererKind& kind);

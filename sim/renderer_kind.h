@@ -21,4 +21,9 @@ std::string_view RendererName(RendererKind kind);
 /// Parses "hdr" or "mujoco"; throws vtrb::InputError naming `what` otherwise.
 RendererKind ParseRendererKind(std::string_view text, const std::string& what);
 
+/// The names of the config archives (config/yaml_archive.h, NamedEnum).
+inline std::string_view EnumName(RendererKind kind) { return RendererName(kind); }
+bool EnumFromName(std::string_view text, RendererKind& kind);
+inline std::string_view EnumNames(RendererKind) { return "hdr or mujoco"; }
+
 }  // namespace vtrb::sim

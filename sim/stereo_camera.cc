@@ -22,9 +22,15 @@ std::string_view RendererName(RendererKind kind) {
   return kind == RendererKind::kHdr ? "hdr" : "mujoco";
 }
 
+bool EnumFromName(std::string_view text, RendererKind& kind) {
+  if (text != "hdr" && text != "mujoco") return false;
+  kind = text == "hdr" ? RendererKind::kHdr : RendererKind::kMujoco;
+  return true;
+}
+
 RendererKind ParseRendererKind(std::string_view text, const std::string& what) {
-  if (text == "hdr") return RendererKind::kHdr;
-  if (text == "mujoco") return RendererKind::kMujoco;
+  RendererKind kind{};
+  if (EnumFromName(text, kind)) return kind;
   throw InputError(what + ": '" + std::string(text) + "' is not a renderer (hdr or mujoco)");
 }
 

@@ -40,7 +40,7 @@ vtrb_add_test(scenes_world_test scenes/world_test.cc LIBS vtrbench::scenes)
 vtrb_add_test(config_yaml_reader_test config/yaml_reader_test.cc LIBS vtrbench::config)
 vtrb_add_test(config_yaml_archive_test config/yaml_archive_test.cc LIBS vtrbench::config)
 vtrb_add_test(config_component_configs_test config/component_configs_test.cc
-  LIBS vtrbench::config vtrbench::localization)
+  LIBS vtrbench::config vtrbench::localization vtrbench::controller)
 vtrb_add_test(sim_sun_test sim/sun_test.cc LIBS vtrbench::sim)
 vtrb_add_test(sim_egl_context_test sim/egl_context_test.cc LIBS vtrbench::sim GL)
 vtrb_add_test(sim_world_test sim/world_test.cc LIBS vtrbench::sim)

@@ -59,15 +59,6 @@ inline bool IsFeatureKind(const std::string& kind) {
 /// Whether `budget` is a keypoint budget (max_features) that configs accept: 1 to 10000.
 inline bool IsFeatureBudget(int budget) { return budget >= 1 && budget <= 10000; }
 
-/// Whether `divisor` is a learned input divisor: 0 (the model's own), 1 or 2 (the one range configs
-/// check).
-inline bool IsLearnedInputDivisor(int divisor) { return divisor >= 0 && divisor <= 2; }
-
-/// Whether `window` is a learned keypoint window: 16 (the network's), 8, 4 or 2.
-inline bool IsLearnedKeypointWindow(int window) {
-  return window == 16 || window == 8 || window == 4 || window == 2;
-}
-
 /// Makes the extractor that `config.kind` names. Throws vtrb::InputError naming the field when a
 /// value is out of range or the kind is unknown, and when the learned model cannot be loaded.
 std::unique_ptr<FeatureExtractor> MakeFeatureExtractor(const FeatureExtractorConfig& config);

@@ -199,4 +199,17 @@ LocalizationResult Localizer::Pass(const StereoFeatures& live, const Pose3& T_ma
   return best;
 }
 
+Localizer::Config LocalizerConfigFor(const LocalizerSettings& settings,
+                                     std::string_view feature_kind) {
+  Localizer::Config config;
+  config.matcher = MatcherConfigFor(feature_kind);
+  if (settings.matcher_ratio) config.matcher.ratio = *settings.matcher_ratio;
+  config.matcher.mutual = settings.matcher_mutual;
+  config.joint_window = settings.joint_window;
+  if (!settings.refine_matches) config.refinement.radius_px = 0.0;
+  config.rematch_radius_px = settings.rematch_radius_px;
+  config.ransac.min_inliers = settings.min_inliers;
+  return config;
+}
+
 }  // namespace vtrb::localization

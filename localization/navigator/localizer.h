@@ -1,11 +1,13 @@
 #pragma once
 
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "localization/map/pose_graph.h"
 #include "localization/matching/descriptor_matcher.h"
 #include "localization/matching/match_refinement.h"
+#include "localization/navigator/localizer_settings.h"
 #include "localization/pose/point_alignment.h"
 #include "robot/stereo_rig.h"
 
@@ -89,5 +91,10 @@ class Localizer {
   RansacPoseEstimator ransac_;
   std::vector<Pose3> T_map_vertex_;
 };
+
+/// The localizer's config for features of `feature_kind` with `settings` applied: the kind's
+/// matcher (MatcherConfigFor) unless the settings name a ratio, the rest as Config's defaults.
+Localizer::Config LocalizerConfigFor(const LocalizerSettings& settings,
+                                     std::string_view feature_kind);
 
 }  // namespace vtrb::localization

@@ -1,4 +1,5 @@
-// Every component Config with a Serialize visitor: an empty YAML mapping read through it gives the
+// Every component Config with a Serialize visitor (the scenario's own sections: scenarios/
+// scenario_test.cc): an empty YAML mapping read through it gives the
 // documented defaults, and a Config with every field changed survives a write-then-read round
 // trip (a field the visitor forgets would come back with its default).
 #include <gtest/gtest.h>
@@ -7,7 +8,10 @@
 
 #include "config/yaml_archive.h"
 #include "config/yaml_reader.h"
+#include "controller/tracker_factory.h"
+#include "localization/features/learned_options.h"
 #include "localization/learned/trainer.h"
+#include "localization/navigator/localizer.h"
 #include "localization/navigator/prior_check.h"
 #include "scenes/route.h"
 #include "sim/sun.h"
@@ -115,6 +119,80 @@ TEST(ComponentConfigs, Place) {
   yaml::MapReader map(YAML::Load(Write(changed)), "test.yaml", "");
   Read(map, back);
   EXPECT_EQ(back, changed);
+}
+
+TEST(ComponentConfigs, Tracker) {
+  const controller::TrackerConfig defaults = ReadText<controller::TrackerConfig>("");
+  // As documented in controller/tracker_factory.h, mpc_tracker.h and path_tracker.h.
+  EXPECT_EQ(defaults.type, "mpc");
+  EXPECT_EQ(defaults.max_speed_mps, 0.8);
+  EXPECT_EQ(defaults.mpc.horizon_steps, 9);
+  EXPECT_EQ(defaults.mpc.step_s, 0.15);
+  controller::TrackerConfig changed;
+  changed.type = "geometric";
+  changed.max_speed_mps = 0.5;
+  changed.geometric.lateral_gain = 2.5;
+  changed.geometric.heading_gain = 1.5;
+  changed.geometric.max_yaw_rate_radps = 0.7;
+  changed.mpc.lateral_weight = 30.0;
+  changed.mpc.heading_weight = 6.0;
+  changed.mpc.horizon_steps = 12;
+  changed.mpc.step_s = 0.2;
+  changed.mpc.max_angular_radps = 1.5;
+  changed.mpc.max_linear_accel_mps2 = 0.7;
+  changed.mpc.max_angular_accel_radps2 = 3.0;
+  ExpectDefaultsAndRoundTrip(changed);
+}
+
+TEST(ComponentConfigs, LearnedOptions) {
+  // Keys of the holder's mapping, prefixed: learned_input_divisor and so on.
+  const localization::LearnedOptions defaults = ReadText<localization::LearnedOptions>("");
+  EXPECT_EQ(defaults.input_divisor, 0);  // the model's own
+  EXPECT_EQ(defaults.keypoint_window, 16);
+  EXPECT_FALSE(defaults.white_balance);
+  ExpectDefaultsAndRoundTrip(localization::LearnedOptions{
+      .input_divisor = 2, .keypoint_window = 4, .white_balance = true});
+  EXPECT_NE(Write(defaults).find("learned_keypoint_window: 16"), std::string::npos);
+  EXPECT_THROW(ReadText<localization::LearnedOptions>("learned_keypoint_window: 3"), InputError);
+}
+
+TEST(ComponentConfigs, LocalizerSettings) {
+  const localization::LocalizerSettings defaults = ReadText<localization::LocalizerSettings>("");
+  // As documented in localization/navigator/localizer_settings.h: Localizer::Config's defaults.
+  EXPECT_FALSE(defaults.matcher_ratio.has_value());
+  EXPECT_TRUE(defaults.matcher_mutual);
+  EXPECT_TRUE(defaults.joint_window);
+  EXPECT_TRUE(defaults.refine_matches);
+  EXPECT_EQ(defaults.rematch_radius_px, 0.0);
+  EXPECT_EQ(defaults.min_inliers, 6);
+  ExpectDefaultsAndRoundTrip(localization::LocalizerSettings{.matcher_ratio = 0.7,
+                                                             .matcher_mutual = false,
+                                                             .joint_window = false,
+                                                             .refine_matches = false,
+                                                             .rematch_radius_px = 20.0,
+                                                             .min_inliers = 25});
+
+  // The localizer's config of the defaults is Localizer::Config's, with each kind's matcher.
+  for (const char* kind : {"sift", "orb", "learned"}) {
+    const localization::Localizer::Config config = LocalizerConfigFor(defaults, kind);
+    const localization::Localizer::Config plain;
+    EXPECT_EQ(config.matcher.ratio, localization::MatcherConfigFor(kind).ratio) << kind;
+    EXPECT_EQ(config.matcher.mutual, plain.matcher.mutual);
+    EXPECT_EQ(config.joint_window, plain.joint_window);
+    EXPECT_EQ(config.refinement.radius_px, plain.refinement.radius_px);
+    EXPECT_EQ(config.rematch_radius_px, plain.rematch_radius_px);
+    EXPECT_EQ(config.ransac.min_inliers, plain.ransac.min_inliers);
+  }
+  const localization::LocalizerSettings set{
+      .matcher_ratio = 0.7, .refine_matches = false, .rematch_radius_px = 20.0, .min_inliers = 25};
+  const localization::Localizer::Config config = LocalizerConfigFor(set, "learned");
+  EXPECT_EQ(config.matcher.ratio, 0.7);
+  EXPECT_EQ(config.refinement.radius_px, 0.0);
+  EXPECT_EQ(config.rematch_radius_px, 20.0);
+  EXPECT_EQ(config.ransac.min_inliers, 25);
+  EXPECT_THROW(ReadText<localization::LocalizerSettings>("localization_min_inliers: 2"),
+               InputError);
+  EXPECT_THROW(ReadText<localization::LocalizerSettings>("matcher_ratio: 1.5"), InputError);
 }
 
 }  // namespace

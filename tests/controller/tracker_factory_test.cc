@@ -9,20 +9,25 @@
 namespace vtrb::controller {
 namespace {
 
-TEST(MakeTracker, MakesEachTypeWithItsConfig) {
+TEST(MakeTracker, MakesEachTypeWithItsConfigAndTheSpeed) {
   TrackerConfig config;
-  config.geometric.speed_mps = 0.5;
+  config.max_speed_mps = 0.5;
+  config.geometric.lateral_gain = 2.0;
   config.mpc.horizon_steps = 12;
   const std::unique_ptr<PathTracker> geometric = MakeTracker("geometric", config);
   const auto* g = dynamic_cast<const GeometricTracker*>(geometric.get());
   ASSERT_NE(g, nullptr);
-  EXPECT_EQ(g->config(), config.geometric);
+  GeometricTracker::Config expected_geometric = config.geometric;
+  expected_geometric.speed_mps = 0.5;  // the config's speed, over the tracker's own
+  EXPECT_EQ(g->config(), expected_geometric);
 
   config.type = "mpc";
   const std::unique_ptr<PathTracker> mpc = MakeTracker(config);
   const auto* m = dynamic_cast<const MpcTracker*>(mpc.get());
   ASSERT_NE(m, nullptr);
-  EXPECT_EQ(m->config(), config.mpc);
+  MpcTracker::Config expected_mpc = config.mpc;
+  expected_mpc.speed.max_speed_mps = 0.5;
+  EXPECT_EQ(m->config(), expected_mpc);
   EXPECT_EQ(mpc->rate_hz(), 10.0);
 }
 
@@ -43,6 +48,8 @@ TEST(MakeTracker, RejectsAnUnknownTypeOrABadConfigNamingTheField) {
   EXPECT_NO_THROW(MakeTracker(bad));
   EXPECT_NO_THROW(bad.Validate());
   EXPECT_THROW(bad.mpc.Validate(), InputError);
+  bad.max_speed_mps = 4.0;  // the speed is checked for either
+  EXPECT_THROW(bad.Validate(), FieldError);
 }
 
 TEST(TrackerConfig, TrackersKeepTheirConfigAndTheDefaultsAreTheDocumentedOnes) {

@@ -381,16 +381,17 @@ TEST(Cli, RunsSharingATeachFolderTeachOnceAndRepeatAsIfTheyHadTaught) {
   // of version 1 (which keyed its settings otherwise) is refused, naming the file and the version.
   const nlohmann::json saved =
       nlohmann::json::parse(vtrb::testing::ReadFile(dir / "teach" / "teach.json"));
-  EXPECT_EQ(saved.at("version"), 2);
-  EXPECT_NE(saved.at("settings").get<std::string>().find("\nprior_check: {max_correction_m: 0.3,"),
-            std::string::npos);
+  EXPECT_EQ(saved.at("version"), 3);
+  EXPECT_NE(
+      saved.at("settings").get<std::string>().find("\nprior_check:\n  max_correction_m: 0.3\n"),
+      std::string::npos);
   std::filesystem::copy(dir / "teach", dir / "legacy", std::filesystem::copy_options::recursive);
   nlohmann::json legacy = saved;
   legacy["version"] = 1;
   std::ofstream(dir / "legacy" / "teach.json") << legacy.dump();
   const Result old_teach = run("tiny.yaml", "old_teach", "legacy");
   EXPECT_EQ(old_teach.exit_code, 2) << old_teach.output;
-  EXPECT_NE(old_teach.output.find("teach.json: teach file version 1, this build reads version 2"),
+  EXPECT_NE(old_teach.output.find("teach.json: teach file version 1, this build reads version 3"),
             std::string::npos)
       << old_teach.output;
 

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "config/yaml_archive.h"
+#include "config/yaml_reader.h"
 #include "localization/navigator/localizer.h"
 #include "robot/util/input_error.h"
 
@@ -38,7 +40,7 @@ TEST(Scenario, ShippedScenariosLoad) {
   EXPECT_EQ(quick.world, "campus");
   EXPECT_EQ(quick.repeats.size(), 5u);
   EXPECT_EQ(quick.repeats.front().label, "03:00");
-  EXPECT_DOUBLE_EQ(quick.controller.mpc.speed.max_speed_mps, 0.8);
+  EXPECT_DOUBLE_EQ(quick.controller.max_speed_mps, 0.8);
   const Scenario smoke = LoadScenario(dir / "ci_smoke.yaml");
   EXPECT_EQ(smoke.repeats.size(), 1u);
   // The paper's experiment: the 40 repeats of the reference table, in order.
@@ -155,24 +157,22 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).vo_wheel_scale);
   EXPECT_TRUE(b.vo_gyro_yaw);
   EXPECT_FALSE(LoadScenario(Write("minimal.yaml", kMinimal)).vo_gyro_yaw);
-  // Written only when set: a scenario without it keeps the file (and teach key) it had.
-  EXPECT_EQ(ScenarioYaml(LoadScenario(Write("minimal.yaml", kMinimal))).find("vo_gyro_yaw"),
-            std::string::npos);
-  EXPECT_EQ(ScenarioYaml(LoadScenario(Write("minimal.yaml", kMinimal))).find("white_balance"),
-            std::string::npos);
-  EXPECT_EQ(ScenarioYaml(LoadScenario(Write("minimal.yaml", kMinimal))).find("max_features"),
-            std::string::npos);
+  // Every field is written, defaults too.
+  const std::string minimal = ScenarioYaml(LoadScenario(Write("minimal.yaml", kMinimal)));
+  EXPECT_NE(minimal.find("vo_gyro_yaw: false"), std::string::npos) << minimal;
+  EXPECT_NE(minimal.find("learned_white_balance: false"), std::string::npos) << minimal;
+  EXPECT_NE(minimal.find("localization_max_features: 1000"), std::string::npos) << minimal;
   EXPECT_EQ(b.vo_thinning_keyframe_m, 0.3);
   EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).vo_thinning_keyframe_m, 0.0);
-  EXPECT_EQ(b.localization_min_inliers, 25);
-  EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).localization_min_inliers,
+  EXPECT_EQ(b.localizer.min_inliers, 25);
+  EXPECT_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).localizer.min_inliers,
             localization::Localizer::Config{}.ransac.min_inliers);
   EXPECT_DOUBLE_EQ(b.corridor_m, 1.2);
   EXPECT_EQ(b.controller.type, "geometric");
   EXPECT_DOUBLE_EQ(b.controller.geometric.lateral_gain, 2.0);
   EXPECT_EQ(b.controller.mpc.horizon_steps, 12);
-  ASSERT_TRUE(b.fog_density_per_m.has_value());
-  EXPECT_DOUBLE_EQ(*b.fog_density_per_m, 0.02);
+  ASSERT_TRUE(b.lighting.fog_density_per_m.has_value());
+  EXPECT_DOUBLE_EQ(*b.lighting.fog_density_per_m, 0.02);
   EXPECT_DOUBLE_EQ(b.prior_check.max_correction_m, -1.0);
   EXPECT_DOUBLE_EQ(b.prior_check.max_correction_deg, 5.0);
   EXPECT_DOUBLE_EQ(b.prior_check.correction_per_vo_deg, 0.5);
@@ -196,6 +196,51 @@ TEST(Scenario, EffectiveConfigReadsBackTheSame) {
                    0.0);
   EXPECT_DOUBLE_EQ(b.prior_check.heading_gain, 0.2);
   EXPECT_DOUBLE_EQ(LoadScenario(Write("minimal.yaml", kMinimal)).prior_check.heading_gain, 1.0);
+}
+
+template <typename Config>
+Config ReadText(const std::string& text) {
+  Config config;
+  yaml::MapReader map(YAML::Load(text), "test.yaml", "");
+  config::Read(map, config);
+  return config;
+}
+
+TEST(Scenario, SectionsReadTheirDefaultsFromNothingAndRoundTrip) {
+  // As documented in scenarios/scenario.h.
+  const SeedsConfig seeds = ReadText<SeedsConfig>("");
+  EXPECT_EQ(seeds, SeedsConfig{});
+  EXPECT_EQ(seeds.teach, 1u);
+  EXPECT_EQ(seeds.repeats, 2u);
+  const SeedsConfig seeds_changed{.teach = 7, .repeats = 1ULL << 40};
+  EXPECT_EQ(ReadText<SeedsConfig>(config::Write(seeds_changed)), seeds_changed);
+
+  const LightingConfig lighting = ReadText<LightingConfig>("");
+  EXPECT_EQ(lighting, LightingConfig{});
+  EXPECT_EQ(lighting.headlights, "auto");
+  EXPECT_FALSE(lighting.fog_density_per_m.has_value());  // the pre-dawn fog rule
+  const LightingConfig lighting_changed{.headlights = "on", .fog_density_per_m = 0.03};
+  EXPECT_EQ(ReadText<LightingConfig>(config::Write(lighting_changed)), lighting_changed);
+
+  const CameraConfig camera = ReadText<CameraConfig>("");
+  EXPECT_EQ(camera, CameraConfig{});
+  EXPECT_EQ(camera.renderer, sim::RendererKind::kHdr);
+  EXPECT_TRUE(camera.effects);
+  EXPECT_EQ(camera.noise_seed, 3u);
+  const CameraConfig camera_changed{
+      .renderer = sim::RendererKind::kMujoco, .effects = false, .noise_seed = 11};
+  EXPECT_EQ(config::Write(camera_changed), "renderer: mujoco\neffects: false\nnoise_seed: 11\n");
+  EXPECT_EQ(ReadText<CameraConfig>(config::Write(camera_changed)), camera_changed);
+  EXPECT_THROW(ReadText<CameraConfig>("renderer: opengl"), InputError);
+
+  // The whole scenario through its visitor: an empty mapping gives the defaults.
+  EXPECT_EQ(config::Write(ReadText<Scenario>("")), config::Write(Scenario{}));
+  const Scenario defaults;
+  EXPECT_EQ(defaults.features, "orb");
+  EXPECT_EQ(defaults.camera_rate_hz, 10.0);
+  EXPECT_EQ(defaults.corridor_m, 1.5);
+  EXPECT_EQ(defaults.localizer.min_inliers, 6);
+  EXPECT_EQ(defaults.controller.max_speed_mps, 0.8);
 }
 
 TEST(Scenario, AnUnknownWorldIsAnErrorAtItsLine) {
@@ -233,9 +278,9 @@ TEST(Scenario, ErrorsNameFileLineColumnAndField) {
   EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
   EXPECT_NE(message.find("renderer"), std::string::npos) << message;
   EXPECT_NE(message.find("hdr or mujoco"), std::string::npos) << message;
-  EXPECT_EQ(
-      LoadScenario(Write("hdr.yaml", std::string(kMinimal) + "camera: {renderer: hdr}\n")).renderer,
-      sim::RendererKind::kHdr);
+  EXPECT_EQ(LoadScenario(Write("hdr.yaml", std::string(kMinimal) + "camera: {renderer: hdr}\n"))
+                .camera.renderer,
+            sim::RendererKind::kHdr);
   message = ErrorOf(std::string(kMinimal) + "localization_max_features: 0\n");
   EXPECT_NE(message.find("bad_scenario.yaml:5:"), std::string::npos) << message;
   EXPECT_NE(message.find("localization_max_features"), std::string::npos) << message;

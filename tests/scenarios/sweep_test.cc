@@ -81,7 +81,7 @@ grid:
   const fs::path yaml = file.parent_path() / "run.yaml";
   std::ofstream(yaml) << sweep.runs[0].scenario_yaml;
   const Scenario s = LoadScenario(yaml);
-  EXPECT_DOUBLE_EQ(s.controller.mpc.speed.max_speed_mps, 0.5);
+  EXPECT_DOUBLE_EQ(s.controller.max_speed_mps, 0.5);
   EXPECT_DOUBLE_EQ(s.controller.mpc.lateral_weight, 20.0);
   EXPECT_EQ(s.features, "sift");
   EXPECT_EQ(s.world, "campus");
@@ -191,7 +191,8 @@ TEST(Sweep, TeachSettingsHoldThePriorCheckAtItsDefaults) {
   scenario.world = (dir / "world.yaml").string();
   std::ofstream(scenario.world) << "name: a\n";
   const std::string settings = TeachSettingsYaml(scenario);
-  EXPECT_NE(settings.find("\nprior_check: {max_correction_m: 0.3,"), std::string::npos) << settings;
+  EXPECT_NE(settings.find("\nprior_check:\n  max_correction_m: 0.3\n"), std::string::npos)
+      << settings;
   EXPECT_NE(settings.find("\nlocalization_features: "), std::string::npos) << settings;
   scenario.prior_check.max_correction_m = 0.15;
   scenario.prior_check.guided_retry_vo_m = 10.0;
