@@ -171,12 +171,57 @@ std::string Outcome(const fs::path& run_dir) {
 
 namespace {
 
+/// Files a chain of sweep `base:` keys may hold, the first included: more is a cycle or a mistake.
+constexpr int kMaxSweepBaseDepth = 8;
+
+Sweep LoadSweepAtDepth(const fs::path& file, int depth);
+
+/// The sweep file's document with its `base:` merged in. The base, another sweep file relative to
+/// this one, is first loaded and checked on its own (its errors name its own lines); then this
+/// file's keys replace the base's, except `grid`, whose keys replace the base's values in their
+/// place and add the new ones after them. The base's scenario file is made absolute.
+YAML::Node SweepDocument(const fs::path& file, int depth) {
+  YAML::Node document = yaml::LoadFile(file);
+  if (!document.IsMap() || !document["base"].IsDefined()) return document;
+  yaml::MapReader root(document, file.string(), "");
+  std::string base;
+  root.Required("base", base);
+  root.Check(depth + 1 < kMaxSweepBaseDepth, "base",
+             "a chain of at most " + std::to_string(kMaxSweepBaseDepth) + " files (no cycle)");
+  root.Check(document["name"].IsDefined(), "name", "given: a sweep on a base needs its own name");
+  fs::path base_file = base;
+  if (base_file.is_relative()) base_file = fs::absolute(file).parent_path() / base;
+  base_file = base_file.lexically_normal();
+  std::error_code error;
+  root.Check(fs::is_regular_file(base_file, error), "base",
+             "a sweep file (relative to this one); " + base_file.string() + " is none");
+  LoadSweepAtDepth(base_file, depth + 1);  // the base's own errors, at its lines
+  YAML::Node merged = SweepDocument(base_file, depth + 1);
+  if (merged["scenario"].IsScalar()) {
+    const fs::path scenario = merged["scenario"].as<std::string>();
+    if (scenario.is_relative()) {
+      merged["scenario"] = (base_file.parent_path() / scenario).lexically_normal().string();
+    }
+  }
+  for (const auto& item : document) {
+    const std::string key = item.first.Scalar();
+    if (key == "base") continue;
+    if (key == "grid" && item.second.IsMap() && merged["grid"].IsMap()) {
+      for (const auto& point : item.second) merged["grid"][point.first.Scalar()] = point.second;
+    } else {
+      merged[key] = item.second;
+    }
+  }
+  return merged;
+}
+
 /// Reads a sweep file into its runs (LoadSweep): the base scenario, the grid, and each point's
 /// runs.
 class SweepLoader {
  public:
-  explicit SweepLoader(const fs::path& file)
-      : file_(file), document_(yaml::LoadFile(file)), root_(document_, file.string(), "") {
+  /// `depth`: how many files of a chain of bases came before this one.
+  SweepLoader(const fs::path& file, int depth)
+      : file_(file), document_(SweepDocument(file, depth)), root_(document_, file.string(), "") {
     sweep_.file = file.string();
     base_file_ = file.string();
   }
@@ -370,9 +415,11 @@ class SweepLoader {
   std::vector<YAML::Node> grid_key_nodes_;
 };
 
+Sweep LoadSweepAtDepth(const fs::path& file, int depth) { return SweepLoader(file, depth).Load(); }
+
 }  // namespace
 
-Sweep LoadSweep(const fs::path& file) { return SweepLoader(file).Load(); }
+Sweep LoadSweep(const fs::path& file) { return LoadSweepAtDepth(file, 0); }
 
 Shard ParseShard(const std::string& text, const std::string& option) {
   Shard shard;

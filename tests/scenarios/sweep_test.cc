@@ -200,6 +200,66 @@ TEST(Sweep, TeachSettingsHoldThePriorCheckAtItsDefaults) {
   EXPECT_NE(ScenarioYaml(scenario).find("guided_retry_vo_m: 10"), std::string::npos);
 }
 
+TEST(Sweep, OnABaseSweepIsTheSweepWrittenOut) {
+  // The base, in a folder of its own: its scenario file is relative to it.
+  const fs::path dir = WriteSweep("on_base", R"(name: base_sweep
+scenario: base.yaml
+split_repeats: true
+grid:
+  controller.max_speed_mps: [0.5, 0.8]
+  seeds.repeats: [1]
+)")
+                           .parent_path();
+  const fs::path child_dir = dir / "variant";
+  fs::create_directories(child_dir);
+  std::ofstream(child_dir / "variant.yaml") << R"(name: variant
+base: ../sweep.yaml
+grid:
+  seeds.repeats: [5]
+  corridor_m: [1.2]
+)";
+  // What it stands for, written out.
+  std::ofstream(dir / "written_out.yaml") << R"(name: variant
+scenario: base.yaml
+split_repeats: true
+grid:
+  controller.max_speed_mps: [0.5, 0.8]
+  seeds.repeats: [5]
+  corridor_m: [1.2]
+)";
+  const Sweep variant = LoadSweep(child_dir / "variant.yaml");
+  const Sweep written = LoadSweep(dir / "written_out.yaml");
+  // The base's grid keys keep their place with this file's values; new keys come after.
+  EXPECT_EQ(variant.grid_keys, written.grid_keys);
+  EXPECT_TRUE(variant.split_repeats);
+  ASSERT_EQ(variant.runs.size(), 4u);  // 2 speeds x 2 repeat times
+  ASSERT_EQ(variant.runs.size(), written.runs.size());
+  for (std::size_t i = 0; i < variant.runs.size(); ++i) {
+    EXPECT_EQ(variant.runs[i].id, written.runs[i].id);
+    EXPECT_EQ(variant.runs[i].params, written.runs[i].params);
+    EXPECT_EQ(variant.runs[i].teach_id, written.runs[i].teach_id);
+  }
+}
+
+TEST(Sweep, ABaseSweepsErrorsNameItsFileAndABadChainIsRefused) {
+  const fs::path dir =
+      WriteSweep("bad_base", "name: b\nscenario: base.yaml\ngrid:\n  gain: [1]\n").parent_path();
+  std::ofstream(dir / "child.yaml") << "name: c\nbase: sweep.yaml\n";
+  std::string message = ErrorOf(dir / "child.yaml");
+  EXPECT_NE(message.find((dir / "sweep.yaml").string() + ":4:"), std::string::npos) << message;
+  std::ofstream(dir / "missing.yaml") << "name: m\nbase: nowhere.yaml\n";
+  message = ErrorOf(dir / "missing.yaml");
+  EXPECT_NE(message.find("missing.yaml:2:"), std::string::npos) << message;
+  EXPECT_NE(message.find("'base'"), std::string::npos) << message;
+  std::ofstream(dir / "unnamed.yaml") << "base: child.yaml\n";
+  EXPECT_NE(ErrorOf(dir / "unnamed.yaml").find("'name'"), std::string::npos);
+  // Two files that name each other: refused, not recursed into forever.
+  std::ofstream(dir / "a.yaml") << "name: a\nbase: b.yaml\n";
+  std::ofstream(dir / "b.yaml") << "name: b\nbase: a.yaml\n";
+  message = ErrorOf(dir / "a.yaml");
+  EXPECT_NE(message.find("no cycle"), std::string::npos) << message;
+}
+
 TEST(Sweep, InlineScenarioWithoutGridIsOneRun) {
   const Sweep sweep = LoadSweep(WriteSweep("inline", R"(name: inline
 scenario:

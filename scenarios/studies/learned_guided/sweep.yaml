@@ -10,17 +10,6 @@
 #   vtrbench sweep scenarios/studies/learned_guided/sweep.yaml --out out/paper_learned --jobs 2
 #   vtrbench report out/paper_learned
 name: paper_lighting_change_learned_guided
-scenario: ../../paper_lighting_change.yaml
-split_repeats: true
+base: ../../sweep_paper_lighting_change_learned.yaml
 grid:
-  localization_features: [learned]
-  learned_input_divisor: [1]
-  learned_keypoint_window: [4]
-  keypoints_with_depth: [true]
-  prior_check.max_correction_m: [0.15]
-  prior_check.reacquire_distance_m: [1.5]
-  localization_min_inliers: [25]
-  wheel_odometry: [true]
-  gyro: [true]
-  vo_wheel_check: [true]
   prior_check.guided_vo_m: [10]

@@ -15,19 +15,8 @@
 # A few repeat times at a time into the same folder (a later call without --repeat runs the rest):
 #   vtrbench sweep scenarios/studies/learned_heading_gain/sweep.yaml --out out/paper_learned --repeat "2021-08-09 06:45" --repeat "2021-08-03 12:04" --jobs 2
 name: paper_lighting_change_learned_heading_gain
-scenario: ../../paper_lighting_change.yaml
-split_repeats: true
+base: ../../sweep_paper_lighting_change_learned.yaml
 grid:
-  localization_features: [learned]
-  learned_input_divisor: [1]
-  learned_keypoint_window: [4]
-  keypoints_with_depth: [true]
-  prior_check.max_correction_m: [0.15]
-  prior_check.reacquire_distance_m: [1.5]
-  localization_min_inliers: [25]
-  wheel_odometry: [true]
-  gyro: [true]
-  vo_wheel_check: [true]
   vo_wheel_scale: [true]
   vo_gyro_yaw: [true]
   prior_check.reacquire_max_m: [0.3]

@@ -13,25 +13,6 @@
 # A few repeat times at a time into the same folder (a later call without --repeat runs the rest):
 #   vtrbench sweep scenarios/studies/learned_ignore_retries/sweep.yaml --out out/paper_ignore_retries --repeat "2021-08-09 06:45" --jobs 2
 name: paper_lighting_change_learned_ignore_retries
-scenario: ../../paper_lighting_change.yaml
-split_repeats: true
+base: ../learned_heading_gain/sweep.yaml
 grid:
-  localization_features: [learned]
-  learned_input_divisor: [1]
-  learned_keypoint_window: [4]
-  keypoints_with_depth: [true]
-  prior_check.max_correction_m: [0.15]
-  prior_check.reacquire_distance_m: [1.5]
-  localization_min_inliers: [25]
-  wheel_odometry: [true]
-  gyro: [true]
-  vo_wheel_check: [true]
-  vo_wheel_scale: [true]
-  vo_gyro_yaw: [true]
-  prior_check.reacquire_max_m: [0.3]
-  prior_check.heading_gain: [0.1]
-  prior_check.planar: [true]
-  prior_check.guided_retry_vo_m: [10]
-  prior_check.guided_retry_reacquires: [true]
-  prior_check.correction_window_m: [2]
   prior_check.reacquire_max_ignores_retries: [true]

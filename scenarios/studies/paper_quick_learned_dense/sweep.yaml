@@ -9,21 +9,7 @@
 #   vtrbench sweep scenarios/studies/paper_quick_learned_dense/sweep.yaml --out out/paper_quick_dense --jobs 2
 #   vtrbench report out/paper_quick_dense
 name: paper_quick_learned_dense
-scenario: ../../paper_lighting_change.yaml
-repeats:
-  datetimes: ["2021-08-09 03:08", "2021-08-09 05:50", "2021-08-03 07:16", "2021-08-03 12:04",
-              "2021-08-03 19:57", "2021-08-03 20:51"]
-split_repeats: true
+base: ../../sweep_paper_quick_learned.yaml
 grid:
-  route.length_m: [12]
-  localization_features: [learned]
-  learned_input_divisor: [1]
   learned_keypoint_window: [2]
   localization_max_features: [4000]
-  keypoints_with_depth: [true]
-  prior_check.max_correction_m: [0.15]
-  prior_check.reacquire_distance_m: [1.5]
-  localization_min_inliers: [25]
-  wheel_odometry: [true]
-  gyro: [true]
-  vo_wheel_check: [true]
