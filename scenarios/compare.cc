@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "config/yaml_archive.h"
 #include "config/yaml_reader.h"
@@ -28,6 +29,7 @@
 #include "scenarios/yaml_fields.h"
 #include "sim/scene_lighting.h"
 #include "sim/stereo_camera.h"
+#include "sim/sun.h"
 
 namespace vtrb::scenarios {
 namespace {
@@ -40,41 +42,40 @@ struct Keyframe {
 
 }  // namespace
 
+void Comparison::Validate() const {
+  ValidateNested(place, "place");
+  for (const auto& [key, times] : {std::pair{"teach", &teach}, std::pair{"repeat", &repeat}}) {
+    CheckField(!times->empty(), key, "a non-empty list of \"HH:MM\"");
+    for (const std::string& t : *times) {
+      bool valid = t.size() == 5;
+      try {
+        if (valid) sim::ParseLocalDateTime(date + " " + t);
+      } catch (const std::invalid_argument&) {
+        valid = false;
+      }
+      CheckField(valid, key, "a list of local times \"HH:MM\" (on `date`, a \"YYYY-MM-DD\")");
+    }
+  }
+  CheckField(!features.empty() && std::ranges::all_of(features, localization::IsFeatureKind),
+             "features", std::string("a non-empty list of ") + localization::kFeatureKinds);
+  ValidateNested(route, "route");
+  CheckField(keyframe_spacing_m >= 0.1 && keyframe_spacing_m <= 10, "keyframe_spacing_m",
+             "in [0.1, 10] m");
+  CheckField(speed_mps > 0.05 && speed_mps <= 3, "speed_mps", "in (0.05, 3] m/s");
+  localizer.Validate();
+  learned.Validate();
+  CheckField(localization::IsFeatureBudget(max_features), "max_features", "1 to 10000");
+}
+
 Comparison LoadComparison(const std::filesystem::path& file) {
   yaml::MapReader root(yaml::LoadFile(file), file.string(), "");
   Comparison c;
   root.Required("name", c.name);
   root.Required("world", c.world);
-  config::ReadChild(root, "place", c.place);
-  root.Optional("date", c.date);
   root.Required("teach", c.teach);
   root.Required("repeat", c.repeat);
-  root.Check(!c.teach.empty(), "teach", "a non-empty list of \"HH:MM\"");
-  root.Check(!c.repeat.empty(), "repeat", "a non-empty list of \"HH:MM\"");
-  for (const auto& [key, times] : {std::pair{"teach", &c.teach}, std::pair{"repeat", &c.repeat}}) {
-    for (const std::string& t : *times) {
-      root.Check(t.size() == 5, key, "a list of local times \"HH:MM\"");
-      CheckLocalDateTime(root, key, c.date + " " + t);
-    }
-  }
-  root.Optional("features", c.features);
-  root.Check(!c.features.empty() && std::ranges::all_of(c.features, localization::IsFeatureKind),
-             "features", std::string("a non-empty list of ") + localization::kFeatureKinds);
+  config::Read(root, c);
   ReadFeatureModel(root, c.features, c.model);
-  config::ReadChild(root, "route", c.route);
-  root.Optional("keyframe_spacing_m", c.keyframe_spacing_m);
-  root.Check(c.keyframe_spacing_m >= 0.1 && c.keyframe_spacing_m <= 10, "keyframe_spacing_m",
-             "in [0.1, 10] m");
-  root.Optional("speed_mps", c.speed_mps);
-  root.Check(c.speed_mps > 0.05 && c.speed_mps <= 3, "speed_mps", "in (0.05, 3] m/s");
-  config::ReadFields(root, c.localizer);
-  config::ReadFields(root, c.learned);
-  root.Optional("keypoints_with_depth", c.keypoints_with_depth);
-  ReadRenderer(root, "renderer", c.renderer);
-  root.Optional("max_features", c.max_features);
-  root.Check(localization::IsFeatureBudget(c.max_features), "max_features", "1 to 10000");
-  root.Optional("seed", c.seed);
-  root.Finish();
   return c;
 }
 

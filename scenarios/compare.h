@@ -9,13 +9,15 @@
 
 #include "localization/features/learned_options.h"
 #include "localization/navigator/localizer_settings.h"
+#include "robot/util/name_value.h"
 #include "scenes/route.h"
 #include "sim/renderer_kind.h"
 #include "sim/sun.h"
 
 namespace vtrb::scenarios {
 
-/// An offline feature comparison (the paper's Table I in simulation), as read from YAML.
+/// An offline feature comparison (the paper's Table I in simulation), as read from YAML through
+/// its Serialize visitor (config/yaml_archive.h).
 struct Comparison {
   std::string name;
   std::string world = "campus";
@@ -41,6 +43,30 @@ struct Comparison {
   sim::RendererKind renderer = sim::kDefaultRenderer;  ///< which renderer makes the images
   int max_features = 1000;  ///< every kind's keypoint budget (ExtractorConfig::max_features)
   std::uint64_t seed = 1;   ///< driver variation; each drive adds its index
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(VTRB_NVP(name));
+    a->Visit(VTRB_NVP(world));
+    a->Visit(VTRB_NVP(place));
+    a->Visit(VTRB_NVP(date));
+    a->Visit(VTRB_NVP(teach));
+    a->Visit(VTRB_NVP(repeat));
+    a->Visit(VTRB_NVP(features));
+    a->Visit(VTRB_NVP(model));
+    a->Visit(VTRB_NVP(route));
+    a->Visit(VTRB_NVP(keyframe_spacing_m));
+    a->Visit(VTRB_NVP(speed_mps));
+    localizer.Serialize(a);  // its keys and the learned options' sit at the top level
+    learned.Serialize(a);
+    a->Visit(VTRB_NVP(keypoints_with_depth));
+    a->Visit(VTRB_NVP(renderer));
+    a->Visit(VTRB_NVP(max_features));
+    a->Visit(VTRB_NVP(seed));
+  }
+  /// Checks the ranges, the times and the feature kinds; throws vtrb::FieldError naming the field.
+  void Validate() const;
+  bool operator==(const Comparison&) const = default;
 };
 
 /// Reads a comparison file. Bad input throws vtrb::InputError with file:line:col and the field.

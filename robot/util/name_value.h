@@ -52,6 +52,9 @@ class FieldError : public InputError {
 inline void CheckField(bool ok, const char* field, const char* allowed) {
   if (!ok) throw FieldError(field, allowed);
 }
+inline void CheckField(bool ok, const std::string& field, const std::string& allowed) {
+  if (!ok) throw FieldError(field, allowed);
+}
 
 /// Runs a nested Config's Validate() and names its fields under `prefix` ("speed").
 template <typename Config>

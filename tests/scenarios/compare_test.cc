@@ -1,6 +1,7 @@
 #include "scenarios/compare.h"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -8,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "config/yaml_archive.h"
+#include "config/yaml_reader.h"
 #include "robot/util/input_error.h"
 #include "tests/fresh_dir.h"
 #include "tests/scenarios/shell.h"
@@ -262,6 +265,43 @@ TEST(Compare, ShippedWholeLoopDenseComparisonAt2200IsTheCampusOneAtThatTimeAlone
   ExpectDenseVersionOf(campus, dense);
   EXPECT_EQ(dense.repeat, std::vector<std::string>({"22:00"}));
   EXPECT_EQ(campus.repeat.back(), "22:00");
+}
+
+TEST(Compare, ReadsItsDefaultsFromNothingAndRoundTrips) {
+  const auto read = [](const std::string& text) {
+    Comparison c;
+    yaml::MapReader map(YAML::Load(text), "test.yaml", "");
+    config::Read(map, c);
+    return c;
+  };
+  // As documented in scenarios/compare.h.
+  const Comparison defaults = read("");
+  EXPECT_EQ(defaults, Comparison{});
+  EXPECT_EQ(defaults.world, "campus");
+  EXPECT_EQ(defaults.features, (std::vector<std::string>{"sift", "orb"}));
+  EXPECT_EQ(defaults.keyframe_spacing_m, 0.3);
+  EXPECT_EQ(defaults.localizer, localization::LocalizerSettings{});
+  Comparison changed;
+  changed.name = "changed";
+  changed.world = "field";
+  changed.place = {-33.8688, 151.2093, 10.0};
+  changed.date = "2021-12-21";
+  changed.teach = {"06:00", "12:00"};
+  changed.repeat = {"03:00", "22:00"};
+  changed.features = {"learned"};
+  changed.route = {.from_m = 5.0, .length_m = 40.0};
+  changed.keyframe_spacing_m = 0.5;
+  changed.speed_mps = 1.0;
+  changed.localizer = {.matcher_ratio = 0.9, .joint_window = false, .min_inliers = 10};
+  changed.model = "/models/m.pt";
+  changed.learned = {.input_divisor = 1, .keypoint_window = 4, .white_balance = true};
+  changed.keypoints_with_depth = true;
+  changed.renderer = sim::RendererKind::kMujoco;
+  changed.max_features = 2000;
+  changed.seed = 99;
+  const std::string text = config::Write(changed);
+  EXPECT_EQ(read(text), changed) << text;
+  EXPECT_THROW(read("teach: [\"12:00\", \"7:00\"]"), InputError);
 }
 
 TEST(Compare, BadFileNamesLineAndField) {
