@@ -8,7 +8,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <stdexcept>
 
 #include "config/yaml_archive.h"
 #include "config/yaml_reader.h"
@@ -29,7 +28,6 @@
 #include "scenarios/yaml_fields.h"
 #include "sim/scene_lighting.h"
 #include "sim/stereo_camera.h"
-#include "sim/sun.h"
 
 namespace vtrb::scenarios {
 namespace {
@@ -47,13 +45,8 @@ void Comparison::Validate() const {
   for (const auto& [key, times] : {std::pair{"teach", &teach}, std::pair{"repeat", &repeat}}) {
     CheckField(!times->empty(), key, "a non-empty list of \"HH:MM\"");
     for (const std::string& t : *times) {
-      bool valid = t.size() == 5;
-      try {
-        if (valid) sim::ParseLocalDateTime(date + " " + t);
-      } catch (const std::invalid_argument&) {
-        valid = false;
-      }
-      CheckField(valid, key, "a list of local times \"HH:MM\" (on `date`, a \"YYYY-MM-DD\")");
+      CheckField(t.size() == 5, key, "a list of local times \"HH:MM\"");
+      CheckLocalDateTimeField(date + " " + t, key);
     }
   }
   CheckField(!features.empty() && std::ranges::all_of(features, localization::IsFeatureKind),

@@ -1,7 +1,6 @@
 #include "scenarios/scenario.h"
 
 #include <algorithm>
-#include <stdexcept>
 #include <utility>
 
 #include "config/yaml_archive.h"
@@ -10,7 +9,6 @@
 #include "robot/util/input_error.h"
 #include "scenarios/yaml_fields.h"
 #include "scenes/world.h"
-#include "sim/sun.h"
 
 namespace vtrb::scenarios {
 namespace {
@@ -68,15 +66,6 @@ void ReadRepeats(yaml::MapReader& root, Scenario& s) {
   repeats.Finish();
 }
 
-/// FieldError(field, allowed) unless `text` is a local date-time "YYYY-MM-DD HH:MM".
-void CheckDateTimeField(const std::string& text, const char* field) {
-  try {
-    sim::ParseLocalDateTime(text);
-  } catch (const std::invalid_argument&) {
-    throw FieldError(field, "a local date-time \"YYYY-MM-DD HH:MM\"");
-  }
-}
-
 /// FieldError naming `field` unless `needed` is set too.
 void CheckNeeds(bool flag, bool needed, const char* field, const char* needed_key) {
   if (flag && !needed) {
@@ -94,7 +83,7 @@ void LightingConfig::Validate() const {
 }
 
 void Scenario::Validate() const {
-  CheckDateTimeField(teach_datetime, "teach");
+  CheckLocalDateTimeField(teach_datetime, "teach");
   ValidateNested(place, "place");
   ValidateNested(route, "route");
   CheckField(localization::IsFeatureKind(features), "features", localization::kFeatureKinds);

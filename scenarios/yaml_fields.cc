@@ -5,16 +5,25 @@
 #include <stdexcept>
 
 #include "localization/features/extractor_factory.h"
+#include "robot/util/name_value.h"
 #include "sim/sun.h"
 
 namespace vtrb::scenarios {
 
-void CheckLocalDateTime(const yaml::MapReader& map, const std::string& key,
-                        const std::string& text) {
+void CheckLocalDateTimeField(const std::string& text, const std::string& field) {
   try {
     sim::ParseLocalDateTime(text);
   } catch (const std::invalid_argument&) {
-    map.Check(false, key, "a local date-time \"YYYY-MM-DD HH:MM\"");
+    throw FieldError(field, "a local date-time \"YYYY-MM-DD HH:MM\"");
+  }
+}
+
+void CheckLocalDateTime(const yaml::MapReader& map, const std::string& key,
+                        const std::string& text) {
+  try {
+    CheckLocalDateTimeField(text, key);
+  } catch (const FieldError& e) {
+    map.Check(false, e.field(), e.allowed());
   }
 }
 
@@ -38,10 +47,10 @@ void ReadFeatureModel(yaml::MapReader& root, const std::vector<std::string>& kin
 }
 
 void ReadRenderer(yaml::MapReader& map, const std::string& key, sim::RendererKind& kind) {
-  std::string name(sim::RendererName(kind));
-  if (!map.Optional(key, name)) return;
-  map.Check(name == "hdr" || name == "mujoco", key, "hdr or mujoco");
-  kind = sim::ParseRendererKind(name, key);
+  std::string name;
+  if (map.Optional(key, name)) {
+    map.Check(sim::EnumFromName(name, kind), key, std::string(sim::EnumNames(kind)));
+  }
 }
 
 }  // namespace vtrb::scenarios

@@ -9,6 +9,10 @@
 
 namespace vtrb::scenarios {
 
+/// Throws vtrb::FieldError naming `field` unless `text` is a local date-time "YYYY-MM-DD HH:MM"
+/// (for a Config's Validate).
+void CheckLocalDateTimeField(const std::string& text, const std::string& field);
+
 /// Fails on field `key` of `map` unless `text` is a local date-time "YYYY-MM-DD HH:MM".
 void CheckLocalDateTime(const yaml::MapReader& map, const std::string& key,
                         const std::string& text);
